@@ -1,0 +1,6 @@
+add_executable(magbeads main.cpp)
+target_link_libraries(magbeads PRIVATE magbeads_sim magbeads_flags)
+if(MAGBEADS_RENDER)
+  target_link_libraries(magbeads PRIVATE magbeads_render)
+  target_compile_definitions(magbeads PRIVATE MAGBEADS_HAVE_RENDER=1)
+endif()

@@ -1,0 +1,1 @@
+add_library(magbeads_render INTERFACE)

@@ -1,0 +1,203 @@
+// Design note: the constant model of a magbeads run.
+//
+// Everything that does not change during a run lives here, apart from the
+// mutable State (state.hpp).  Every default is the calibrated value of
+// Opsomer et al., PRE 102, 042907 (2020), Sec. II, so a scene file only states
+// what differs.  All quantities are SI; the YAML key of each field is its
+// dotted path (section.field), identical to the C++ names.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace magbeads::sim {
+
+/// Physical constants used by the model.
+namespace constants {
+/// Vacuum permeability mu0 [T m / A] (Eq. 1-2).
+inline constexpr double mu0 = 1.25663706212e-6;
+/// pi.
+inline constexpr double pi = 3.14159265358979323846;
+}  // namespace constants
+
+/// Bead material and size (Sec. II).
+struct BeadParams {
+  double diameter = 1.0e-3;  ///< a [m], bead diameter (Sec. II).
+  double density = 7800.0;   ///< rho [kg/m^3], chrome steel (Sec. II).
+
+  /// Bead mass m = rho pi a^3 / 6 [kg] (4.084e-6 kg for the defaults).
+  double mass() const { return density * constants::pi * diameter * diameter * diameter / 6.0; }
+  /// Moment of inertia of a solid sphere, I = m a^2 / 10 [kg m^2].
+  double inertia() const { return mass() * diameter * diameter / 10.0; }
+  /// Radius a/2 [m].
+  double radius() const { return 0.5 * diameter; }
+};
+
+/// The vibrated cell: Lx x Ly x h, floor and lid moving together (Sec. II, Fig. 2).
+struct CellParams {
+  double lx = 60.0e-3;               ///< Lx [m], cell length along x (Sec. III).
+  double ly = 60.0e-3;               ///< Ly [m], cell length along y (Sec. III).
+  double h = 1.8e-3;                 ///< h [m], floor-to-lid height of the cell, sandpaper included (Sec. III).
+  double sandpaper_thickness = 85e-6;///< xi [m], the floor contact plane is raised by xi (Sec. II B).
+  bool periodic = false;             ///< Periodic sides (minimum image) instead of side walls ("idealized system", Sec. V).
+  double frequency = 300.0;          ///< f [Hz], vibration frequency (Sec. II B).
+  double gamma = 2.23;               ///< Gamma = A (2 pi f)^2 / g [1], dimensionless acceleration (Sec. II).
+  double phase = 0.0;                ///< phi0 [rad], z_cell(t) = A sin(2 pi f t + phi0).
+
+  /// Vibration amplitude A = Gamma g / (2 pi f)^2 [m] (Sec. II), given gravity g [m/s^2].
+  double amplitude(double g) const {
+    const double w = 2.0 * constants::pi * frequency;
+    return gamma * g / (w * w);
+  }
+};
+
+/// Spring-dashpot contacts with Coulomb-bounded tangential friction (Eq. 3-6, Sec. II B).
+struct ContactParams {
+  double k_n = 200.0;             ///< k_n [N/m], normal stiffness (Eq. 4, Sec. II B).
+  double e_bead = 0.9;            ///< e_g [1], bead-bead restitution (Sec. II B).
+  double e_floor = 0.7;           ///< e_s [1], bead-sandpaper restitution (Sec. II B).
+  double e_lid = 0.9;             ///< e [1], bead-lid restitution (Sec. II B).
+  double e_side = 0.9;            ///< e [1], bead-side-wall restitution (Sec. II B).
+  double mu = 0.5;                ///< mu [1], Coulomb friction coefficient, all contacts (Eq. 5).
+  double k_t = 1.0e6;             ///< k_t [N s/m], tangential viscous constant (Eq. 5, Sec. II B).
+  double floor_tilt_max = 0.044;  ///< alpha [rad], largest tilt of the sandpaper normal (Eq. 6).
+};
+
+/// One (t, B) point of a piecewise-linear field schedule.
+struct FieldPoint {
+  double t = 0.0;  ///< time [s]
+  double b = 0.0;  ///< field B [T]
+};
+
+/// The vertical field B(t) e_z: piecewise linear through points, constant
+/// before the first and after the last (Eq. 1).
+struct FieldParams {
+  /// Schedule points, strictly increasing in t.  The default is the paper's
+  /// ramp 0 -> 300 G at 30 G/s, then constant (Sec. III).
+  std::vector<FieldPoint> points{{0.0, 0.0}, {10.0, 0.03}};
+
+  /// B(t) [T].
+  double at(double t) const;
+  /// dB/dt [T/s] at t (right derivative).
+  double rate(double t) const;
+  /// Largest |B| over the whole schedule [T].
+  double max_abs() const;
+};
+
+/// Induced dipoles (Eq. 1-2).
+struct MagneticParams {
+  double chi = 2.98;       ///< chi_m [1], volume susceptibility of AISI 52100 steel (Sec. II).
+  double cutoff = 10e-3;   ///< r_c [m], pairs farther apart than r_c feel no dipole force (Sec. II A).
+};
+
+/// Time stepping (Sec. II A: constant-step leapfrog).
+struct RunParams {
+  double dt = 1.0e-5;      ///< Delta t [s], constant time step.
+  double duration = 20.0;  ///< simulated time to run [s] (Sec. III: 10 s ramp + 10 s at 300 G).
+  double gravity = 9.81;   ///< g [m/s^2], along -z (Sec. II).
+  std::uint64_t seed = 1;  ///< seed of every random draw (initial state, sandpaper tilts).
+  int threads = 0;         ///< OpenMP threads; 0 = all cores.  Results do not depend on it.
+};
+
+/// Neighbour search: cell lists and Verlet lists with a skin.
+struct NeighbourParams {
+  double skin = 0.3e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2.
+};
+
+/// How the first State is made.
+struct InitParams {
+  enum class Kind { random, lattice, file };
+  Kind kind = Kind::random;   ///< random non-overlapping, square lattice, or extended-XYZ file.
+  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm).
+  std::string file;           ///< extended-XYZ file for kind = file (positions, velocities if present).
+  double speed = 0.0;         ///< rms initial speed per component [m/s] of random velocities.
+};
+
+/// One filmed view (issue: renderer): what to draw, how, and how often.
+/// The renderer turns (Snapshot, ViewSpec) into pixels; nothing here knows GL.
+struct ViewSpec {
+  enum class Projection { top, side, perspective };
+  enum class ColorBy { height, fixed, domain, chain, speed, field };
+  std::string name = "top";             ///< output stem: <name>.mp4, <name>/frame_000000.png
+  Projection view = Projection::top;    ///< top: orthographic looking down -z; side: orthographic along side_axis
+  char side_axis = 'y';                 ///< side views look along this axis ('x' or 'y')
+  int width = 800;                      ///< image width [px]
+  int height = 800;                     ///< image height [px]
+  std::vector<double> crop;             ///< [x0, y0, x1, y1] [m] window in cell coordinates; empty = whole cell
+  std::vector<double> slab;             ///< [lo, hi] [m] along the viewing axis for side views; empty = all
+  ColorBy color_by = ColorBy::height;   ///< bead colouring
+  std::string field;                    ///< per-bead field name for color_by = field
+  std::string color = "#b0b0b0";        ///< bead colour for color_by = fixed
+  std::vector<double> color_range;      ///< [lo, hi] of the colour map (SI of the coloured quantity); empty = default
+  std::string colormap = "viridis";     ///< perceptual colour map
+  std::string background = "#ffffff";   ///< background colour
+  int antialias = 4;                    ///< samples per pixel (MSAA)
+  bool colorbar = false;                ///< draw a colour bar
+  bool scalebar = false;                ///< draw a scale bar
+  std::string overlay;                  ///< text overlay; {t} and {B} are replaced by time [s] and field [G]
+  double interval = 1.0 / 30.0;         ///< [s] of simulated time between frames (a camera at fixed rate)
+  bool png = false;                     ///< write a PNG sequence
+  bool mp4 = true;                      ///< write an H.264 MP4
+  double fps = 30.0;                    ///< movie frame rate [1/s of movie time]
+  int quality = 23;                     ///< H.264 CRF (lower is better)
+};
+
+/// Which off-screen GL backend to use.
+enum class GlBackend { osmesa, egl };
+
+/// Cadence and content of the run's outputs.
+struct OutputParams {
+  double observables_interval = 0.01;  ///< [s] between observables.csv rows.
+  double snapshot_interval = 1.0;      ///< [s] between extended-XYZ snapshots; 0 = only the final one.
+  bool snapshot_forces = false;        ///< write per-bead forces in snapshots.
+  double central_fraction = 0.5;       ///< side of the central region used for Eq. 7-8, as a fraction of Lx, Ly.
+  double max_overlap = 0.1;            ///< stop the run (exit 3) when an overlap exceeds this fraction of a.
+  GlBackend gl = GlBackend::osmesa;    ///< off-screen GL backend for views.
+  std::vector<ViewSpec> views;         ///< filmed views; none = no GL context is ever created.
+};
+
+/// The whole constant model of a run: f(const Params&, State&).
+struct Params {
+  BeadParams bead;
+  CellParams cell;
+  ContactParams contact;
+  FieldParams field;
+  MagneticParams magnetic;
+  RunParams run;
+  NeighbourParams neighbour;
+  InitParams init;
+  OutputParams output;
+};
+
+/// Quantities derived from Params once, used by the step and reported by `check`.
+struct Derived {
+  double mass = 0;            ///< m [kg]
+  double inertia = 0;         ///< I [kg m^2]
+  double radius = 0;          ///< a/2 [m]
+  double amplitude = 0;       ///< A [m]
+  double omega = 0;           ///< 2 pi f [rad/s]
+  double gamma_bead = 0;      ///< gamma_n [kg/s], bead-bead (Eq. 4, m_eff = m/2)
+  double gamma_floor = 0;     ///< gamma_n [kg/s], bead-floor (m_eff = m)
+  double gamma_lid = 0;       ///< gamma_n [kg/s], bead-lid (m_eff = m)
+  double gamma_side = 0;      ///< gamma_n [kg/s], bead-side (m_eff = m)
+  double contact_time_bead = 0;  ///< t_c [s], bead-bead contact duration
+  double contact_time_wall = 0;  ///< t_c [s], bead-wall contact duration (e = e_lid)
+  double mt_bead = 0;         ///< m_t [kg], effective tangential mass of a bead-bead contact point (m/7)
+  double mt_wall = 0;         ///< m_t [kg], effective tangential mass of a bead-wall contact point (2m/7)
+  double moment_per_tesla = 0;///< m/B = (pi a^3/6) chi/mu0 [A m^2 / T] (Eq. 1)
+  double b_max = 0;           ///< largest |B| of the schedule [T]
+  bool magnetic_on = false;   ///< false when B = 0 throughout: the dipole kernel never runs.
+};
+
+/// Damping gamma_n [kg/s] that gives restitution e to a linear spring k [N/m]
+/// acting on effective mass m_eff [kg] (Eq. 4, unclamped dashpot):
+/// e = exp(-pi zeta / sqrt(1 - zeta^2)), gamma = 2 zeta sqrt(k m_eff).
+double damping_for_restitution(double k, double m_eff, double e);
+/// Duration [s] of a linear spring-dashpot contact, pi / sqrt(k/m_eff - (gamma/2 m_eff)^2).
+double contact_duration(double k, double m_eff, double gamma);
+
+/// Computes the derived quantities of p.
+Derived derive(const Params& p);
+
+}  // namespace magbeads::sim

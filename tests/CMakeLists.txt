@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# magbeads_test(NAME LABEL source...): one GoogleTest binary, its tests registered with CTest
+# under the tier label (unit | regression | validation | render; "long" marks runs CI skips).
+function(magbeads_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE magbeads_sim magbeads_flags GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    MAGBEADS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MAGBEADS_BINARY="$<TARGET_FILE:magbeads>")
+  add_dependencies(${name} magbeads)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+magbeads_test(units_test unit units_test.cpp)
+magbeads_test(scene_test unit scene_test.cpp)
+magbeads_test(snapshot_test unit snapshot_test.cpp)
+
+if(MAGBEADS_RENDER)
+  add_subdirectory(render)
+endif()
