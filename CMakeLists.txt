@@ -22,13 +22,14 @@ endif()
 # Dependencies: Debian 12 packages only --------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 if(MAGBEADS_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 
 # Warnings and flags for our own targets ---------------------------------------
 add_library(magbeads_flags INTERFACE)
-target_compile_options(magbeads_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+target_compile_options(magbeads_flags INTERFACE -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 if(MAGBEADS_NATIVE)
   target_compile_options(magbeads_flags INTERFACE -march=native)
 endif()

@@ -1,1 +1,172 @@
-int main() { return 0; }
+// The `magbeads` command: run, check, render and panel.
+//
+// Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
+// 3 numerical failure (outputs up to the failure kept), 4 interrupted.
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "sim/run.hpp"
+#include "sim/scene.hpp"
+
+namespace {
+
+using namespace magbeads;
+
+const char* kUsage =
+    "usage: magbeads <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
+    "      run a scene; OUTDIR defaults to runs/<scene>-<date>-<time>, a folder that holds\n"
+    "      files is never written into without --force\n"
+    "  check SCENE.yaml [--set key=value]...\n"
+    "      validate a scene and print derived quantities and stability margins\n"
+    "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
+    "         [--width W] [--height H] [--gl osmesa|egl] [-o out.png]\n"
+    "      render a saved snapshot without simulating\n"
+    "  panel SPEC.yaml\n"
+    "      lay out several snapshots or views into one labelled PNG\n"
+    "\n"
+    "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
+
+struct Args {
+  std::string command, input, outdir, scene;
+  std::vector<std::string> sets;
+  std::vector<std::pair<std::string, std::string>> options;  // other --key value pairs
+  bool force = false;
+};
+
+// Parses argv; returns false with a message on a malformed command line.
+bool parse_args(int argc, char** argv, Args& a, std::string& err) {
+  if (argc < 2) {
+    err = "no command given";
+    return false;
+  }
+  a.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) {
+        err = "option " + s + " needs a value";
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (s == "-o" || s == "--output") {
+      if (!value(a.outdir)) return false;
+    } else if (s == "--set") {
+      if (!value(v)) return false;
+      a.sets.push_back(v);
+    } else if (s.rfind("--set=", 0) == 0) {
+      a.sets.push_back(s.substr(6));
+    } else if (s == "--threads") {
+      if (!value(v)) return false;
+      a.sets.push_back("run.threads=" + v);
+    } else if (s == "--gl") {
+      if (!value(v)) return false;
+      a.sets.push_back("output.gl=" + v);
+      a.options.emplace_back("gl", v);
+    } else if (s == "--force") {
+      a.force = true;
+    } else if (s == "--scene") {
+      if (!value(a.scene)) return false;
+    } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
+      if (!value(v)) return false;
+      a.options.emplace_back(s.substr(2), v);
+    } else if (a.input.empty()) {
+      a.input = s;
+    } else {
+      err = "unexpected argument '" + s + "'";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string default_outdir(const std::string& scene) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return (std::filesystem::path("runs") /
+          (std::filesystem::path(scene).stem().string() + "-" + stamp))
+      .string();
+}
+
+void on_signal(int) { sim::request_stop(); }
+
+int cmd_run(const Args& a) {
+  if (a.input.empty()) {
+    std::cerr << "magbeads run: no scene file given\n" << kUsage;
+    return sim::exit_bad_input;
+  }
+  sim::Params p;
+  try {
+    p = sim::load_scene(a.input, a.sets);
+  } catch (const sim::SceneError& e) {
+    std::cerr << e.what() << "\nmagbeads: " << e.diagnostics.size()
+              << " problem(s) in the scene; nothing was written\n";
+    return sim::exit_bad_input;
+  }
+  sim::RunOptions opt;
+  opt.outdir = a.outdir.empty() ? default_outdir(a.input) : a.outdir;
+  opt.force = a.force;
+  opt.scene_path = a.input;
+  opt.make_hooks = [&p](const std::string& outdir) { return app::make_film_hooks(p, outdir); };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return sim::run_scene(p, opt, std::cerr);
+}
+
+int cmd_check(const Args& a) {
+  if (a.input.empty()) {
+    std::cerr << "magbeads check: no scene file given\n";
+    return sim::exit_bad_input;
+  }
+  try {
+    const sim::Params p = sim::load_scene(a.input, a.sets);
+    std::cout << a.input << ": valid scene\n";
+    sim::print_check(p, std::cout);
+    return sim::exit_ok;
+  } catch (const sim::SceneError& e) {
+    std::cerr << e.what() << "\nmagbeads: " << e.diagnostics.size() << " problem(s) in the scene\n";
+    return sim::exit_bad_input;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  std::string err;
+  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
+                    std::string(argv[1]) == "help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (argc >= 2 && std::string(argv[1]) == "--version") {
+    std::cout << "magbeads " << MAGBEADS_VERSION << "\n";
+    return 0;
+  }
+  if (!parse_args(argc, argv, a, err)) {
+    std::cerr << "magbeads: " << err << "\n" << kUsage;
+    return sim::exit_bad_input;
+  }
+  try {
+    if (a.command == "run") return cmd_run(a);
+    if (a.command == "check") return cmd_check(a);
+    if (a.command == "render") return app::cmd_render(a.input, a.outdir, a.scene, a.options, std::cerr);
+    if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
+    std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
+    return sim::exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "magbeads: internal error: " << e.what() << "\n";
+    return sim::exit_internal;
+  }
+}

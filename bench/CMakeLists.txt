@@ -1,1 +1,3 @@
-
+# Benchmarks: they measure, they assert nothing.  Results go in notes and docs.
+add_executable(main_case_bench main_case.cpp)
+target_link_libraries(main_case_bench PRIVATE magbeads_sim magbeads_flags)

@@ -14,8 +14,10 @@ add_library(magbeads_sim
   run.cpp
 )
 target_include_directories(magbeads_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(magbeads_sim PUBLIC Eigen3::Eigen PRIVATE yaml-cpp magbeads_flags)
+target_link_libraries(magbeads_sim PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json magbeads_flags)
 if(MAGBEADS_OPENMP)
   target_link_libraries(magbeads_sim PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(magbeads_sim PUBLIC MAGBEADS_HAVE_OPENMP=1)
 endif()
+# GCC 12 warns inside its own AVX-512 gather intrinsics (a known false positive).
+set_source_files_properties(forces.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

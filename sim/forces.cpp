@@ -1,1 +1,362 @@
-// placeholder
+#include "sim/forces.hpp"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+
+namespace magbeads::sim {
+
+using Vec3 = Eigen::Vector3d;
+
+CellMotion cell_motion(const CellParams& c, const Derived& d, double t) {
+  // z_cell(t) = A sin(omega t + phi0), omega = 2 pi f, A = Gamma g / omega^2 (Sec. II).
+  const double ph = d.omega * t + c.phase;
+  return {d.amplitude * std::sin(ph), d.amplitude * d.omega * std::cos(ph)};
+}
+
+void sample_cap(Rng& rng, double alpha, double& nx, double& ny, double& nz) {
+  // Eq. 6: cos(alpha) <= n.e_z, |n| = 1.  Uniform on the cap means the area
+  // element d(cos theta) d(phi) is uniform: cos theta ~ U[cos alpha, 1].
+  const double c = 1.0 - rng.uniform() * (1.0 - std::cos(alpha));
+  const double phi = 2.0 * constants::pi * rng.uniform();
+  const double sn = std::sqrt(std::max(0.0, 1.0 - c * c));
+  nx = sn * std::cos(phi);
+  ny = sn * std::sin(phi);
+  nz = c;
+}
+
+namespace {
+
+// Force and torque on bead i from one neighbour j.
+struct PairForce {
+  double fx = 0.0, fy = 0.0, fz = 0.0;  // [N]
+  double tx = 0.0, ty = 0.0, tz = 0.0;  // [N m]
+};
+
+#if defined(__AVX512F__)
+// Eq. 2 over one bead's neighbour row, eight neighbours per AVX-512 vector.
+// 1/r comes from the 14-bit estimate vrsqrt14pd refined by two Newton steps
+// (error ~ 1e-16, i.e. double precision) instead of a division and a square
+// root, which dominate the portable loop.  Masked lanes (the row's tail, and
+// pairs beyond r_c) contribute exactly zero.
+template <bool Periodic>
+inline void dipole_row_avx512(const double* x, const double* y, const double* z,
+                              const std::int32_t* idx, int b, int e, double xi, double yi,
+                              double zi, const DipoleLaw& law, double lx, double ly, double ilx,
+                              double ily, double& fx, double& fy, double& fz) {
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi);
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), three_half = _mm512_set1_pd(1.5);
+  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0);
+  const __m512d rc2 = _mm512_set1_pd(law.rc2), kk = _mm512_set1_pd(law.k);
+  __m512d ax = _mm512_setzero_pd(), ay = _mm512_setzero_pd(), az = _mm512_setzero_pd();
+  for (int k = b; k < e; k += 8) {
+    const int rem = e - k;
+    const __mmask8 m = rem >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << rem) - 1u);
+    const __m256i vj = _mm256_maskz_loadu_epi32(m, idx + k);
+    __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(vxi, m, vj, x, 8), vxi);
+    __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(vyi, m, vj, y, 8), vyi);
+    const __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(vzi, m, vj, z, 8), vzi);
+    if constexpr (Periodic) {
+      const int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+      dx = _mm512_fnmadd_pd(_mm512_set1_pd(lx), _mm512_roundscale_pd(_mm512_mul_pd(dx, _mm512_set1_pd(ilx)), rn), dx);
+      dy = _mm512_fnmadd_pd(_mm512_set1_pd(ly), _mm512_roundscale_pd(_mm512_mul_pd(dy, _mm512_set1_pd(ily)), rn), dy);
+    }
+    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    const __mmask8 in = _mm512_mask_cmp_pd_mask(m, r2, rc2, _CMP_LT_OQ);
+    r2 = _mm512_mask_blend_pd(in, one, r2);
+    __m512d ir = _mm512_rsqrt14_pd(r2);
+    for (int it = 0; it < 2; ++it)  // Newton: y <- y (3/2 - r2 y^2 / 2)
+      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(_mm512_mul_pd(half, r2), _mm512_mul_pd(ir, ir), three_half));
+    const __m512d ir2 = _mm512_mul_pd(ir, ir);
+    const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
+    const __m512d c = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2), one));
+    // Force on i = -(force on j): subtract c r + 2 s dz e_z.
+    ax = _mm512_mask3_fnmadd_pd(c, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_pd(c, dy, ay, in);
+    az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, c), dz, az, in);
+  }
+  fx += _mm512_reduce_add_pd(ax);
+  fy += _mm512_reduce_add_pd(ay);
+  fz += _mm512_reduce_add_pd(az);
+}
+#endif
+
+// The pair loop, written once.  For each bead i (in parallel), stream its
+// neighbours j in list order, compute r = r_j - r_i with the minimum image,
+// and let the evaluator add the force and torque on i.  Ev::simd selects a
+// vectorised inner loop (reduction over the neighbours of i).
+template <class Ev, bool Periodic>
+void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev, State& s) {
+  const int n = static_cast<int>(s.size());
+  const double* __restrict x = s.x.data();
+  const double* __restrict y = s.y.data();
+  const double* __restrict z = s.z.data();
+  const std::int32_t* __restrict idx = list.index.data();
+  const std::int32_t* __restrict off = list.offset.data();
+  const double lx = ctx.box.lx, ly = ctx.box.ly, ilx = 1.0 / lx, ily = 1.0 / ly;
+#pragma omp parallel for schedule(static) num_threads(ctx.threads)
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i];
+    double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
+    typename Ev::Local loc{};
+    const int b = off[i], e = off[i + 1];
+    // The body is written out twice so that the simd version keeps the
+    // reduction variables private (a lambda capturing them by reference would not).
+    if constexpr (Ev::simd) {
+#if defined(__AVX512F__)
+      dipole_row_avx512<Periodic>(x, y, z, idx, b, e, xi, yi, zi, ev.law, lx, ly, ilx, ily, fx, fy, fz);
+      if constexpr (false)
+#endif
+#pragma omp simd reduction(+ : fx, fy, fz)
+      for (int k = b; k < e; ++k) {
+        const int j = idx[k];
+        double dx = x[j] - xi, dy = y[j] - yi;
+        const double dz = z[j] - zi;
+        if constexpr (Periodic) {
+          dx -= lx * std::nearbyint(dx * ilx);
+          dy -= ly * std::nearbyint(dy * ily);
+        }
+        const PairForce pf = ev(i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz, loc);
+        fx += pf.fx;
+        fy += pf.fy;
+        fz += pf.fz;
+      }
+    } else {
+      for (int k = b; k < e; ++k) {
+        const int j = idx[k];
+        double dx = x[j] - xi, dy = y[j] - yi;
+        const double dz = z[j] - zi;
+        if constexpr (Periodic) {
+          dx -= lx * std::nearbyint(dx * ilx);
+          dy -= ly * std::nearbyint(dy * ily);
+        }
+        const PairForce pf = ev(i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz, loc);
+        fx += pf.fx;
+        fy += pf.fy;
+        fz += pf.fz;
+        tx += pf.tx;
+        ty += pf.ty;
+        tz += pf.tz;
+      }
+    }
+    s.fx[i] += fx;
+    s.fy[i] += fy;
+    s.fz[i] += fz;
+    if constexpr (!Ev::simd) {
+      s.tx[i] += tx;
+      s.ty[i] += ty;
+      s.tz[i] += tz;
+    }
+    ev.finish(i, loc);
+  }
+}
+
+template <class Ev>
+void run_pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev, State& s) {
+  if (ctx.box.periodic)
+    pair_loop<Ev, true>(ctx, list, ev, s);
+  else
+    pair_loop<Ev, false>(ctx, list, ev, s);
+}
+
+// Eq. 2 as a pair-loop evaluator: the force on i is minus the force on j.
+struct DipoleEval {
+  static constexpr bool simd = true;
+  struct Local {};
+  DipoleLaw law;
+  inline PairForce operator()(int, int, double dx, double dy, double dz, double r2, Local&) const {
+    double gx, gy, gz;
+    law.force(dx, dy, dz, r2, gx, gy, gz);
+    return {-gx, -gy, -gz, 0.0, 0.0, 0.0};
+  }
+  void finish(int, const Local&) const {}
+};
+
+// Eq. 3-5 as a pair-loop evaluator, from bead i's side of the contact.
+struct ContactEval {
+  static constexpr bool simd = false;
+  struct Local {
+    double overlap = 0.0, spring = 0.0;
+    int contacts = 0;
+  };
+  ContactLaw law;
+  double a2, a, radius;
+  const State* s;
+  Tally* tally;
+  inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2,
+                              Local& loc) const {
+    if (r2 >= a2) return {};
+    // Eq. 3-4: overlap delta = |r| - a < 0, unit normal n from i to j.
+    const double r = std::sqrt(r2);
+    const double delta = r - a;
+    const Vec3 nn(dx / r, dy / r, dz / r);
+    const Vec3 vij(s->vx[j] - s->vx[i], s->vy[j] - s->vy[i], s->vz[j] - s->vz[i]);
+    const Vec3 wsum(s->wx[i] + s->wx[j], s->wy[i] + s->wy[j], s->wz[i] + s->wz[j]);
+    const double fn = law.normal(delta, vij.dot(nn));
+    // Slip of j's contact point (at -R n from j) relative to i's (at +R n from i):
+    // u = v_j - v_i - R (omega_i + omega_j) x n, tangential part (Eq. 5).
+    Vec3 u = vij - radius * wsum.cross(nn);
+    u -= u.dot(nn) * nn;
+    Vec3 ft;
+    law.tangential(u.x(), u.y(), u.z(), std::abs(fn), ft.x(), ft.y(), ft.z());
+    // Force on j is fn n + F_t; on i the opposite.  Torque on i: (R n) x (-F_t).
+    const Vec3 tq = (radius * nn).cross(-ft);
+    ++loc.contacts;
+    loc.spring += 0.5 * law.k_n * delta * delta;
+    loc.overlap = std::max(loc.overlap, -delta);
+    return {-(fn * nn.x() + ft.x()), -(fn * nn.y() + ft.y()), -(fn * nn.z() + ft.z()),
+            tq.x(), tq.y(), tq.z()};
+  }
+  void finish(int i, const Local& loc) const {
+    tally->overlap[i] = loc.overlap;
+    tally->spring[i] = loc.spring;
+    tally->contacts[i] = loc.contacts;
+  }
+};
+
+// One bead-wall contact (Eq. 3-5): normal n points from the wall into the bead,
+// delta < 0 is the overlap, vrel the bead's velocity relative to the wall.
+inline void wall_contact(const ContactLaw& law, const Vec3& n, double delta, const Vec3& vrel,
+                         const Vec3& omega, double radius, Vec3& force, Vec3& torque) {
+  // Eq. 4 along the contact normal; d(delta)/dt is the approach rate along n.
+  const double fn = law.normal(delta, vrel.dot(n));
+  // Slip of the contact point at -R n: u = v_rel + omega x (-R n), minus its normal part.
+  const Vec3 lever = -radius * n;
+  Vec3 u = vrel + omega.cross(lever);
+  u -= u.dot(n) * n;
+  Vec3 ft;
+  law.tangential(u.x(), u.y(), u.z(), std::abs(fn), ft.x(), ft.y(), ft.z());
+  force += fn * n + ft;
+  torque += lever.cross(ft);
+}
+
+}  // namespace
+
+void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
+                       State& s) {
+  run_pair_loop(ctx, full, DipoleEval{law}, s);
+}
+
+double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
+                     const State& s) {
+  double u = 0.0;
+  const int n = static_cast<int>(s.size());
+  for (int i = 0; i < n; ++i)
+    for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
+      const int j = full.index[k];
+      if (full.half || j > i) {
+        double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+        const double dz = s.z[j] - s.z[i];
+        displacement(ctx.box, dx, dy);
+        u += law.energy(dz, dx * dx + dy * dy + dz * dz);
+      }
+    }
+  return u;
+}
+
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally) {
+  const Params& p = *ctx.p;
+  const Derived& d = *ctx.d;
+  const double a = p.bead.diameter;
+  const ContactEval ev{ContactLaw::make(p.contact.k_n, d.gamma_bead, p.contact.mu, p.contact.k_t,
+                                        p.run.dt, d.mt_bead),
+                       a * a, a, d.radius, &s, &tally};
+  run_pair_loop(ctx, full, ev, s);
+}
+
+void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) {
+  const Params& p = *ctx.p;
+  const Derived& d = *ctx.d;
+  const double R = d.radius, m = d.mass;
+  const double dt = p.run.dt, kt = p.contact.k_t, mu = p.contact.mu, kn = p.contact.k_n;
+  const ContactLaw floor = ContactLaw::make(kn, d.gamma_floor, mu, kt, dt, d.mt_wall);
+  const ContactLaw lid = ContactLaw::make(kn, d.gamma_lid, mu, kt, dt, d.mt_wall);
+  const ContactLaw side = ContactLaw::make(kn, d.gamma_side, mu, kt, dt, d.mt_wall);
+  const CellMotion cm = cell_motion(p.cell, d, t);
+  // The sandpaper's contact plane sits xi above the cell bottom (Sec. II B); the lid at h.
+  const double z_floor = cm.z + p.cell.sandpaper_thickness;
+  const double z_lid = cm.z + p.cell.h;
+  const Vec3 vwall(0.0, 0.0, cm.v);  // floor, lid and sides all move with the cell
+  const bool sides = !p.cell.periodic;
+  const double lx = p.cell.lx, ly = p.cell.ly;
+  const double weight = m * p.run.gravity;
+  const int n = static_cast<int>(s.size());
+
+  // Sandpaper floor (Eq. 6): the normal of a new contact is drawn once on the
+  // cap of half-angle alpha and kept until the bead leaves the floor.  Serial,
+  // in bead order, so the random stream does not depend on threads.
+  for (int i = 0; i < n; ++i) {
+    if ((s.z[i] - z_floor) - R < 0.0) {
+      if (!s.floor_contact[i]) {
+        sample_cap(s.rng, p.contact.floor_tilt_max, s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]);
+        s.floor_contact[i] = 1;
+      }
+    } else {
+      s.floor_contact[i] = 0;
+    }
+  }
+
+#pragma omp parallel for schedule(static) num_threads(ctx.threads)
+  for (int i = 0; i < n; ++i) {
+    Vec3 f(0.0, 0.0, -weight);  // gravity along -z (Sec. II A)
+    Vec3 tq(0.0, 0.0, 0.0);
+    const Vec3 vrel = Vec3(s.vx[i], s.vy[i], s.vz[i]) - vwall;
+    const Vec3 w(s.wx[i], s.wy[i], s.wz[i]);
+    double over = 0.0, spring = 0.0;
+    int nc = 0;
+    auto touch = [&](const ContactLaw& law, const Vec3& nrm, double delta) {
+      wall_contact(law, nrm, delta, vrel, w, R, f, tq);
+      over = std::max(over, -delta);
+      spring += 0.5 * kn * delta * delta;
+      ++nc;
+    };
+    // The overlap with the sandpaper is measured from the flat plane; the force
+    // acts along the tilted normal, which redirects part of the vertical speed sideways.
+    if (s.floor_contact[i])
+      touch(floor, Vec3(s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]), (s.z[i] - z_floor) - R);
+    // Smooth lid: normal -e_z.
+    const double dl = (z_lid - s.z[i]) - R;
+    if (dl < 0.0) touch(lid, Vec3(0, 0, -1), dl);
+    // Smooth side walls at x = 0, Lx and y = 0, Ly, moving vertically with the cell.
+    if (sides) {
+      const double dxl = s.x[i] - R, dxh = (lx - s.x[i]) - R;
+      const double dyl = s.y[i] - R, dyh = (ly - s.y[i]) - R;
+      if (dxl < 0.0) touch(side, Vec3(1, 0, 0), dxl);
+      if (dxh < 0.0) touch(side, Vec3(-1, 0, 0), dxh);
+      if (dyl < 0.0) touch(side, Vec3(0, 1, 0), dyl);
+      if (dyh < 0.0) touch(side, Vec3(0, -1, 0), dyh);
+    }
+    s.fx[i] += f.x(); s.fy[i] += f.y(); s.fz[i] += f.z();
+    s.tx[i] += tq.x(); s.ty[i] += tq.y(); s.tz[i] += tq.z();
+    walls.overlap[i] = over;
+    walls.spring[i] = spring;
+    walls.contacts[i] = nc;
+  }
+}
+
+void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st) {
+  st = ForceStats{};
+  int pc = 0;
+  double pspring = 0.0;
+  const std::size_t n = pairs.overlap.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    pc += pairs.contacts[i];
+    pspring += pairs.spring[i];
+    st.wall_contacts += walls.contacts[i];
+    st.spring_energy += walls.spring[i];
+    const double o = std::max(pairs.overlap[i], walls.overlap[i]);
+    if (o > st.max_overlap) {
+      st.max_overlap = o;
+      st.max_overlap_bead = static_cast<int>(i);
+    }
+  }
+  // Every bead-bead contact was seen from both beads.
+  st.contacts = pc / 2;
+  st.spring_energy += 0.5 * pspring;
+}
+
+}  // namespace magbeads::sim

@@ -1,1 +1,187 @@
-// placeholder
+#include "sim/init.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sim/forces.hpp"
+#include "sim/snapshot.hpp"
+
+namespace magbeads::sim {
+
+namespace {
+
+struct Gap {
+  double zlo, zhi;  // range of bead centres [m], lab frame at t = 0
+};
+
+Gap gap_of(const Params& p) {
+  const Derived d = derive(p);
+  const double zc = cell_motion(p.cell, d, 0.0).z;
+  const double R = p.bead.radius();
+  return {zc + p.cell.sandpaper_thickness + R, zc + p.cell.h - R};
+}
+
+}  // namespace
+
+void place_random(const Params& p, std::size_t n, State& s) {
+  const double a = p.bead.diameter, R = 0.5 * a, a2 = a * a;
+  const Gap g = gap_of(p);
+  if (g.zhi < g.zlo) throw InitError("init: the gap h - xi is smaller than a bead");
+  const bool per = p.cell.periodic;
+  const double x0 = per ? 0.0 : R, x1 = per ? p.cell.lx : p.cell.lx - R;
+  const double y0 = per ? 0.0 : R, y1 = per ? p.cell.ly : p.cell.ly - R;
+  // Bins of side >= a: a new bead can only overlap beads in the 3 x 3 x 3 neighbourhood.
+  const int nx = std::max(1, static_cast<int>(p.cell.lx / a));
+  const int ny = std::max(1, static_cast<int>(p.cell.ly / a));
+  const int nz = std::max(1, static_cast<int>((g.zhi - g.zlo + a) / a));
+  const double cx = p.cell.lx / nx, cy = p.cell.ly / ny, cz = (g.zhi - g.zlo + a) / nz;
+  std::vector<std::vector<int>> bins(static_cast<std::size_t>(nx) * ny * nz);
+  auto bin = [&](int ix, int iy, int iz) -> std::vector<int>& {
+    return bins[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix];
+  };
+  const Box box{p.cell.lx, p.cell.ly, per};
+  const std::uint64_t max_attempts = 20000 * static_cast<std::uint64_t>(n) + 100000;
+  std::uint64_t attempts = 0;
+  std::size_t placed = 0;
+  while (placed < n) {
+    if (++attempts > max_attempts) {
+      std::ostringstream m;
+      m << "init.kind random: placed only " << placed << " of " << n << " beads without overlap"
+        << " after " << max_attempts << " attempts; use init.kind: lattice, fewer beads (init.n),"
+        << " or a larger cell";
+      throw InitError(m.str());
+    }
+    const double x = x0 + (x1 - x0) * s.rng.uniform();
+    const double y = y0 + (y1 - y0) * s.rng.uniform();
+    const double z = g.zlo + (g.zhi - g.zlo) * s.rng.uniform();
+    const int ix = std::min(nx - 1, static_cast<int>(x / cx));
+    const int iy = std::min(ny - 1, static_cast<int>(y / cy));
+    const int iz = std::min(nz - 1, static_cast<int>((z - g.zlo) / cz));
+    bool ok = true;
+    for (int dz = -1; dz <= 1 && ok; ++dz)
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dx = -1; dx <= 1 && ok; ++dx) {
+          int jx = ix + dx, jy = iy + dy;
+          const int jz = iz + dz;
+          if (jz < 0 || jz >= nz) continue;
+          if (per) {
+            jx = (jx + nx) % nx;
+            jy = (jy + ny) % ny;
+          } else if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) {
+            continue;
+          }
+          for (const int j : bin(jx, jy, jz)) {
+            double ddx = s.x[j] - x, ddy = s.y[j] - y;
+            const double ddz = s.z[j] - z;
+            displacement(box, ddx, ddy);
+            if (ddx * ddx + ddy * ddy + ddz * ddz < a2) {
+              ok = false;
+              break;
+            }
+          }
+        }
+    if (!ok) continue;
+    s.x[placed] = x;
+    s.y[placed] = y;
+    s.z[placed] = z;
+    bin(ix, iy, iz).push_back(static_cast<int>(placed));
+    ++placed;
+  }
+}
+
+void place_lattice(const Params& p, std::size_t n, State& s) {
+  const double a = p.bead.diameter;
+  const Gap g = gap_of(p);
+  // Square lattice of nx x ny sites, spacing close to sqrt(Lx Ly / N), filled row by row.
+  const double spacing = std::sqrt(p.cell.lx * p.cell.ly / static_cast<double>(n));
+  const int nx = std::max(1, static_cast<int>(std::floor(p.cell.lx / spacing)));
+  const int ny = static_cast<int>((n + nx - 1) / nx);
+  const double sx = p.cell.lx / nx, sy = p.cell.ly / ny;
+  if (std::min(sx, sy) < a)
+    throw InitError("init.kind lattice: " + std::to_string(n) +
+                    " beads do not fit on a single-layer square lattice in this cell;"
+                    " use init.kind: random or fewer beads");
+  const double jitter = 1e-3 * a;  // breaks the lattice's exact symmetry, seeded
+  for (std::size_t k = 0; k < n; ++k) {
+    const int ix = static_cast<int>(k % nx), iy = static_cast<int>(k / nx);
+    s.x[k] = (ix + 0.5) * sx + jitter * (s.rng.uniform() - 0.5);
+    s.y[k] = (iy + 0.5) * sy + jitter * (s.rng.uniform() - 0.5);
+    s.z[k] = 0.5 * (g.zlo + g.zhi);
+  }
+}
+
+// Generated beads get ids in row-major order of 2 mm bins, so that beads close
+// in space are close in memory: the pair loop's gathers then hit few cache lines.
+void sort_spatially(const Params& p, State& s) {
+  const std::size_t n = s.size();
+  const double bin = 2.0 * p.bead.diameter;
+  const long nx = std::max(1L, static_cast<long>(p.cell.lx / bin));
+  std::vector<std::pair<long, std::size_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long ix = std::clamp(static_cast<long>(s.x[i] / bin), 0L, nx - 1);
+    const long iy = std::max(0L, static_cast<long>(s.y[i] / bin));
+    key[i] = {iy * nx + ix, i};
+  }
+  std::sort(key.begin(), key.end());
+  State t = s;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = key[k].second;
+    t.x[k] = s.x[i];
+    t.y[k] = s.y[i];
+    t.z[k] = s.z[i];
+  }
+  s.x.swap(t.x);
+  s.y.swap(t.y);
+  s.z.swap(t.z);
+}
+
+State make_initial_state(const Params& p) {
+  State s;
+  s.rng = Rng(p.run.seed);
+  switch (p.init.kind) {
+    case InitParams::Kind::random:
+      s.resize(static_cast<std::size_t>(p.init.n));
+      place_random(p, s.size(), s);
+      break;
+    case InitParams::Kind::lattice:
+      s.resize(static_cast<std::size_t>(p.init.n));
+      place_lattice(p, s.size(), s);
+      break;
+    case InitParams::Kind::file: {
+      Snapshot snap;
+      try {
+        snap = read_xyz(p.init.file);
+      } catch (const std::exception& e) {
+        throw InitError(std::string("init.file: ") + e.what());
+      }
+      s.resize(snap.size());
+      for (std::size_t i = 0; i < snap.size(); ++i) {
+        s.x[i] = snap.pos[i][0];
+        s.y[i] = snap.pos[i][1];
+        s.z[i] = snap.pos[i][2];
+        if (!snap.vel.empty()) {
+          s.vx[i] = snap.vel[i][0];
+          s.vy[i] = snap.vel[i][1];
+          s.vz[i] = snap.vel[i][2];
+        }
+        if (!snap.omega.empty()) {
+          s.wx[i] = snap.omega[i][0];
+          s.wy[i] = snap.omega[i][1];
+          s.wz[i] = snap.omega[i][2];
+        }
+      }
+      break;
+    }
+  }
+  if (p.init.kind != InitParams::Kind::file) sort_spatially(p, s);
+  if (p.init.speed > 0.0)
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s.vx[i] = p.init.speed * s.rng.normal();
+      s.vy[i] = p.init.speed * s.rng.normal();
+      s.vz[i] = p.init.speed * s.rng.normal();
+    }
+  return s;
+}
+
+}  // namespace magbeads::sim

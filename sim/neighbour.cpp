@@ -1,1 +1,155 @@
-// placeholder
+#include "sim/neighbour.hpp"
+
+#include <algorithm>
+
+namespace magbeads::sim {
+
+namespace {
+
+// A 2-D grid of square-ish bins covering [0, Lx) x [0, Ly).
+struct Grid {
+  int nx = 1, ny = 1;
+  double cx = 1.0, cy = 1.0;         // bin size [m]
+  std::vector<std::int32_t> start;   // nx*ny + 1 bin starts into order
+  std::vector<std::int32_t> order;   // bead indices sorted by bin, increasing within a bin
+  std::vector<std::vector<std::int32_t>> stencil;  // neighbour bins of each bin, unique, sorted
+
+  int bin_of(double x, double y, bool periodic) const {
+    int ix = static_cast<int>(std::floor(x / cx));
+    int iy = static_cast<int>(std::floor(y / cy));
+    if (periodic) {
+      ix = ((ix % nx) + nx) % nx;
+      iy = ((iy % ny) + ny) % ny;
+    } else {
+      ix = std::clamp(ix, 0, nx - 1);
+      iy = std::clamp(iy, 0, ny - 1);
+    }
+    return iy * nx + ix;
+  }
+};
+
+Grid make_grid(const State& s, const Box& box, double cutoff) {
+  Grid g;
+  // Bins of at least cutoff/2 on a side, searched two bins around: a tighter
+  // fit to the search circle than cutoff-sized bins with a 3 x 3 stencil.
+  const int reach = 2;
+  const double target = cutoff / reach;
+  g.nx = std::max(1, static_cast<int>(std::floor(box.lx / target)));
+  g.ny = std::max(1, static_cast<int>(std::floor(box.ly / target)));
+  g.nx = std::min(g.nx, 4096);
+  g.ny = std::min(g.ny, 4096);
+  g.cx = box.lx / g.nx;
+  g.cy = box.ly / g.ny;
+  const int nb = g.nx * g.ny;
+
+  // Counting sort of beads into bins (stable: increasing index within a bin).
+  const std::size_t n = s.size();
+  std::vector<std::int32_t> bin(n);
+  g.start.assign(nb + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    bin[i] = g.bin_of(s.x[i], s.y[i], box.periodic);
+    ++g.start[bin[i] + 1];
+  }
+  for (int b = 0; b < nb; ++b) g.start[b + 1] += g.start[b];
+  g.order.resize(n);
+  std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) g.order[fill[bin[i]]++] = static_cast<std::int32_t>(i);
+
+  // Neighbour bins within `reach`, wrapped on periodic sides, de-duplicated.
+  g.stencil.resize(nb);
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int ix = 0; ix < g.nx; ++ix) {
+      auto& st = g.stencil[iy * g.nx + ix];
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          int jx = ix + dx, jy = iy + dy;
+          if (box.periodic) {
+            jx = ((jx % g.nx) + g.nx) % g.nx;
+            jy = ((jy % g.ny) + g.ny) % g.ny;
+          } else if (jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) {
+            continue;
+          }
+          st.push_back(jy * g.nx + jx);
+        }
+      std::sort(st.begin(), st.end());
+      st.erase(std::unique(st.begin(), st.end()), st.end());
+    }
+  return g;
+}
+
+}  // namespace
+
+void build_list(const State& s, const Box& box, NeighbourList& list, int threads) {
+  const int n = static_cast<int>(s.size());
+  const double cut2 = list.cutoff * list.cutoff;
+  const Grid g = make_grid(s, box, list.cutoff);
+  const bool half = list.half;
+  // Visits the neighbours of i in a fixed order (stencil bins increasing, beads
+  // increasing within a bin), so counting and filling see the same sequence.
+  auto visit = [&](int i, auto&& emit) {
+    const int bi = g.bin_of(s.x[i], s.y[i], box.periodic);
+    for (const int bj : g.stencil[bi])
+      for (int k = g.start[bj]; k < g.start[bj + 1]; ++k) {
+        const std::int32_t j = g.order[k];
+        if (half ? j <= i : j == i) continue;
+        double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+        displacement(box, dx, dy);
+        if (dx * dx + dy * dy < cut2) emit(j);
+      }
+  };
+  // Two passes, each parallel over beads: count, prefix sum, fill.
+  list.offset.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    int c = 0;
+    visit(i, [&c](std::int32_t) { ++c; });
+    list.offset[i + 1] = c;
+  }
+  for (int i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
+  list.index.resize(list.offset[n]);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    std::int32_t* out = list.index.data() + list.offset[i];
+    visit(i, [&out](std::int32_t j) { *out++ = j; });
+  }
+}
+
+std::vector<std::pair<int, int>> brute_force_pairs(const State& s, const Box& box, double cutoff) {
+  std::vector<std::pair<int, int>> out;
+  const int n = static_cast<int>(s.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+      displacement(box, dx, dy);
+      if (dx * dx + dy * dy < cutoff * cutoff) out.emplace_back(i, j);
+    }
+  return out;
+}
+
+bool needs_rebuild(const State& s, double skin) {
+  const double lim2 = 0.25 * skin * skin;
+  const std::size_t n = s.size();
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = s.x[i] - s.ref_x[i], dy = s.y[i] - s.ref_y[i];
+    any |= dx * dx + dy * dy > lim2;
+  }
+  return any;
+}
+
+void set_reference(State& s, const Box& box) {
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (box.periodic) {
+      s.x[i] -= box.lx * std::floor(s.x[i] / box.lx);
+      s.y[i] -= box.ly * std::floor(s.y[i] / box.ly);
+      if (s.x[i] >= box.lx) s.x[i] = 0.0;  // floor rounding at the edge
+      if (s.y[i] >= box.ly) s.y[i] = 0.0;
+    }
+    s.ref_x[i] = s.x[i];
+    s.ref_y[i] = s.y[i];
+
+  }
+}
+
+}  // namespace magbeads::sim

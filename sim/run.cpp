@@ -1,1 +1,329 @@
-// placeholder
+#include "sim/run.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sim/init.hpp"
+#include "sim/observables.hpp"
+#include "sim/scene.hpp"
+
+namespace magbeads::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::atomic<bool> g_stop{false};
+
+std::string fmt_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+// Progress: a bar redrawn in place on a terminal, a plain line every 5 s otherwise.
+class Progress {
+ public:
+  Progress(std::ostream& out, double t_end) : out_(out), t_end_(t_end), tty_(isatty(2) == 1) {}
+  void update(double t, std::int64_t step, bool final = false) {
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!final && since < (tty_ ? 0.25 : 5.0)) return;
+    const double el = std::chrono::duration<double>(now - start_).count();
+    const double rate = el > 0 ? static_cast<double>(step) / el : 0.0;
+    const double frac = t_end_ > 0 ? std::min(1.0, t / t_end_) : 1.0;
+    const double eta = frac > 0 ? el * (1.0 - frac) / frac : INFINITY;
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(3) << "t = " << t << " / " << t_end_ << " s  "
+         << std::setprecision(0) << rate << " steps/s  ETA " << fmt_duration(eta);
+    if (tty_) {
+      const int width = 30, fill = static_cast<int>(frac * width);
+      out_ << "\r[" << std::string(fill, '#') << std::string(width - fill, '.') << "] "
+           << line.str() << "   " << (final ? "\n" : "") << std::flush;
+    } else {
+      out_ << line.str() << "\n" << std::flush;
+    }
+    last_ = now;
+  }
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::ostream& out_;
+  double t_end_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+};
+
+nlohmann::json observables_json(const Observables& o) {
+  return {{"t_s", o.t},           {"B_T", o.b},
+          {"E_k_J", o.e_k},       {"E_m_J", o.e_m},
+          {"epsilon", o.epsilon}, {"ke_trans_J", o.ke_trans},
+          {"ke_rot_J", o.ke_rot}, {"u_magnetic_J", o.u_magnetic},
+          {"contacts", o.contacts}, {"wall_contacts", o.wall_contacts},
+          {"max_overlap_over_a", o.max_overlap}};
+}
+}  // namespace
+
+void request_stop() { g_stop = true; }
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t k = ::write(fd, text.data() + done, text.size() - done);
+    if (k < 0) {
+      ::close(fd);
+      throw std::runtime_error("write failed: " + tmp);
+    }
+    done += static_cast<std::size_t>(k);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  fs::rename(tmp, path);
+}
+
+Snapshot take_snapshot(const World& w, bool with_forces) {
+  const Params& p = w.params();
+  const State& s = w.state();
+  Snapshot snap;
+  snap.time = s.t;
+  snap.b = w.field(s.t);
+  snap.z_cell = w.cell(s.t).z;
+  snap.lx = p.cell.lx;
+  snap.ly = p.cell.ly;
+  snap.h = p.cell.h;
+  snap.diameter = p.bead.diameter;
+  snap.periodic = p.cell.periodic;
+  const std::size_t n = s.size();
+  snap.pos.resize(n);
+  snap.vel.resize(n);
+  snap.omega.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    snap.pos[i] = {s.x[i], s.y[i], s.z[i]};
+    snap.vel[i] = {s.vx[i], s.vy[i], s.vz[i]};
+    snap.omega[i] = {s.wx[i], s.wy[i], s.wz[i]};
+  }
+  if (with_forces) {
+    snap.force.resize(n);
+    for (std::size_t i = 0; i < n; ++i) snap.force[i] = {s.fx[i], s.fy[i], s.fz[i]};
+  }
+  return snap;
+}
+
+std::string check_outdir(const std::string& outdir, bool force) {
+  std::error_code ec;
+  if (!fs::exists(outdir, ec)) return "";
+  if (!fs::is_directory(outdir, ec)) return "output folder " + outdir + " exists and is not a folder";
+  if (!force && !fs::is_empty(outdir, ec))
+    return "output folder " + outdir +
+           " already holds files (an earlier run?); choose another -o, or pass --force to write into it";
+  return "";
+}
+
+void print_check(const Params& p, std::ostream& out) {
+  const Derived d = derive(p);
+  const double dt = p.run.dt;
+  const double kt_ratio = p.contact.k_t * dt / d.mt_bead;
+  const double period = 1.0 / p.cell.frequency;
+  // Fastest magnetic time: a stacked touching pair at the largest field, F = 2K/a^4 (Eq. 2),
+  // accelerating a bead over a distance a/100, t = sqrt(2 (a/100) m / F).
+  const double a = p.bead.diameter;
+  const DipoleLaw law = DipoleLaw::make(d.b_max, d.moment_per_tesla, p.magnetic.cutoff);
+  const double fmax = 2.0 * law.k / std::pow(a, 4);
+  const double t_mag = fmax > 0 ? std::sqrt(2.0 * 0.01 * a * d.mass / fmax) : INFINITY;
+  out << std::setprecision(6);
+  out << "beads                 N = " << p.init.n << " (init." << (p.init.kind == InitParams::Kind::random ? "random" : p.init.kind == InitParams::Kind::lattice ? "lattice" : "file") << ")\n";
+  out << "area fraction         phi = N pi a^2 / (4 Lx Ly) = "
+      << p.init.n * constants::pi * a * a / (4.0 * p.cell.lx * p.cell.ly) << "\n";
+  out << "bead mass             m = " << d.mass << " kg, I = " << d.inertia << " kg m^2\n";
+  out << "drive                 A = " << d.amplitude << " m (Gamma = " << p.cell.gamma << ", f = " << p.cell.frequency << " Hz)\n";
+  out << "effective gap         h - xi = " << p.cell.h - p.cell.sandpaper_thickness << " m = "
+      << (p.cell.h - p.cell.sandpaper_thickness) / a << " a\n";
+  out << "gamma_n               bead-bead " << d.gamma_bead << " kg/s, floor " << d.gamma_floor
+      << ", lid " << d.gamma_lid << ", side " << d.gamma_side << " kg/s (Eq. 4)\n";
+  out << "contact time          bead-bead " << d.contact_time_bead << " s, bead-wall " << d.contact_time_wall << " s\n";
+  out << "dipole moment         m(B_max = " << d.b_max * 1e4 << " G) = " << d.moment_per_tesla * d.b_max << " A m^2 (Eq. 1)\n";
+  out << "stacked-pair force    2K/a^4 = " << fmax << " N at B_max (Eq. 2); static overlap "
+      << (fmax + d.mass * p.run.gravity) / p.contact.k_n / a << " a\n";
+  out << "stability margins (dt = " << dt << " s):\n";
+  out << "  contact             " << d.contact_time_bead / dt << " steps per bead-bead contact (need >= 10)\n";
+  out << "  vibration           " << period / dt << " steps per period (need >= 20)\n";
+  out << "  tangential          k_t dt / m_t = " << kt_ratio << " (integrated implicitly: stable at any value)\n";
+  out << "  magnetic            " << t_mag / dt << " steps per fastest magnetic time\n";
+  out << "steps                 " << std::llround(p.run.duration / dt) << " for " << p.run.duration << " s\n";
+}
+
+int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
+  // Everything that can fail on bad input happens before a file is written.
+  if (const std::string e = check_outdir(opt.outdir, opt.force); !e.empty()) {
+    log << "magbeads: " << e << "\n";
+    return exit_bad_input;
+  }
+  State s0;
+  try {
+    s0 = make_initial_state(p);
+  } catch (const InitError& e) {
+    log << "magbeads: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+  World w(p, std::move(s0));
+
+  std::error_code ec;
+  const bool created = !fs::exists(opt.outdir, ec);
+  fs::create_directories(fs::path(opt.outdir) / "snapshots", ec);
+  if (ec) {
+    log << "magbeads: cannot create " << opt.outdir << ": " << ec.message() << "\n";
+    return exit_bad_input;
+  }
+  const fs::path out(opt.outdir);
+  RunHooks hooks = opt.hooks;
+  if (!p.output.views.empty() && opt.make_hooks) {
+    try {
+      hooks = opt.make_hooks(opt.outdir);
+    } catch (const std::exception& e) {
+      log << "magbeads: cannot film the scene's views: " << e.what() << "\n";
+      if (created) fs::remove_all(out, ec);
+      return exit_bad_input;
+    }
+  }
+  write_file_atomic((out / "scene.resolved.yaml").string(), resolved_yaml(p));
+
+  const double dt = p.run.dt;
+  const std::int64_t nsteps = std::llround(p.run.duration / dt);
+  const std::int64_t obs_every = std::max<std::int64_t>(1, std::llround(p.output.observables_interval / dt));
+  const std::int64_t snap_every =
+      p.output.snapshot_interval > 0 ? std::max<std::int64_t>(1, std::llround(p.output.snapshot_interval / dt)) : 0;
+
+  // observables.csv grows as the run goes, under a temporary name until the end.
+  const std::string csv_final = (out / "observables.csv").string();
+  const std::string csv_part = csv_final + ".part";
+  std::ofstream csv(csv_part);
+  csv << csv_header() << "\n";
+  std::vector<Observables> rows;
+  auto observe = [&] {
+    rows.push_back(measure(w));
+    csv << csv_row(rows.back()) << "\n";
+  };
+  int snap_index = 0;
+  auto snapshot = [&](const std::string& name) {
+    write_xyz((out / "snapshots" / name).string(), take_snapshot(w, p.output.snapshot_forces));
+  };
+  auto snap_name = [](int k) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "snap_%06d.xyz", k);
+    return std::string(buf);
+  };
+  auto film = [&] {
+    if (!hooks.frame || !hooks.next_frame_time) return;
+    if (hooks.next_frame_time() <= w.state().t + 0.5 * dt) hooks.frame(take_snapshot(w, false));
+  };
+
+  log << "magbeads: running " << (opt.scene_path.empty() ? "scene" : opt.scene_path) << ": N = "
+      << w.state().size() << ", " << nsteps << " steps of " << dt << " s on " << w.threads()
+      << " thread(s)\n";
+  observe();
+  if (snap_every) snapshot(snap_name(snap_index++));
+  film();
+
+  Progress progress(log, p.run.duration);
+  g_stop = false;
+  StepStatus status;
+  int code = exit_ok;
+  for (std::int64_t k = 1; k <= nsteps; ++k) {
+    status = w.step();
+    if (!status.ok()) {
+      code = exit_numerical;
+      break;
+    }
+    if (k % obs_every == 0) observe();
+    if (snap_every && k % snap_every == 0) snapshot(snap_name(snap_index++));
+    film();
+    progress.update(w.state().t, k);
+    if (g_stop) {
+      code = exit_interrupted;
+      break;
+    }
+  }
+  progress.update(w.state().t, w.state().step, true);
+  const double wall = progress.elapsed();
+  if (hooks.finish) hooks.finish();
+
+  // Final outputs, also after a failure or an interruption: nothing is lost.
+  if (code == exit_ok && (rows.empty() || rows.back().t < w.state().t)) observe();
+  csv.close();
+  fs::rename(csv_part, csv_final, ec);
+  snapshot(code == exit_numerical ? "failed.xyz" : "final.xyz");
+
+  const Derived& d = w.derived();
+  const TimeAverage avg = average_tail(rows, 2.0);
+  nlohmann::json j;
+  j["scene"] = opt.scene_path;
+  j["status"] = code == exit_ok ? "ok" : code == exit_numerical ? "numerical failure" : "interrupted";
+  if (!status.ok()) j["error"] = status.message;
+  j["parameters"] = {{"N", w.state().size()},     {"lx_m", p.cell.lx},
+                     {"ly_m", p.cell.ly},          {"h_m", p.cell.h},
+                     {"sandpaper_thickness_m", p.cell.sandpaper_thickness},
+                     {"periodic", p.cell.periodic}, {"frequency_Hz", p.cell.frequency},
+                     {"gamma", p.cell.gamma},      {"k_n_N_per_m", p.contact.k_n},
+                     {"k_t_N_s_per_m", p.contact.k_t}, {"mu", p.contact.mu},
+                     {"e_bead", p.contact.e_bead}, {"e_floor", p.contact.e_floor},
+                     {"e_lid", p.contact.e_lid},   {"e_side", p.contact.e_side},
+                     {"floor_tilt_max_rad", p.contact.floor_tilt_max},
+                     {"chi", p.magnetic.chi},      {"cutoff_m", p.magnetic.cutoff},
+                     {"B_max_T", d.b_max},         {"dt_s", dt},
+                     {"duration_s", p.run.duration}, {"seed", p.run.seed},
+                     {"skin_m", p.neighbour.skin}};
+  j["derived"] = {{"mass_kg", d.mass},
+                  {"inertia_kg_m2", d.inertia},
+                  {"amplitude_m", d.amplitude},
+                  {"gamma_n_bead_kg_per_s", d.gamma_bead},
+                  {"gamma_n_floor_kg_per_s", d.gamma_floor},
+                  {"gamma_n_lid_kg_per_s", d.gamma_lid},
+                  {"gamma_n_side_kg_per_s", d.gamma_side},
+                  {"contact_time_bead_s", d.contact_time_bead},
+                  {"contact_time_wall_s", d.contact_time_wall},
+                  {"dipole_moment_at_B_max_A_m2", d.moment_per_tesla * d.b_max},
+                  {"steps_per_contact", d.contact_time_bead / dt}};
+  j["performance"] = {{"wall_time_s", wall},
+                      {"steps", w.state().step},
+                      {"steps_per_s", wall > 0 ? w.state().step / wall : 0.0},
+                      {"threads", w.threads()},
+                      {"neighbour_rebuilds", w.rebuilds()},
+                      {"dipole_kernel_calls", w.dipole_calls()}};
+  j["final"] = rows.empty() ? nlohmann::json() : observables_json(rows.back());
+  j["last_2s"] = {{"E_k_J", avg.e_k}, {"E_m_J", avg.e_m}, {"epsilon", avg.epsilon()},
+                  {"samples", avg.samples}};
+  write_file_atomic((out / "summary.json").string(), j.dump(2) + "\n");
+
+  if (code == exit_numerical) {
+    log << "magbeads: numerical failure: " << status.message << "\n"
+        << "magbeads: outputs up to t = " << w.state().t << " s are in " << opt.outdir
+        << " (snapshots/failed.xyz holds the failing state)\n";
+  } else if (code == exit_interrupted) {
+    log << "magbeads: interrupted at t = " << w.state().t << " s; outputs so far are in " << opt.outdir << "\n";
+  } else {
+    log << "magbeads: done in " << std::fixed << std::setprecision(1) << wall << " s; outputs in "
+        << opt.outdir << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml)\n";
+  }
+  return code;
+}
+
+}  // namespace magbeads::sim

@@ -1,1 +1,67 @@
-// placeholder
+#include "sim/state.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace magbeads::sim {
+
+namespace {
+std::uint64_t splitmix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+}  // namespace
+
+Rng::Rng(std::uint64_t seed) {
+  for (auto& w : s) w = splitmix64(seed);
+}
+
+std::uint64_t Rng::next() {
+  const std::uint64_t result = rotl(s[1] * 5, 7) * 9;
+  const std::uint64_t t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = rotl(s[3], 45);
+  return result;
+}
+
+double Rng::normal() {
+  const double u1 = 1.0 - uniform();  // (0, 1]
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+}
+
+void State::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
+                  &floor_nx, &floor_ny, &ref_x, &ref_y})
+    v->assign(n, 0.0);
+  floor_nz.assign(n, 1.0);
+  floor_contact.assign(n, 0);
+}
+
+std::uint64_t state_hash(const State& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= c[i];
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
+                        &s.fz, &s.tx, &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz})
+    mix(v->data(), v->size() * sizeof(double));
+  mix(s.floor_contact.data(), s.floor_contact.size());
+  mix(&s.t, sizeof s.t);
+  mix(&s.step, sizeof s.step);
+  mix(s.rng.s.data(), sizeof s.rng.s);
+  return h;
+}
+
+}  // namespace magbeads::sim

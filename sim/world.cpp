@@ -1,1 +1,160 @@
-// placeholder
+#include "sim/world.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#ifdef MAGBEADS_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace magbeads::sim {
+
+World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) {
+  ctx_.p = &p_;
+  ctx_.d = &d_;
+  ctx_.box = Box{p_.cell.lx, p_.cell.ly, p_.cell.periodic};
+#ifdef MAGBEADS_HAVE_OPENMP
+  ctx_.threads = p_.run.threads > 0 ? p_.run.threads : omp_get_max_threads();
+#else
+  ctx_.threads = 1;
+#endif
+  const double skin = p_.neighbour.skin;
+  contact_.half = false;
+  contact_.cutoff = p_.bead.diameter + skin;
+  magnetic_.half = false;
+  magnetic_.cutoff = p_.magnetic.cutoff + skin;
+  refresh();
+}
+
+void World::refresh() {
+  rebuild();
+  evaluate_forces();
+}
+
+void World::rebuild() {
+  set_reference(s_, ctx_.box);
+  build_list(s_, ctx_.box, contact_, ctx_.threads);
+  // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
+  if (d_.magnetic_on) build_list(s_, ctx_.box, magnetic_, ctx_.threads);
+  ++rebuilds_;
+}
+
+void World::evaluate_forces() {
+  const std::size_t n = s_.size();
+  std::fill_n(s_.fx.begin(), n, 0.0);
+  std::fill_n(s_.fy.begin(), n, 0.0);
+  std::fill_n(s_.fz.begin(), n, 0.0);
+  std::fill_n(s_.tx.begin(), n, 0.0);
+  std::fill_n(s_.ty.begin(), n, 0.0);
+  std::fill_n(s_.tz.begin(), n, 0.0);
+  pair_tally_.reset(n);
+  wall_tally_.reset(n);
+  add_wall_forces(ctx_, s_.t, s_, wall_tally_);
+  add_contact_forces(ctx_, contact_, s_, pair_tally_);
+  reduce_tallies(pair_tally_, wall_tally_, stats_);
+  if (d_.magnetic_on) {
+    const double b = p_.field.at(s_.t);
+    if (b != 0.0) {
+      add_dipole_forces(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff),
+                        magnetic_, s_);
+      ++dipole_calls_;
+    }
+  }
+}
+
+StepStatus World::step() {
+  const std::size_t n = s_.size();
+  const double dt = p_.run.dt;
+  const double hm = 0.5 * dt / d_.mass, hi = 0.5 * dt / d_.inertia;
+  double* __restrict x = s_.x.data(); double* __restrict y = s_.y.data(); double* __restrict z = s_.z.data();
+  double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
+  double* __restrict wx = s_.wx.data(); double* __restrict wy = s_.wy.data(); double* __restrict wz = s_.wz.data();
+  const double* __restrict fx = s_.fx.data(); const double* __restrict fy = s_.fy.data(); const double* __restrict fz = s_.fz.data();
+  const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
+
+  // 1-2. Half kick with the last forces, then drift with the mid-step velocity.
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+    x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+  }
+  ++s_.step;
+  s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
+
+  // 3. Verlet lists stay valid while every bead is within skin/2 of its reference.
+  if (needs_rebuild(s_, p_.neighbour.skin)) rebuild();
+
+  // 4. Forces at the new positions and time.
+  evaluate_forces();
+
+  // 5. Second half kick.
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+  }
+  return check();
+}
+
+StepStatus World::advance(std::int64_t nsteps) {
+  for (std::int64_t k = 0; k < nsteps; ++k) {
+    StepStatus st = step();
+    if (!st.ok()) return st;
+  }
+  return {};
+}
+
+StepStatus World::check() const {
+  const std::size_t n = s_.size();
+  bool finite = true;
+  for (std::size_t i = 0; i < n; ++i)
+    finite &= std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] +
+                            s_.wx[i] + s_.wy[i] + s_.wz[i]);
+  StepStatus st;
+  st.t = s_.t;
+  if (!finite) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] + s_.wx[i] +
+                         s_.wy[i] + s_.wz[i])) {
+        st.bead = static_cast<int>(i);
+        break;
+      }
+    std::ostringstream m;
+    m << "bead " << st.bead << " has a non-finite position or velocity at t = " << s_.t
+      << " s (step " << s_.step << "): the step is too large for the stiffest force; reduce run.dt"
+      << " (now " << p_.run.dt << " s; contact time " << d_.contact_time_bead << " s)";
+    st.error = StepError::non_finite;
+    st.message = m.str();
+    return st;
+  }
+  const double a = p_.bead.diameter;
+  if (stats_.max_overlap > p_.output.max_overlap * a) {
+    std::ostringstream m;
+    m << "bead " << stats_.max_overlap_bead << " overlaps by " << stats_.max_overlap / a
+      << " a at t = " << s_.t << " s (bound output.max_overlap = " << p_.output.max_overlap
+      << " a): the contacts are too soft for the impacts; raise contact.k_n or reduce run.dt,"
+      << " or lower the drive (cell.gamma) or field";
+    st.error = StepError::overlap;
+    st.bead = stats_.max_overlap_bead;
+    st.message = m.str();
+  }
+  return st;
+}
+
+Energies World::energies() const {
+  Energies e;
+  const std::size_t n = s_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    e.translational += 0.5 * d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]);
+    e.rotational += 0.5 * d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i]);
+    e.gravity += d_.mass * p_.run.gravity * s_.z[i];
+  }
+  e.spring = stats_.spring_energy;
+  if (d_.magnetic_on) {
+    const double b = p_.field.at(s_.t);
+    e.magnetic = dipole_energy(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff),
+                               magnetic_, s_);
+  }
+  return e;
+}
+
+}  // namespace magbeads::sim

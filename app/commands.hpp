@@ -1,0 +1,22 @@
+// The commands that need the renderer; without it they say so and fail.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sim/params.hpp"
+#include "sim/run.hpp"
+
+namespace magbeads::app {
+
+/// Hooks that film p's views into outdir (throws when no GL backend works).
+sim::RunHooks make_film_hooks(const sim::Params& p, const std::string& outdir);
+/// `magbeads render SNAPSHOT.xyz ...`
+int cmd_render(const std::string& xyz, const std::string& out_png, const std::string& scene,
+               const std::vector<std::pair<std::string, std::string>>& options, std::ostream& err);
+/// `magbeads panel SPEC.yaml`
+int cmd_panel(const std::string& spec, std::ostream& err);
+
+}  // namespace magbeads::app

@@ -1,0 +1,36 @@
+// Whole-run benchmark of the paper's main case (N = 2291, 60 mm x 60 mm,
+// h = 1.8 mm, B = 300 G, r_c = 10 mm, dt = 1e-5 s): steps per second.
+//
+//   main_case_bench [threads] [settle_steps] [timed_steps]
+//
+// Starts from a random state, settles it under the field (so the pair count is
+// that of a patterned state, as LAMMPS's start.data), then times the steps.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "sim/init.hpp"
+#include "sim/world.hpp"
+
+int main(int argc, char** argv) {
+  using namespace magbeads::sim;
+  const int threads = argc > 1 ? std::atoi(argv[1]) : 0;
+  const long settle = argc > 2 ? std::atol(argv[2]) : 5000;
+  const long timed = argc > 3 ? std::atol(argv[3]) : 3000;
+  Params p;  // the paper's defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 10 mm, dt = 1e-5 s
+  p.field.points = {{0.0, 0.03}};  // B = 300 G throughout
+  p.run.threads = threads;
+  World w(p, make_initial_state(p));
+  StepStatus st = w.advance(settle);
+  if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
+  const auto r0 = w.rebuilds();
+  const auto t0 = std::chrono::steady_clock::now();
+  st = w.advance(timed);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
+  std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  dipole-list pairs (directed) %zu  "
+              "rebuilds %lld  contacts %d\n",
+              w.threads(), timed, sec, timed / sec, w.magnetic_list().pairs(),
+              static_cast<long long>(w.rebuilds() - r0), w.stats().contacts);
+  return 0;
+}

@@ -1,0 +1,165 @@
+// Design note: the force laws and the two pair loops.
+//
+// Each force law is one small evaluator (HOOMD's pattern): DipoleLaw (Eq. 2)
+// and ContactLaw (Eq. 3-5).  One pair loop (pair_loop in forces.cpp) streams a
+// full Verlet list bead by bead and sums the force and torque on bead i only:
+// no scattered writes, so it vectorises (the dipole law) and threads without
+// changing any bead's summation order, and results are bit-identical for every
+// thread count.  Each pair is evaluated from both sides; the laws are written
+// so that swapping i and j negates every input exactly, hence F_ji = -F_ij to
+// the last bit and momentum is conserved exactly.  Walls (sandpaper floor, lid,
+// sides) are a per-bead pass; sandpaper normals are drawn from State::rng in
+// bead order in a short serial pre-pass.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "sim/neighbour.hpp"
+#include "sim/params.hpp"
+#include "sim/state.hpp"
+
+namespace magbeads::sim {
+
+/// Induced-dipole pair force, Eq. 2, for moments m e_z on both beads.
+struct DipoleLaw {
+  double k = 0.0;    ///< K = 3 mu0 m^2 / (4 pi) [N m^4] (Eq. 2 prefactor times r^4)
+  double rc2 = 0.0;  ///< squared cutoff r_c^2 [m^2]
+
+  /// Law for field b [T] with moment per tesla mpt [A m^2/T] (Eq. 1) and cutoff rc [m].
+  static DipoleLaw make(double b, double mpt, double rc) {
+    const double m = mpt * b;  // Eq. 1
+    return {3.0 * constants::mu0 * m * m / (4.0 * constants::pi), rc * rc};
+  }
+
+  /// Force on bead j from bead i [N], r = r_j - r_i = (dx, dy, dz), r2 = |r|^2; zero beyond r_c.
+  /// Eq. 2: F = K / r^4 [n + 2 (n.e_z) e_z - 5 (n.e_z)^2 n]
+  ///          = K / r^5 [(1 - 5 dz^2/r^2) r + 2 dz e_z].
+  inline void force(double dx, double dy, double dz, double r2, double& fx, double& fy,
+                    double& fz) const {
+    const double inv_r2 = 1.0 / r2;
+    const double inv_r = std::sqrt(inv_r2);
+    const double s = r2 < rc2 ? k * inv_r2 * inv_r2 * inv_r : 0.0;
+    const double c = s * (1.0 - 5.0 * dz * dz * inv_r2);
+    fx = c * dx;
+    fy = c * dy;
+    fz = c * dz + 2.0 * s * dz;
+  }
+
+  /// Pair energy [J], U = (K/3) (1 - 3 (n.e_z)^2) / r^3, whose gradient is Eq. 2; zero beyond r_c.
+  double energy(double dz, double r2) const {
+    if (r2 >= rc2) return 0.0;
+    const double r = std::sqrt(r2);
+    return k / 3.0 * (1.0 - 3.0 * dz * dz / r2) / (r2 * r);
+  }
+};
+
+/// Normal and tangential contact force of one contact (Eq. 3-5).
+///
+/// Normal (Eq. 4): F_n = -k_n delta - gamma_n d(delta)/dt along the contact
+/// normal, delta < 0 the overlap.  The dashpot is NOT clamped: near the end of
+/// a contact F_n may turn slightly tensile (at most gamma_n times the
+/// separation speed), which keeps e = exp(-pi zeta/sqrt(1 - zeta^2)) exact for
+/// the restitution that gamma_n was derived from (params.cpp).
+///
+/// Tangential (Eq. 5): F_t = -k_t u_t, |F_t| <= mu |F_n|, with u_t the slip
+/// velocity of the contact points.  With the paper's k_t = 1e6 N s/m,
+/// k_t dt / m_t is ~1e6 at dt = 1e-5 s, so an explicit update would reverse
+/// the slip every step.  We integrate the viscous law implicitly (backward
+/// Euler over one kick of the leapfrog): u' = u - F_t dt / m_t with
+/// F_t = -k_t u', hence F_t = -k_t u / (1 + k_t dt / m_t), where m_t is the
+/// effective mass of the slip (m/7 bead-bead, 2m/7 bead-wall for solid
+/// spheres).  The slip u' = u / (1 + k_t dt/m_t) keeps its sign: the force can
+/// stop a slip within one step but never reverse it.  Coulomb's bound then
+/// caps the magnitude.
+struct ContactLaw {
+  double k_n = 0.0;    ///< k_n [N/m] (Eq. 4)
+  double gamma = 0.0;  ///< gamma_n [kg/s] of this contact kind (Eq. 4)
+  double mu = 0.0;     ///< mu [1] (Eq. 5)
+  double kt_eff = 0.0; ///< k_t / (1 + k_t dt / m_t) [N s/m], the implicit tangential constant (Eq. 5)
+
+  static ContactLaw make(double kn, double gamma_n, double mu, double kt, double dt, double mt) {
+    return {kn, gamma_n, mu, kt / (1.0 + kt * dt / mt)};
+  }
+
+  /// Normal force magnitude [N] for overlap delta [m] (< 0) and rate d(delta)/dt [m/s] (Eq. 4).
+  double normal(double delta, double ddelta) const { return -k_n * delta - gamma * ddelta; }
+
+  /// Tangential force [N] on the body whose contact point slips at u_t = (ux, uy, uz) [m/s]
+  /// relative to the other, given |F_n| (Eq. 5, implicit, Coulomb-bounded).
+  void tangential(double ux, double uy, double uz, double fn_abs, double& ftx, double& fty,
+                  double& ftz) const {
+    double sx = -kt_eff * ux, sy = -kt_eff * uy, sz = -kt_eff * uz;
+    const double mag2 = sx * sx + sy * sy + sz * sz;
+    const double cap = mu * fn_abs;
+    if (mag2 > cap * cap) {
+      const double scale = cap / std::sqrt(mag2);
+      sx *= scale;
+      sy *= scale;
+      sz *= scale;
+    }
+    ftx = sx;
+    fty = sy;
+    ftz = sz;
+  }
+};
+
+/// Cell kinematics at time t: z_cell(t) = A sin(2 pi f t + phi0) (Sec. II).
+struct CellMotion {
+  double z = 0.0;  ///< z_cell [m]
+  double v = 0.0;  ///< dz_cell/dt [m/s]
+};
+/// Evaluates the cell motion.
+CellMotion cell_motion(const CellParams& c, const Derived& d, double t);
+
+/// Sandpaper normal (Eq. 6): uniform on the spherical cap of half-angle alpha
+/// around e_z, i.e. cos(theta) uniform in [cos alpha, 1], azimuth uniform.
+void sample_cap(Rng& rng, double alpha, double& nx, double& ny, double& nz);
+
+/// What a force evaluation measured on the way.
+struct ForceStats {
+  double max_overlap = 0.0;   ///< largest overlap |delta| [m] over all contacts
+  int max_overlap_bead = -1;  ///< a bead of that contact
+  int contacts = 0;           ///< bead-bead contacts
+  int wall_contacts = 0;      ///< bead-wall contacts
+  double spring_energy = 0.0; ///< sum of k_n delta^2 / 2 over contacts [J]
+};
+
+/// Everything the force evaluation needs that does not change during a step.
+struct ForceContext {
+  const Params* p = nullptr;
+  const Derived* d = nullptr;
+  Box box;
+  int threads = 1;
+};
+
+/// Per-bead tallies a force pass writes (bead i only), reduced in bead order
+/// afterwards so that the totals do not depend on the thread count.
+struct Tally {
+  std::vector<double> overlap;   ///< largest overlap |delta| of bead i [m]
+  std::vector<double> spring;    ///< spring energy k delta^2/2 of bead i's contacts [J]
+  std::vector<int> contacts;     ///< contacts of bead i
+  void reset(std::size_t n) {
+    overlap.assign(n, 0.0);
+    spring.assign(n, 0.0);
+    contacts.assign(n, 0);
+  }
+};
+
+/// Dipole forces (Eq. 2) from the full list, added to s.f*; runs on ctx.threads threads,
+/// bit-identical for every thread count.
+void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
+                       State& s);
+/// Total dipolar potential energy [J] of the pairs in the full list (each pair once).
+double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
+                     const State& s);
+/// Bead-bead contact forces and torques (Eq. 3-5) from the full contact-range list;
+/// adds each contact to both beads' tallies.
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally);
+/// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts
+/// and ends floor contacts (drawing new tilted normals) first, serially.
+void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls);
+/// Sums the tallies into st (bead-bead contacts counted once, from `pairs`, wall contacts from `walls`).
+void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st);
+
+}  // namespace magbeads::sim

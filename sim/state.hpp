@@ -1,0 +1,63 @@
+// Design note: the mutable state of a run, one array per quantity.
+//
+// Everything a run needs to continue exactly lives here and nowhere else: bead
+// kinematics, forces of the last evaluation (the integrator's first half kick
+// uses them), per-contact state (the sandpaper normal of each floor contact),
+// the random-number generator, the step counter, and the neighbour-list
+// reference positions (a rebuild happens when a bead has moved more than
+// skin/2 from them, and the moment of a rebuild changes summation order).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace magbeads::sim {
+
+/// xoshiro256** 1.0 (Blackman & Vigna), a small generator whose whole state is
+/// four words, so a checkpoint stores it exactly.
+struct Rng {
+  std::array<std::uint64_t, 4> s{};  ///< generator state
+
+  /// Seeds the state from one 64-bit seed through splitmix64.
+  explicit Rng(std::uint64_t seed = 1);
+  /// Next 64 random bits.
+  std::uint64_t next();
+  /// Uniform double in [0, 1) with 53 random bits.
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// Standard normal deviate (Box-Muller, one of the pair; no cached state).
+  double normal();
+};
+
+/// Mutable simulation state.  Arrays are indexed by bead; bead i has id i.
+struct State {
+  std::vector<double> x, y, z;     ///< position [m], lab frame (the cell moves by z_cell(t))
+  std::vector<double> vx, vy, vz;  ///< velocity [m/s]
+  std::vector<double> wx, wy, wz;  ///< angular velocity [rad/s]
+  std::vector<double> fx, fy, fz;  ///< total force of the last evaluation [N]
+  std::vector<double> tx, ty, tz;  ///< total torque of the last evaluation [N m]
+
+  /// Per-contact state of the sandpaper floor (Eq. 6): 1 while bead i touches it.
+  std::vector<std::uint8_t> floor_contact;
+  /// Tilted contact normal of bead i's current floor contact, drawn when it starts.
+  std::vector<double> floor_nx, floor_ny, floor_nz;
+
+  /// Neighbour-list reference positions [m] (horizontal positions at the last rebuild).
+  std::vector<double> ref_x, ref_y;
+
+  double t = 0.0;           ///< simulated time [s]
+  std::int64_t step = 0;    ///< steps taken
+  Rng rng;                  ///< every random draw of the run comes from here
+
+  /// Number of beads.
+  std::size_t size() const { return x.size(); }
+  /// Resizes every per-bead array to n, zero-filled (floor normals point up).
+  void resize(std::size_t n);
+};
+
+/// FNV-1a hash of every bit of the state's kinematics, contacts, RNG and clock:
+/// equal hashes mean bit-identical runs.
+std::uint64_t state_hash(const State& s);
+
+}  // namespace magbeads::sim

@@ -1,0 +1,103 @@
+// Design note: the time step.
+//
+// World owns the constant Params (with their Derived quantities), the mutable
+// State and the neighbour lists, and advances them with a constant-step
+// leapfrog in velocity-Verlet (kick-drift-kick) form (Sec. II A):
+//   1. half kick  v += F dt / 2m, omega += T dt / 2I   (forces of the last step)
+//   2. drift      x += v dt                            (v is the mid-step velocity)
+//   3. rebuild the Verlet lists if a bead moved more than skin/2
+//   4. forces     F(x, v, t): walls, gravity, contacts, dipoles at B(t)
+//   5. half kick  with the new forces, and check the state is finite and
+//      overlaps are within bounds.
+// Velocity-dependent forces (dashpots, friction) see the mid-step velocity, so
+// their full-step impulse F dt acts between two consecutive evaluations; this
+// is what makes the implicit tangential law (forces.hpp) non-reversing.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "sim/forces.hpp"
+#include "sim/neighbour.hpp"
+#include "sim/params.hpp"
+#include "sim/state.hpp"
+
+namespace magbeads::sim {
+
+/// Why a step failed; the message says what to change.
+enum class StepError { none, non_finite, overlap };
+
+/// Result of a step.
+struct StepStatus {
+  StepError error = StepError::none;  ///< none when the step succeeded
+  int bead = -1;                      ///< the bead concerned
+  double t = 0.0;                     ///< simulated time of the failure [s]
+  std::string message;                ///< what happened and what to change
+  bool ok() const { return error == StepError::none; }
+};
+
+/// Energy bookkeeping of a state [J].
+struct Energies {
+  double translational = 0.0;  ///< sum m v^2 / 2
+  double rotational = 0.0;     ///< sum I omega^2 / 2
+  double spring = 0.0;         ///< sum k_n delta^2 / 2 over contacts (bead-bead and wall)
+  double magnetic = 0.0;       ///< dipolar pair energy within r_c
+  double gravity = 0.0;        ///< sum m g z
+  double total() const { return translational + rotational + spring + magnetic + gravity; }
+};
+
+/// A running simulation: f(const Params&, State&).
+class World {
+ public:
+  /// Takes the model and an initial state, builds the lists and evaluates the first forces.
+  World(const Params& p, State s);
+
+  /// Advances one time step.
+  StepStatus step();
+  /// Advances up to n steps, stopping at the first failure.
+  StepStatus advance(std::int64_t n);
+
+  const Params& params() const { return p_; }
+  const Derived& derived() const { return d_; }
+  const State& state() const { return s_; }
+  /// Mutable access for tests and initial-state tweaks; call refresh() after editing positions.
+  State& mutable_state() { return s_; }
+  /// Rebuilds the lists and re-evaluates forces after the state was edited.
+  void refresh();
+
+  /// Field B(t) [T] (Eq. 1).
+  double field(double t) const { return p_.field.at(t); }
+  /// Cell kinematics z_cell(t), v_cell(t).
+  CellMotion cell(double t) const { return cell_motion(p_.cell, d_, t); }
+  /// Statistics of the last force evaluation.
+  const ForceStats& stats() const { return stats_; }
+  /// Energies of the current state (the dipolar part costs one extra pair pass).
+  Energies energies() const;
+  /// Threads the pair loop uses.
+  int threads() const { return ctx_.threads; }
+  /// Neighbour-list rebuilds so far.
+  std::int64_t rebuilds() const { return rebuilds_; }
+  /// Times the dipole kernel ran (0 for a scene with B = 0 throughout).
+  std::int64_t dipole_calls() const { return dipole_calls_; }
+  const NeighbourList& contact_list() const { return contact_; }
+  const NeighbourList& magnetic_list() const { return magnetic_; }
+  const Box& box() const { return ctx_.box; }
+
+ private:
+  void rebuild();
+  void evaluate_forces();
+  StepStatus check() const;
+
+  Params p_;
+  Derived d_;
+  State s_;
+  ForceContext ctx_;
+  NeighbourList contact_;   // full list at a + skin
+  NeighbourList magnetic_;  // full list at r_c + skin (only when the field is ever on)
+  ForceStats stats_;
+  Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
+  std::int64_t rebuilds_ = 0;
+  std::int64_t dipole_calls_ = 0;
+};
+
+}  // namespace magbeads::sim
