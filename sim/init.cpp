@@ -24,6 +24,82 @@ Gap gap_of(const Params& p) {
 
 }  // namespace
 
+namespace {
+
+// Removes overlaps among beads [0, n) by repeated sweeps that push every
+// overlapping pair apart along its axis (Gauss-Seidel, bead order, so the
+// result is deterministic).  Returns false when overlaps remain after the
+// sweep budget, which happens only near jamming.
+bool relax_overlaps(const Params& p, const Gap& g, std::size_t n, State& s) {
+  // Pairs closer than `a` count as overlapping; they are pushed apart to
+  // `target`, a little farther, so that rounding cannot leave them touching.
+  const double a = p.bead.diameter * (1.0 + 1e-7), a2 = a * a, R = p.bead.radius();
+  const double target = p.bead.diameter * (1.0 + 1e-6);
+  const bool per = p.cell.periodic;
+  const Box box{p.cell.lx, p.cell.ly, per};
+  const int nx = std::max(1, static_cast<int>(p.cell.lx / a));
+  const int ny = std::max(1, static_cast<int>(p.cell.ly / a));
+  const double cx = p.cell.lx / nx, cy = p.cell.ly / ny;
+  auto clamp_bead = [&](std::size_t i) {
+    if (per) {
+      s.x[i] -= p.cell.lx * std::floor(s.x[i] / p.cell.lx);
+      s.y[i] -= p.cell.ly * std::floor(s.y[i] / p.cell.ly);
+    } else {
+      s.x[i] = std::clamp(s.x[i], R, p.cell.lx - R);
+      s.y[i] = std::clamp(s.y[i], R, p.cell.ly - R);
+    }
+    s.z[i] = std::clamp(s.z[i], g.zlo, g.zhi);
+  };
+  std::vector<std::vector<int>> bins(static_cast<std::size_t>(nx) * ny);
+  for (int sweep = 0; sweep < 5000; ++sweep) {
+    for (auto& b : bins) b.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int ix = std::clamp(static_cast<int>(s.x[i] / cx), 0, nx - 1);
+      const int iy = std::clamp(static_cast<int>(s.y[i] / cy), 0, ny - 1);
+      bins[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<int>(i));
+    }
+    bool any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int ix = std::clamp(static_cast<int>(s.x[i] / cx), 0, nx - 1);
+      const int iy = std::clamp(static_cast<int>(s.y[i] / cy), 0, ny - 1);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int jx = ix + dx, jy = iy + dy;
+          if (per) {
+            jx = (jx + nx) % nx;
+            jy = (jy + ny) % ny;
+          } else if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) {
+            continue;
+          }
+          for (const int j : bins[static_cast<std::size_t>(jy) * nx + jx]) {
+            if (j <= static_cast<int>(i)) continue;
+            double ddx = s.x[j] - s.x[i], ddy = s.y[j] - s.y[i];
+            double ddz = s.z[j] - s.z[i];
+            displacement(box, ddx, ddy);
+            const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
+            if (d2 >= a2) continue;
+            any = true;
+            double d = std::sqrt(d2);
+            if (d < 1e-12 * a) {  // coincident: separate along x
+              ddx = 1.0;
+              ddy = ddz = 0.0;
+              d = 1.0;
+            }
+            const double push = 0.5 * (target - std::sqrt(d2)) / d;
+            s.x[i] -= push * ddx; s.y[i] -= push * ddy; s.z[i] -= push * ddz;
+            s.x[j] += push * ddx; s.y[j] += push * ddy; s.z[j] += push * ddz;
+            clamp_bead(i);
+            clamp_bead(j);
+          }
+        }
+    }
+    if (!any) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void place_random(const Params& p, std::size_t n, State& s) {
   const double a = p.bead.diameter, R = 0.5 * a, a2 = a * a;
   const Gap g = gap_of(p);
@@ -31,7 +107,8 @@ void place_random(const Params& p, std::size_t n, State& s) {
   const bool per = p.cell.periodic;
   const double x0 = per ? 0.0 : R, x1 = per ? p.cell.lx : p.cell.lx - R;
   const double y0 = per ? 0.0 : R, y1 = per ? p.cell.ly : p.cell.ly - R;
-  // Bins of side >= a: a new bead can only overlap beads in the 3 x 3 x 3 neighbourhood.
+  // Random sequential addition: bins of side >= a, so a new bead can only
+  // overlap beads in the 3 x 3 x 3 neighbourhood of its bin.
   const int nx = std::max(1, static_cast<int>(p.cell.lx / a));
   const int ny = std::max(1, static_cast<int>(p.cell.ly / a));
   const int nz = std::max(1, static_cast<int>((g.zhi - g.zlo + a) / a));
@@ -41,17 +118,12 @@ void place_random(const Params& p, std::size_t n, State& s) {
     return bins[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix];
   };
   const Box box{p.cell.lx, p.cell.ly, per};
-  const std::uint64_t max_attempts = 20000 * static_cast<std::uint64_t>(n) + 100000;
+  // Near jamming RSA slows down without bound; after this budget the remaining
+  // beads are placed anywhere and the overlaps relaxed away (relax_overlaps).
+  const std::uint64_t budget = 50 * static_cast<std::uint64_t>(n) + 1000;
   std::uint64_t attempts = 0;
   std::size_t placed = 0;
-  while (placed < n) {
-    if (++attempts > max_attempts) {
-      std::ostringstream m;
-      m << "init.kind random: placed only " << placed << " of " << n << " beads without overlap"
-        << " after " << max_attempts << " attempts; use init.kind: lattice, fewer beads (init.n),"
-        << " or a larger cell";
-      throw InitError(m.str());
-    }
+  while (placed < n && attempts++ < budget) {
     const double x = x0 + (x1 - x0) * s.rng.uniform();
     const double y = y0 + (y1 - y0) * s.rng.uniform();
     const double z = g.zlo + (g.zhi - g.zlo) * s.rng.uniform();
@@ -87,6 +159,18 @@ void place_random(const Params& p, std::size_t n, State& s) {
     s.z[placed] = z;
     bin(ix, iy, iz).push_back(static_cast<int>(placed));
     ++placed;
+  }
+  if (placed == n) return;
+  for (std::size_t i = placed; i < n; ++i) {
+    s.x[i] = x0 + (x1 - x0) * s.rng.uniform();
+    s.y[i] = y0 + (y1 - y0) * s.rng.uniform();
+    s.z[i] = g.zlo + (g.zhi - g.zlo) * s.rng.uniform();
+  }
+  if (!relax_overlaps(p, g, n, s)) {
+    std::ostringstream m;
+    m << "init.kind random: cannot place " << n << " beads without overlap in this cell (too close"
+      << " to jamming); use fewer beads (init.n), a larger cell or a taller gap";
+    throw InitError(m.str());
   }
 }
 

@@ -1,0 +1,9 @@
+# The default scene: a 30 mm x 30 mm patch of the paper's main case (phi = 0.5,
+# h = 1.8 mm, Sec. III) with the field ramped to 300 G in 1 s and held for 1 s.
+# Chains of beads touching floor and lid alternately (Fig. 1b) form within the run.
+# About a minute on 2 cores.
+cell: {lx: 30 mm, ly: 30 mm, h: 1.8 mm}
+init: {n: 573}
+field: {points: [[0 s, 0 G], [1 s, 300 G]]}
+run: {duration: 2 s}
+output: {observables_interval: 10 ms, snapshot_interval: 0.5 s}

@@ -1,0 +1,149 @@
+// The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = MAGBEADS_BINARY;
+const std::string kSrc = MAGBEADS_SOURCE_DIR;
+
+// Runs the command line, stderr and stdout into `log`; returns the exit code.
+int sh(const std::string& cmd, std::string* log = nullptr) {
+  const std::string out = (fs::temp_directory_path() / "magbeads_cli_out.txt").string();
+  const int rc = std::system((cmd + " > " + out + " 2>&1").c_str());
+  if (log) {
+    std::ifstream f(out);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    *log = ss.str();
+  }
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("magbeads_cli_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string scene(const std::string& name) { return kSrc + "/tests/data/scenes/" + name; }
+
+}  // namespace
+
+TEST(Cli, RunWritesEveryOutput) {
+  const fs::path d = fresh_dir("run");
+  std::string log;
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string(), &log), 0) << log;
+  EXPECT_TRUE(fs::exists(d / "scene.resolved.yaml"));
+  EXPECT_TRUE(fs::exists(d / "observables.csv"));
+  EXPECT_TRUE(fs::exists(d / "summary.json"));
+  EXPECT_TRUE(fs::exists(d / "snapshots" / "final.xyz"));
+  EXPECT_TRUE(fs::exists(d / "snapshots" / "snap_000003.xyz"));
+  EXPECT_FALSE(fs::exists(d / "observables.csv.part"));
+  // One row per millisecond from t = 0 to 30 ms, plus the header.
+  const std::string csv = slurp(d / "observables.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 31);
+  EXPECT_NE(log.find(d.string()), std::string::npos) << "the run says where its outputs are";
+  const std::string summary = slurp(d / "summary.json");
+  EXPECT_NE(summary.find("\"steps_per_s\""), std::string::npos);
+  EXPECT_NE(summary.find("\"gamma_n_bead_kg_per_s\""), std::string::npos);
+}
+
+TEST(Cli, SameSceneTwiceIsBitIdenticalAndResolvedSceneReproducesTheRun) {
+  const fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + a.string()), 0);
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + b.string() + " --threads 1"), 0);
+  ASSERT_EQ(sh(kBin + " run " + (a / "scene.resolved.yaml").string() + " -o " + c.string()), 0);
+  const std::string fa = slurp(a / "snapshots" / "final.xyz");
+  ASSERT_FALSE(fa.empty());
+  EXPECT_EQ(fa, slurp(b / "snapshots" / "final.xyz")) << "thread count changed the result";
+  EXPECT_EQ(fa, slurp(c / "snapshots" / "final.xyz")) << "resolved scene does not reproduce the run";
+  EXPECT_EQ(slurp(a / "observables.csv"), slurp(b / "observables.csv"));
+  EXPECT_EQ(slurp(a / "observables.csv"), slurp(c / "observables.csv"));
+}
+
+TEST(Cli, SetOverridesAKey) {
+  const fs::path d = fresh_dir("set");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + " --set init.n=25"), 0);
+  const std::string xyz = slurp(d / "snapshots" / "final.xyz");
+  EXPECT_EQ(xyz.substr(0, xyz.find('\n')), "25");
+}
+
+TEST(Cli, BadSceneExitsTwoAndWritesNothing) {
+  const fs::path d = fresh_dir("bad");
+  std::string log;
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + " --set cell.hh=2mm", &log), 2);
+  EXPECT_NE(log.find("cell.hh"), std::string::npos) << log;
+  EXPECT_NE(log.find("did you mean"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d)) << "a rejected scene must not create its output folder";
+  EXPECT_EQ(sh(kBin + " run " + scene("no_such_scene.yaml") + " -o " + d.string(), &log), 2);
+  EXPECT_FALSE(fs::exists(d));
+  EXPECT_EQ(sh(kBin + " check " + scene("tiny.yaml") + " --set run.dt=1e-3", &log), 2);
+  EXPECT_NE(log.find("run.dt"), std::string::npos) << log;
+}
+
+TEST(Cli, EveryBadSceneInTheCorpusExitsTwo) {
+  const fs::path bad = kSrc + "/tests/data/bad";
+  if (!fs::exists(bad)) GTEST_SKIP() << "no bad-scene corpus";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(bad)) {
+    if (e.path().extension() != ".yaml") continue;
+    const fs::path d = fresh_dir("corpus");
+    std::string log;
+    EXPECT_EQ(sh(kBin + " run " + e.path().string() + " -o " + d.string(), &log), 2)
+        << e.path() << "\n" << log;
+    EXPECT_FALSE(fs::exists(d)) << e.path();
+    ++n;
+  }
+  EXPECT_GT(n, 5);
+}
+
+TEST(Cli, RefusesToOverwriteAnEarlierRun) {
+  const fs::path d = fresh_dir("keep");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
+  const std::string before = slurp(d / "observables.csv");
+  std::string log;
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + " --set run.seed=99", &log), 2);
+  EXPECT_NE(log.find("--force"), std::string::npos) << log;
+  EXPECT_EQ(before, slurp(d / "observables.csv")) << "the earlier run's results were touched";
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + " --set run.seed=99 --force"), 0);
+  EXPECT_NE(before, slurp(d / "observables.csv"));
+}
+
+TEST(Cli, NumericalFailureExitsThreeNamingTheBeadAndKeepsOutputs) {
+  const fs::path d = fresh_dir("blowup");
+  std::string log;
+  EXPECT_EQ(sh(kBin + " run " + scene("soft_blowup.yaml") + " -o " + d.string(), &log), 3) << log;
+  EXPECT_NE(log.find("bead "), std::string::npos) << log;
+  EXPECT_NE(log.find("contact.k_n"), std::string::npos) << "says what to change: " << log;
+  EXPECT_TRUE(fs::exists(d / "observables.csv"));
+  EXPECT_TRUE(fs::exists(d / "snapshots" / "failed.xyz"));
+  EXPECT_NE(slurp(d / "summary.json").find("numerical failure"), std::string::npos);
+}
+
+TEST(Cli, CheckPrintsDerivedQuantitiesAndMargins) {
+  std::string log;
+  ASSERT_EQ(sh(kBin + " check " + kSrc + "/scenes/demo.yaml", &log), 0) << log;
+  EXPECT_NE(log.find("steps per bead-bead contact"), std::string::npos) << log;
+  EXPECT_NE(log.find("gamma_n"), std::string::npos) << log;
+}
+
+TEST(Cli, UnknownCommandAndHelp) {
+  EXPECT_EQ(sh(kBin + " frobnicate"), 2);
+  EXPECT_EQ(sh(kBin + " --help"), 0);
+}
