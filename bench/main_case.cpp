@@ -1,10 +1,12 @@
 // Whole-run benchmark of the paper's main case (N = 2291, 60 mm x 60 mm,
 // h = 1.8 mm, B = 300 G, r_c = 10 mm, dt = 1e-5 s): steps per second.
 //
-//   main_case_bench [threads] [settle_steps] [timed_steps]
+//   main_case_bench [threads] [settle_steps] [timed_steps] [start.xyz]
 //
-// Starts from a random state, settles it under the field (so the pair count is
-// that of a patterned state, as LAMMPS's start.data), then times the steps.
+// Starts from start.xyz (for example LAMMPS's start.data converted by
+// bench/lammps_to_xyz.py, so both codes time the same patterned state), or
+// from a random state settled under the field for settle_steps, then times
+// timed_steps steps.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +22,10 @@ int main(int argc, char** argv) {
   Params p;  // the paper's defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 10 mm, dt = 1e-5 s
   p.field.points = {{0.0, 0.03}};  // B = 300 G throughout
   p.run.threads = threads;
+  if (argc > 4) {
+    p.init.kind = InitParams::Kind::file;
+    p.init.file = argv[4];
+  }
   World w(p, make_initial_state(p));
   StepStatus st = w.advance(settle);
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }

@@ -97,7 +97,7 @@ struct RunParams {
   double duration = 20.0;  ///< simulated time to run [s] (Sec. III: 10 s ramp + 10 s at 300 G).
   double gravity = 9.81;   ///< g [m/s^2], along -z (Sec. II).
   std::uint64_t seed = 1;  ///< seed of every random draw (initial state, sandpaper tilts).
-  int threads = 0;         ///< OpenMP threads; 0 = all cores.  Results do not depend on it.
+  int threads = 0;         ///< OpenMP threads; 0 = all cores (1 below 500 beads).  Results do not depend on it.
 };
 
 /// Neighbour search: cell lists and Verlet lists with a skin.

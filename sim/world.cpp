@@ -14,7 +14,11 @@ World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) 
   ctx_.d = &d_;
   ctx_.box = Box{p_.cell.lx, p_.cell.ly, p_.cell.periodic};
 #ifdef MAGBEADS_HAVE_OPENMP
-  ctx_.threads = p_.run.threads > 0 ? p_.run.threads : omp_get_max_threads();
+  // run.threads = 0 picks every core, except for small systems where a thread
+  // barrier costs more than the work it shares.  Results do not depend on it.
+  ctx_.threads = p_.run.threads > 0 ? p_.run.threads
+                 : s_.size() < 500  ? 1
+                                    : omp_get_max_threads();
 #else
   ctx_.threads = 1;
 #endif
