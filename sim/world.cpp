@@ -25,7 +25,6 @@ World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) 
   const double skin = p_.neighbour.skin;
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
-  magnetic_.half = false;
   magnetic_.cutoff = p_.magnetic.cutoff + skin;
   refresh();
 }
@@ -39,7 +38,7 @@ void World::rebuild() {
   set_reference(s_, ctx_.box);
   build_list(s_, ctx_.box, contact_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
-  if (d_.magnetic_on) build_list(s_, ctx_.box, magnetic_, ctx_.threads);
+  if (d_.magnetic_on) build_clusters(s_, ctx_.box, magnetic_);
   ++rebuilds_;
 }
 
@@ -59,8 +58,8 @@ void World::evaluate_forces() {
   if (d_.magnetic_on) {
     const double b = p_.field.at(s_.t);
     if (b != 0.0) {
-      add_dipole_forces(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff),
-                        magnetic_, s_);
+      add_dipole_forces_clustered(
+          ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), magnetic_, s_);
       ++dipole_calls_;
     }
   }
@@ -155,8 +154,8 @@ Energies World::energies() const {
   e.spring = stats_.spring_energy;
   if (d_.magnetic_on) {
     const double b = p_.field.at(s_.t);
-    e.magnetic = dipole_energy(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff),
-                               magnetic_, s_);
+    e.magnetic = dipole_energy_clustered(
+        ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), magnetic_, s_);
   }
   return e;
 }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sim/cluster.hpp"
 #include "sim/forces.hpp"
 #include "sim/neighbour.hpp"
 #include "sim/params.hpp"
@@ -79,8 +80,10 @@ class World {
   std::int64_t rebuilds() const { return rebuilds_; }
   /// Times the dipole kernel ran (0 for a scene with B = 0 throughout).
   std::int64_t dipole_calls() const { return dipole_calls_; }
+  /// Verlet list of contact range (a + skin), full.
   const NeighbourList& contact_list() const { return contact_; }
-  const NeighbourList& magnetic_list() const { return magnetic_; }
+  /// Cluster-pair layout of the dipole sum (r_c + skin); empty when the field is never on.
+  const ClusterList& magnetic_clusters() const { return magnetic_; }
   const Box& box() const { return ctx_.box; }
 
  private:
@@ -93,7 +96,7 @@ class World {
   State s_;
   ForceContext ctx_;
   NeighbourList contact_;   // full list at a + skin
-  NeighbourList magnetic_;  // full list at r_c + skin (only when the field is ever on)
+  ClusterList magnetic_;    // cluster pairs at r_c + skin (only when the field is ever on)
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::int64_t rebuilds_ = 0;

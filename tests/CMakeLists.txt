@@ -20,3 +20,13 @@ if(MAGBEADS_RENDER)
   add_subdirectory(render)
 endif()
 magbeads_test(cli_test regression cli_test.cpp)
+
+# Physics suite: closed forms (unit), hashes (regression), longer physics checks (validation).
+magbeads_test(dipole_test unit dipole_test.cpp)
+magbeads_test(contact_test unit contact_test.cpp)
+magbeads_test(wall_test unit wall_test.cpp)
+magbeads_test(neighbour_test unit neighbour_test.cpp)
+magbeads_test(init_test unit init_test.cpp)
+magbeads_test(determinism_test regression determinism_test.cpp)
+magbeads_test(energy_test validation energy_test.cpp)
+magbeads_test(cluster_test unit cluster_test.cpp)

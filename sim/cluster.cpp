@@ -1,0 +1,311 @@
+#include "sim/cluster.hpp"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace magbeads::sim {
+
+namespace {
+
+// Interleaves the bits of x and y (16 bits each): the Morton key of a bin.
+std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0xFFFF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+// Smallest distance along one axis between intervals [a0, a1] and [b0, b1],
+// over the periodic images when period > 0.
+double gap(double a0, double a1, double b0, double b1, double period) {
+  auto g = [](double p0, double p1, double q0, double q1) {
+    return std::max(0.0, std::max(q0 - p1, p0 - q1));
+  };
+  double d = g(a0, a1, b0, b1);
+  if (period > 0) d = std::min({d, g(a0, a1, b0 + period, b1 + period), g(a0, a1, b0 - period, b1 - period)});
+  return d;
+}
+
+}  // namespace
+
+void build_clusters(const State& s, const Box& box, ClusterList& list) {
+  constexpr int W = ClusterList::width;
+  const int n = static_cast<int>(s.size());
+  // 1. Order beads along a Morton curve of bins about one bead wide.
+  const double bin = 1.0e-3;
+  const int nbx = std::clamp(static_cast<int>(box.lx / bin), 1, 65535);
+  const int nby = std::clamp(static_cast<int>(box.ly / bin), 1, 65535);
+  std::vector<std::pair<std::uint32_t, std::int32_t>> key(n);
+  for (int i = 0; i < n; ++i) {
+    const int ix = std::clamp(static_cast<int>(std::floor(s.x[i] / box.lx * nbx)), 0, nbx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(s.y[i] / box.ly * nby)), 0, nby - 1);
+    key[i] = {morton(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy)), i};
+  }
+  std::sort(key.begin(), key.end());
+  const int nc = (n + W - 1) / W;
+  list.order.assign(static_cast<std::size_t>(nc) * W, -1);
+  for (int k = 0; k < n; ++k) list.order[k] = key[k].second;
+
+  // 2. Bounding box of each cluster in x, y.  On periodic sides a cluster whose
+  // beads straddle an edge gets a box in shifted coordinates (the Morton order
+  // keeps clusters compact, so a cluster spans less than half the box).
+  std::vector<double> x0(nc), x1(nc), y0(nc), y1(nc);
+  for (int c = 0; c < nc; ++c) {
+    const int first = list.order[c * W];
+    double ax = s.x[first], ay = s.y[first];
+    x0[c] = x1[c] = ax;
+    y0[c] = y1[c] = ay;
+    for (int l = 1; l < W; ++l) {
+      const int i = list.order[c * W + l];
+      if (i < 0) break;
+      double dx = s.x[i] - ax, dy = s.y[i] - ay;
+      displacement(box, dx, dy);
+      x0[c] = std::min(x0[c], ax + dx);
+      x1[c] = std::max(x1[c], ax + dx);
+      y0[c] = std::min(y0[c], ay + dy);
+      y1[c] = std::max(y1[c], ay + dy);
+    }
+  }
+
+  // 3. Cluster pairs whose boxes come within the list range, found through a
+  // coarse grid of cluster centres (O(N)): a cell is searched when its centre
+  // range can hold a box within reach.
+  double ext = 0.0;
+  for (int c = 0; c < nc; ++c) ext = std::max({ext, x1[c] - x0[c], y1[c] - y0[c]});
+  const double cut = list.cutoff;
+  const double cell = std::max(cut, 1e-6);
+  const int gx = std::max(1, static_cast<int>(box.lx / cell));
+  const int gy = std::max(1, static_cast<int>(box.ly / cell));
+  const double cx = box.lx / gx, cy = box.ly / gy;
+  const int rx = static_cast<int>(std::ceil((cut + ext) / cx)), ry = static_cast<int>(std::ceil((cut + ext) / cy));
+  std::vector<std::vector<std::int32_t>> grid(static_cast<std::size_t>(gx) * gy);
+  auto cell_of = [&](int c, int& ix, int& iy) {
+    const double mx = 0.5 * (x0[c] + x1[c]), my = 0.5 * (y0[c] + y1[c]);
+    ix = static_cast<int>(std::floor(mx / cx));
+    iy = static_cast<int>(std::floor(my / cy));
+    if (box.periodic) {
+      ix = ((ix % gx) + gx) % gx;
+      iy = ((iy % gy) + gy) % gy;
+    } else {
+      ix = std::clamp(ix, 0, gx - 1);
+      iy = std::clamp(iy, 0, gy - 1);
+    }
+  };
+  for (int c = 0; c < nc; ++c) {
+    int ix, iy;
+    cell_of(c, ix, iy);
+    grid[static_cast<std::size_t>(iy) * gx + ix].push_back(c);
+  }
+  const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
+  list.offset.assign(nc + 1, 0);
+  list.jslot.clear();
+  std::vector<std::int32_t> row;
+  for (int c = 0; c < nc; ++c) {
+    row.clear();
+    int ix, iy;
+    cell_of(c, ix, iy);
+    for (int dy = -ry; dy <= ry; ++dy)
+      for (int dx = -rx; dx <= rx; ++dx) {
+        int jx = ix + dx, jy = iy + dy;
+        if (box.periodic) {
+          jx = ((jx % gx) + gx) % gx;
+          jy = ((jy % gy) + gy) % gy;
+        } else if (jx < 0 || jy < 0 || jx >= gx || jy >= gy) {
+          continue;
+        }
+        for (const int d : grid[static_cast<std::size_t>(jy) * gx + jx]) {
+          const double g1 = gap(x0[c], x1[c], x0[d], x1[d], px);
+          const double g2 = gap(y0[c], y1[c], y0[d], y1[d], py);
+          if (g1 * g1 + g2 * g2 >= cut * cut) continue;
+          // Keep the j-beads of cluster d that come within reach of c's box.
+          for (int m = 0; m < W; ++m) {
+            const int k = d * W + m, j = list.order[k];
+            if (j < 0) break;
+            const double b1 = gap(x0[c], x1[c], s.x[j], s.x[j], px);
+            const double b2 = gap(y0[c], y1[c], s.y[j], s.y[j], py);
+            if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
+          }
+        }
+      }
+    // Small periodic boxes wrap the search onto the same cells: keep each slot once.
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    list.jslot.insert(list.jslot.end(), row.begin(), row.end());
+    list.offset[c + 1] = static_cast<std::int32_t>(list.jslot.size());
+  }
+  list.xs.assign(list.order.size(), 0.0);
+  list.ys.assign(list.order.size(), 0.0);
+  list.zs.assign(list.order.size(), 0.0);
+}
+
+namespace {
+
+// Force on the eight i-beads of one cluster from every j-bead of its listed
+// clusters (Eq. 2), portable version: the loop over the eight i-lanes vectorises.
+template <bool Periodic>
+void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const Box& box,
+                      double* fx, double* fy, double* fz) {
+  constexpr int W = ClusterList::width;
+  const double* xs = L.xs.data();
+  const double* ys = L.ys.data();
+  const double* zs = L.zs.data();
+  double xi[W], yi[W], zi[W], ax[W] = {}, ay[W] = {}, az[W] = {};
+  for (int l = 0; l < W; ++l) {
+    xi[l] = xs[c * W + l];
+    yi[l] = ys[c * W + l];
+    zi[l] = zs[c * W + l];
+  }
+  const double lx = box.lx, ly = box.ly, ilx = 1.0 / lx, ily = 1.0 / ly;
+  for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
+    {
+      const int k = L.jslot[q];
+      const double xj = xs[k], yj = ys[k], zj = zs[k];
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        double dx = xj - xi[l], dy = yj - yi[l];
+        const double dz = zj - zi[l];
+        if constexpr (Periodic) {
+          dx -= lx * std::nearbyint(dx * ilx);
+          dy -= ly * std::nearbyint(dy * ily);
+        }
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const bool in = r2 < law.rc2 && r2 > 0.0;  // r2 = 0 only for the bead itself
+        const double r2s = in ? r2 : 1.0;
+        double gx, gy, gz;
+        law.force(dx, dy, dz, r2s, gx, gy, gz);
+        ax[l] -= in ? gx : 0.0;
+        ay[l] -= in ? gy : 0.0;
+        az[l] -= in ? gz : 0.0;
+      }
+    }
+  }
+  for (int l = 0; l < W; ++l) {
+    fx[l] = ax[l];
+    fy[l] = ay[l];
+    fz[l] = az[l];
+  }
+}
+
+#if defined(__AVX512F__)
+// The same with AVX-512 intrinsics: 1/r from vrsqrt14pd refined by two Newton
+// steps (error ~1e-16, double precision) instead of a division and a square root.
+template <bool Periodic>
+void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Box& box, double* fx,
+                    double* fy, double* fz) {
+  constexpr int W = ClusterList::width;
+  const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
+  const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
+  const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), th = _mm512_set1_pd(1.5);
+  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0), zero = _mm512_setzero_pd();
+  const __m512d rc2 = _mm512_set1_pd(law.rc2), kk = _mm512_set1_pd(law.k);
+  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
+  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  __m512d ax = zero, ay = zero, az = zero;
+  for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
+    {
+      const int k = L.jslot[q];
+      __m512d dx = _mm512_sub_pd(_mm512_set1_pd(L.xs[k]), xi);
+      __m512d dy = _mm512_sub_pd(_mm512_set1_pd(L.ys[k]), yi);
+      const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(L.zs[k]), zi);
+      if constexpr (Periodic) {
+        dx = _mm512_fnmadd_pd(vlx, _mm512_roundscale_pd(_mm512_mul_pd(dx, vilx), rn), dx);
+        dy = _mm512_fnmadd_pd(vly, _mm512_roundscale_pd(_mm512_mul_pd(dy, vily), rn), dy);
+      }
+      __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+      const __mmask8 in = _mm512_cmp_pd_mask(r2, rc2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
+      r2 = _mm512_mask_blend_pd(in, one, r2);
+      __m512d ir = _mm512_rsqrt14_pd(r2);
+      const __m512d hr2 = _mm512_mul_pd(half, r2);
+      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
+      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
+      const __m512d ir2 = _mm512_mul_pd(ir, ir);
+      // Eq. 2: force on j is s [(1 - 5 dz^2/r^2) r + 2 dz e_z], s = K / r^5; on i the opposite.
+      const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
+      const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2), one));
+      ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
+      ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
+      az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
+    }
+  }
+  _mm512_storeu_pd(fx, ax);
+  _mm512_storeu_pd(fy, ay);
+  _mm512_storeu_pd(fz, az);
+}
+#endif
+
+template <bool Periodic>
+void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, State& s) {
+  constexpr int W = ClusterList::width;
+  const int nslots = static_cast<int>(L.order.size());
+  const int nc = L.clusters();
+  // Positions into cluster order; padding slots repeat their cluster's first
+  // bead (their lanes are computed and discarded).
+  for (int k = 0; k < nslots; ++k) {
+    const int i = L.order[k] >= 0 ? L.order[k] : L.order[(k / W) * W];
+    L.xs[k] = s.x[i];
+    L.ys[k] = s.y[i];
+    L.zs[k] = s.z[i];
+  }
+#pragma omp parallel for schedule(static) num_threads(ctx.threads)
+  for (int c = 0; c < nc; ++c) {
+    alignas(64) double fx[W], fy[W], fz[W];
+#if defined(__AVX512F__)
+    cluster_avx512<Periodic>(L, c, law, ctx.box, fx, fy, fz);
+#else
+    cluster_portable<Periodic>(L, c, law, ctx.box, fx, fy, fz);
+#endif
+    for (int l = 0; l < W; ++l) {
+      const int i = L.order[c * W + l];
+      if (i < 0) break;
+      s.fx[i] += fx[l];
+      s.fy[i] += fy[l];
+      s.fz[i] += fz[l];
+    }
+  }
+}
+
+}  // namespace
+
+void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list,
+                                 State& s) {
+  if (ctx.box.periodic)
+    clustered<true>(ctx, law, list, s);
+  else
+    clustered<false>(ctx, law, list, s);
+}
+
+double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,
+                               const State& s) {
+  constexpr int W = ClusterList::width;
+  double u = 0.0;
+  for (int c = 0; c < L.clusters(); ++c)
+    for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
+      const int j = L.order[L.jslot[q]];
+      for (int l = 0; l < W; ++l) {
+        const int i = L.order[c * W + l];
+        if (i < 0) break;
+        {
+          if (j <= i) continue;  // each unordered pair once
+          double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+          const double dz = s.z[j] - s.z[i];
+          displacement(ctx.box, dx, dy);
+          u += law.energy(dz, dx * dx + dy * dy + dz * dz);
+        }
+      }
+    }
+  return u;
+}
+
+}  // namespace magbeads::sim
