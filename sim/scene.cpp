@@ -1,1 +1,1517 @@
-// placeholder
+// Scene loader.  The only file of sim/ that sees yaml-cpp.
+//
+// One table per struct (params_table() for Params, view_table() for ViewSpec) lists every
+// key once: its dotted name, its dimension, its allowed range and an accessor to the field.
+// Parsing, defaults (the fields' own initialisers), range checks, did-you-mean suggestions,
+// same_params() and resolved_yaml() all walk these tables.
+//
+// Loading runs in three stages, and collects every problem before throwing:
+//   1. collect: the YAML file (and then the --set overrides) become a flat list of
+//      assignments "dotted.key = node", with unknown and duplicated keys reported;
+//   2. apply: each assignment is converted into its field of a default Params, with
+//      type/unit/NaN problems reported at the value's line and column;
+//   3. validate(): range and cross-key rules on the assembled Params; each problem is
+//      placed at the line of the key it names.
+#include "sim/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <tuple>
+#include <variant>
+
+#include "sim/units.hpp"
+
+namespace magbeads::sim {
+
+// ---------------------------------------------------------------------------------------
+// Diagnostics
+
+std::string Diagnostic::str() const {
+  std::string s;
+  if (!file.empty()) {
+    s += file;
+    if (line > 0) {
+      s += ":" + std::to_string(line);
+      if (col > 0) s += ":" + std::to_string(col);
+    }
+    s += ": ";
+  }
+  if (!key.empty()) s += key + ": ";
+  s += message;
+  return s;
+}
+
+namespace {
+std::string join_diagnostics(const std::vector<Diagnostic>& d) {
+  std::string s;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (i) s += '\n';
+    s += d[i].str();
+  }
+  return s;
+}
+}  // namespace
+
+SceneError::SceneError(std::vector<Diagnostic> diags)
+    : std::runtime_error(join_diagnostics(diags)), diagnostics(std::move(diags)) {}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------------------
+// Number formatting
+
+// Short human form with sig significant digits: 0.915, 3.2e-4, 5e-5, 2291.
+std::string num(double v, int sig = 3) {
+  if (v == 0.0) return "0";
+  if (!std::isfinite(v)) return std::isnan(v) ? "NaN" : (v > 0 ? "Inf" : "-Inf");
+  char buf[64];
+  if (v == std::trunc(v) && std::fabs(v) < 1e15) {  // integers in full: 16384, 2291
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
+  const int e = static_cast<int>(std::floor(std::log10(std::fabs(v))));
+  if (e >= -3 && e < 6) {
+    std::snprintf(buf, sizeof buf, "%.*g", sig, v);
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf, "%.*e", sig - 1, v);
+  std::string s = buf;
+  const auto epos = s.find('e');
+  std::string mant = s.substr(0, epos), ex = s.substr(epos + 1);
+  if (mant.find('.') != std::string::npos) {
+    while (mant.back() == '0') mant.pop_back();
+    if (mant.back() == '.') mant.pop_back();
+  }
+  const bool neg = ex[0] == '-';
+  std::size_t i = (ex[0] == '-' || ex[0] == '+') ? 1 : 0;
+  while (i + 1 < ex.size() && ex[i] == '0') ++i;
+  return mant + "e" + (neg ? "-" : "") + ex.substr(i);
+}
+
+// A value with its unit, in the unit a person would write (mm for beads, G for fields).
+std::string show(double v, Dim d, int sig = 3) {
+  switch (d) {
+    case Dim::length:
+      if (std::fabs(v) < 0.1 && v != 0.0) return num(v * 1e3, sig) + " mm";
+      return num(v, sig) + " m";
+    case Dim::field:
+      if (std::fabs(v) < 1.0 && v != 0.0) return num(v * 1e4, sig) + " G";
+      return num(v, sig) + " T";
+    case Dim::field_rate:
+      if (std::fabs(v) < 1.0 && v != 0.0) return num(v * 1e4, sig) + " G/s";
+      return num(v, sig) + " T/s";
+    case Dim::none: return num(v, sig);
+    default: return num(v, sig) + " " + si_unit(d);
+  }
+}
+
+// Exact form for resolved_yaml: the shortest text that reads back as the same double
+// (std::to_chars; as exact as "%.17g", without its noise: 0.06, not 0.059999999999999998).
+std::string exact(double v) {
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, ptr);
+}
+
+// Rounds v > 0 down to two significant digits (a suggestion that satisfies "<= v").
+double floor2(double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) return v;
+  const double scale = std::pow(10.0, std::floor(std::log10(v)) - 1.0);
+  double r = std::floor(v / scale) * scale;
+  if (r > v) r -= scale;
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------
+// Ranges
+
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  bool contains(double v) const {
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+  }
+  bool unbounded() const { return lo == -kInf && hi == kInf; }
+  std::string describe(Dim d) const {
+    if (hi == kInf) return std::string("must be ") + (lo_open ? "> " : ">= ") + show(lo, d, 4);
+    if (lo == -kInf) return std::string("must be ") + (hi_open ? "< " : "<= ") + show(hi, d, 4);
+    return std::string("must be in ") + (lo_open ? "(" : "[") + num(lo, 4) + ", " + num(hi, 4) +
+           (hi_open ? ")" : "]") + (d == Dim::none ? "" : " " + si_unit(d));
+  }
+};
+constexpr Range any() { return Range{}; }
+constexpr Range gt(double v) { return Range{v, kInf, true, false}; }
+constexpr Range ge(double v) { return Range{v, kInf, false, false}; }
+constexpr Range within(double lo, double hi, bool lo_open, bool hi_open) { return Range{lo, hi, lo_open, hi_open}; }
+
+// ---------------------------------------------------------------------------------------
+// The key tables
+
+/// An enum field seen as an index into names; get returns -1 for a value with no name.
+template <class S>
+struct Choice {
+  int (*get)(const S&);
+  void (*set)(S&, int);
+  std::vector<std::string> names;
+};
+
+/// Accessor of a field of type T of S (a wrapper: GCC 12 chokes on bare function pointers in a variant here).
+template <class S, class T>
+struct Acc {
+  T& (*get)(S&);
+  T& operator()(S& s) const { return get(s); }
+};
+template <class S, class F>
+auto acc(F f) {
+  using T = std::remove_reference_t<decltype(f(std::declval<S&>()))>;
+  return Acc<S, T>{+f};
+}
+
+template <class S>
+using Ref = std::variant<Acc<S, double>,                   // real quantity
+                         Acc<S, bool>,                     // boolean
+                         Acc<S, int>,                      // integer
+                         Acc<S, std::uint64_t>,            // unsigned 64-bit integer
+                         Acc<S, std::string>,              // text
+                         Acc<S, std::vector<double>>,      // list of quantities
+                         Choice<S>,                        // enumeration
+                         Acc<S, std::vector<FieldPoint>>,  // field schedule
+                         Acc<S, std::vector<ViewSpec>>>;   // views
+
+enum class Flag { none, path, any_dim, color, colormap, filename };
+
+template <class S>
+struct Key {
+  Key(std::string n, Dim d, Range r, Ref<S> f, std::vector<std::size_t> l = std::vector<std::size_t>(),
+      Flag fl = Flag::none)
+      : name(std::move(n)), dim(d), range(r), ref(f), lens(std::move(l)), flag(fl) {}
+  std::string name;               ///< dotted key, relative to the struct (views: "width")
+  Dim dim;                        ///< dimension of the value (of each element of a list)
+  Range range;                    ///< allowed values of a number
+  Ref<S> ref;                     ///< the field
+  std::vector<std::size_t> lens;  ///< allowed lengths of a list (empty = any)
+  Flag flag;                      ///< extra rule (path, colour, colour map, file stem, any dimension)
+};
+
+#define MB_REF(expr) acc<S>([](S& s) -> auto& { return s.expr; })
+#define MB_CHOICE(expr, ...)                                                          \
+  Choice<S> {                                                                         \
+    +[](const S& s) { return static_cast<int>(s.expr); },                             \
+        +[](S& s, int v) { s.expr = static_cast<decltype(s.expr)>(v); }, { __VA_ARGS__ } \
+  }
+
+const std::vector<Key<Params>>& params_table() {
+  using S = Params;
+  constexpr double pi = constants::pi;
+  static const std::vector<Key<Params>> t = {
+      {"bead.diameter", Dim::length, gt(0), MB_REF(bead.diameter)},
+      {"bead.density", Dim::density, gt(0), MB_REF(bead.density)},
+      {"cell.lx", Dim::length, gt(0), MB_REF(cell.lx)},
+      {"cell.ly", Dim::length, gt(0), MB_REF(cell.ly)},
+      {"cell.h", Dim::length, gt(0), MB_REF(cell.h)},
+      {"cell.sandpaper_thickness", Dim::length, ge(0), MB_REF(cell.sandpaper_thickness)},
+      {"cell.periodic", Dim::none, any(), MB_REF(cell.periodic)},
+      {"cell.frequency", Dim::frequency, gt(0), MB_REF(cell.frequency)},
+      {"cell.gamma", Dim::none, ge(0), MB_REF(cell.gamma)},
+      {"cell.phase", Dim::angle, any(), MB_REF(cell.phase)},
+      {"contact.k_n", Dim::stiffness, gt(0), MB_REF(contact.k_n)},
+      {"contact.e_bead", Dim::none, within(0, 1, true, false), MB_REF(contact.e_bead)},
+      {"contact.e_floor", Dim::none, within(0, 1, true, false), MB_REF(contact.e_floor)},
+      {"contact.e_lid", Dim::none, within(0, 1, true, false), MB_REF(contact.e_lid)},
+      {"contact.e_side", Dim::none, within(0, 1, true, false), MB_REF(contact.e_side)},
+      {"contact.mu", Dim::none, ge(0), MB_REF(contact.mu)},
+      {"contact.k_t", Dim::viscous, ge(0), MB_REF(contact.k_t)},
+      {"contact.floor_tilt_max", Dim::angle, within(0, pi / 2, false, true), MB_REF(contact.floor_tilt_max)},
+      {"field.points", Dim::field, any(), MB_REF(field.points)},
+      {"magnetic.chi", Dim::none, any(), MB_REF(magnetic.chi)},
+      {"magnetic.cutoff", Dim::length, ge(0), MB_REF(magnetic.cutoff)},
+      {"run.dt", Dim::time, gt(0), MB_REF(run.dt)},
+      {"run.duration", Dim::time, gt(0), MB_REF(run.duration)},
+      {"run.gravity", Dim::accel, ge(0), MB_REF(run.gravity)},
+      {"run.seed", Dim::none, any(), MB_REF(run.seed)},
+      {"run.threads", Dim::none, ge(0), MB_REF(run.threads)},
+      {"neighbour.skin", Dim::length, ge(0), MB_REF(neighbour.skin)},
+      {"init.kind", Dim::none, any(), MB_CHOICE(init.kind, "random", "lattice", "file")},
+      {"init.n", Dim::none, ge(1), MB_REF(init.n)},
+      {"init.file", Dim::none, any(), MB_REF(init.file), {}, Flag::path},
+      {"init.speed", Dim::speed, ge(0), MB_REF(init.speed)},
+      {"output.observables_interval", Dim::time, ge(0), MB_REF(output.observables_interval)},
+      {"output.snapshot_interval", Dim::time, ge(0), MB_REF(output.snapshot_interval)},
+      {"output.snapshot_forces", Dim::none, any(), MB_REF(output.snapshot_forces)},
+      {"output.central_fraction", Dim::none, within(0, 1, true, false), MB_REF(output.central_fraction)},
+      {"output.max_overlap", Dim::none, within(0, 1, true, false), MB_REF(output.max_overlap)},
+      {"output.gl", Dim::none, any(), MB_CHOICE(output.gl, "osmesa", "egl")},
+      {"output.views", Dim::none, any(), MB_REF(output.views)},
+  };
+  return t;
+}
+
+const std::vector<Key<ViewSpec>>& view_table() {
+  using S = ViewSpec;
+  static const std::vector<Key<ViewSpec>> t = {
+      {"name", Dim::none, any(), MB_REF(name), {}, Flag::filename},
+      {"view", Dim::none, any(), MB_CHOICE(view, "top", "side", "perspective")},
+      {"side_axis", Dim::none, any(),
+       Choice<S>{+[](const S& s) { return s.side_axis == 'x' ? 0 : s.side_axis == 'y' ? 1 : -1; },
+                 +[](S& s, int v) { s.side_axis = v == 0 ? 'x' : 'y'; },
+                 {"x", "y"}}},
+      {"width", Dim::none, within(1, 16384, false, false), MB_REF(width)},
+      {"height", Dim::none, within(1, 16384, false, false), MB_REF(height)},
+      {"crop", Dim::length, any(), MB_REF(crop), {0, 4}},
+      {"slab", Dim::length, any(), MB_REF(slab), {0, 2}},
+      {"color_by", Dim::none, any(), MB_CHOICE(color_by, "height", "fixed", "domain", "chain", "speed", "field")},
+      {"field", Dim::none, any(), MB_REF(field)},
+      {"color", Dim::none, any(), MB_REF(color), {}, Flag::color},
+      {"color_range", Dim::none, any(), MB_REF(color_range), {0, 2}, Flag::any_dim},
+      {"colormap", Dim::none, any(), MB_REF(colormap), {}, Flag::colormap},
+      {"background", Dim::none, any(), MB_REF(background), {}, Flag::color},
+      {"antialias", Dim::none, within(0, 64, false, false), MB_REF(antialias)},
+      {"colorbar", Dim::none, any(), MB_REF(colorbar)},
+      {"scalebar", Dim::none, any(), MB_REF(scalebar)},
+      {"overlay", Dim::none, any(), MB_REF(overlay)},
+      {"interval", Dim::time, gt(0), MB_REF(interval)},
+      {"png", Dim::none, any(), MB_REF(png)},
+      {"mp4", Dim::none, any(), MB_REF(mp4)},
+      {"fps", Dim::frequency, gt(0), MB_REF(fps)},
+      {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
+  };
+  return t;
+}
+
+#undef MB_REF
+#undef MB_CHOICE
+
+// Keys accepted in a scene that are not fields: the two short forms of field.points.
+const std::vector<std::string>& alias_keys() {
+  static const std::vector<std::string> a = {"field.b", "field.ramp"};
+  return a;
+}
+const std::vector<std::string> kRampKeys = {"rate", "to", "start", "from"};
+
+template <class S>
+const Key<S>* find_key(const std::vector<Key<S>>& table, std::string_view name) {
+  for (const auto& k : table)
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+std::vector<std::string> section_names() {
+  std::vector<std::string> out;
+  for (const auto& k : params_table()) {
+    const std::string sec = k.name.substr(0, k.name.find('.'));
+    if (std::find(out.begin(), out.end(), sec) == out.end()) out.push_back(sec);
+  }
+  return out;
+}
+
+bool is_known_dotted(const std::string& key) {
+  return find_key(params_table(), key) || std::find(alias_keys().begin(), alias_keys().end(), key) != alias_keys().end();
+}
+
+// ---------------------------------------------------------------------------------------
+// Did you mean
+
+// Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of
+// two neighbours ("nmae" -> "name") each count one.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// Best candidate within a tolerance that grows with the length of the word.
+std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const std::size_t tol = std::max<std::size_t>(2, word.size() / 4);
+  if (best && best_d <= tol && best_d < word.size()) return best;
+  return std::nullopt;
+}
+
+std::vector<std::string> all_dotted() {
+  std::vector<std::string> v;
+  for (const auto& k : params_table()) v.push_back(k.name);
+  for (const auto& a : alias_keys()) v.push_back(a);
+  return v;
+}
+
+// "unknown key" message for a dotted key, with a suggestion: a close spelling of a field of
+// the same section, else the same field name in another section (cell.mu -> contact.mu),
+// else a close spelling of the whole dotted key (contct.mu -> contact.mu).
+std::string unknown_key_message(const std::string& dotted) {
+  std::string msg = "unknown key";
+  const auto dot = dotted.find('.');
+  const std::string sec = dot == std::string::npos ? "" : dotted.substr(0, dot);
+  const std::string field = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
+  std::optional<std::string> best;
+  {
+    std::size_t best_d = std::numeric_limits<std::size_t>::max();
+    for (const auto& c : all_dotted()) {
+      if (c.substr(0, c.find('.')) != sec) continue;
+      const std::size_t d = edit_distance(field, c.substr(c.find('.') + 1));
+      if (d < best_d) {
+        best_d = d;
+        best = c;
+      }
+    }
+    if (best_d > std::max<std::size_t>(1, field.size() / 3)) best.reset();
+  }
+  if (!best)
+    for (const auto& c : all_dotted())
+      if (c.substr(c.find('.') + 1) == field) best = c;
+  if (!best) best = closest(dotted, all_dotted());
+  if (best) msg += "; did you mean `" + *best + "`?";
+  return msg;
+}
+
+std::string unknown_word_message(const std::string& what, const std::string& word,
+                                 const std::vector<std::string>& candidates, const std::string& prefix) {
+  std::string msg = "unknown " + what;
+  if (auto best = closest(word, candidates)) msg += "; did you mean `" + prefix + *best + "`?";
+  return msg;
+}
+
+std::string one_of(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// Origins and the loader's state
+
+struct Origin {
+  std::string file;
+  int line = 0;
+  int col = 0;
+};
+
+/// A value that cannot be converted; node locates it (null node: the caller's origin).
+struct ValueError {
+  std::string message;
+  YAML::Node node;
+};
+
+/// One assignment of a dotted key, from the file or from --set.
+struct Assign {
+  std::string key;
+  YAML::Node value;
+  Origin key_at;    ///< where the key is written
+  Origin value_at;  ///< where the value is written
+  bool from_set = false;
+};
+
+struct Loader {
+  std::string name;                 // scene name for diagnostics
+  std::filesystem::path base_dir;   // directory that relative paths of the file resolve against
+  std::vector<Diagnostic> diags;
+  std::map<std::string, Origin> origins;  // dotted key -> where its value came from
+  std::set<std::string> failed;           // keys whose value could not be converted
+
+  void error(const Origin& o, const std::string& key, const std::string& msg) {
+    diags.push_back(Diagnostic{o.file, o.line, o.col, key, msg});
+  }
+
+  // Origin of a node of the scene file (marks are 0-based), or fallback when it has none.
+  Origin at(const YAML::Node& n, const Origin& fallback, bool from_set) const {
+    if (from_set || !n.IsDefined() || n.IsNull()) return fallback;
+    const YAML::Mark m = n.Mark();
+    if (m.line < 0) return fallback;
+    return Origin{fallback.file, m.line + 1, m.column + 1};
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// Scalar conversions; each throws ValueError
+
+std::string kind_of(const YAML::Node& n) {
+  if (n.IsMap()) return "a map";
+  if (n.IsSequence()) return "a list";
+  if (n.IsNull()) return "nothing";
+  return "a scalar";
+}
+
+std::string expect_of(Dim d) {
+  if (d == Dim::none) return "a number";
+  return "a " + dim_name(d) + " such as " + dim_example(d);
+}
+
+const std::string& scalar(const YAML::Node& n, const std::string& expected) {
+  if (!n.IsDefined() || n.IsNull()) throw ValueError{"missing value (expected " + expected + ")", {}};
+  if (!n.IsScalar()) throw ValueError{"expected " + expected + ", got " + kind_of(n), n};
+  return n.Scalar();
+}
+
+double read_real(const YAML::Node& n, Dim d) {
+  const std::string& s = scalar(n, expect_of(d));
+  try {
+    return parse_quantity(s, d);
+  } catch (const UnitError& e) {
+    throw ValueError{e.what(), n};
+  }
+}
+
+bool read_bool(const YAML::Node& n) {
+  const std::string& s = scalar(n, "true or false");
+  static const std::vector<std::string> yes = {"true", "True", "TRUE", "yes", "Yes", "YES", "on", "On", "ON"};
+  static const std::vector<std::string> no = {"false", "False", "FALSE", "no", "No", "NO", "off", "Off", "OFF"};
+  if (std::find(yes.begin(), yes.end(), s) != yes.end()) return true;
+  if (std::find(no.begin(), no.end(), s) != no.end()) return false;
+  throw ValueError{"expected true or false, got \"" + s + "\"", n};
+}
+
+template <class T>
+T read_integer(const YAML::Node& n) {
+  const std::string& s = scalar(n, "an integer");
+  std::string_view v = s;
+  while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+  if (!v.empty() && v.front() == '+') v.remove_prefix(1);
+  T out{};
+  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  if (ec == std::errc::result_out_of_range) throw ValueError{"\"" + s + "\" is out of range", n};
+  if (ec != std::errc() || ptr != v.data() + v.size() || v.empty()) {
+    if (std::is_unsigned_v<T> && !v.empty() && v.front() == '-')
+      throw ValueError{"expected a non-negative integer, got \"" + s + "\"", n};
+    throw ValueError{"expected an integer, got \"" + s + "\"", n};
+  }
+  return out;
+}
+
+int read_choice(const YAML::Node& n, const std::vector<std::string>& names) {
+  const std::string& s = scalar(n, "one of " + one_of(names));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == s) return static_cast<int>(i);
+  std::string msg = "unknown value \"" + s + "\", expected one of " + one_of(names);
+  if (auto best = closest(s, names)) msg += "; did you mean `" + *best + "`?";
+  throw ValueError{msg, n};
+}
+
+std::string read_text(const YAML::Node& n) {
+  if (n.IsDefined() && n.IsNull()) return "";
+  return scalar(n, "a string");
+}
+
+// ---------------------------------------------------------------------------------------
+// Walking maps: every pair, scalar keys only, duplicates reported
+
+template <class Fn>
+void for_each_pair(Loader& L, const YAML::Node& map, const std::string& prefix, const Origin& file_origin,
+                   bool from_set, Fn&& fn) {
+  std::map<std::string, int> seen;  // key -> first line
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const YAML::Node k = it->first;  // copies: operator-> returns a temporary proxy
+    const YAML::Node v = it->second;
+    const Origin ko = L.at(k, file_origin, from_set);
+    if (!k.IsScalar()) {
+      L.error(ko, prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1),
+              "keys must be plain names, got " + kind_of(k));
+      continue;
+    }
+    const std::string key = k.Scalar();
+    auto [pos, fresh] = seen.emplace(key, ko.line);
+    if (!fresh) {
+      L.error(ko, prefix + key,
+              "duplicate key" + (pos->second > 0 ? " (first given on line " + std::to_string(pos->second) + ")"
+                                                 : std::string()) +
+                  "; YAML keeps only one of them");
+      continue;
+    }
+    Origin vo = L.at(v, ko, from_set);
+    fn(key, k, v, ko, vo);
+  }
+}
+
+// Adds the assignments of one section map (cell: {h: ..., lx: ...}).
+void collect_section(Loader& L, const std::string& sec, const YAML::Node& v, const Origin& where,
+                     bool from_set, std::vector<Assign>& out) {
+  if (v.IsNull()) return;  // "cell:" with nothing under it
+  if (!v.IsMap()) {
+    L.error(where, sec, "expected a map of " + sec + " keys, got " + kind_of(v));
+    return;
+  }
+  for_each_pair(L, v, sec + ".", where, from_set,
+                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                  const std::string dotted = sec + "." + key;
+                  if (!is_known_dotted(dotted)) {
+                    L.error(ko, dotted, unknown_key_message(dotted));
+                    return;
+                  }
+                  out.push_back(Assign{dotted, val, ko, vo, from_set});
+                });
+}
+
+// Adds the assignments of a whole document (the file, or one --set of a section).
+void collect_root(Loader& L, const YAML::Node& root, const Origin& file_origin, bool from_set,
+                  std::vector<Assign>& out) {
+  const auto sections = section_names();
+  for_each_pair(L, root, "", file_origin, from_set,
+                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                  if (std::find(sections.begin(), sections.end(), key) != sections.end()) {
+                    collect_section(L, key, val, vo, from_set, out);
+                  } else if (key.find('.') != std::string::npos && is_known_dotted(key)) {
+                    out.push_back(Assign{key, val, ko, vo, from_set});  // "cell.h: 2 mm" at the top
+                  } else if (key.find('.') != std::string::npos) {
+                    L.error(ko, key, unknown_key_message(key));
+                  } else if (closest(key, sections)) {
+                    L.error(ko, key, unknown_word_message("section", key, sections, ""));
+                  } else {
+                    // A field written at the top ("h: 2 mm"): name its section if it has one.
+                    std::string msg = "unknown section";
+                    for (const auto& c : all_dotted())
+                      if (c.substr(c.find('.') + 1) == key) {
+                        msg += "; did you mean `" + c + "`? (keys belong in their section)";
+                        break;
+                      }
+                    L.error(ko, key, msg);
+                  }
+                });
+}
+
+// ---------------------------------------------------------------------------------------
+// Applying values to fields
+
+std::string resolve_path(const std::string& file, const std::filesystem::path& base) {
+  if (file.empty()) return file;
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = base / p;
+  std::error_code ec;
+  auto abs = std::filesystem::absolute(p, ec);
+  if (!ec) p = abs;
+  return p.lexically_normal().string();
+}
+
+std::vector<double> read_reals(Loader& L, const YAML::Node& n, Dim d, bool any_dim,
+                               const std::vector<std::size_t>& lens, const std::string& key, const Origin& where,
+                               bool from_set, bool& ok) {
+  std::vector<double> out;
+  if (n.IsNull()) return out;
+  if (!n.IsSequence()) throw ValueError{"expected a list such as [" + std::string(lens.size() > 1 && lens[1] == 4 ? "0, 0, 10 mm, 10 mm" : "0, 1") + "], got " + kind_of(n), n};
+  std::optional<Dim> seen_dim;
+  std::size_t i = 0;
+  for (const auto& e : n) {
+    const Origin eo = L.at(e, where, from_set);
+    try {
+      if (any_dim) {
+        const std::string& s = scalar(e, "a number or quantity");
+        Quantity q;
+        try {
+          q = parse_quantity_any(s);
+        } catch (const UnitError& u) {
+          throw ValueError{u.what(), e};
+        }
+        if (q.has_unit) {
+          if (seen_dim && *seen_dim != q.dim)
+            throw ValueError{"\"" + s + "\" has dimension " + dim_name(q.dim) + ", the other end has " + dim_name(*seen_dim), e};
+          seen_dim = q.dim;
+        }
+        out.push_back(q.value);
+      } else {
+        out.push_back(read_real(e, d));
+      }
+    } catch (const ValueError& ve) {
+      L.error(ve.node.IsDefined() ? L.at(ve.node, eo, from_set) : eo, key + "[" + std::to_string(i) + "]", ve.message);
+      ok = false;
+    }
+    ++i;
+  }
+  if (!lens.empty() && std::find(lens.begin(), lens.end(), out.size()) == lens.end() && ok) {
+    std::string want;
+    for (std::size_t j = 0; j < lens.size(); ++j) want += (j ? " or " : "") + std::to_string(lens[j]);
+    L.error(where, key, "expected a list of " + want + " values, got " + std::to_string(n.size()));
+    ok = false;
+  }
+  return out;
+}
+
+std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
+                                 bool from_set, bool& ok);
+
+// Converts one value into the field of key k of s.  Errors become diagnostics; ok is
+// cleared when any part fails.  dotted is the full key for diagnostics.
+template <class S>
+void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const std::string& dotted,
+                 const Origin& where, bool from_set, const std::filesystem::path& base) {
+  bool ok = true;
+  L.origins[dotted] = where;
+  try {
+    std::visit(
+        [&](auto&& ref) {
+          using R = std::decay_t<decltype(ref)>;
+          if constexpr (std::is_same_v<R, Acc<S, double>>) {
+            ref(s) = read_real(v, k.dim);
+          } else if constexpr (std::is_same_v<R, Acc<S, bool>>) {
+            ref(s) = read_bool(v);
+          } else if constexpr (std::is_same_v<R, Acc<S, int>>) {
+            ref(s) = read_integer<int>(v);
+          } else if constexpr (std::is_same_v<R, Acc<S, std::uint64_t>>) {
+            ref(s) = read_integer<std::uint64_t>(v);
+          } else if constexpr (std::is_same_v<R, Acc<S, std::string>>) {
+            std::string text = read_text(v);
+            if (k.flag == Flag::path) text = resolve_path(text, base);
+            ref(s) = text;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<double>>>) {
+            auto vals = read_reals(L, v, k.dim, k.flag == Flag::any_dim, k.lens, dotted, where, from_set, ok);
+            if (ok) ref(s) = vals;
+          } else if constexpr (std::is_same_v<R, Choice<S>>) {
+            ref.set(s, read_choice(v, ref.names));
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FieldPoint>>>) {
+            if (v.IsNull()) throw ValueError{"missing value (expected a list of [t, B] pairs)", {}};
+            if (!v.IsSequence())
+              throw ValueError{"expected a list of [t, B] pairs such as [[0 s, 0 G], [10 s, 300 G]], got " + kind_of(v), v};
+            std::vector<FieldPoint> pts;
+            std::size_t i = 0;
+            for (const auto& e : v) {
+              const Origin eo = L.at(e, where, from_set);
+              const std::string ek = dotted + "[" + std::to_string(i++) + "]";
+              L.origins[ek] = eo;
+              try {
+                if (!e.IsSequence() || e.size() != 2)
+                  throw ValueError{"expected a [t, B] pair such as [10 s, 300 G], got " +
+                                       (e.IsSequence() ? "a list of " + std::to_string(e.size()) : kind_of(e)),
+                                   e};
+                pts.push_back(FieldPoint{read_real(e[0], Dim::time), read_real(e[1], Dim::field)});
+              } catch (const ValueError& ve) {
+                L.error(ve.node.IsDefined() ? L.at(ve.node, eo, from_set) : eo, ek, ve.message);
+                ok = false;
+              }
+            }
+            if (ok) ref(s) = pts;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<ViewSpec>>>) {
+            auto views = read_views(L, v, dotted, where, from_set, ok);
+            if (ok) ref(s) = views;
+          }
+        },
+        k.ref);
+  } catch (const ValueError& ve) {
+    L.error(ve.node.IsDefined() ? L.at(ve.node, where, from_set) : where, dotted, ve.message);
+    ok = false;
+  }
+  if (!ok) L.failed.insert(dotted);
+}
+
+std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
+                                 bool from_set, bool& ok) {
+  std::vector<ViewSpec> out;
+  if (n.IsNull()) return out;
+  if (!n.IsSequence()) throw ValueError{"expected a list of views (maps such as {name: top, view: top}), got " + kind_of(n), n};
+  std::vector<std::string> names;
+  for (const auto& k : view_table()) names.push_back(k.name);
+  std::size_t i = 0;
+  for (const auto& e : n) {
+    const std::string prefix = key + "[" + std::to_string(i++) + "]";
+    const Origin eo = L.at(e, where, from_set);
+    ViewSpec vs;
+    if (!e.IsMap()) {
+      L.error(eo, prefix, "expected a map of view keys such as {name: top, view: top}, got " + kind_of(e));
+      ok = false;
+      continue;
+    }
+    L.origins[prefix] = eo;
+    for_each_pair(L, e, prefix + ".", where, from_set,
+                  [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                    const auto* k = find_key(view_table(), field);
+                    if (!k) {
+                      L.error(ko, prefix + "." + field, unknown_word_message("view key", field, names, prefix + "."));
+                      return;
+                    }
+                    // A field that fails is reported and keeps its default (its key is in
+                    // L.failed, so validate() does not blame it again); the others still count.
+                    apply_value(L, *k, vs, val, prefix + "." + field, vo, from_set, {});
+                  });
+    out.push_back(vs);
+  }
+  return out;
+}
+
+// field.b / field.ramp -> points.
+std::vector<FieldPoint> field_from_b(Loader& L, const Assign& a, bool& ok) {
+  try {
+    return {FieldPoint{0.0, read_real(a.value, Dim::field)}};
+  } catch (const ValueError& ve) {
+    L.error(ve.node.IsDefined() ? L.at(ve.node, a.value_at, a.from_set) : a.value_at, a.key, ve.message);
+    ok = false;
+    return {};
+  }
+}
+
+std::vector<FieldPoint> field_from_ramp(Loader& L, const Assign& a, bool& ok) {
+  const YAML::Node& v = a.value;
+  if (!v.IsMap()) {
+    L.error(L.at(v, a.value_at, a.from_set), a.key,
+            "expected a map such as {rate: 30 G/s, to: 300 G, start: 0 s}, got " + kind_of(v));
+    ok = false;
+    return {};
+  }
+  std::map<std::string, double> got;
+  for_each_pair(L, v, a.key + ".", a.value_at, a.from_set,
+                [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                  const std::string dotted = a.key + "." + field;
+                  if (std::find(kRampKeys.begin(), kRampKeys.end(), field) == kRampKeys.end()) {
+                    L.error(ko, dotted, unknown_word_message("ramp key (rate, to, start, from)", field, kRampKeys, a.key + "."));
+                    ok = false;
+                    return;
+                  }
+                  const Dim d = field == "rate" ? Dim::field_rate : field == "start" ? Dim::time : Dim::field;
+                  try {
+                    got[field] = read_real(val, d);
+                  } catch (const ValueError& ve) {
+                    L.error(ve.node.IsDefined() ? L.at(ve.node, vo, a.from_set) : vo, dotted, ve.message);
+                    ok = false;
+                  }
+                });
+  for (const char* req : {"rate", "to"}) {
+    if (!got.count(req) && ok) {
+      L.error(a.value_at, a.key, std::string("missing `") + req + "` (a ramp is {rate: 30 G/s, to: 300 G, start: 0 s})");
+      ok = false;
+    }
+  }
+  if (!ok) return {};
+  const double rate = got["rate"], to = got["to"];
+  const double start = got.count("start") ? got["start"] : 0.0;
+  const double from = got.count("from") ? got["from"] : 0.0;
+  if (!(rate > 0.0)) {
+    L.error(a.value_at, a.key + ".rate", "must be > 0 (the direction of the ramp is given by from and to), got " + show(rate, Dim::field_rate));
+    ok = false;
+    return {};
+  }
+  if (to == from) {
+    L.error(a.value_at, a.key + ".to", "equals the starting field " + show(from, Dim::field) + "; use field.b for a constant field");
+    ok = false;
+    return {};
+  }
+  return {FieldPoint{start, from}, FieldPoint{start + std::fabs(to - from) / rate, to}};
+}
+
+// ---------------------------------------------------------------------------------------
+// Text checks
+
+// Offset of the first byte that cannot be in a UTF-8 text file (NUL, C0 control other than
+// tab/newline/return, malformed sequence), or npos.
+std::size_t first_binary_byte(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') return i;
+      if (c == 0x7f) return i;
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    if ((c & 0xE0) == 0xC0 && c >= 0xC2) len = 2;
+    else if ((c & 0xF0) == 0xE0) len = 3;
+    else if ((c & 0xF8) == 0xF0 && c <= 0xF4) len = 4;
+    else return i;
+    if (i + len > s.size()) return i;
+    for (std::size_t j = 1; j < len; ++j)
+      if ((static_cast<unsigned char>(s[i + j]) & 0xC0) != 0x80) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
+Origin origin_of_offset(const std::string& file, const std::string& s, std::size_t off) {
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i < off && i < s.size(); ++i) {
+    if (s[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return Origin{file, line, col};
+}
+
+// 1-based line of the start of a second YAML document ("---" after content, or content
+// after "..."), or 0.  Scanned by hand: yaml-cpp 0.7's LoadAll loops forever on some
+// inputs (a lone ","), so only YAML::Load, which reads the first document, is used.
+int second_document_line(const std::string& text) {
+  bool content = false, ended = false;
+  int line = 0;
+  std::size_t b = 0;
+  while (b <= text.size()) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    std::string_view l(text.data() + b, e - b);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    ++line;
+    auto marker = [&](std::string_view m) {
+      return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    };
+    if (marker("---")) {
+      if (content || ended) return line;
+      const auto rest = l.substr(3);
+      const auto first = rest.find_first_not_of(" \t");
+      if (first != std::string_view::npos && rest[first] != '#') content = true;
+    } else if (marker("...")) {
+      ended = true;
+    } else {
+      const auto first = l.find_first_not_of(" \t");
+      const bool blank = first == std::string_view::npos || l[first] == '#';
+      const bool directive = !content && !l.empty() && l[0] == '%';
+      if (!blank && !directive) {
+        if (ended) return line;
+        content = true;
+      }
+    }
+    b = e + 1;
+  }
+  return 0;
+}
+
+// 1-based line and text (trimmed) of the first line that is not blank, a comment, a
+// directive or a bare document marker; {0, ""} if there is none.
+std::pair<int, std::string> first_content(const std::string& text) {
+  int line = 0;
+  std::size_t b = 0;
+  while (b <= text.size()) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    std::string_view l(text.data() + b, e - b);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    ++line;
+    b = e + 1;
+    const auto first = l.find_first_not_of(" \t");
+    if (first == std::string_view::npos || l[first] == '#' || l[0] == '%') continue;
+    std::string_view t = l.substr(first);
+    const auto hash = t.find(" #");
+    if (hash != std::string_view::npos) t = t.substr(0, hash);
+    while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.remove_suffix(1);
+    if (t == "---" || t == "...") continue;
+    return {line, std::string(t)};
+  }
+  return {0, ""};
+}
+
+// Parses text into one YAML document; false (with a diagnostic) on failure.
+bool parse_document(Loader& L, const std::string& text, const Origin& file_origin, const std::string& key,
+                    bool from_set, YAML::Node& out) {
+  if (const int second = second_document_line(text)) {
+    Origin o = file_origin;
+    if (!from_set) {
+      o.line = second;
+      o.col = 1;
+    }
+    L.error(o, key, "more than one YAML document (--- or ...); a scene is one document");
+    return false;
+  }
+  try {
+    out = YAML::Load(text);
+    if (out.IsNull()) {
+      // yaml-cpp 0.7 returns an empty document, without an error, for text it cannot start
+      // on (a stray "," or "]" at the top); only a file without content, or an explicit
+      // null, is really empty.
+      const auto [line, content] = first_content(text);
+      static const std::set<std::string> nulls = {"~", "null", "Null", "NULL", "--- ~", "--- null"};
+      if (line > 0 && !nulls.count(content)) {
+        Origin o = file_origin;
+        if (!from_set) {
+          o.line = line;
+          o.col = 1;
+        }
+        L.error(o, key, "YAML syntax error: cannot read a document starting with \"" + content.substr(0, 20) + "\"");
+        return false;
+      }
+    }
+    return true;
+  } catch (const YAML::ParserException& e) {
+    Origin o = file_origin;
+    if (!from_set && e.mark.line >= 0) {
+      o.line = e.mark.line + 1;
+      o.col = e.mark.column + 1;
+    }
+    L.error(o, key, "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    L.error(file_origin, key, std::string("YAML error: ") + e.what());
+  }
+  return false;
+}
+
+std::string strip_index(const std::string& key) {
+  // "output.views[2].width" -> "output.views[2]" -> "output.views"; "field.points[1]" -> "field.points".
+  const auto dot = key.rfind('.');
+  const auto br = key.rfind('[');
+  if (br != std::string::npos && (dot == std::string::npos || br > dot)) return key.substr(0, br);
+  if (dot != std::string::npos && br != std::string::npos && dot > br) return key.substr(0, dot);
+  return "";
+}
+
+// ---------------------------------------------------------------------------------------
+// The loader
+
+Params load(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+  Loader L;
+  L.name = name;
+  L.base_dir = std::filesystem::path(name).parent_path();
+  const Origin file_origin{name, 0, 0};
+  std::vector<Assign> assigns;
+
+  // 1. Collect: the file.
+  if (const auto bad = first_binary_byte(text); bad != std::string::npos) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(text[bad]));
+    L.error(origin_of_offset(name, text, bad), "",
+            std::string("not a UTF-8 text file (byte ") + hex + "); a scene is a YAML text file");
+  } else {
+    YAML::Node root;
+    if (parse_document(L, text, file_origin, "", false, root)) {
+      if (root.IsMap()) {
+        collect_root(L, root, file_origin, false, assigns);
+      } else if (!root.IsNull() && root.IsDefined()) {
+        L.error(L.at(root, Origin{name, 1, 1}, false), "",
+                "the top level of a scene must be a map of sections (" + one_of(section_names()) + "), got " + kind_of(root));
+      }
+    }
+  }
+  // A key given twice in the file in different forms (cell: {h:} and cell.h:).
+  {
+    std::map<std::string, const Assign*> first;
+    for (const auto& a : assigns) {
+      auto [it, fresh] = first.emplace(a.key, &a);
+      if (!fresh)
+        L.error(a.key_at, a.key, "duplicate key (first given on line " + std::to_string(it->second->key_at.line) + ")");
+    }
+  }
+
+  // 1b. Collect: the overrides, which replace what the file says.
+  struct ViewOverride {
+    std::size_t index;
+    std::string field;
+    Assign a;
+  };
+  std::vector<ViewOverride> view_overrides;
+  const std::size_t n_file = assigns.size();
+  for (const auto& o : overrides) {
+    const Origin so{"--set", 0, 0};
+    const auto eq = o.find('=');
+    if (eq == std::string::npos) {
+      L.error(so, o, "expected key=value, e.g. cell.h=2 mm");
+      continue;
+    }
+    std::string key = o.substr(0, eq);
+    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.front()))) key.erase(key.begin());
+    const std::string value = o.substr(eq + 1);
+    if (first_binary_byte(value) != std::string::npos) {
+      L.error(so, key, "the value is not UTF-8 text");
+      continue;
+    }
+    YAML::Node node;
+    if (!parse_document(L, value, so, key, true, node)) continue;
+    const auto sections = section_names();
+    if (std::find(sections.begin(), sections.end(), key) != sections.end()) {
+      collect_section(L, key, node, so, true, assigns);  // --set 'cell={h: 2 mm, lx: 30 mm}'
+      continue;
+    }
+    // output.views[i].field
+    static const std::string vp = "output.views[";
+    if (key.rfind(vp, 0) == 0) {
+      const auto close = key.find("].", vp.size());
+      std::size_t idx = 0;
+      const char* b = key.data() + vp.size();
+      const char* e = key.data() + (close == std::string::npos ? key.size() : close);
+      auto [ptr, ec] = std::from_chars(b, e, idx);
+      if (close == std::string::npos || ec != std::errc() || ptr != e) {
+        L.error(so, key, "expected output.views[<index>].<view key>, e.g. output.views[0].width=1280");
+        continue;
+      }
+      const std::string field = key.substr(close + 2);
+      if (!find_key(view_table(), field)) {
+        std::vector<std::string> names;
+        for (const auto& k : view_table()) names.push_back(k.name);
+        L.error(so, key, unknown_word_message("view key", field, names, key.substr(0, close + 2)));
+        continue;
+      }
+      view_overrides.push_back(ViewOverride{idx, field, Assign{key, node, so, so, true}});
+      continue;
+    }
+    if (!is_known_dotted(key)) {
+      L.error(so, key, unknown_key_message(key));
+      continue;
+    }
+    assigns.push_back(Assign{key, node, so, so, true});
+  }
+
+  // Final value of each key: the last assignment wins; an override of any form of the
+  // field replaces every form the file gave.
+  std::map<std::string, const Assign*> final_of;
+  bool field_overridden = false;
+  for (std::size_t i = n_file; i < assigns.size(); ++i)
+    if (assigns[i].key.rfind("field.", 0) == 0) field_overridden = true;
+  for (std::size_t i = 0; i < assigns.size(); ++i) {
+    const Assign& a = assigns[i];
+    if (field_overridden && i < n_file && a.key.rfind("field.", 0) == 0) continue;
+    if (i < n_file && final_of.count(a.key)) continue;  // file duplicate: already reported, keep the first
+    final_of[a.key] = &a;
+  }
+
+  // 2. Apply.
+  Params p;
+  for (const auto& k : params_table()) {
+    auto it = final_of.find(k.name);
+    if (it == final_of.end() || k.name == "field.points") continue;
+    const Assign& a = *it->second;
+    const std::filesystem::path base = a.from_set ? std::filesystem::path() : L.base_dir;
+    apply_value(L, k, p, a.value, a.key, a.value_at, a.from_set, base);
+  }
+  {
+    // The field: exactly one of points, b, ramp.
+    std::vector<const Assign*> forms;
+    for (const char* f : {"field.points", "field.b", "field.ramp"})
+      if (auto it = final_of.find(f); it != final_of.end()) forms.push_back(it->second);
+    std::sort(forms.begin(), forms.end(), [&](const Assign* x, const Assign* y) {
+      return std::tie(x->key_at.line, x->key_at.col) < std::tie(y->key_at.line, y->key_at.col);
+    });
+    if (forms.size() > 1) {
+      for (std::size_t i = 1; i < forms.size(); ++i)
+        L.error(forms[i]->key_at, forms[i]->key,
+                "give exactly one of field.points, field.b, field.ramp (" + forms[0]->key + " is also given)");
+      L.failed.insert("field.points");
+    } else if (forms.size() == 1) {
+      const Assign& a = *forms[0];
+      if (a.key == "field.points") {
+        apply_value(L, *find_key(params_table(), "field.points"), p, a.value, a.key, a.value_at, a.from_set, {});
+      } else {
+        bool ok = true;
+        auto pts = a.key == "field.b" ? field_from_b(L, a, ok) : field_from_ramp(L, a, ok);
+        L.origins["field.points"] = a.value_at;
+        if (ok) p.field.points = pts;
+        else L.failed.insert("field.points");
+      }
+    }
+  }
+  for (const auto& vo : view_overrides) {
+    if (L.failed.count("output.views")) break;
+    if (vo.index >= p.output.views.size()) {
+      L.error(vo.a.key_at, vo.a.key,
+              "there are only " + std::to_string(p.output.views.size()) + " views (indices start at 0)");
+      continue;
+    }
+    apply_value(L, *find_key(view_table(), vo.field), p.output.views[vo.index], vo.a.value, vo.a.key,
+                vo.a.value_at, true, {});
+  }
+
+  // 3. Validate, placing each problem at the key it names.
+  for (Diagnostic d : validate(p)) {
+    bool skip = false;
+    for (std::string k = d.key; !k.empty(); k = strip_index(k))
+      if (L.failed.count(k)) skip = true;
+    if (skip) continue;  // a value that did not parse keeps its default; don't blame it twice
+    Origin o{name, 0, 0};
+    for (std::string k = d.key; !k.empty(); k = strip_index(k)) {
+      if (auto it = L.origins.find(k); it != L.origins.end()) {
+        o = it->second;
+        break;
+      }
+    }
+    d.file = o.file;
+    d.line = o.line;
+    d.col = o.col;
+    L.diags.push_back(d);
+  }
+
+  if (!L.diags.empty()) {
+    // Scene file first, in line order; then --set; then the rest, each group stable.
+    auto rank = [&](const Diagnostic& d) { return d.file == name ? 0 : d.file == "--set" ? 1 : 2; };
+    std::stable_sort(L.diags.begin(), L.diags.end(), [&](const Diagnostic& a, const Diagnostic& b) {
+      const int ra = rank(a), rb = rank(b);
+      if (ra != rb) return ra < rb;
+      if (ra != 0) return false;
+      const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
+      const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
+      return std::tie(la, a.col) < std::tie(lb, b.col);
+    });
+    throw SceneError(std::move(L.diags));
+  }
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------
+// Writing
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\x%02x", c);
+          out += buf;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string reals_yaml(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + exact(v[i]);
+  return s + "]";
+}
+
+template <class S>
+std::string value_yaml(const Key<S>& k, const S& cs, const std::string& indent);
+
+std::string views_yaml(const std::vector<ViewSpec>& views, const std::string& indent) {
+  if (views.empty()) return "[]";
+  std::string s;
+  for (const auto& v : views) {
+    bool first = true;
+    for (const auto& k : view_table()) {
+      s += "\n" + indent + (first ? "- " : "  ") + k.name + ": " + value_yaml(k, v, indent + "    ");
+      first = false;
+    }
+  }
+  return s;
+}
+
+template <class S>
+std::string value_yaml(const Key<S>& k, const S& cs, const std::string& indent) {
+  S& s = const_cast<S&>(cs);  // accessors hand out mutable references; we only read
+  return std::visit(
+      [&](auto&& ref) -> std::string {
+        using R = std::decay_t<decltype(ref)>;
+        if constexpr (std::is_same_v<R, Acc<S, double>>) {
+          return exact(ref(s));
+        } else if constexpr (std::is_same_v<R, Acc<S, bool>>) {
+          return ref(s) ? "true" : "false";
+        } else if constexpr (std::is_same_v<R, Acc<S, int>>) {
+          return std::to_string(ref(s));
+        } else if constexpr (std::is_same_v<R, Acc<S, std::uint64_t>>) {
+          return std::to_string(ref(s));
+        } else if constexpr (std::is_same_v<R, Acc<S, std::string>>) {
+          return quote(ref(s));
+        } else if constexpr (std::is_same_v<R, Acc<S, std::vector<double>>>) {
+          return reals_yaml(ref(s));
+        } else if constexpr (std::is_same_v<R, Choice<S>>) {
+          const int i = ref.get(s);
+          return i >= 0 && i < static_cast<int>(ref.names.size()) ? ref.names[i] : "\"?\"";
+        } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FieldPoint>>>) {
+          std::string out = "[";
+          const auto& pts = ref(s);
+          for (std::size_t i = 0; i < pts.size(); ++i)
+            out += (i ? ", [" : "[") + exact(pts[i].t) + ", " + exact(pts[i].b) + "]";
+          return out + "]";
+        } else {
+          return views_yaml(ref(s), indent);
+        }
+      },
+      k.ref);
+}
+
+// ---------------------------------------------------------------------------------------
+// Comparing
+
+template <class S>
+bool same_by_table(const std::vector<Key<S>>& table, const S& ca, const S& cb) {
+  S& a = const_cast<S&>(ca);
+  S& b = const_cast<S&>(cb);
+  for (const auto& k : table) {
+    const bool eq = std::visit(
+        [&](auto&& ref) -> bool {
+          using R = std::decay_t<decltype(ref)>;
+          if constexpr (std::is_same_v<R, Choice<S>>) {
+            return ref.get(a) == ref.get(b);
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FieldPoint>>>) {
+            const auto &x = ref(a), &y = ref(b);
+            if (x.size() != y.size()) return false;
+            for (std::size_t i = 0; i < x.size(); ++i)
+              if (x[i].t != y[i].t || x[i].b != y[i].b) return false;
+            return true;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<ViewSpec>>>) {
+            const auto &x = ref(a), &y = ref(b);
+            if (x.size() != y.size()) return false;
+            for (std::size_t i = 0; i < x.size(); ++i)
+              if (!same_by_table(view_table(), x[i], y[i]) || x[i].side_axis != y[i].side_axis) return false;
+            return true;
+          } else {
+            return ref(a) == ref(b);
+          }
+        },
+        k.ref);
+    if (!eq) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation
+
+// The colour names render::parse_color() knows.
+const std::vector<std::string>& known_color_names() {
+  static const std::vector<std::string> n = {"white", "black", "gray", "grey", "red", "green",
+                                             "blue", "yellow", "orange", "transparent"};
+  return n;
+}
+
+// As render::parse_color() reads colours: case and blanks ignored, a name or #rgb/#rrggbb/#rrggbbaa.
+bool is_color(const std::string& text) {
+  std::string s;
+  for (char c : text)
+    if (!std::isspace(static_cast<unsigned char>(c))) s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto& names = known_color_names();
+  if (std::find(names.begin(), names.end(), s) != names.end()) return true;
+  return !s.empty() && s[0] == '#' && (s.size() == 4 || s.size() == 7 || s.size() == 9) &&
+         std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
+}
+
+template <class S>
+void check_table(const std::vector<Key<S>>& table, const S& cs, const std::string& prefix,
+                 std::vector<Diagnostic>& out) {
+  S& s = const_cast<S&>(cs);
+  auto add = [&](const Key<S>& k, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, prefix + k.name, msg}); };
+  for (const auto& k : table) {
+    std::visit(
+        [&](auto&& ref) {
+          using R = std::decay_t<decltype(ref)>;
+          if constexpr (std::is_same_v<R, Acc<S, double>>) {
+            const double v = ref(s);
+            if (!std::isfinite(v)) add(k, "is not finite (" + num(v) + ")");
+            else if (!k.range.contains(v)) add(k, k.range.describe(k.dim) + ", got " + show(v, k.dim, 4));
+          } else if constexpr (std::is_same_v<R, Acc<S, int>>) {
+            const int v = ref(s);
+            if (!k.range.contains(v)) add(k, k.range.describe(Dim::none) + ", got " + std::to_string(v));
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<double>>>) {
+            const auto& v = ref(s);
+            for (double x : v)
+              if (!std::isfinite(x)) add(k, "has a value that is not finite (" + num(x) + ")");
+            if (!k.lens.empty() && std::find(k.lens.begin(), k.lens.end(), v.size()) == k.lens.end()) {
+              std::string want;
+              for (std::size_t j = 0; j < k.lens.size(); ++j) want += (j ? " or " : "") + std::to_string(k.lens[j]);
+              add(k, "expected a list of " + want + " values, got " + std::to_string(v.size()));
+            }
+          } else if constexpr (std::is_same_v<R, Choice<S>>) {
+            const int i = ref.get(s);
+            if (i < 0 || i >= static_cast<int>(ref.names.size())) add(k, "is not one of " + one_of(ref.names));
+          } else if constexpr (std::is_same_v<R, Acc<S, std::string>>) {
+            const std::string& v = ref(s);
+            if (k.flag == Flag::color) {
+              if (!is_color(v))
+                add(k, "expected a colour #rgb, #rrggbb, #rrggbbaa or one of " + one_of(known_color_names()) +
+                           ", got \"" + v + "\"");
+            } else if (k.flag == Flag::colormap) {
+              const auto& maps = known_colormaps();
+              if (std::find(maps.begin(), maps.end(), v) == maps.end()) {
+                std::string msg = "unknown colour map \"" + v + "\", expected one of " + one_of(maps);
+                if (auto best = closest(v, maps)) msg += "; did you mean `" + *best + "`?";
+                add(k, msg);
+              }
+            } else if (k.flag == Flag::filename) {
+              const bool good = !v.empty() && v[0] != '.' &&
+                                std::all_of(v.begin(), v.end(), [](char c) {
+                                  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                                });
+              if (!good) add(k, "\"" + v + "\" is not a usable file stem (letters, digits, _ - . only, not starting with .)");
+            }
+          }
+        },
+        k.ref);
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Public API
+
+const std::vector<std::string>& known_colormaps() {
+  // The maps render/colormap.cpp draws (render::colormap_names()); sim cannot link render,
+  // so the two lists must be kept equal.
+  static const std::vector<std::string> maps = {"viridis", "magma", "gray", "grey"};
+  return maps;
+}
+
+std::vector<std::string> scene_keys() {
+  std::vector<std::string> out;
+  for (const auto& k : params_table()) {
+    if (k.name == "field.points") {
+      out.push_back("field.points");
+      out.push_back("field.b");
+      for (const auto& r : kRampKeys) out.push_back("field.ramp." + r);
+      continue;
+    }
+    out.push_back(k.name);
+    if (k.name == "output.views")
+      for (const auto& v : view_table()) out.push_back("output.views[]." + v.name);
+  }
+  return out;
+}
+
+bool same_params(const Params& a, const Params& b) { return same_by_table(params_table(), a, b); }
+
+std::string resolved_yaml(const Params& p) {
+  std::string out = "# magbeads resolved scene: every key, SI units\n";
+  std::string section;
+  for (const auto& k : params_table()) {
+    const auto dot = k.name.find('.');
+    const std::string sec = k.name.substr(0, dot);
+    if (sec != section) {
+      out += sec + ":\n";
+      section = sec;
+    }
+    out += "  " + k.name.substr(dot + 1) + ": " + value_yaml(k, p, "    ") + "\n";
+  }
+  return out;
+}
+
+std::vector<Diagnostic> validate(const Params& p) {
+  std::vector<Diagnostic> out;
+  auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };
+  check_table(params_table(), p, "", out);
+
+  const double a = p.bead.diameter;
+  const double gap = p.cell.h - p.cell.sandpaper_thickness;
+  const bool a_ok = std::isfinite(a) && a > 0;
+  const bool gap_ok = a_ok && std::isfinite(gap) && gap > a;
+
+  // Geometry: the gap above the sandpaper must hold a bead.
+  if (a_ok && std::isfinite(gap) && !(gap > a))
+    add("cell.h", "the gap h - xi = " + show(p.cell.h, Dim::length) + " - " + show(p.cell.sandpaper_thickness, Dim::length) +
+                      " = " + show(gap, Dim::length) + " must exceed the bead diameter a = " + show(a, Dim::length));
+
+  // Capacity: 90% of hexagonal close packing per layer, close-packed layers in the gap.
+  if (gap_ok && p.cell.lx > 0 && p.cell.ly > 0 && std::isfinite(p.cell.lx * p.cell.ly) && p.init.n >= 1) {
+    const double per_layer = std::floor(0.9 * p.cell.lx * p.cell.ly / (a * a * std::sqrt(3.0) / 2.0));
+    const double layers = 1.0 + std::floor((gap - a) / (a * std::sqrt(2.0 / 3.0)));
+    const double cap = per_layer * layers;
+    if (static_cast<double>(p.init.n) > cap)
+      add("init.n", std::to_string(p.init.n) + " beads do not fit: at most " + num(cap, 12) + " (" + num(per_layer, 12) +
+                        " per layer, 90% of hexagonal close packing of " + show(p.cell.lx, Dim::length) + " x " +
+                        show(p.cell.ly, Dim::length) + ", times " + num(layers, 6) + " layer(s) in the gap h - xi = " +
+                        show(gap, Dim::length) + ")");
+  }
+
+  // Field schedule.
+  const auto& pts = p.field.points;
+  if (pts.empty()) add("field.points", "needs at least one [t, B] point");
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::string key = "field.points[" + std::to_string(i) + "]";
+    if (!std::isfinite(pts[i].t) || !std::isfinite(pts[i].b)) {
+      add(key, "is not finite");
+    } else if (i > 0 && !(pts[i].t > pts[i - 1].t)) {
+      add(key, "times must increase strictly: point " + std::to_string(i) + " (t = " + show(pts[i].t, Dim::time) +
+                              ") does not come after point " + std::to_string(i - 1) + " (t = " + show(pts[i - 1].t, Dim::time) + ")");
+    }
+  }
+
+  // Time step: >= 10 steps per bead-bead contact, >= 20 per vibration period.
+  const double dt = p.run.dt;
+  if (std::isfinite(dt) && dt > 0) {
+    const double m = p.bead.mass();
+    const double e = p.contact.e_bead;
+    if (std::isfinite(m) && m > 0 && p.contact.k_n > 0 && std::isfinite(p.contact.k_n) && e > 0 && e <= 1) {
+      const double gam = damping_for_restitution(p.contact.k_n, 0.5 * m, e);
+      const double tc = contact_duration(p.contact.k_n, 0.5 * m, gam);
+      if (std::isfinite(tc) && dt > tc / 10.0)
+        add("run.dt", num(dt, 3) + " s gives only " + num(tc / dt, 2) + " steps per bead-bead contact (t_c = " + num(tc, 2) +
+                          " s); use run.dt <= " + num(floor2(tc / 10.0), 2) + " s");
+    }
+    const double f = p.cell.frequency;
+    if (std::isfinite(f) && f > 0 && dt > 1.0 / (20.0 * f))
+      add("run.dt", num(dt, 3) + " s gives only " + num(1.0 / (f * dt), 2) + " steps per vibration period (1/f = " +
+                        num(1.0 / f, 2) + " s); use run.dt <= " + num(floor2(1.0 / (20.0 * f)), 2) + " s");
+    if (std::isfinite(p.run.duration) && p.run.duration > 0 && dt > p.run.duration)
+      add("run.dt", "is longer than run.duration = " + show(p.run.duration, Dim::time));
+  }
+
+  // Initial state.
+  if (p.init.kind == InitParams::Kind::file) {
+    if (p.init.file.empty()) {
+      add("init.kind", "is file but init.file is not given");
+    } else {
+      std::error_code ec;
+      const auto st = std::filesystem::status(p.init.file, ec);
+      if (ec || !std::filesystem::exists(st)) add("init.file", "no such file \"" + p.init.file + "\"");
+      else if (std::filesystem::is_directory(st)) add("init.file", "\"" + p.init.file + "\" is a directory, expected an extended-XYZ file");
+    }
+  }
+
+  // Views.
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < p.output.views.size(); ++i) {
+    const ViewSpec& v = p.output.views[i];
+    const std::string pre = "output.views[" + std::to_string(i) + "].";
+    check_table(view_table(), v, pre, out);
+    if (v.mp4) {
+      if (v.width > 0 && v.width % 2) add(pre + "width", std::to_string(v.width) + " is odd; H.264 (mp4) needs an even width");
+      if (v.height > 0 && v.height % 2) add(pre + "height", std::to_string(v.height) + " is odd; H.264 (mp4) needs an even height");
+    }
+    if (!v.png && !v.mp4) add(pre + "mp4", "the view writes nothing: set png or mp4 to true");
+    if (v.crop.size() == 4 && !(v.crop[0] < v.crop[2] && v.crop[1] < v.crop[3]))
+      add(pre + "crop", "expected [x0, y0, x1, y1] with x0 < x1 and y0 < y1");
+    if (v.slab.size() == 2 && !(v.slab[0] < v.slab[1])) add(pre + "slab", "expected [lo, hi] with lo < hi");
+    if (v.color_range.size() == 2 && !(v.color_range[0] < v.color_range[1]))
+      add(pre + "color_range", "expected [lo, hi] with lo < hi");
+    if (v.color_by == ViewSpec::ColorBy::field && v.field.empty())
+      add(pre + "field", "color_by is field but no field is named");
+    if (!v.name.empty()) {
+      auto [it, fresh] = names.emplace(v.name, i);
+      if (!fresh)
+        add(pre + "name", "\"" + v.name + "\" is also the name of output.views[" + std::to_string(it->second) +
+                              "]; views write <name>.mp4, so names must differ");
+    }
+  }
+  return out;
+}
+
+Params load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+  return load(text, name, overrides);
+}
+
+Params load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a scene file"}});
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError({Diagnostic{path, 0, 0, "", std::string("cannot open the scene file: ") + std::strerror(errno)}});
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
+  return load(ss.str(), path, overrides);
+}
+
+}  // namespace magbeads::sim

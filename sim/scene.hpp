@@ -1,0 +1,83 @@
+// Scene files: YAML in, Params out, every problem reported at once with file:line:col.
+//
+// A scene states only what differs from the paper's defaults (params.hpp).  Keys are the
+// dotted C++ field names (cell.h, contact.k_n, ...), written in their section
+//   cell:
+//     h: 1.8 mm
+// or dotted at the top level ("cell.h: 1.8 mm"); quantities take units ("1.8 mm", "300 G",
+// see units.hpp) or are plain SI numbers.  The field is one of
+//   field.points: [[0 s, 0 G], [10 s, 300 G]]          (piecewise linear)
+//   field.b: 300 G                                      (constant: points {{0, B}})
+//   field.ramp: {rate: 30 G/s, to: 300 G, start: 0 s}   (points {{start, from}, {start + |to - from|/rate, to}};
+//                                                        from defaults to 0)
+// output.views is a list of maps with ViewSpec's field names.  One table in scene.cpp
+// drives parsing, range checks, did-you-mean suggestions, same_params() and
+// resolved_yaml(); the defaults are Params' own initialisers.  yaml-cpp stays private to
+// scene.cpp.  Loading never writes a file.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/params.hpp"
+
+namespace magbeads::sim {
+
+/// One problem in a scene: where (file, 1-based line and column; 0 = unknown) and which key.
+struct Diagnostic {
+  std::string file;     ///< scene file name, "--set" for an override, empty if unknown
+  int line = 0;         ///< 1-based line, 0 if unknown
+  int col = 0;          ///< 1-based column, 0 if unknown
+  std::string key;      ///< dotted key ("cell.h", "output.views[0].width"), empty if none
+  std::string message;  ///< what is wrong, and how to fix it where we know
+
+  /// "file:line:col: dotted.key: message"; parts that are unknown are left out
+  /// ("file: key: message" without a line, "key: message" without a file).
+  std::string str() const;
+};
+
+/// Thrown by load_scene*: every problem found; what() is every Diagnostic::str(), one a line.
+struct SceneError : std::runtime_error {
+  explicit SceneError(std::vector<Diagnostic> diags);
+  std::vector<Diagnostic> diagnostics;
+};
+
+/// Loads a scene file, applies overrides ("dotted.key=value", value parsed as a YAML
+/// scalar or flow collection, e.g. "cell.h=2 mm", "field.points=[[0 s, 0 G], [5 s, 1 mT]]",
+/// "output.views[0].width=1280"), validates everything and throws SceneError listing every
+/// problem.  Overrides may also name a whole section ("cell={h: 2 mm, lx: 30 mm}"); an
+/// override of any form of the field replaces the file's field.  Relative init.file paths
+/// are resolved against the scene file's directory (against the working directory for
+/// --set) and stored absolute, so a resolved scene can be loaded from anywhere.
+Params load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// As load_scene, from text; name is used in diagnostics and its directory resolves init.file.
+Params load_scene_text(const std::string& text, const std::string& name,
+                       const std::vector<std::string>& overrides = {});
+
+/// Every key with its value (SI numbers in the shortest text that reads back exactly,
+/// std::to_chars, as exact as "%.17g"), one section per struct; the field is
+/// written as points.  load_scene_text(resolved_yaml(p), ...) == p exactly.
+std::string resolved_yaml(const Params& p);
+
+/// Semantic checks on an assembled Params (also used by the CLI `check`): ranges of single
+/// keys and the cross-key rules (gap h - xi > a, beads fit, dt resolves contacts and the
+/// vibration, field points increasing, init file exists, views encodable, ...).
+/// Each problem is a Diagnostic with its key; file and line are left empty.
+///
+/// Bead capacity: N <= floor(0.9 Lx Ly / (a^2 sqrt(3)/2)) * layers, i.e. 90% of hexagonal
+/// close packing per layer, with layers = 1 + floor((h - xi - a) / (a sqrt(2/3))) stacked
+/// close-packed layers in the gap.
+std::vector<Diagnostic> validate(const Params& p);
+
+/// Exact equality of every field (used by the round-trip rule of resolved_yaml).
+bool same_params(const Params& a, const Params& b);
+
+/// Every scene key the loader knows, dotted, in table order (views' keys as
+/// "output.views[].name" etc.), for documentation and completion.
+std::vector<std::string> scene_keys();
+
+/// Colour maps accepted for ViewSpec::colormap.
+const std::vector<std::string>& known_colormaps();
+
+}  // namespace magbeads::sim

@@ -1,0 +1,3 @@
+# class: NaN
+contact:
+  mu: .nan

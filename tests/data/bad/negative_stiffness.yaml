@@ -1,0 +1,3 @@
+# class: negative stiffness
+contact:
+  k_n: -200 N/m

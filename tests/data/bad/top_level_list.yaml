@@ -1,0 +1,3 @@
+# class: top level is not a map
+- cell
+- bead

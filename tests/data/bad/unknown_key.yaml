@@ -1,0 +1,4 @@
+# class: unknown key
+cell:
+  lx: 60 mm
+  frobnicate: 3

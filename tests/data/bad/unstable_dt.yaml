@@ -1,0 +1,3 @@
+# class: time step too long for the bead-bead contact
+run:
+  dt: 5e-5 s

@@ -1,0 +1,3 @@
+# class: wrong type (a word where a number is expected)
+run:
+  duration: twenty
