@@ -258,7 +258,9 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, St
     L.ys[k] = s.y[i];
     L.zs[k] = s.z[i];
   }
-#pragma omp parallel for schedule(static) num_threads(ctx.threads)
+  // Dynamic schedule: clusters near the walls have shorter lists.  Which thread
+  // takes a cluster does not change any bead's summation order.
+#pragma omp parallel for schedule(dynamic, 4) num_threads(ctx.threads)
   for (int c = 0; c < nc; ++c) {
     alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)

@@ -182,11 +182,12 @@ void place_lattice(const Params& p, std::size_t n, State& s) {
   const int nx = std::max(1, static_cast<int>(std::floor(p.cell.lx / spacing)));
   const int ny = static_cast<int>((n + nx - 1) / nx);
   const double sx = p.cell.lx / nx, sy = p.cell.ly / ny;
-  if (std::min(sx, sy) < a)
+  const double jitter = 1e-3 * a;  // breaks the lattice's exact symmetry, seeded
+  // Sites must stay a bead apart, and half a bead from the side walls, after jitter.
+  if (std::min(sx, sy) < a + 2.0 * jitter)
     throw InitError("init.kind lattice: " + std::to_string(n) +
                     " beads do not fit on a single-layer square lattice in this cell;"
                     " use init.kind: random or fewer beads");
-  const double jitter = 1e-3 * a;  // breaks the lattice's exact symmetry, seeded
   for (std::size_t k = 0; k < n; ++k) {
     const int ix = static_cast<int>(k % nx), iy = static_cast<int>(k / nx);
     s.x[k] = (ix + 0.5) * sx + jitter * (s.rng.uniform() - 0.5);

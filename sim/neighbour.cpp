@@ -12,7 +12,8 @@ struct Grid {
   double cx = 1.0, cy = 1.0;         // bin size [m]
   std::vector<std::int32_t> start;   // nx*ny + 1 bin starts into order
   std::vector<std::int32_t> order;   // bead indices sorted by bin, increasing within a bin
-  std::vector<std::vector<std::int32_t>> stencil;  // neighbour bins of each bin, unique, sorted
+  // Neighbour bins of bin b: stencil[stencil_start[b] .. stencil_start[b + 1]), unique, sorted.
+  std::vector<std::int32_t> stencil_start, stencil;
 
   int bin_of(double x, double y, bool periodic) const {
     int ix = static_cast<int>(std::floor(x / cx));
@@ -55,11 +56,14 @@ Grid make_grid(const State& s, const Box& box, double cutoff) {
   std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) g.order[fill[bin[i]]++] = static_cast<std::int32_t>(i);
 
-  // Neighbour bins within `reach`, wrapped on periodic sides, de-duplicated.
-  g.stencil.resize(nb);
+  // Neighbour bins within `reach`, wrapped on periodic sides, de-duplicated
+  // (a small periodic box wraps the stencil onto itself).  One flat array.
+  g.stencil_start.assign(nb + 1, 0);
+  g.stencil.reserve(static_cast<std::size_t>(nb) * (2 * reach + 1) * (2 * reach + 1));
+  std::vector<std::int32_t> st;
   for (int iy = 0; iy < g.ny; ++iy)
     for (int ix = 0; ix < g.nx; ++ix) {
-      auto& st = g.stencil[iy * g.nx + ix];
+      st.clear();
       for (int dy = -reach; dy <= reach; ++dy)
         for (int dx = -reach; dx <= reach; ++dx) {
           int jx = ix + dx, jy = iy + dy;
@@ -73,6 +77,8 @@ Grid make_grid(const State& s, const Box& box, double cutoff) {
         }
       std::sort(st.begin(), st.end());
       st.erase(std::unique(st.begin(), st.end()), st.end());
+      g.stencil.insert(g.stencil.end(), st.begin(), st.end());
+      g.stencil_start[iy * g.nx + ix + 1] = static_cast<std::int32_t>(g.stencil.size());
     }
   return g;
 }
@@ -88,8 +94,8 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
   // increasing within a bin), so counting and filling see the same sequence.
   auto visit = [&](int i, auto&& emit) {
     const int bi = g.bin_of(s.x[i], s.y[i], box.periodic);
-    for (const int bj : g.stencil[bi])
-      for (int k = g.start[bj]; k < g.start[bj + 1]; ++k) {
+    for (int q = g.stencil_start[bi]; q < g.stencil_start[bi + 1]; ++q)
+      for (int bj = g.stencil[q], k = g.start[bj]; k < g.start[bj + 1]; ++k) {
         const std::int32_t j = g.order[k];
         if (half ? j <= i : j == i) continue;
         double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
@@ -139,6 +145,7 @@ bool needs_rebuild(const State& s, double skin) {
 
 void set_reference(State& s, const Box& box) {
   const std::size_t n = s.size();
+  s.has_reference = true;
   for (std::size_t i = 0; i < n; ++i) {
     if (box.periodic) {
       s.x[i] -= box.lx * std::floor(s.x[i] / box.lx);

@@ -40,7 +40,8 @@ inline void displacement(const Box& b, double& dx, double& dy) {
 }
 
 /// A Verlet list in compressed-row form: the neighbours of bead i are
-/// index[offset[i] .. offset[i+1]), in increasing order.
+/// index[offset[i] .. offset[i+1]), ordered by grid bin (the bin stencil in
+/// increasing bin index), then by increasing bead index within a bin.
 struct NeighbourList {
   double cutoff = 0.0;               ///< list range [m], interaction cutoff plus skin
   bool half = true;                  ///< half list (j > i) or full list (j != i)

@@ -132,7 +132,7 @@ struct ViewSpec {
   std::vector<double> color_range;      ///< [lo, hi] of the colour map (SI of the coloured quantity); empty = default
   std::string colormap = "viridis";     ///< perceptual colour map
   std::string background = "#ffffff";   ///< background colour
-  int antialias = 4;                    ///< samples per pixel (MSAA)
+  int antialias = 1;                    ///< samples per pixel (MSAA); 1 still gives smooth edges (beads blended back to front)
   bool colorbar = false;                ///< draw a colour bar
   bool scalebar = false;                ///< draw a scale bar
   std::string overlay;                  ///< text overlay; {t} and {B} are replaced by time [s] and field [G]

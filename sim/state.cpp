@@ -55,7 +55,8 @@ std::uint64_t state_hash(const State& s) {
     }
   };
   for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
-                        &s.fz, &s.tx, &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz})
+                        &s.fz, &s.tx, &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz,
+                        &s.ref_x, &s.ref_y})
     mix(v->data(), v->size() * sizeof(double));
   mix(s.floor_contact.data(), s.floor_contact.size());
   mix(&s.t, sizeof s.t);

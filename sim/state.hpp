@@ -45,6 +45,9 @@ struct State {
 
   /// Neighbour-list reference positions [m] (horizontal positions at the last rebuild).
   std::vector<double> ref_x, ref_y;
+  /// True once ref_x/ref_y hold a list build's positions: a World made from this
+  /// state rebuilds its lists from them, so a restart continues bit for bit.
+  bool has_reference = false;
 
   double t = 0.0;           ///< simulated time [s]
   std::int64_t step = 0;    ///< steps taken

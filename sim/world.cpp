@@ -26,7 +26,19 @@ World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) 
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
   magnetic_.cutoff = p_.magnetic.cutoff + skin;
-  refresh();
+  if (s_.has_reference && s_.ref_x.size() == s_.size()) {
+    // Rebuild the lists exactly as they were: from the last build's positions.  The
+    // state's forces are kept, not re-evaluated: they were computed with the mid-step
+    // velocities, which the state no longer holds.  stats() stays empty until the next step.
+    State at;
+    at.x = s_.ref_x;
+    at.y = s_.ref_y;
+    at.z = s_.z;
+    build_lists(at);
+    ++rebuilds_;
+  } else {
+    refresh();
+  }
 }
 
 void World::refresh() {
@@ -36,10 +48,14 @@ void World::refresh() {
 
 void World::rebuild() {
   set_reference(s_, ctx_.box);
-  build_list(s_, ctx_.box, contact_, ctx_.threads);
-  // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
-  if (d_.magnetic_on) build_clusters(s_, ctx_.box, magnetic_);
+  build_lists(s_);
   ++rebuilds_;
+}
+
+void World::build_lists(const State& at) {
+  build_list(at, ctx_.box, contact_, ctx_.threads);
+  // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
+  if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_);
 }
 
 void World::evaluate_forces() {
@@ -76,6 +92,7 @@ StepStatus World::step() {
   const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
 
   // 1-2. Half kick with the last forces, then drift with the mid-step velocity.
+#pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
@@ -90,12 +107,16 @@ StepStatus World::step() {
   // 4. Forces at the new positions and time.
   evaluate_forces();
 
-  // 5. Second half kick.
+  // 5. Second half kick.  Non-finite values are caught on the way: x * 0 is 0 for
+  // finite x and NaN for NaN or Inf, so `poison` stays 0 exactly while all is finite.
+  double poison = 0.0;
+#pragma omp simd reduction(+ : poison)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+    poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
   }
-  return check();
+  return check(poison == 0.0);
 }
 
 StepStatus World::advance(std::int64_t nsteps) {
@@ -106,12 +127,8 @@ StepStatus World::advance(std::int64_t nsteps) {
   return {};
 }
 
-StepStatus World::check() const {
+StepStatus World::check(bool finite) const {
   const std::size_t n = s_.size();
-  bool finite = true;
-  for (std::size_t i = 0; i < n; ++i)
-    finite &= std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] +
-                            s_.wx[i] + s_.wy[i] + s_.wz[i]);
   StepStatus st;
   st.t = s_.t;
   if (!finite) {

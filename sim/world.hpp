@@ -50,8 +50,12 @@ struct Energies {
 /// A running simulation: f(const Params&, State&).
 class World {
  public:
-  /// Takes the model and an initial state, builds the lists and evaluates the first forces.
+  /// Takes the model and a state, builds the lists and evaluates the forces.  A state
+  /// taken from a running World (has_reference) keeps its list-build positions, so the
+  /// new World continues exactly where the old one was.
   World(const Params& p, State s);
+  World(const World&) = delete;             // holds pointers into itself (ctx_)
+  World& operator=(const World&) = delete;
 
   /// Advances one time step.
   StepStatus step();
@@ -88,8 +92,9 @@ class World {
 
  private:
   void rebuild();
+  void build_lists(const State& at);
   void evaluate_forces();
-  StepStatus check() const;
+  StepStatus check(bool finite) const;
 
   Params p_;
   Derived d_;
