@@ -1,22 +1,75 @@
-// Built when MAGBEADS_RENDER is OFF: the rendering commands explain why they cannot run.
+// The rendering commands and filming hooks, built when MAGBEADS_RENDER is ON.
+#include <cstdlib>
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "render/filmer.hpp"
+#include "render/panel.hpp"
+#include "sim/scene.hpp"
+#include "sim/snapshot.hpp"
 
 namespace magbeads::app {
 
-sim::RunHooks make_film_hooks(const sim::Params&, const std::string&) {
-  throw std::runtime_error("this magbeads was built without the renderer (-DMAGBEADS_RENDER=OFF)");
+sim::RunHooks make_film_hooks(const sim::Params& p, const std::string& outdir) {
+  auto filmer = std::make_shared<render::Filmer>(p, outdir);  // throws when no GL backend works
+  sim::RunHooks h;
+  h.next_frame_time = [filmer] { return filmer->next_time(); };
+  h.frame = [filmer](const sim::Snapshot& s) { filmer->capture(s); };
+  h.finish = [filmer] { filmer->finish(); };
+  return h;
 }
-int cmd_render(const std::string&, const std::string&, const std::string&,
-               const std::vector<std::pair<std::string, std::string>>&, std::ostream& err) {
-  err << "magbeads render: built without the renderer (-DMAGBEADS_RENDER=OFF)\n";
-  return sim::exit_bad_input;
+
+int cmd_render(const std::string& xyz, const std::string& out_png, const std::string& scene,
+               const std::vector<std::pair<std::string, std::string>>& options, std::ostream& err) {
+  if (xyz.empty()) {
+    err << "magbeads render: no snapshot given (magbeads render SNAPSHOT.xyz -o out.png)\n";
+    return sim::exit_bad_input;
+  }
+  // The view: the scene's first view when --scene is given, else a default top view; the
+  // command-line options then override single fields through the scene loader, so they are
+  // checked (names, sizes, units) exactly as scene keys are.
+  std::vector<std::string> sets;
+  sim::GlBackend gl = sim::GlBackend::osmesa;
+  for (const auto& [k, v] : options) {
+    if (k == "view") sets.push_back("output.views[0].view=" + v);
+    else if (k == "color") sets.push_back("output.views[0].color_by=" + v);
+    else if (k == "width") sets.push_back("output.views[0].width=" + v);
+    else if (k == "height") sets.push_back("output.views[0].height=" + v);
+    else if (k == "gl") sets.push_back("output.gl=" + v);
+    else {
+      err << "magbeads render: unknown option --" << k << "\n";
+      return sim::exit_bad_input;
+    }
+  }
+  sim::Params p;
+  try {
+    if (scene.empty()) {
+      p = sim::load_scene_text("output: {views: [{name: render, mp4: false, png: true}]}\n", "--view", sets);
+    } else {
+      p = sim::load_scene(scene, sets);
+      if (p.output.views.empty()) p = sim::load_scene(scene, [&] {
+          auto s2 = sets;
+          s2.insert(s2.begin(), "output.views=[{name: render, mp4: false, png: true}]");
+          return s2;
+        }());
+    }
+  } catch (const sim::SceneError& e) {
+    err << e.what() << "\n";
+    return sim::exit_bad_input;
+  }
+  gl = p.output.gl;
+  const std::string out = out_png.empty() ? xyz.substr(0, xyz.rfind('.')) + ".png" : out_png;
+  return render::render_snapshot_command(xyz, out, p.output.views.front(), gl, err);
 }
-int cmd_panel(const std::string&, std::ostream& err) {
-  err << "magbeads panel: built without the renderer (-DMAGBEADS_RENDER=OFF)\n";
-  return sim::exit_bad_input;
+
+int cmd_panel(const std::string& spec, std::ostream& err) {
+  if (spec.empty()) {
+    err << "magbeads panel: no panel spec given\n";
+    return sim::exit_bad_input;
+  }
+  return render::run_panel(spec, err);
 }
 
 }  // namespace magbeads::app

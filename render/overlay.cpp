@@ -1,0 +1,161 @@
+#include "render/overlay.hpp"
+
+#include "render/colormap.hpp"
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+
+namespace magbeads::render {
+
+std::string overlay_font_path() {
+  const char* env = std::getenv("MAGBEADS_FONT");
+  return env && *env ? env : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+}
+
+namespace {
+
+// One FreeType library and face for the process, guarded by a mutex.
+struct Font {
+  FT_Library lib = nullptr;
+  FT_Face face = nullptr;
+  std::mutex mutex;
+  Font() {
+    const std::string path = overlay_font_path();
+    if (FT_Init_FreeType(&lib)) throw std::runtime_error("FreeType initialisation failed");
+    if (FT_New_Face(lib, path.c_str(), 0, &face)) {
+      FT_Done_FreeType(lib);
+      throw std::runtime_error("cannot load overlay font " + path + " (install fonts-dejavu-core or set MAGBEADS_FONT)");
+    }
+  }
+  ~Font() {
+    FT_Done_Face(face);
+    FT_Done_FreeType(lib);
+  }
+};
+
+Font& font() {
+  static Font f;
+  return f;
+}
+
+// Decodes one UTF-8 code point at s[i], advancing i (invalid bytes become U+FFFD).
+char32_t next_code_point(const std::string& s, std::size_t& i) {
+  const auto b = static_cast<unsigned char>(s[i++]);
+  if (b < 0x80) return b;
+  int extra = b >= 0xf0 ? 3 : b >= 0xe0 ? 2 : b >= 0xc0 ? 1 : -1;
+  if (extra < 0) return 0xfffd;
+  char32_t c = b & (0x3f >> extra);
+  for (int k = 0; k < extra; ++k) {
+    if (i >= s.size() || (static_cast<unsigned char>(s[i]) & 0xc0) != 0x80) return 0xfffd;
+    c = (c << 6) | (static_cast<unsigned char>(s[i++]) & 0x3f);
+  }
+  return c;
+}
+
+void blend(std::uint8_t* p, const glm::vec4& c, float a) {
+  a *= c.a;
+  for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(std::lround(p[k] * (1.0f - a) + 255.0f * c[k] * a));
+}
+
+// Lays out text; for each glyph calls draw(bitmap, left, top) when draw is set.  Returns the advance.
+template <class F>
+int layout(const std::string& text, int px, F&& draw) {
+  Font& f = font();
+  std::lock_guard<std::mutex> lock(f.mutex);
+  FT_Set_Pixel_Sizes(f.face, 0, static_cast<FT_UInt>(std::max(px, 1)));
+  long pen = 0;  // 26.6
+  FT_UInt prev = 0;
+  for (std::size_t i = 0; i < text.size();) {
+    const char32_t cp = next_code_point(text, i);
+    const FT_UInt g = FT_Get_Char_Index(f.face, cp);
+    if (prev && g && FT_HAS_KERNING(f.face)) {
+      FT_Vector k;
+      FT_Get_Kerning(f.face, prev, g, FT_KERNING_DEFAULT, &k);
+      pen += k.x;
+    }
+    if (FT_Load_Glyph(f.face, g, FT_LOAD_RENDER)) continue;
+    const FT_GlyphSlot slot = f.face->glyph;
+    draw(slot->bitmap, static_cast<int>(pen >> 6) + slot->bitmap_left, slot->bitmap_top);
+    pen += slot->advance.x;
+    prev = g;
+  }
+  return static_cast<int>(pen >> 6);
+}
+
+}  // namespace
+
+int text_width(const std::string& text, int px) {
+  return layout(text, px, [](const FT_Bitmap&, int, int) {});
+}
+
+void draw_text(Image& img, const std::string& text, int x, int baseline, int px, const glm::vec4& color) {
+  layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
+    for (unsigned row = 0; row < bm.rows; ++row) {
+      const int y = baseline - top + static_cast<int>(row);
+      if (y < 0 || y >= img.height) continue;
+      for (unsigned col = 0; col < bm.width; ++col) {
+        const int xx = x + left + static_cast<int>(col);
+        if (xx < 0 || xx >= img.width) continue;
+        const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
+        if (a > 0.0f) blend(img.at(xx, y), color, a);
+      }
+    }
+  });
+}
+
+void fill_rect(Image& img, int x, int y, int w, int h, const glm::vec4& color) {
+  for (int yy = std::max(0, y); yy < std::min(img.height, y + h); ++yy)
+    for (int xx = std::max(0, x); xx < std::min(img.width, x + w); ++xx) blend(img.at(xx, yy), color, 1.0f);
+}
+
+void draw_overlays(Image& img, const Frame& frame) {
+  const Overlays& o = frame.overlays;
+  if (!o.colorbar && !o.scalebar && o.text.empty()) return;
+  const int px = o.font_px > 0 ? static_cast<int>(o.font_px) : std::clamp(img.height / 28, 10, 40);
+  const int pad = std::max(4, px / 2);
+
+  if (!o.text.empty()) draw_text(img, o.text, pad, pad + px, px, o.ink);
+
+  if (o.scalebar && frame.camera.projection == Camera::Projection::orthographic) {
+    const float len_px = o.scalebar->length / frame.camera.pixel_size(img.width, img.height);
+    const int thick = std::max(2, px / 4);
+    const int x = pad, y = img.height - pad - thick;
+    fill_rect(img, x, y, static_cast<int>(std::lround(len_px)), thick, o.ink);
+    draw_text(img, o.scalebar->label, x, y - thick, px, o.ink);
+  }
+
+  if (o.colorbar) {
+    const ColorBar& cb = *o.colorbar;
+    const int bar_w = std::max(8, px);
+    const int top = pad + px * 2, bottom = img.height - pad - px * 2;
+    char lo[32], hi[32];
+    std::snprintf(lo, sizeof lo, "%g", cb.lo);
+    std::snprintf(hi, sizeof hi, "%g", cb.hi);
+    const int label_w = std::max(text_width(lo, px), text_width(hi, px));
+    const int x = img.width - pad - label_w - pad / 2 - bar_w;
+    if (bottom - top > 4) {
+      for (int y = top; y < bottom; ++y) {
+        const float t = 1.0f - static_cast<float>(y - top) / static_cast<float>(bottom - top - 1);
+        fill_rect(img, x, y, bar_w, 1, glm::vec4(colormap(cb.colormap, t), 1.0f));
+      }
+      const int lw = 1;
+      fill_rect(img, x - lw, top - lw, bar_w + 2 * lw, lw, o.ink);
+      fill_rect(img, x - lw, bottom, bar_w + 2 * lw, lw, o.ink);
+      fill_rect(img, x - lw, top, lw, bottom - top, o.ink);
+      fill_rect(img, x + bar_w, top, lw, bottom - top, o.ink);
+      draw_text(img, hi, x + bar_w + pad / 2, top + px / 2, px, o.ink);
+      draw_text(img, lo, x + bar_w + pad / 2, bottom, px, o.ink);
+      const int label_x = std::max(0, std::min(x, img.width - pad - text_width(cb.label, px)));
+      draw_text(img, cb.label, label_x, top - pad / 2 - 2, px, o.ink);
+    }
+  }
+}
+
+}  // namespace magbeads::render

@@ -1,0 +1,26 @@
+// CPU-side 2-D overlays composited on a rendered image: text (FreeType, DejaVu Sans), a colour
+// bar and a scale bar.
+#pragma once
+
+#include "render/frame.hpp"
+#include "render/image.hpp"
+
+#include <glm/glm.hpp>
+
+#include <string>
+
+namespace magbeads::render {
+
+/// Path of the overlay font: $MAGBEADS_FONT, else /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf.
+std::string overlay_font_path();
+/// Draws UTF-8 text with its baseline starting at (x, baseline), size px pixels, alpha-blended.
+/// Throws std::runtime_error when the font cannot be loaded.
+void draw_text(Image& img, const std::string& text, int x, int baseline, int px, const glm::vec4& color);
+/// Advance width [px] of text at size px.
+int text_width(const std::string& text, int px);
+/// Fills a rectangle, alpha-blended and clipped.
+void fill_rect(Image& img, int x, int y, int w, int h, const glm::vec4& color);
+/// Composites frame.overlays on img (rendered from frame.camera at img's size).
+void draw_overlays(Image& img, const Frame& frame);
+
+}  // namespace magbeads::render

@@ -1,0 +1,50 @@
+// Figure panels: several snapshots / views laid out in one labelled PNG, from a YAML spec.
+//
+//   output: fig5.png          # relative paths are relative to the spec file's directory
+//   columns: 3                # default: number of panels
+//   padding: 8                # [px] between and around panels (default 8)
+//   font_size: 18             # [px] label size (default 18)
+//   background: "#ffffff"     # page colour
+//   gl: osmesa                # or egl
+//   panels:
+//     - snapshot: runs/h1.2/snapshots/final.xyz
+//       view: {view: top, crop: [15 mm, 15 mm, 45 mm, 45 mm], width: 400, height: 400}
+//       label: "h/a = 1.2"
+//
+// view takes the keys of sim::ViewSpec (view, side_axis, width, height, crop, slab, color_by,
+// field, color, color_range, colormap, background, antialias, colorbar, scalebar, overlay);
+// lengths may carry units (m, cm, mm, um), speeds m/s or mm/s, fields T, mT or G.
+#pragma once
+
+#include "render/gl_context.hpp"
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace magbeads::sim {
+struct Snapshot;
+struct ViewSpec;
+enum class GlBackend;
+}  // namespace magbeads::sim
+
+namespace magbeads::render {
+
+/// Reads a snapshot file (sim::read_xyz in the program; a stub in tests).
+using SnapshotLoader = std::function<sim::Snapshot(const std::string& path)>;
+
+/// Renders the panel figure described by the YAML file spec_yaml_path.  Returns 0 on success;
+/// on error writes "file:line:col: key: message" lines to err and returns 1.
+int run_panel(const std::string& spec_yaml_path, std::ostream& err);
+/// Same, with a custom snapshot loader.
+int run_panel(const std::string& spec_yaml_path, std::ostream& err, const SnapshotLoader& load);
+
+/// `magbeads render SNAPSHOT.xyz -o out.png`: renders one snapshot with one view to a PNG.
+/// Returns 0, or 1 with a message on err (unreadable snapshot, bad view, GL failure).
+int render_snapshot_command(const std::string& xyz, const std::string& out_png, const sim::ViewSpec& view,
+                            sim::GlBackend backend, std::ostream& err);
+
+/// Parses "15 mm", "0.5 cm", "2e-3", "10 mm/s", "300 G" into SI; throws std::invalid_argument.
+double parse_si_quantity(const std::string& text);
+
+}  // namespace magbeads::render

@@ -1,0 +1,441 @@
+// Design note: how a Frame becomes pixels.
+//
+// 1. An FBO of the requested size (colour RGBA8 + depth 24, multisampled when samples > 1) is
+//    taken from a small cache, so a movie allocates once.
+// 2. Spheres: one instanced draw of 8-vertex octagons; sphere.frag ray-casts each bead and
+//    writes gl_FragDepth, which rules out early depth rejection in llvmpipe, so in orthographic
+//    views beads hidden behind nearer ones are culled on the CPU first (occlusion_cull: a side
+//    view of a whole cell has ~60 beads along each line of sight).  Rim coverage goes to alpha:
+//    with MSAA through alpha-to-coverage (alpha-to-one keeps alpha 1); with one sample the
+//    beads are drawn back to front and their rims blended (for disjoint equal spheres in an
+//    orthographic view, centre depth order is exactly the per-pixel order).
+// 3. Lines: one instanced draw of screen-space quads.
+// 4. The multisampled FBO is resolved into a single-sample one (glBlitFramebuffer), glFinish,
+//    glReadPixels.  GL reads bottom-up; instead of copying rows afterwards the projection is
+//    mirrored in y, so the bottom GL row is the top image row and the read lands top-down.
+// 5. Overlays (text, colour bar, scale bar) are drawn on the CPU (overlay.cpp).
+#include "render/renderer.hpp"
+
+#include "render/overlay.hpp"
+#include "render/shaders.hpp"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace magbeads::render {
+
+unsigned compile_shader(const GlApi& gl, unsigned type, std::string_view file_name, std::string_view source) {
+  const GLuint s = gl.CreateShader(type);
+  const GLchar* src = source.data();
+  const GLint len = static_cast<GLint>(source.size());
+  gl.ShaderSource(s, 1, &src, &len);
+  gl.CompileShader(s);
+  GLint ok = GL_FALSE;
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (ok == GL_TRUE) return s;
+  GLint log_len = 0;
+  gl.GetShaderiv(s, GL_INFO_LOG_LENGTH, &log_len);
+  std::string log(static_cast<std::size_t>(std::max(log_len, 1)), '\0');
+  gl.GetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
+  log.resize(std::strlen(log.c_str()));
+  gl.DeleteShader(s);
+  // Source string 0 is the file itself: Mesa writes "0:LINE(COL): ", NVIDIA "0(LINE) : ".
+  const std::string name(file_name);
+  log = std::regex_replace(log, std::regex(R"((^|\n)0:(\d+)\((\d+)\): )"), "$1" + name + ":$2:$3: ");
+  log = std::regex_replace(log, std::regex(R"((^|\n)0\((\d+)\) ?: )"), "$1" + name + ":$2: ");
+  throw GlError("shader " + name + " does not compile:\n" + log);
+}
+
+namespace {
+
+GLuint link_program(const GlApi& gl, std::string_view vert, std::string_view frag) {
+  const GLuint vs = compile_shader(gl, GL_VERTEX_SHADER, vert, shader_source(vert));
+  GLuint fs = 0;
+  try {
+    fs = compile_shader(gl, GL_FRAGMENT_SHADER, frag, shader_source(frag));
+  } catch (...) {
+    gl.DeleteShader(vs);
+    throw;
+  }
+  const GLuint p = gl.CreateProgram();
+  gl.AttachShader(p, vs);
+  gl.AttachShader(p, fs);
+  gl.LinkProgram(p);
+  gl.DeleteShader(vs);
+  gl.DeleteShader(fs);
+  GLint ok = GL_FALSE;
+  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[4096] = {};
+    gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
+    gl.DeleteProgram(p);
+    throw GlError("program " + std::string(vert) + " + " + std::string(frag) + " does not link:\n" + log);
+  }
+  return p;
+}
+
+// Drawing order of the spheres, back to front, without those an orthographic view cannot show.
+// A bitmap marks the pixels already hidden behind the opaque interior of a nearer bead; going
+// nearest first, a bead whose every pixel (rim included) is marked is dropped.  For equal,
+// disjoint spheres the nearer centre wins every shared pixel, so this is exact; soft-contact
+// overlaps (< 10 % of a) change nothing visible.  Spans of a row are tested 64 pixels at a time.
+class CoverageBitmap {
+ public:
+  CoverageBitmap(int w, int h) : w_(w), h_(h), words_((w + 63) / 64), bits_(static_cast<std::size_t>(words_) * h, 0) {}
+  // True when every pixel x0..x1 of row y is marked (pixels outside the image count as hidden).
+  bool all(int y, int x0, int x1) const {
+    if (y < 0 || y >= h_) return true;
+    x0 = std::max(x0, 0);
+    x1 = std::min(x1, w_ - 1);
+    for (int x = x0; x <= x1;) {
+      const int word = x / 64, bit = x % 64, n = std::min(64 - bit, x1 - x + 1);
+      const std::uint64_t mask = (n == 64 ? ~0ULL : ((1ULL << n) - 1)) << bit;
+      if ((bits_[static_cast<std::size_t>(y) * words_ + word] & mask) != mask) return false;
+      x += n;
+    }
+    return true;
+  }
+  void mark(int y, int x0, int x1) {
+    if (y < 0 || y >= h_) return;
+    x0 = std::max(x0, 0);
+    x1 = std::min(x1, w_ - 1);
+    for (int x = x0; x <= x1;) {
+      const int word = x / 64, bit = x % 64, n = std::min(64 - bit, x1 - x + 1);
+      bits_[static_cast<std::size_t>(y) * words_ + word] |= (n == 64 ? ~0ULL : ((1ULL << n) - 1)) << bit;
+      x += n;
+    }
+  }
+
+ private:
+  int w_, h_, words_;
+  std::vector<std::uint64_t> bits_;
+};
+
+std::vector<std::uint32_t> draw_order(const Frame& frame, const glm::mat4& view, int w, int h) {
+  const std::size_t n = frame.spheres.size();
+  const bool ortho = frame.camera.projection == Camera::Projection::orthographic;
+  std::vector<float> depth(n);
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3 c = glm::vec3(view * glm::vec4(frame.spheres[i].centre, 1.0f));
+    depth[i] = ortho ? -c.z : glm::length(c);
+    order[i] = static_cast<std::uint32_t>(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return depth[a] < depth[b]; });
+  if (ortho) {
+    const float px = frame.camera.pixel_size(w, h);
+    const glm::vec2 half = frame.camera.window_half_extent(w, h);
+    CoverageBitmap hidden(w, h);
+    std::vector<std::uint32_t> kept;
+    kept.reserve(n);
+    for (std::uint32_t i : order) {
+      const Sphere& s = frame.spheres[i];
+      const glm::vec3 c = glm::vec3(view * glm::vec4(s.centre, 1.0f));
+      // Pixel coordinates, y down (the image is mirrored in y, so down = -view y).
+      const float cx = (c.x + half.x) / px, cy = (half.y - c.y) / px, r = s.radius / px;
+      const float ro = r + 0.5f;  // anti-aliased rim
+      const int ya = static_cast<int>(std::floor(cy - ro)), yb = static_cast<int>(std::ceil(cy + ro));
+      bool visible = false;
+      for (int y = ya; y <= yb && !visible; ++y) {
+        const float dy = y + 0.5f - cy;
+        if (dy * dy >= ro * ro) continue;
+        const float hw = std::sqrt(ro * ro - dy * dy);
+        visible = !hidden.all(y, static_cast<int>(std::ceil(cx - hw - 0.5f)), static_cast<int>(std::floor(cx + hw - 0.5f)));
+      }
+      if (!visible) continue;
+      kept.push_back(i);
+      if (s.color.a < 1.0f) continue;  // translucent beads hide nothing
+      const float ri = r - 1.0f;
+      for (int y = ya; y <= yb; ++y) {
+        const float dy = y + 0.5f - cy;
+        if (ri <= 0.0f || dy * dy >= ri * ri) continue;
+        const float hw = std::sqrt(ri * ri - dy * dy);
+        hidden.mark(y, static_cast<int>(std::ceil(cx - hw - 0.5f)), static_cast<int>(std::floor(cx + hw - 0.5f)));
+      }
+    }
+    order.swap(kept);
+  }
+  std::reverse(order.begin(), order.end());  // back to front
+  return order;
+}
+
+struct Target {
+  int w = 0, h = 0, samples = 0;
+  GLuint draw_fbo = 0, resolve_fbo = 0;
+  GLuint color_rb = 0, depth_rb = 0, resolve_rb = 0;
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  std::unique_ptr<GlContext> ctx;
+  GLuint sphere_prog = 0, line_prog = 0;
+  GLuint quad_vbo = 0, line_quad_vbo = 0, sphere_vbo = 0, line_vbo = 0;
+  GLuint sphere_vao = 0, line_vao = 0;
+  GLint max_samples = 1;
+  std::vector<Target> targets;  // most recently used last
+  std::vector<float> scratch;
+
+  struct {
+    GLint view, proj, depth, ortho, pixel, light, shading;
+  } su{};
+  struct {
+    GLint view_proj, viewport;
+  } lu{};
+
+  const GlApi& gl() const { return ctx->gl(); }
+
+  explicit Impl(std::unique_ptr<GlContext> c) : ctx(std::move(c)) {
+    const GlApi& g = gl();
+    sphere_prog = link_program(g, "sphere.vert", "sphere.frag");
+    line_prog = link_program(g, "line.vert", "line.frag");
+    su = {g.GetUniformLocation(sphere_prog, "u_view"),  g.GetUniformLocation(sphere_prog, "u_proj"),
+          g.GetUniformLocation(sphere_prog, "u_depth"), g.GetUniformLocation(sphere_prog, "u_ortho"),
+          g.GetUniformLocation(sphere_prog, "u_pixel"), g.GetUniformLocation(sphere_prog, "u_light"),
+          g.GetUniformLocation(sphere_prog, "u_shading")};
+    lu = {g.GetUniformLocation(line_prog, "u_view_proj"), g.GetUniformLocation(line_prog, "u_viewport")};
+    g.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+
+    // Quad corners, shared by both programs.
+    // Octagon circumscribing the unit circle (a triangle fan), and the line quad.
+    float sphere_quad[16];
+    for (int k = 0; k < 8; ++k) {
+      const double a = (k + 0.5) * 3.14159265358979323846 / 4.0;
+      sphere_quad[2 * k] = static_cast<float>(std::cos(a) / std::cos(3.14159265358979323846 / 8.0));
+      sphere_quad[2 * k + 1] = static_cast<float>(std::sin(a) / std::cos(3.14159265358979323846 / 8.0));
+    }
+    const float line_quad[] = {0, -1, 1, -1, 0, 1, 1, 1};
+    GLuint quads[2];
+    g.GenBuffers(2, quads);
+    quad_vbo = quads[0];
+    line_quad_vbo = quads[1];
+    g.BindBuffer(GL_ARRAY_BUFFER, quads[0]);
+    g.BufferData(GL_ARRAY_BUFFER, sizeof sphere_quad, sphere_quad, GL_STATIC_DRAW);
+    g.BindBuffer(GL_ARRAY_BUFFER, quads[1]);
+    g.BufferData(GL_ARRAY_BUFFER, sizeof line_quad, line_quad, GL_STATIC_DRAW);
+    g.GenBuffers(1, &sphere_vbo);
+    g.GenBuffers(1, &line_vbo);
+
+    auto attrib = [&](GLuint loc, int n, int stride, int offset, GLuint divisor) {
+      g.EnableVertexAttribArray(loc);
+      g.VertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, stride * 4, reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset * 4)));
+      g.VertexAttribDivisor(loc, divisor);
+    };
+    // Sphere instances: centre (3), radius (1), colour (4).
+    g.GenVertexArrays(1, &sphere_vao);
+    g.BindVertexArray(sphere_vao);
+    g.BindBuffer(GL_ARRAY_BUFFER, quads[0]);
+    attrib(0, 2, 2, 0, 0);
+    g.BindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
+    attrib(1, 3, 8, 0, 1);
+    attrib(2, 1, 8, 3, 1);
+    attrib(3, 4, 8, 4, 1);
+    // Line instances: a (3), b (3), colour (4), width (1).
+    g.GenVertexArrays(1, &line_vao);
+    g.BindVertexArray(line_vao);
+    g.BindBuffer(GL_ARRAY_BUFFER, quads[1]);
+    attrib(0, 2, 2, 0, 0);
+    g.BindBuffer(GL_ARRAY_BUFFER, line_vbo);
+    attrib(1, 3, 11, 0, 1);
+    attrib(2, 3, 11, 3, 1);
+    attrib(3, 4, 11, 6, 1);
+    attrib(4, 1, 11, 10, 1);
+    g.BindVertexArray(0);
+    check("renderer setup");
+  }
+
+  ~Impl() {
+    ctx->make_current();
+    const GlApi& g = gl();
+    for (Target& t : targets) release(t);
+    g.DeleteVertexArrays(1, &sphere_vao);
+    g.DeleteVertexArrays(1, &line_vao);
+    g.DeleteBuffers(1, &sphere_vbo);
+    g.DeleteBuffers(1, &line_vbo);
+    const GLuint quads[2] = {quad_vbo, line_quad_vbo};
+    g.DeleteBuffers(2, quads);
+    g.DeleteProgram(sphere_prog);
+    g.DeleteProgram(line_prog);
+  }
+
+  void check(const char* where) const {
+    const GLenum e = gl().GetError();
+    if (e != GL_NO_ERROR) throw GlError(std::string(where) + ": GL error 0x" + [&] {
+      char b[16];
+      std::snprintf(b, sizeof b, "%04x", e);
+      return std::string(b);
+    }());
+  }
+
+  void release(Target& t) {
+    const GlApi& g = gl();
+    GLuint fbos[2] = {t.draw_fbo, t.resolve_fbo};
+    GLuint rbs[3] = {t.color_rb, t.depth_rb, t.resolve_rb};
+    g.DeleteFramebuffers(t.resolve_fbo ? 2 : 1, fbos);
+    g.DeleteRenderbuffers(t.resolve_rb ? 3 : 2, rbs);
+  }
+
+  Target& target(int w, int h, int samples) {
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      if (targets[i].w == w && targets[i].h == h && targets[i].samples == samples) {
+        std::rotate(targets.begin() + static_cast<long>(i), targets.begin() + static_cast<long>(i) + 1, targets.end());
+        return targets.back();
+      }
+    }
+    if (targets.size() >= 4) {
+      release(targets.front());
+      targets.erase(targets.begin());
+    }
+    const GlApi& g = gl();
+    Target t{w, h, samples};
+    auto storage = [&](GLenum format) {
+      if (samples > 1) g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
+      else g.RenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+    };
+    g.GenFramebuffers(1, &t.draw_fbo);
+    g.BindFramebuffer(GL_FRAMEBUFFER, t.draw_fbo);
+    g.GenRenderbuffers(1, &t.color_rb);
+    g.BindRenderbuffer(GL_RENDERBUFFER, t.color_rb);
+    storage(GL_RGBA8);
+    g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.color_rb);
+    g.GenRenderbuffers(1, &t.depth_rb);
+    g.BindRenderbuffer(GL_RENDERBUFFER, t.depth_rb);
+    storage(GL_DEPTH_COMPONENT24);
+    g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth_rb);
+    if (g.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw GlError("framebuffer " + std::to_string(w) + "x" + std::to_string(h) + " with " + std::to_string(samples) +
+                    " samples is incomplete");
+    if (samples > 1) {
+      g.GenFramebuffers(1, &t.resolve_fbo);
+      g.BindFramebuffer(GL_FRAMEBUFFER, t.resolve_fbo);
+      g.GenRenderbuffers(1, &t.resolve_rb);
+      g.BindRenderbuffer(GL_RENDERBUFFER, t.resolve_rb);
+      g.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolve_rb);
+      if (g.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw GlError("resolve framebuffer is incomplete");
+    }
+    check("framebuffer allocation");
+    targets.push_back(t);
+    return targets.back();
+  }
+
+  Image render(const Frame& frame, int w, int h, int samples) {
+    if (w <= 0 || h <= 0) throw GlError("image size must be positive");
+    ctx->make_current();
+    const GlApi& g = gl();
+    GLint max_size = 0;
+    g.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    if (w > max_size || h > max_size) throw GlError("image larger than GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_size));
+    samples = std::clamp(samples, 1, std::max(1, max_samples));
+    const Target& t = target(w, h, samples);
+
+    g.BindFramebuffer(GL_FRAMEBUFFER, t.draw_fbo);
+    g.Viewport(0, 0, w, h);
+    const glm::vec4 bg = frame.background;
+    g.ClearColor(bg.r, bg.g, bg.b, bg.a);
+    g.ClearDepth(1.0);
+    g.DepthMask(GL_TRUE);
+    g.Enable(GL_DEPTH_TEST);
+    g.DepthFunc(GL_LESS);
+    g.Disable(GL_BLEND);
+    g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+    const Camera& cam = frame.camera;
+    const glm::mat4 flip_y = glm::mat4(1.0f, 0, 0, 0, 0, -1.0f, 0, 0, 0, 0, 1.0f, 0, 0, 0, 0, 1.0f);
+    const glm::mat4 view = cam.view_matrix();
+    const glm::mat4 proj = flip_y * cam.projection_matrix(w, h);
+    const bool ortho = cam.projection == Camera::Projection::orthographic;
+
+    if (!frame.spheres.empty()) {
+      const std::vector<std::uint32_t> order = draw_order(frame, view, w, h);
+      scratch.resize(order.size() * 8);
+      float* p = scratch.data();
+      for (std::uint32_t i : order) {
+        const Sphere& s = frame.spheres[i];
+        *p++ = s.centre.x; *p++ = s.centre.y; *p++ = s.centre.z; *p++ = s.radius;
+        *p++ = s.color.r; *p++ = s.color.g; *p++ = s.color.b; *p++ = s.color.a;
+      }
+      g.BindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
+      g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
+      g.UseProgram(sphere_prog);
+      g.UniformMatrix4fv(su.view, 1, GL_FALSE, glm::value_ptr(view));
+      g.UniformMatrix4fv(su.proj, 1, GL_FALSE, glm::value_ptr(proj));
+      g.Uniform1i(su.ortho, ortho ? 1 : 0);
+      g.Uniform1f(su.pixel, cam.pixel_size(w, h));
+      g.Uniform4f(su.depth, proj[2][2], proj[3][2], proj[2][3], proj[3][3]);
+      const glm::vec3 l = glm::normalize(frame.lighting.direction);
+      g.Uniform3f(su.light, l.x, l.y, l.z);
+      g.Uniform4f(su.shading, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.specular,
+                  frame.lighting.shininess);
+      if (samples > 1) {
+        g.Enable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+        g.Enable(GL_SAMPLE_ALPHA_TO_ONE);
+      } else {
+        g.Enable(GL_BLEND);
+        g.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+      }
+      g.BindVertexArray(sphere_vao);
+      g.DrawArraysInstanced(GL_TRIANGLE_FAN, 0, 8, static_cast<GLsizei>(order.size()));
+      g.Disable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+      g.Disable(GL_SAMPLE_ALPHA_TO_ONE);
+      g.Disable(GL_BLEND);
+    }
+
+    if (!frame.lines.empty()) {
+      scratch.resize(frame.lines.size() * 11);
+      float* p = scratch.data();
+      for (const Line& ln : frame.lines) {
+        *p++ = ln.a.x; *p++ = ln.a.y; *p++ = ln.a.z; *p++ = ln.b.x; *p++ = ln.b.y; *p++ = ln.b.z;
+        *p++ = ln.color.r; *p++ = ln.color.g; *p++ = ln.color.b; *p++ = ln.color.a; *p++ = ln.width;
+      }
+      g.BindBuffer(GL_ARRAY_BUFFER, line_vbo);
+      g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
+      g.UseProgram(line_prog);
+      const glm::mat4 vp = proj * view;
+      g.UniformMatrix4fv(lu.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+      g.Uniform2f(lu.viewport, static_cast<float>(w), static_cast<float>(h));
+      g.BindVertexArray(line_vao);
+      g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(frame.lines.size()));
+    }
+    g.BindVertexArray(0);
+
+    if (samples > 1) {
+      g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.draw_fbo);
+      g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, t.resolve_fbo);
+      g.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.resolve_fbo);
+    } else {
+      g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.draw_fbo);
+    }
+    g.Finish();
+    Image img(w, h);
+    g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    g.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    g.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
+    g.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    check("render");
+    draw_overlays(img, frame);
+    return img;
+  }
+};
+
+Renderer::Renderer(Backend backend, bool fallback)
+    : impl_(std::make_unique<Impl>(GlContext::create(backend, fallback))) {}
+Renderer::Renderer(sim::GlBackend backend) : Renderer(to_backend(backend)) {}
+Renderer::~Renderer() = default;
+
+Image Renderer::render(const Frame& frame, int width, int height, int samples) {
+  return impl_->render(frame, width, height, samples);
+}
+
+const GlContext& Renderer::context() const { return *impl_->ctx; }
+
+}  // namespace magbeads::render

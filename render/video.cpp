@@ -1,0 +1,214 @@
+// Design note: the libav pipeline (after FFmpeg's doc/examples/mux.c and encode_video.c).
+// RGBA image -> sws_scale -> yuv420p AVFrame -> avcodec_send_frame / receive_packet ->
+// av_interleaved_write_frame into an "mp4" muxer.  close() sends a null frame and drains the
+// encoder before av_write_trailer (otherwise the last frames, held for lookahead, are lost).
+#include "render/video.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/error.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/log.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace magbeads::render {
+
+namespace {
+
+std::string av_error(int err) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {};
+  av_make_error_string(buf, sizeof buf, err);
+  return buf;
+}
+
+}  // namespace
+
+bool have_libx264() { return avcodec_find_encoder_by_name("libx264") != nullptr; }
+
+struct VideoWriter::Impl {
+  std::string path, tmp, codec_name, preset = "veryfast", requested;
+  AVFormatContext* fmt = nullptr;
+  AVCodecContext* enc = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+  int w = 0, h = 0;
+  long count = 0;
+  bool open = false;
+
+  [[noreturn]] void fail(const std::string& what, int err) {
+    throw VideoError(path + ": " + what + (err ? ": " + av_error(err) : std::string()));
+  }
+
+  void free_all() {
+    if (sws) sws_freeContext(sws);
+    sws = nullptr;
+    av_frame_free(&frame);
+    av_packet_free(&packet);
+    avcodec_free_context(&enc);
+    if (fmt) {
+      if (!(fmt->oformat->flags & AVFMT_NOFILE) && fmt->pb) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
+    }
+    fmt = nullptr;
+    stream = nullptr;
+  }
+
+  // Sends f (nullptr = flush) and writes every packet the encoder returns.
+  void encode(AVFrame* f) {
+    int err = avcodec_send_frame(enc, f);
+    if (err < 0) fail("avcodec_send_frame", err);
+    for (;;) {
+      err = avcodec_receive_packet(enc, packet);
+      if (err == AVERROR(EAGAIN) || err == AVERROR_EOF) return;
+      if (err < 0) fail("avcodec_receive_packet", err);
+      av_packet_rescale_ts(packet, enc->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      err = av_interleaved_write_frame(fmt, packet);  // takes the packet's reference
+      if (err < 0) fail("av_interleaved_write_frame", err);
+    }
+  }
+};
+
+VideoWriter::VideoWriter() : impl_(std::make_unique<Impl>()) {}
+
+VideoWriter::~VideoWriter() {
+  try {
+    close();
+  } catch (const std::exception& e) {
+    std::cerr << "magbeads: error finishing movie: " << e.what() << "\n";
+  }
+}
+
+void VideoWriter::set_codec(const std::string& name) { impl_->requested = name; }
+void VideoWriter::set_preset(const std::string& preset) { impl_->preset = preset; }
+bool VideoWriter::is_open() const { return impl_->open; }
+long VideoWriter::frames() const { return impl_->count; }
+std::string VideoWriter::codec() const { return impl_->codec_name; }
+
+void VideoWriter::open(const std::string& path, int w, int h, double fps, int quality) {
+  Impl& m = *impl_;
+  if (m.open) close();
+  m.path = path;
+  m.tmp = path + ".part";
+  m.count = 0;
+  if (w <= 0 || h <= 0 || w % 2 || h % 2)
+    throw VideoError(path + ": movie frames must have even, positive width and height (yuv420p), got " +
+                     std::to_string(w) + "x" + std::to_string(h));
+  if (!(fps > 0.0)) throw VideoError(path + ": fps must be positive");
+  m.w = w;
+  m.h = h;
+
+  // Encoder: libx264 unless told otherwise; mpeg4 when libx264 is absent.
+  const std::string want = m.requested.empty() ? "libx264" : m.requested;
+  const AVCodec* codec = avcodec_find_encoder_by_name(want.c_str());
+  if (!codec && want == "libx264") {
+    std::cerr << "magbeads: warning: libavcodec has no libx264 encoder; " << path
+              << " is written as MPEG-4 Part 2 (mpeg4) instead of H.264\n";
+    codec = avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+  }
+  if (!codec) throw VideoError(path + ": no encoder '" + want + "' in this libavcodec");
+  m.codec_name = codec->name;
+  // libx264 prints its settings and statistics at the default level; keep warnings only.
+  if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_WARNING);
+
+  int err = avformat_alloc_output_context2(&m.fmt, nullptr, "mp4", m.tmp.c_str());
+  if (err < 0 || !m.fmt) m.fail("avformat_alloc_output_context2", err);
+  try {
+    m.stream = avformat_new_stream(m.fmt, nullptr);
+    if (!m.stream) m.fail("avformat_new_stream", 0);
+    m.enc = avcodec_alloc_context3(codec);
+    if (!m.enc) m.fail("avcodec_alloc_context3", 0);
+    const AVRational rate = av_d2q(fps, 100000);
+    m.enc->width = w;
+    m.enc->height = h;
+    m.enc->time_base = av_inv_q(rate);
+    m.enc->framerate = rate;
+    m.enc->pix_fmt = AV_PIX_FMT_YUV420P;
+    m.enc->gop_size = std::max(1, static_cast<int>(fps * 2));
+    m.enc->thread_count = 0;
+    m.stream->time_base = m.enc->time_base;
+    if (m.codec_name == "libx264") {
+      av_opt_set(m.enc->priv_data, "preset", m.preset.c_str(), 0);
+      av_opt_set_double(m.enc->priv_data, "crf", std::clamp(quality, 0, 51), 0);
+    } else {
+      // CRF 0..51 -> qscale 2..31 (mpeg4 quantiser; 23 -> about 6).
+      const int q = std::clamp(2 + quality * 29 / 51 / 2, 2, 31);
+      m.enc->flags |= AV_CODEC_FLAG_QSCALE;
+      m.enc->global_quality = FF_QP2LAMBDA * q;
+      m.enc->max_b_frames = 0;
+    }
+    if (m.fmt->oformat->flags & AVFMT_GLOBALHEADER) m.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    err = avcodec_open2(m.enc, codec, nullptr);
+    if (err < 0) m.fail("avcodec_open2(" + m.codec_name + ")", err);
+    err = avcodec_parameters_from_context(m.stream->codecpar, m.enc);
+    if (err < 0) m.fail("avcodec_parameters_from_context", err);
+    m.stream->avg_frame_rate = rate;
+
+    m.frame = av_frame_alloc();
+    m.packet = av_packet_alloc();
+    if (!m.frame || !m.packet) m.fail("out of memory", 0);
+    m.frame->format = AV_PIX_FMT_YUV420P;
+    m.frame->width = w;
+    m.frame->height = h;
+    err = av_frame_get_buffer(m.frame, 0);
+    if (err < 0) m.fail("av_frame_get_buffer", err);
+    m.sws = sws_getContext(w, h, AV_PIX_FMT_RGBA, w, h, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
+    if (!m.sws) m.fail("sws_getContext", 0);
+
+    err = avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
+    if (err < 0) m.fail("cannot create " + m.tmp, err);
+    err = avformat_write_header(m.fmt, nullptr);
+    if (err < 0) m.fail("avformat_write_header", err);
+  } catch (...) {
+    m.free_all();
+    std::remove(m.tmp.c_str());
+    throw;
+  }
+  m.open = true;
+}
+
+void VideoWriter::add_frame(const Image& img) {
+  Impl& m = *impl_;
+  if (!m.open) throw VideoError("VideoWriter::add_frame before open()");
+  if (img.width != m.w || img.height != m.h)
+    throw VideoError(m.path + ": frame is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                     ", movie is " + std::to_string(m.w) + "x" + std::to_string(m.h));
+  int err = av_frame_make_writable(m.frame);
+  if (err < 0) m.fail("av_frame_make_writable", err);
+  const std::uint8_t* src[1] = {img.rgba.data()};
+  const int stride[1] = {img.width * 4};  // Image rows are top-down already
+  sws_scale(m.sws, src, stride, 0, m.h, m.frame->data, m.frame->linesize);
+  m.frame->pts = m.count++;
+  m.encode(m.frame);
+}
+
+void VideoWriter::close() {
+  Impl& m = *impl_;
+  if (!m.open) return;
+  m.open = false;
+  std::string error;
+  try {
+    m.encode(nullptr);
+    const int err = av_write_trailer(m.fmt);
+    if (err < 0) m.fail("av_write_trailer", err);
+  } catch (const VideoError& e) {
+    error = e.what();
+  }
+  m.free_all();
+  if (!error.empty()) throw VideoError(error);
+  std::error_code ec;
+  std::filesystem::rename(m.tmp, m.path, ec);
+  if (ec) throw VideoError(m.path + ": rename from " + m.tmp + " failed: " + ec.message());
+}
+
+}  // namespace magbeads::render

@@ -1,0 +1,139 @@
+// MP4 output reopened with libavformat: frame count, size, codec; odd sizes refused; the
+// destructor finalises a movie abandoned by an exception.
+#include "render/video.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+}
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace magbeads::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MovieInfo {
+  long frames = 0;
+  int width = 0, height = 0;
+  AVCodecID codec = AV_CODEC_ID_NONE;
+};
+
+MovieInfo probe(const std::string& path) {
+  AVFormatContext* fmt = nullptr;
+  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) throw std::runtime_error("cannot open " + path);
+  avformat_find_stream_info(fmt, nullptr);
+  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  MovieInfo info;
+  if (si >= 0) {
+    const AVCodecParameters* par = fmt->streams[si]->codecpar;
+    info.width = par->width;
+    info.height = par->height;
+    info.codec = par->codec_id;
+    AVPacket* pkt = av_packet_alloc();
+    while (av_read_frame(fmt, pkt) >= 0) {
+      if (pkt->stream_index == si) ++info.frames;
+      av_packet_unref(pkt);
+    }
+    av_packet_free(&pkt);
+  }
+  avformat_close_input(&fmt);
+  return info;
+}
+
+Image frame_image(int w, int h, int k) {
+  Image img(w, h, {255, 255, 255, 255});
+  for (int y = 10; y < 30; ++y)
+    for (int x = 0; x < 20; ++x) {
+      std::uint8_t* p = img.at((x + 5 * k) % w, y);
+      p[0] = 200;
+      p[1] = 30;
+      p[2] = 30;
+    }
+  return img;
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("magbeads_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(VideoTest, H264MovieHasNFramesOfTheRightSize) {
+  ASSERT_TRUE(have_libx264()) << "this libavcodec has no libx264";
+  const fs::path d = temp_dir("video");
+  const std::string path = (d / "movie.mp4").string();
+  VideoWriter w;
+  w.open(path, 160, 120, 30.0, 23);
+  EXPECT_EQ(w.codec(), "libx264");
+  for (int k = 0; k < 17; ++k) w.add_frame(frame_image(160, 120, k));
+  EXPECT_FALSE(fs::exists(path));  // still under its temporary name
+  w.close();
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path + ".part"));
+  const MovieInfo info = probe(path);
+  EXPECT_EQ(info.frames, 17);
+  EXPECT_EQ(info.width, 160);
+  EXPECT_EQ(info.height, 120);
+  EXPECT_EQ(info.codec, AV_CODEC_ID_H264);
+  fs::remove_all(d);
+}
+
+TEST(VideoTest, Mpeg4FallbackEncoderWorks) {
+  const fs::path d = temp_dir("mpeg4");
+  const std::string path = (d / "movie.mp4").string();
+  {
+    VideoWriter w;
+    w.set_codec("mpeg4");
+    w.open(path, 64, 48, 25.0, 23);
+    for (int k = 0; k < 5; ++k) w.add_frame(frame_image(64, 48, k));
+  }
+  const MovieInfo info = probe(path);
+  EXPECT_EQ(info.frames, 5);
+  EXPECT_EQ(info.codec, AV_CODEC_ID_MPEG4);
+  fs::remove_all(d);
+}
+
+TEST(VideoTest, OddSizesAreRefused) {
+  VideoWriter w;
+  try {
+    w.open((fs::temp_directory_path() / "odd.mp4").string(), 161, 120, 30.0, 23);
+    FAIL();
+  } catch (const VideoError& e) {
+    EXPECT_NE(std::string(e.what()).find("even"), std::string::npos);
+  }
+  EXPECT_FALSE(w.is_open());
+}
+
+TEST(VideoTest, FrameSizeMismatchIsAnError) {
+  const fs::path d = temp_dir("mismatch");
+  VideoWriter w;
+  w.open((d / "m.mp4").string(), 64, 48, 30.0, 23);
+  EXPECT_THROW(w.add_frame(Image(32, 32)), VideoError);
+  w.close();
+  fs::remove_all(d);
+}
+
+TEST(VideoTest, DestructorFinalisesTheMovieWhenARunStopsOnAnException) {
+  const fs::path d = temp_dir("abort");
+  const std::string path = (d / "run.mp4").string();
+  try {
+    VideoWriter w;
+    w.open(path, 96, 64, 30.0, 23);
+    for (int k = 0; k < 9; ++k) w.add_frame(frame_image(96, 64, k));
+    throw std::runtime_error("simulation blew up");
+  } catch (const std::runtime_error&) {
+  }
+  const MovieInfo info = probe(path);
+  EXPECT_EQ(info.frames, 9);
+  EXPECT_EQ(info.width, 96);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace magbeads::render
