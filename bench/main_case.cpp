@@ -1,7 +1,7 @@
 // Whole-run benchmark of the paper's main case (N = 2291, 60 mm x 60 mm,
 // h = 1.8 mm, B = 300 G, r_c = 10 mm, dt = 1e-5 s): steps per second.
 //
-//   main_case_bench [threads] [settle_steps] [timed_steps] [start.xyz]
+//   main_case_bench [threads] [settle_steps] [timed_steps] [start.xyz|-] [skin_m]
 //
 // Starts from start.xyz (for example LAMMPS's start.data converted by
 // bench/lammps_to_xyz.py, so both codes time the same patterned state), or
@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "sim/init.hpp"
 #include "sim/world.hpp"
@@ -22,7 +23,8 @@ int main(int argc, char** argv) {
   Params p;  // the paper's defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 10 mm, dt = 1e-5 s
   p.field.points = {{0.0, 0.03}};  // B = 300 G throughout
   p.run.threads = threads;
-  if (argc > 4) {
+  if (argc > 5) p.neighbour.skin = std::atof(argv[5]);
+  if (argc > 4 && std::string(argv[4]) != "-") {
     p.init.kind = InitParams::Kind::file;
     p.init.file = argv[4];
   }

@@ -8,7 +8,7 @@
 #   bash bench/side_by_side.sh            # BUILD=build/release, RUNS=3
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-BUILD=${BUILD:-$repo/build/release}
+BUILD=$(cd "${BUILD:-$repo/build/release}" && pwd)
 RUNS=${RUNS:-3}
 ANCHOR=${ANCHOR:-$repo/../shared/anchors/lammps}
 command -v lmp >/dev/null || { apt-get update && apt-get install -y lammps; }

@@ -38,7 +38,7 @@ double gap(double a0, double a1, double b0, double b1, double period) {
 
 }  // namespace
 
-void build_clusters(const State& s, const Box& box, ClusterList& list) {
+void build_clusters(const State& s, const Box& box, ClusterList& list, int threads) {
   constexpr int W = ClusterList::width;
   const int n = static_cast<int>(s.size());
   // 1. Order beads along a Morton curve of bins about one bead wide.
@@ -107,10 +107,9 @@ void build_clusters(const State& s, const Box& box, ClusterList& list) {
     grid[static_cast<std::size_t>(iy) * gx + ix].push_back(c);
   }
   const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
-  list.offset.assign(nc + 1, 0);
-  list.jslot.clear();
-  std::vector<std::int32_t> row;
-  for (int c = 0; c < nc; ++c) {
+  // Visits the listed j-slots of cluster c in a fixed order; counting and filling
+  // (two passes, each parallel over clusters) see the same sequence.
+  auto visit = [&](int c, std::vector<std::int32_t>& row) {
     row.clear();
     int ix, iy;
     cell_of(c, ix, iy);
@@ -140,8 +139,26 @@ void build_clusters(const State& s, const Box& box, ClusterList& list) {
     // Small periodic boxes wrap the search onto the same cells: keep each slot once.
     std::sort(row.begin(), row.end());
     row.erase(std::unique(row.begin(), row.end()), row.end());
-    list.jslot.insert(list.jslot.end(), row.begin(), row.end());
-    list.offset[c + 1] = static_cast<std::int32_t>(list.jslot.size());
+  };
+  list.offset.assign(nc + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::int32_t> row;
+#pragma omp for schedule(dynamic, 8)
+    for (int c = 0; c < nc; ++c) {
+      visit(c, row);
+      list.offset[c + 1] = static_cast<std::int32_t>(row.size());
+    }
+#pragma omp single
+    {
+      for (int c = 0; c < nc; ++c) list.offset[c + 1] += list.offset[c];
+      list.jslot.resize(list.offset[nc]);
+    }
+#pragma omp for schedule(dynamic, 8)
+    for (int c = 0; c < nc; ++c) {
+      visit(c, row);
+      std::copy(row.begin(), row.end(), list.jslot.begin() + list.offset[c]);
+    }
   }
   list.xs.assign(list.order.size(), 0.0);
   list.ys.assign(list.order.size(), 0.0);
@@ -250,8 +267,11 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, St
   constexpr int W = ClusterList::width;
   const int nslots = static_cast<int>(L.order.size());
   const int nc = L.clusters();
+#pragma omp parallel num_threads(ctx.threads)
+  {
   // Positions into cluster order; padding slots repeat their cluster's first
   // bead (their lanes are computed and discarded).
+#pragma omp for schedule(static)
   for (int k = 0; k < nslots; ++k) {
     const int i = L.order[k] >= 0 ? L.order[k] : L.order[(k / W) * W];
     L.xs[k] = s.x[i];
@@ -260,7 +280,7 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, St
   }
   // Dynamic schedule: clusters near the walls have shorter lists.  Which thread
   // takes a cluster does not change any bead's summation order.
-#pragma omp parallel for schedule(dynamic, 4) num_threads(ctx.threads)
+#pragma omp for schedule(dynamic, 4)
   for (int c = 0; c < nc; ++c) {
     alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)
@@ -276,6 +296,7 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, St
       s.fz[i] += fz[l];
     }
   }
+  }  // omp parallel
 }
 
 }  // namespace

@@ -42,8 +42,9 @@ struct ClusterList {
   std::size_t evaluated_pairs() const { return jslot.size() * width; }
 };
 
-/// Builds the cluster layout of s for list.cutoff (horizontal distance, as build_list).
-void build_clusters(const State& s, const Box& box, ClusterList& list);
+/// Builds the cluster layout of s for list.cutoff (horizontal distance, as build_list), on
+/// `threads` threads; the result does not depend on the thread count.
+void build_clusters(const State& s, const Box& box, ClusterList& list, int threads = 1);
 
 /// Adds the dipole forces (Eq. 2) of every pair within law's cutoff to s.f*, using the
 /// cluster layout; on ctx.threads threads, bit-identical for every thread count.

@@ -102,7 +102,7 @@ struct RunParams {
 
 /// Neighbour search: cell lists and Verlet lists with a skin.
 struct NeighbourParams {
-  double skin = 0.3e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2.
+  double skin = 0.5e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2 sideways (0.5 mm, as the LAMMPS peer).
 };
 
 /// How the first State is made.

@@ -1425,6 +1425,17 @@ std::vector<Diagnostic> validate(const Params& p) {
                         show(gap, Dim::length) + ")");
   }
 
+  // Periodic sides: the minimum image is unique only while every list range fits in
+  // half the box (the dipole cutoff plus the Verlet skin, Sec. V's idealized system).
+  if (p.cell.periodic && std::isfinite(p.magnetic.cutoff) && std::isfinite(p.neighbour.skin)) {
+    const double reach = std::max(p.magnetic.cutoff, a) + p.neighbour.skin;
+    const double half = 0.5 * std::min(p.cell.lx, p.cell.ly);
+    if (p.field.max_abs() > 0 && !(reach < half))
+      add("cell.periodic", "with periodic sides r_c + skin = " + show(reach, Dim::length) +
+                                 " must be below half the smaller side, " + show(half, Dim::length) +
+                                 "; use a smaller magnetic.cutoff or a larger cell");
+  }
+
   // Field schedule.
   const auto& pts = p.field.points;
   if (pts.empty()) add("field.points", "needs at least one [t, B] point");

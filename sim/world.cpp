@@ -55,7 +55,7 @@ void World::rebuild() {
 void World::build_lists(const State& at) {
   build_list(at, ctx_.box, contact_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
-  if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_);
+  if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
 }
 
 void World::evaluate_forces() {
@@ -92,7 +92,7 @@ StepStatus World::step() {
   const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
 
   // 1-2. Half kick with the last forces, then drift with the mid-step velocity.
-#pragma omp simd
+#pragma omp parallel for simd schedule(static) num_threads(ctx_.threads)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
@@ -110,7 +110,7 @@ StepStatus World::step() {
   // 5. Second half kick.  Non-finite values are caught on the way: x * 0 is 0 for
   // finite x and NaN for NaN or Inf, so `poison` stays 0 exactly while all is finite.
   double poison = 0.0;
-#pragma omp simd reduction(+ : poison)
+#pragma omp parallel for simd schedule(static) reduction(+ : poison) num_threads(ctx_.threads)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];

@@ -97,21 +97,23 @@ TEST(Init, LatticeHasNoOverlapsAndIsReproducible) {
 }
 
 TEST(Init, TightestAcceptedLatticeStillHasNoOverlaps) {
-  // 90 beads in 10 x 10 mm: a 9 x 10 lattice with a row spacing of exactly a = 1 mm, which
-  // place_lattice accepts (its guard is min(sx, sy) < a).  Its seeded jitter (1e-3 a) must not
-  // create overlaps with neighbours or with the side walls.
+  // A lattice whose spacing leaves less than the jitter (1e-3 a) of room is refused: 90 beads
+  // in 10 x 10 mm would sit exactly a apart.
   Params p;
   p.init.kind = InitParams::Kind::lattice;
   p.cell.lx = p.cell.ly = 10e-3;
   p.init.n = 90;
-  State s;
-  try {
-    s = make_initial_state(p);
-  } catch (const InitError&) {
-    GTEST_SKIP() << "lattice refused";  // refusing is an acceptable answer
+  EXPECT_THROW(make_initial_state(p), InitError);
+  // 81 beads in 9.02 mm: spacing 1.0022 a, just above a + 2 x jitter, is accepted, and its
+  // jitter creates no overlap with neighbours or the side walls.
+  p.cell.lx = p.cell.ly = 9.02e-3;
+  p.init.n = 81;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    p.run.seed = seed;
+    const State s = make_initial_state(p);
+    EXPECT_GE(min_distance(p, s), p.bead.diameter) << "seed " << seed;
+    expect_inside(p, s);
   }
-  EXPECT_GE(min_distance(p, s), p.bead.diameter);
-  expect_inside(p, s);
 }
 
 TEST(Init, InitialVelocitiesHaveTheRequestedRms) {

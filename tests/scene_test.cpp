@@ -518,6 +518,7 @@ const Bad kBad[] = {
     {"init_file_missing.yaml", "init.file", "no such file", 4},
     {"bad_view.yaml", "output.views[0].width", "is odd", 5},
     {"several_errors.yaml", "cel", "did you mean `cell`?", 2},
+    {"periodic_cutoff.yaml", "cell.periodic", "must be below half the smaller side", 2},
 };
 
 class BadScene : public ::testing::TestWithParam<Bad> {};
