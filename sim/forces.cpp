@@ -1,9 +1,5 @@
 #include "sim/forces.hpp"
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -37,53 +33,6 @@ struct PairForce {
   double tx = 0.0, ty = 0.0, tz = 0.0;  // [N m]
 };
 
-#if defined(__AVX512F__)
-// Eq. 2 over one bead's neighbour row, eight neighbours per AVX-512 vector.
-// 1/r comes from the 14-bit estimate vrsqrt14pd refined by two Newton steps
-// (error ~ 1e-16, i.e. double precision) instead of a division and a square
-// root, which dominate the portable loop.  Masked lanes (the row's tail, and
-// pairs beyond r_c) contribute exactly zero.
-template <bool Periodic>
-inline void dipole_row_avx512(const double* x, const double* y, const double* z,
-                              const std::int32_t* idx, int b, int e, double xi, double yi,
-                              double zi, const DipoleLaw& law, double lx, double ly, double ilx,
-                              double ily, double& fx, double& fy, double& fz) {
-  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi);
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), three_half = _mm512_set1_pd(1.5);
-  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0);
-  const __m512d rc2 = _mm512_set1_pd(law.rc2), kk = _mm512_set1_pd(law.k);
-  __m512d ax = _mm512_setzero_pd(), ay = _mm512_setzero_pd(), az = _mm512_setzero_pd();
-  for (int k = b; k < e; k += 8) {
-    const int rem = e - k;
-    const __mmask8 m = rem >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << rem) - 1u);
-    const __m256i vj = _mm256_maskz_loadu_epi32(m, idx + k);
-    __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(vxi, m, vj, x, 8), vxi);
-    __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(vyi, m, vj, y, 8), vyi);
-    const __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(vzi, m, vj, z, 8), vzi);
-    if constexpr (Periodic) {
-      const int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-      dx = _mm512_fnmadd_pd(_mm512_set1_pd(lx), _mm512_roundscale_pd(_mm512_mul_pd(dx, _mm512_set1_pd(ilx)), rn), dx);
-      dy = _mm512_fnmadd_pd(_mm512_set1_pd(ly), _mm512_roundscale_pd(_mm512_mul_pd(dy, _mm512_set1_pd(ily)), rn), dy);
-    }
-    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
-    const __mmask8 in = _mm512_mask_cmp_pd_mask(m, r2, rc2, _CMP_LT_OQ);
-    r2 = _mm512_mask_blend_pd(in, one, r2);
-    __m512d ir = _mm512_rsqrt14_pd(r2);
-    for (int it = 0; it < 2; ++it)  // Newton: y <- y (3/2 - r2 y^2 / 2)
-      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(_mm512_mul_pd(half, r2), _mm512_mul_pd(ir, ir), three_half));
-    const __m512d ir2 = _mm512_mul_pd(ir, ir);
-    const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
-    const __m512d c = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2), one));
-    // Force on i = -(force on j): subtract c r + 2 s dz e_z.
-    ax = _mm512_mask3_fnmadd_pd(c, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_pd(c, dy, ay, in);
-    az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, c), dz, az, in);
-  }
-  fx += _mm512_reduce_add_pd(ax);
-  fy += _mm512_reduce_add_pd(ay);
-  fz += _mm512_reduce_add_pd(az);
-}
-#endif
 
 // The pair loop, written once.  For each bead i (in parallel), stream its
 // neighbours j in list order, compute r = r_j - r_i with the minimum image,
@@ -107,10 +56,6 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
     // The body is written out twice so that the simd version keeps the
     // reduction variables private (a lambda capturing them by reference would not).
     if constexpr (Ev::simd) {
-#if defined(__AVX512F__)
-      dipole_row_avx512<Periodic>(x, y, z, idx, b, e, xi, yi, zi, ev.law, lx, ly, ilx, ily, fx, fy, fz);
-      if constexpr (false)
-#endif
 #pragma omp simd reduction(+ : fx, fy, fz)
       for (int k = b; k < e; ++k) {
         const int j = idx[k];

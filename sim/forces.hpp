@@ -146,8 +146,9 @@ struct Tally {
   }
 };
 
-/// Dipole forces (Eq. 2) from the full list, added to s.f*; runs on ctx.threads threads,
-/// bit-identical for every thread count.
+/// Dipole forces (Eq. 2) from a full Verlet list, added to s.f*; runs on ctx.threads threads,
+/// bit-identical for every thread count.  The plain reference implementation: World uses
+/// the cluster-pair layout (cluster.hpp), which tests compare against this.
 void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
                        State& s);
 /// Total dipolar potential energy [J] of the pairs in the full list (each pair once).

@@ -5,6 +5,13 @@
 
 namespace magbeads::sim {
 
+std::vector<FieldPoint> FieldParams::paper_ramp() {
+  std::vector<FieldPoint> v(2);
+  v[1].t = 10.0;   // [s]
+  v[1].b = 0.03;   // [T] = 300 G, reached at 30 G/s (Sec. III)
+  return v;
+}
+
 double FieldParams::at(double t) const {
   if (points.empty()) return 0.0;
   if (t <= points.front().t) return points.front().b;

@@ -75,7 +75,10 @@ struct FieldPoint {
 struct FieldParams {
   /// Schedule points, strictly increasing in t.  The default is the paper's
   /// ramp 0 -> 300 G at 30 G/s, then constant (Sec. III).
-  std::vector<FieldPoint> points{{0.0, 0.0}, {10.0, 0.03}};
+  std::vector<FieldPoint> points = paper_ramp();
+
+  /// The paper's ramp: 0 at t = 0 to 300 G (0.03 T) at t = 10 s.
+  static std::vector<FieldPoint> paper_ramp();
 
   /// B(t) [T].
   double at(double t) const;

@@ -202,7 +202,7 @@ TEST_P(RendererTest, ReportsItsBackend) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::Values(Backend::osmesa, Backend::egl),
-                         [](const auto& info) { return std::string(backend_name(info.param)); });
+                         [](const ::testing::TestParamInfo<Backend>& p) { return std::string(backend_name(p.param)); });
 
 }  // namespace
 }  // namespace magbeads::render
