@@ -13,6 +13,7 @@ add_library(magbeads_sim
   world.cpp
   observables.cpp
   run.cpp
+  analysis.cpp
 )
 target_include_directories(magbeads_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(magbeads_sim PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json magbeads_flags)

@@ -1,0 +1,262 @@
+// Design note: the structural analysis of Opsomer et al., PRE 102, 042907 (2020), Sec. III-V.
+//
+// Everything here is a pure function of a Snapshot (lab-frame positions, SI units), except
+// annotate(), which writes the per-bead labels into Snapshot::fields for the renderer.
+//
+//  * First neighbours (Fig. 6, Eq. 9): beads in contact, |r_ij| < a (1 + tol).
+//  * Chains (Fig. 7): connected components of the first-neighbour contact graph.
+//  * g(rho) (Fig. 8, Eq. 10): pair correlation of horizontal distances, edge-corrected
+//    exactly for closed cells, minimum image for periodic ones; the "top" variant.
+//  * Triangles, wedges and herringbone domains (Sec. V, Fig. 9-10).
+//  * The idealized initial state of Sec. V (Eq. 10-11).
+//
+// Horizontal distances use the minimum image (neighbour.hpp displacement()) when
+// Snapshot::periodic is set.  Pair searches are brute force O(N^2): N = 2291 beads is
+// 2.6e6 pairs, milliseconds, and the code stays obviously right.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "sim/snapshot.hpp"
+
+namespace magbeads::sim {
+
+// ---------------------------------------------------------------------------------------
+// First neighbours (Fig. 6, Eq. 9)
+// ---------------------------------------------------------------------------------------
+
+/// Default contact tolerance: beads i, j are first neighbours when |r_ij| < a (1 + 0.02).
+/// Contacts of the soft-sphere model have |r_ij| <= a (overlap); 2% (20 um for a = 1 mm)
+/// admits beads that chatter apart for an instant under the 300 Hz drive (vibration
+/// amplitude A = Gamma g / (2 pi f)^2 = 6 um = 0.006 a at the calibrated Gamma = 2.23),
+/// while staying far below every non-contact distance that matters: the phi = 0.5
+/// hexagonal crystal has spacing 1.35 a, and a top bead pressed against the lid at
+/// h = 2 mm above two touching bottom beads would sit at 1.043 a from them.
+inline constexpr double default_contact_tol = 0.02;
+
+/// The first-neighbour (contact) graph of a snapshot.
+struct Neighbours {
+  double tol = default_contact_tol;          ///< relative tolerance used [1]
+  double cutoff = 0.0;                       ///< contact distance a (1 + tol) [m]
+  std::vector<std::pair<int, int>> pairs;    ///< contact pairs (i, j), i < j, sorted
+  std::vector<std::vector<int>> adjacency;   ///< per bead, its contacts in increasing order
+};
+
+/// First neighbours (Fig. 6): every pair with 3-D centre distance |r_ij| < a (1 + tol),
+/// the horizontal part by minimum image on periodic sides.  a = s.diameter.
+Neighbours first_neighbours(const Snapshot& s, double tol = default_contact_tol);
+
+/// Mean and standard deviation (population, over pairs) of the first-neighbour distances.
+struct NeighbourDistances {
+  double dz = 0.0;        ///< d_z = mean |Delta z| over pairs [m] (Fig. 6 bullets)
+  double dz_std = 0.0;    ///< standard deviation of |Delta z| [m] (Fig. 6 error bars)
+  double drho = 0.0;      ///< d_rho = mean horizontal distance over pairs [m] (Fig. 6 squares)
+  double drho_std = 0.0;  ///< standard deviation of Delta rho [m]
+  std::size_t pairs = 0;  ///< number of pairs averaged (0: all fields are 0)
+};
+
+/// d_z, d_rho and their spreads (Fig. 6) over the first-neighbour pairs of nb whose
+/// |Delta z| >= min_dz [m].  min_dz = 0 (default) takes every contact, as the paper's
+/// overline<Delta z> does; min_dz > 0 (e.g. a/4) keeps only the buckled floor-lid pairs,
+/// leaving out the flat bottom-bottom contact of each upright triangle.
+NeighbourDistances neighbour_distances(const Snapshot& s, const Neighbours& nb, double min_dz = 0.0);
+
+/// Eq. 9a: d_z / a = h/a - xi/a - 1 (first neighbours touching floor and lid alternately).
+double eq9_dz_over_a(double h_over_a, double xi_over_a);
+/// Eq. 9b: d_rho / a = sqrt(1 - (d_z/a)^2); NaN where |d_z/a| > 1 (no such triangle).
+double eq9_drho_over_a(double h_over_a, double xi_over_a);
+/// Fig. 6 dashed lines, constraint-free equilateral triangle of side a, top-bottom legs:
+/// Delta z / a = sqrt(3)/2 (where Eq. 9a meets it, at h/a = xi/a + 1 + sqrt(3)/2).
+double free_triangle_dz_over_a();
+/// Fig. 6 dashed lines: Delta rho / a = 1/2 for the top-bottom legs of the free triangle.
+/// Averaged over all three contacts of an ideal triangle (bottom-bottom pair included),
+/// neighbour_distances() gives d_z/a = 1/sqrt(3) and d_rho/a = 2/3 instead.
+double free_triangle_drho_over_a();
+/// Sec. III: height above which upright triangles fit, h/a = xi/a + 1 + sqrt(3)/2 (~1.95).
+double triangle_threshold_h_over_a(double xi_over_a);
+
+// ---------------------------------------------------------------------------------------
+// Chains (Fig. 7)
+// ---------------------------------------------------------------------------------------
+
+/// Connected components ("chains") of the contact graph.
+struct Chains {
+  std::vector<int> id;     ///< per bead, its chain 0..count-1, numbered by smallest bead index
+  std::vector<int> size;   ///< per chain, its number of beads
+  double mean = 0.0;       ///< N_c: mean chain size over chains, singletons included [1]
+  double std_dev = 0.0;    ///< population standard deviation of chain sizes over chains [1]
+  double bead_mean = 0.0;  ///< mean size of the chain a bead belongs to (weight average) [1]
+
+  int count() const { return static_cast<int>(size.size()); }
+};
+
+/// Chains (Fig. 7) of nb.  N_c is the number average over components, N / (number of
+/// components): an isolated bead is a chain of length 1, so a crystal gives N_c = 1 and a
+/// system of triangles N_c = 3, the paper's two reference lines.  The weight average over
+/// beads (bead_mean) is also given; it agrees with N_c whenever all chains are equal.
+Chains chains(const Snapshot& s, const Neighbours& nb);
+
+// ---------------------------------------------------------------------------------------
+// Pair correlation of horizontal distances (Fig. 8, Eq. 10)
+// ---------------------------------------------------------------------------------------
+
+/// Histogram of g(rho): bins [k w, (k+1) w), k = 0 .. floor(rho_max / w) - 1.
+struct PairCorrelationOptions {
+  double bin_width = 0.02e-3;  ///< w [m] (0.02 a for a = 1 mm)
+  double rho_max = 6.0e-3;     ///< range [m]; on periodic sides reduced to min(Lx, Ly)/2
+};
+
+/// g(rho) on bins; g_std is the spread over snapshots (0 for a single snapshot).
+struct PairCorrelation {
+  double bin_width = 0.0;     ///< w [m]
+  std::vector<double> rho;    ///< bin centres [m]
+  std::vector<double> g;      ///< g(rho) [1]
+  std::vector<double> g_std;  ///< standard deviation over snapshots [1] (Fig. 8 envelope)
+  int samples = 0;            ///< snapshots averaged
+};
+
+/// g(rho) of the horizontal distances between the beads of `subset` (all beads when empty),
+/// for one snapshot: g_k = sum_i n_i(k) / (rho_0 sum_i A_i(k)), with n_i(k) the number of
+/// other subset beads in bin k around bead i and rho_0 = (M - 1) / A for M subset beads.
+///  * Periodic sides: minimum image, A = Lx Ly, A_i(k) = pi (r_{k+1}^2 - r_k^2).
+///  * Closed sides: bead centres live in the rectangle [a/2, Lx - a/2] x [a/2, Ly - a/2],
+///    A = (Lx - a)(Ly - a), and A_i(k) is the EXACT area of the annulus around bead i
+///    inside that rectangle (no Ripley weights, no guard zone): every bead is used as a
+///    reference and the edge deficit is divided out exactly, so an ideal gas gives g = 1
+///    at every rho, edge included.
+/// Throws std::invalid_argument for a non-positive bin width or range.
+PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt = {},
+                                 const std::vector<int>& subset = {});
+
+/// Mean g over snapshots (bin by bin) with the population standard deviation over them as
+/// g_std (Fig. 8 light envelope).  All inputs must have the same bins (else invalid_argument).
+PairCorrelation average(const std::vector<PairCorrelation>& gs);
+
+/// g(rho) averaged over snapshots (Fig. 8 solid curves with envelopes).
+PairCorrelation pair_correlation(const std::vector<Snapshot>& snaps, const PairCorrelationOptions& opt = {});
+
+/// The top bead (largest z) of every 3-bead chain, in increasing chain order.
+std::vector<int> triangle_top_beads(const Snapshot& s, const Chains& c);
+
+/// Fig. 8 "top" curve: g(rho) of the top beads of the 3-bead chains only (contact graph with
+/// tolerance tol); its first peak is compared with Eq. 10.
+PairCorrelation top_pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt = {},
+                                     double tol = default_contact_tol);
+
+/// Eq. 10: mesh of the top-bead hexagonal lattice, s/a = sqrt(sqrt(3) pi / (2 phi))
+/// (2.33 at phi = 0.5), from phi/3 of the surface covered in the top layer.
+double eq10_mesh_over_a(double phi);
+
+/// Centre of the highest bin of g with lo <= rho <= hi [m] (first bin of a tie); NaN if none.
+double peak_position(const PairCorrelation& g, double lo, double hi);
+
+// ---------------------------------------------------------------------------------------
+// Triangles, wedges, herringbone domains (Sec. V, Fig. 9-10)
+// ---------------------------------------------------------------------------------------
+
+/// An upright triangle: a 3-bead chain whose top bead touches both others and rises at
+/// least a/2 above the higher of them (ideal: sqrt(3)/2 a; an inverted triangle: 0).
+struct Triangle {
+  int top = -1;                 ///< top bead
+  std::array<int, 2> bottom{};  ///< bottom beads, increasing index
+  std::array<double, 2> b{};    ///< b = horizontal r_bottom[1] - r_bottom[0] [m] (min image); sign arbitrary
+  bool closed = false;          ///< the two bottom beads touch as well (3 contacts)
+  int chain = -1;               ///< its chain id
+};
+
+/// Upright triangles among the 3-bead chains of c, in increasing chain order.  With
+/// require_closed (default) the two bottom beads must touch too: a triangle is three mutually
+/// touching beads, and a bottom-top-bottom zigzag piece of chain (which also has one bead
+/// above two, 0.515 a above them at h/a = 1.6) is not one.
+std::vector<Triangle> upright_triangles(const Snapshot& s, const Neighbours& nb, const Chains& c,
+                                        bool require_closed = true);
+
+/// Criteria for a wedge (Fig. 10a).
+struct WedgeOptions {
+  /// Two triangles are neighbours when the horizontal distance of their top beads is below
+  /// this [m].  0 (default): 1.5 s with s = sqrt(2 A / (sqrt(3) M)), the mesh of a
+  /// hexagonal lattice of the M triangles in the cell area A (Eq. 10 when all beads are in
+  /// triangles), halfway between the first (s) and second (sqrt(3) s) lattice neighbours.
+  double neighbour_cutoff = 0.0;
+  /// A neighbouring pair is a wedge when the opening angle between its oriented b and b' is
+  /// at most this [deg].  Parallel lines give b' = -b (opening 180 deg, b + b' = 0, no
+  /// orientation); 150 deg keeps |b + b'| >= 2 cos(75 deg) |b| = 0.52 |b|.
+  double max_opening_deg = 150.0;
+};
+
+/// A wedge: two neighbouring triangles, b and b' oriented to point to one another (Fig. 10a):
+/// b . d > 0 and b' . d < 0 with d the horizontal vector from top bead t0 to top bead t1.
+struct Wedge {
+  int t0 = -1, t1 = -1;            ///< indices into the triangle list, t0 < t1
+  std::array<double, 2> b0{}, b1{};///< oriented b and b' [m]
+  double theta_deg = 0.0;          ///< angle of b + b' to e_x in [0, 360) (Fig. 10b)
+  double opening_deg = 0.0;        ///< angle between oriented b and b' in [0, 180]; the V opening
+  int domain = -1;                 ///< domain_of_angle(theta_deg)
+};
+
+/// Every wedge among the triangles (pairs t0 < t1, sorted).
+std::vector<Wedge> wedges(const Snapshot& s, const std::vector<Triangle>& tris, const WedgeOptions& opt = {});
+
+/// Herringbone domain of a wedge angle: the six peaks near multiples of 60 deg (Fig. 10b)
+/// pair up as aligned / anti-aligned wedges of one director, so theta is folded modulo 180
+/// and rounded to the nearest of 0, 60, 120 deg: domain = round((theta mod 180) / 60) mod 3,
+/// i.e. 0: theta in [-30, 30) (+180), 1: [30, 90) (+180), 2: [90, 150) (+180).
+int domain_of_angle(double theta_deg);
+
+/// Per-bead herringbone domain (Fig. 9 colours): each triangle of at least one wedge gets
+/// the domain of its director, half the argument of the mean of exp(2 i theta) over its
+/// wedges (a majority vote that also breaks ties and is periodic modulo 180 deg); its three
+/// beads carry it.  Every other bead: -1.
+std::vector<int> domain_labels(const Snapshot& s, const std::vector<Triangle>& tris,
+                               const std::vector<Wedge>& ws);
+
+/// The whole analysis of one snapshot.
+struct Structure {
+  Neighbours neighbours;
+  NeighbourDistances distances;
+  Chains chain;
+  std::vector<Triangle> triangles;
+  std::vector<Wedge> wedge;
+  std::vector<int> domain;  ///< per bead, -1 outside every wedge
+};
+
+/// Runs first_neighbours, neighbour_distances (min_dz = 0), chains, upright_triangles (closed), wedges
+/// and domain_labels, and writes fields["chain"] (chain id) and fields["domain"] (domain,
+/// -1 for none) into s so the renderer can colour by them.
+Structure annotate(Snapshot& s, double tol = default_contact_tol, const WedgeOptions& opt = {});
+
+// ---------------------------------------------------------------------------------------
+// The idealized system (Sec. V, Eq. 10-11)
+// ---------------------------------------------------------------------------------------
+
+/// Eq. 11: N = 3 round(4 phi n_x n_y sqrt(3) / (3 pi) (s/a)^2) with s/a from Eq. 10
+/// (672 for n_x = 14, n_y = 8, phi = 0.5).
+int eq11_bead_count(int n_x, int n_y, double phi);
+
+/// Cell of the idealized system: L_x = n_x s, L_y = n_y sqrt(3) s (Sec. V).
+struct IdealizedCell {
+  double s = 0.0;   ///< mesh [m] (Eq. 10)
+  double lx = 0.0;  ///< L_x [m] (32.6 mm for n_x = 14, phi = 0.5, a = 1 mm)
+  double ly = 0.0;  ///< L_y [m] (32.3 mm for n_y = 8)
+  int n = 0;        ///< N (Eq. 11)
+};
+IdealizedCell idealized_cell(int n_x, int n_y, double phi, double a = 1.0e-3);
+
+/// The idealized initial state (Sec. V): a periodic cell of idealized_cell(), top beads on
+/// the hexagonal lattice (rows j of n_x sites at y = (j + 1/2) sqrt(3) s / 2, x = (i + 1/4 +
+/// (j odd) / 2) s: 2 n_x n_y = N/3 sites), each above two bottom beads.  Bottom beads touch
+/// the floor contact plane (z = xi + a/2) and each other (separation a along a seeded
+/// uniformly random direction); the top bead rests on both (equilateral triangle of side a,
+/// z = xi + a/2 + sqrt(3)/2 a), leaving a gap h - xi - (1 + sqrt(3)/2) a to the lid: a top
+/// bead pushed against the lid could not touch both bottoms (the triangle would open, at
+/// 1.043 a for h = 2 mm), so the closed triangle is the one that touches floor and,
+/// with the field on, stays together.  Lab frame with z_cell = 0, t = 0, B = 0; bead order
+/// per site: bottom, bottom, top.  Throws std::invalid_argument if the triangle does not
+/// fit under the lid (h < xi + (1 + sqrt(3)/2) a) or n_x, n_y < 1, phi <= 0.
+Snapshot idealized_triangles(int n_x, int n_y, double phi, double h, std::uint64_t seed,
+                             double a = 1.0e-3, double xi = 85e-6);
+
+}  // namespace magbeads::sim
