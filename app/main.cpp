@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "sim/analysis.hpp"
+#include "sim/snapshot.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
 
@@ -31,6 +33,10 @@ const char* kUsage =
     "      render a saved snapshot without simulating\n"
     "  panel SPEC.yaml\n"
     "      lay out several snapshots or views into one labelled PNG\n"
+    "  analyze SNAPSHOT.xyz [-o annotated.xyz]\n"
+    "      first-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and\n"
+    "      herringbone domains (Figs. 9-10) of a snapshot, as JSON on stdout; -o writes the\n"
+    "      snapshot with per-bead chain and domain fields for `render --color domain|chain`\n"
     "\n"
     "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
 
@@ -140,6 +146,50 @@ int cmd_check(const Args& a) {
   }
 }
 
+int cmd_analyze(const Args& a) {
+  if (a.input.empty()) {
+    std::cerr << "magbeads analyze: no snapshot given\n";
+    return sim::exit_bad_input;
+  }
+  sim::Snapshot s;
+  try {
+    s = sim::read_xyz(a.input);
+  } catch (const sim::XyzError& e) {
+    std::cerr << "magbeads analyze: " << e.what() << "\n";
+    return sim::exit_bad_input;
+  }
+  const sim::Structure st = sim::annotate(s);
+  const double a_m = s.diameter;
+  int in_domain = 0;
+  for (const int d : st.domain) in_domain += d >= 0;
+  std::cout.precision(10);
+  std::cout << "{\n"
+            << "  \"snapshot\": \"" << a.input << "\",\n"
+            << "  \"beads\": " << s.size() << ",\n"
+            << "  \"time_s\": " << s.time << ",\n"
+            << "  \"contact_pairs\": " << st.neighbours.pairs.size() << ",\n"
+            << "  \"d_z_over_a\": " << st.distances.dz / a_m << ",\n"
+            << "  \"d_z_std_over_a\": " << st.distances.dz_std / a_m << ",\n"
+            << "  \"d_rho_over_a\": " << st.distances.drho / a_m << ",\n"
+            << "  \"d_rho_std_over_a\": " << st.distances.drho_std / a_m << ",\n"
+            << "  \"chains\": " << st.chain.count() << ",\n"
+            << "  \"N_c\": " << st.chain.mean << ",\n"
+            << "  \"N_c_std\": " << st.chain.std_dev << ",\n"
+            << "  \"upright_triangles\": " << st.triangles.size() << ",\n"
+            << "  \"wedges\": " << st.wedge.size() << ",\n"
+            << "  \"beads_in_domains\": " << in_domain << "\n"
+            << "}\n";
+  if (!a.outdir.empty()) {
+    try {
+      sim::write_xyz(a.outdir, s);
+    } catch (const std::exception& e) {
+      std::cerr << "magbeads analyze: cannot write " << a.outdir << ": " << e.what() << "\n";
+      return sim::exit_bad_input;
+    }
+  }
+  return sim::exit_ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,6 +213,7 @@ int main(int argc, char** argv) {
     if (a.command == "check") return cmd_check(a);
     if (a.command == "render") return app::cmd_render(a.input, a.outdir, a.scene, a.options, std::cerr);
     if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
+    if (a.command == "analyze") return cmd_analyze(a);
     std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
     return sim::exit_bad_input;
   } catch (const std::exception& e) {

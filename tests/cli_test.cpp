@@ -147,3 +147,17 @@ TEST(Cli, UnknownCommandAndHelp) {
   EXPECT_EQ(sh(kBin + " frobnicate"), 2);
   EXPECT_EQ(sh(kBin + " --help"), 0);
 }
+
+TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
+  const fs::path d = fresh_dir("analyze");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
+  std::string log;
+  const fs::path out = d / "annotated.xyz";
+  ASSERT_EQ(sh(kBin + " analyze " + (d / "snapshots" / "final.xyz").string() + " -o " + out.string(), &log), 0) << log;
+  for (const char* key : {"\"d_z_over_a\"", "\"d_rho_over_a\"", "\"N_c\"", "\"upright_triangles\""})
+    EXPECT_NE(log.find(key), std::string::npos) << key << "\n" << log;
+  const std::string xyz = slurp(out);
+  EXPECT_NE(xyz.find("chain:"), std::string::npos);
+  EXPECT_NE(xyz.find("domain:"), std::string::npos);
+  EXPECT_EQ(sh(kBin + " analyze " + (d / "nothing.xyz").string()), 2);
+}
