@@ -200,7 +200,7 @@ Quantity parse_impl(const std::string& text, const Dim* expected) {
   if (found->exp10 != 0) {
     const std::string_view digits(first, static_cast<std::size_t>(ptr - first));  // sign, mantissa, exponent
     const auto epos = digits.find_first_of("eE");
-    int e10 = 0;
+    long long e10 = 0;  // wider than int: "0e-2147483647 mm" must not overflow when shifted
     if (epos != std::string_view::npos) {
       const char* eb = digits.data() + epos + 1;
       if (*eb == '+') ++eb;

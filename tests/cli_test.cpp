@@ -1,6 +1,7 @@
 // The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,9 +16,10 @@ namespace {
 const std::string kBin = MAGBEADS_BINARY;
 const std::string kSrc = MAGBEADS_SOURCE_DIR;
 
-// Runs the command line, stderr and stdout into `log`; returns the exit code.
+// Runs the command line, stderr and stdout into `log`; returns the exit code.  The log file
+// and the run folders carry the process id: ctest -j runs these tests side by side.
 int sh(const std::string& cmd, std::string* log = nullptr) {
-  const std::string out = (fs::temp_directory_path() / "magbeads_cli_out.txt").string();
+  const std::string out = (fs::temp_directory_path() / ("magbeads_cli_out_" + std::to_string(::getpid()) + ".txt")).string();
   const int rc = std::system((cmd + " > " + out + " 2>&1").c_str());
   if (log) {
     std::ifstream f(out);
@@ -25,6 +27,8 @@ int sh(const std::string& cmd, std::string* log = nullptr) {
     ss << f.rdbuf();
     *log = ss.str();
   }
+  std::error_code ec;
+  fs::remove(out, ec);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
@@ -36,7 +40,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magbeads_cli_" + name);
+  const fs::path d = fs::temp_directory_path() / ("magbeads_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }

@@ -86,6 +86,9 @@ TEST(Units, DecimalPrefixesAreExact) {
   EXPECT_EQ(parse_quantity("85 um", Dim::length), 85e-6);
   EXPECT_EQ(parse_quantity("1.5e-2 mm", Dim::length), 1.5e-5);
   EXPECT_EQ(parse_quantity("-300 G", Dim::field), -0.03);
+  // A zero with an extreme exponent: shifting the exponent by the prefix must not overflow.
+  EXPECT_EQ(parse_quantity("0e-2147483647 mm", Dim::length), 0.0);
+  EXPECT_EQ(parse_quantity("0e2147483647 mm", Dim::length), 0.0);
 }
 
 TEST(Units, WrongDimensionIsRejectedWithBothDimensions) {
