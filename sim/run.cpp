@@ -320,8 +320,14 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   } else if (code == exit_interrupted) {
     log << "magbeads: interrupted at t = " << w.state().t << " s; outputs so far are in " << opt.outdir << "\n";
   } else {
+    std::string films;
+    for (const auto& v : p.output.views) {
+      if (v.mp4) films += ", " + v.name + ".mp4";
+      if (v.png) films += ", " + v.name + "/";
+    }
     log << "magbeads: done in " << std::fixed << std::setprecision(1) << wall << " s; outputs in "
-        << opt.outdir << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml)\n";
+        << opt.outdir << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << films
+        << ")\n";
   }
   return code;
 }
