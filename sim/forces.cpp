@@ -36,8 +36,7 @@ struct PairForce {
 
 // The pair loop, written once.  For each bead i (in parallel), stream its
 // neighbours j in list order, compute r = r_j - r_i with the minimum image,
-// and let the evaluator add the force and torque on i.  Ev::simd selects a
-// vectorised inner loop (reduction over the neighbours of i).
+// and let the evaluator add the force and torque on i.
 template <class Ev, bool Periodic>
 void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev, State& s) {
   const int n = static_cast<int>(s.size());
@@ -53,49 +52,28 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
     double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
     typename Ev::Local loc{};
     const int b = off[i], e = off[i + 1];
-    // The body is written out twice so that the simd version keeps the
-    // reduction variables private (a lambda capturing them by reference would not).
-    if constexpr (Ev::simd) {
-#pragma omp simd reduction(+ : fx, fy, fz)
-      for (int k = b; k < e; ++k) {
-        const int j = idx[k];
-        double dx = x[j] - xi, dy = y[j] - yi;
-        const double dz = z[j] - zi;
-        if constexpr (Periodic) {
-          dx -= lx * std::nearbyint(dx * ilx);
-          dy -= ly * std::nearbyint(dy * ily);
-        }
-        const PairForce pf = ev(i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz, loc);
-        fx += pf.fx;
-        fy += pf.fy;
-        fz += pf.fz;
+    for (int k = b; k < e; ++k) {
+      const int j = idx[k];
+      double dx = x[j] - xi, dy = y[j] - yi;
+      const double dz = z[j] - zi;
+      if constexpr (Periodic) {
+        dx -= lx * std::nearbyint(dx * ilx);
+        dy -= ly * std::nearbyint(dy * ily);
       }
-    } else {
-      for (int k = b; k < e; ++k) {
-        const int j = idx[k];
-        double dx = x[j] - xi, dy = y[j] - yi;
-        const double dz = z[j] - zi;
-        if constexpr (Periodic) {
-          dx -= lx * std::nearbyint(dx * ilx);
-          dy -= ly * std::nearbyint(dy * ily);
-        }
-        const PairForce pf = ev(i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz, loc);
-        fx += pf.fx;
-        fy += pf.fy;
-        fz += pf.fz;
-        tx += pf.tx;
-        ty += pf.ty;
-        tz += pf.tz;
-      }
+      const PairForce pf = ev(i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz, loc);
+      fx += pf.fx;
+      fy += pf.fy;
+      fz += pf.fz;
+      tx += pf.tx;
+      ty += pf.ty;
+      tz += pf.tz;
     }
     s.fx[i] += fx;
     s.fy[i] += fy;
     s.fz[i] += fz;
-    if constexpr (!Ev::simd) {
-      s.tx[i] += tx;
-      s.ty[i] += ty;
-      s.tz[i] += tz;
-    }
+    s.tx[i] += tx;
+    s.ty[i] += ty;
+    s.tz[i] += tz;
     ev.finish(i, loc);
   }
 }
@@ -110,7 +88,6 @@ void run_pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev&
 
 // Eq. 2 as a pair-loop evaluator: the force on i is minus the force on j.
 struct DipoleEval {
-  static constexpr bool simd = true;
   struct Local {};
   DipoleLaw law;
   inline PairForce operator()(int, int, double dx, double dy, double dz, double r2, Local&) const {
@@ -123,7 +100,6 @@ struct DipoleEval {
 
 // Eq. 3-5 as a pair-loop evaluator, from bead i's side of the contact.
 struct ContactEval {
-  static constexpr bool simd = false;
   struct Local {
     double overlap = 0.0, spring = 0.0;
     int contacts = 0;

@@ -3,9 +3,10 @@
 // Each force law is one small evaluator (HOOMD's pattern): DipoleLaw (Eq. 2)
 // and ContactLaw (Eq. 3-5).  One pair loop (pair_loop in forces.cpp) streams a
 // full Verlet list bead by bead and sums the force and torque on bead i only:
-// no scattered writes, so it vectorises (the dipole law) and threads without
-// changing any bead's summation order, and results are bit-identical for every
-// thread count.  Each pair is evaluated from both sides; the laws are written
+// no scattered writes, so it threads without changing any bead's summation
+// order, and results are bit-identical for every thread count.  It runs the
+// contacts, and the reference dipole sum; the run's dipole sum uses the same
+// DipoleLaw in the cluster-pair layout of cluster.hpp, which is faster.  Each pair is evaluated from both sides; the laws are written
 // so that swapping i and j negates every input exactly, hence F_ji = -F_ij to
 // the last bit and momentum is conserved exactly.  Walls (sandpaper floor, lid,
 // sides) are a per-bead pass; sandpaper normals are drawn from State::rng in
