@@ -20,6 +20,9 @@ if(MAGBEADS_RENDER)
   add_subdirectory(render)
 endif()
 magbeads_test(cli_test regression cli_test.cpp)
+if(MAGBEADS_RENDER)
+  target_compile_definitions(cli_test PRIVATE MAGBEADS_HAVE_RENDER_TESTS=1)
+endif()
 
 # Physics suite: closed forms (unit), hashes (regression), longer physics checks (validation).
 magbeads_test(dipole_test unit dipole_test.cpp)

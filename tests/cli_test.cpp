@@ -165,3 +165,24 @@ TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   EXPECT_NE(xyz.find("domain:"), std::string::npos);
   EXPECT_EQ(sh(kBin + " analyze " + (d / "nothing.xyz").string()), 2);
 }
+
+TEST(Cli, InterruptFinishesTheStepFinalisesOutputsAndExitsFour) {
+  const fs::path d = fresh_dir("interrupt");
+  std::string log;
+  // A run far longer than the 1.5 s before SIGINT; it films a view, so the movie must be
+  // finalised too.
+  const int rc = sh("timeout --preserve-status -s INT 1.5 " + kBin + " run " + scene("tiny.yaml") + " -o " +
+                        d.string() + " --set run.duration=100s" +
+                        " --set 'output.views=[{name: top, width: 64, height: 64}]'",
+                    &log);
+  EXPECT_EQ(rc, 4) << log;
+  EXPECT_TRUE(fs::exists(d / "observables.csv")) << log;
+  EXPECT_FALSE(fs::exists(d / "observables.csv.part"));
+  EXPECT_TRUE(fs::exists(d / "snapshots" / "final.xyz"));
+  EXPECT_NE(slurp(d / "summary.json").find("interrupted"), std::string::npos);
+#ifdef MAGBEADS_HAVE_RENDER_TESTS
+  ASSERT_TRUE(fs::exists(d / "top.mp4")) << "the movie was not finalised";
+  EXPECT_GT(fs::file_size(d / "top.mp4"), 0u);
+  EXPECT_FALSE(fs::exists(d / "top.mp4.part"));
+#endif
+}
