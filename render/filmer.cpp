@@ -23,6 +23,7 @@ struct ViewState {
   long next_k = 0;       // index of the next frame to write
   std::unique_ptr<VideoWriter> movie;
   std::string png_dir;   // empty = no PNGs
+  Image image;           // pixel buffer reused for every frame of this view
 };
 
 }  // namespace
@@ -85,7 +86,8 @@ void Filmer::capture(const sim::Snapshot& s) {
     // All frame times up to s.time show this snapshot.
     const long last_k = static_cast<long>(std::floor((s.time + eps) / v.spec.interval));
     const Frame frame = build_frame(s, v.spec);
-    const Image img = m.renderer->render(frame, v.spec.width, v.spec.height, v.spec.antialias);
+    m.renderer->render_into(frame, v.spec.width, v.spec.height, v.spec.antialias, v.image);
+    const Image& img = v.image;
     for (long k = v.next_k; k <= std::max(last_k, v.next_k); ++k) {
       if (v.spec.mp4) {
         if (!v.movie) {

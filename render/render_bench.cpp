@@ -82,13 +82,14 @@ int main(int argc, char** argv) {
     render::VideoWriter movie;
     movie.set_preset(preset);
     movie.open(tmp.string(), width, height, 30.0, 23);
-    r.render(render::build_frame(s, v), width, height, samples);  // warm-up: FBO, shader JIT
+    render::Image img;
+    r.render_into(render::build_frame(s, v), width, height, samples, img);  // warm-up: FBO, shader JIT
     for (int k = 0; k < frames; ++k) {
       s.time += 1.0 / 30.0;
       for (auto& p : s.pos) p[2] = 0.585e-3 + std::fmod(p[2] + 0.01e-3, 0.63e-3);
       auto t0 = std::chrono::steady_clock::now();
       const render::Frame f = render::build_frame(s, v);
-      const render::Image img = r.render(f, width, height, samples);
+      r.render_into(f, width, height, samples, img);  // as the Filmer does: one buffer per view
       draw.v.push_back(ms_since(t0));
       t0 = std::chrono::steady_clock::now();
       png_bytes = render::encode_png(img, false, png_level).size();

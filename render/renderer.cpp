@@ -327,7 +327,7 @@ struct Renderer::Impl {
     return targets.back();
   }
 
-  Image render(const Frame& frame, int w, int h, int samples) {
+  void render(const Frame& frame, int w, int h, int samples, Image& img) {
     if (w <= 0 || h <= 0) throw GlError("image size must be positive");
     ctx->make_current();
     const GlApi& g = gl();
@@ -416,14 +416,16 @@ struct Renderer::Impl {
       g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.draw_fbo);
     }
     g.Finish();
-    Image img(w, h);
+    // Every byte is overwritten by the read-back: resize without filling.
+    img.width = w;
+    img.height = h;
+    img.rgba.resize(static_cast<std::size_t>(w) * h * 4);
     g.PixelStorei(GL_PACK_ALIGNMENT, 1);
     g.ReadBuffer(GL_COLOR_ATTACHMENT0);
     g.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
     g.BindFramebuffer(GL_FRAMEBUFFER, 0);
     check("render");
     draw_overlays(img, frame);
-    return img;
   }
 };
 
@@ -433,7 +435,13 @@ Renderer::Renderer(sim::GlBackend backend) : Renderer(to_backend(backend)) {}
 Renderer::~Renderer() = default;
 
 Image Renderer::render(const Frame& frame, int width, int height, int samples) {
-  return impl_->render(frame, width, height, samples);
+  Image img;
+  impl_->render(frame, width, height, samples, img);
+  return img;
+}
+
+void Renderer::render_into(const Frame& frame, int width, int height, int samples, Image& out) {
+  impl_->render(frame, width, height, samples, out);
 }
 
 const GlContext& Renderer::context() const { return *impl_->ctx; }

@@ -28,6 +28,9 @@ class Renderer {
   /// Renders frame at width x height with `samples` MSAA samples (1 = none; clamped to the
   /// implementation's maximum), overlays included.  Throws GlError on GL failures.
   Image render(const Frame& frame, int width, int height, int samples);
+  /// The same into `out`, reusing its pixel buffer: a movie renders every frame into one
+  /// image instead of allocating (and the kernel zeroing) 8 MB per 1920 x 1080 frame.
+  void render_into(const Frame& frame, int width, int height, int samples, Image& out);
   /// The context in use.
   const GlContext& context() const;
 
