@@ -186,3 +186,20 @@ TEST(Cli, InterruptFinishesTheStepFinalisesOutputsAndExitsFour) {
   EXPECT_FALSE(fs::exists(d / "top.mp4.part"));
 #endif
 }
+
+#ifdef MAGBEADS_HAVE_RENDER_TESTS
+TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
+  const fs::path d = fresh_dir("render");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
+  const std::string xyz = (d / "snapshots" / "final.xyz").string();
+  std::string log;
+  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "top.png").string() + " --width 120 --height 90", &log), 0) << log;
+  EXPECT_GT(fs::file_size(d / "top.png"), 100u);
+  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "side.png").string() + " --view side --color speed", &log), 0) << log;
+  EXPECT_TRUE(fs::exists(d / "side.png"));
+  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "bad.png").string() + " --view topp", &log), 2);
+  EXPECT_NE(log.find("did you mean"), std::string::npos) << log;
+  EXPECT_EQ(sh(kBin + " render " + (d / "none.xyz").string() + " -o " + (d / "bad.png").string(), &log), 2);
+  EXPECT_FALSE(fs::exists(d / "bad.png"));
+}
+#endif
