@@ -861,8 +861,10 @@ Origin origin_of_offset(const std::string& file, const std::string& s, std::size
 // 1-based line of the start of a second YAML document ("---" after content, or content
 // after "..."), or 0.  Scanned by hand: yaml-cpp 0.7's LoadAll loops forever on some
 // inputs (a lone ","), so only YAML::Load, which reads the first document, is used.
-int second_document_line(const std::string& text) {
-  bool content = false, ended = false;
+// Calls f(line, text) for each line of text (1-based, without "\n" or "\r") until f
+// returns true; returns that line, or 0 when f never did.
+template <class F>
+int find_line(const std::string& text, F f) {
   int line = 0;
   std::size_t b = 0;
   while (b <= text.size()) {
@@ -871,11 +873,20 @@ int second_document_line(const std::string& text) {
     std::string_view l(text.data() + b, e - b);
     if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
     ++line;
+    b = e + 1;
+    if (f(l)) return line;
+  }
+  return 0;
+}
+
+int second_document_line(const std::string& text) {
+  bool content = false, ended = false;
+  return find_line(text, [&](std::string_view l) {
     auto marker = [&](std::string_view m) {
       return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
     };
     if (marker("---")) {
-      if (content || ended) return line;
+      if (content || ended) return true;
       const auto rest = l.substr(3);
       const auto first = rest.find_first_not_of(" \t");
       if (first != std::string_view::npos && rest[first] != '#') content = true;
@@ -886,37 +897,30 @@ int second_document_line(const std::string& text) {
       const bool blank = first == std::string_view::npos || l[first] == '#';
       const bool directive = !content && !l.empty() && l[0] == '%';
       if (!blank && !directive) {
-        if (ended) return line;
+        if (ended) return true;
         content = true;
       }
     }
-    b = e + 1;
-  }
-  return 0;
+    return false;
+  });
 }
 
 // 1-based line and text (trimmed) of the first line that is not blank, a comment, a
 // directive or a bare document marker; {0, ""} if there is none.
 std::pair<int, std::string> first_content(const std::string& text) {
-  int line = 0;
-  std::size_t b = 0;
-  while (b <= text.size()) {
-    std::size_t e = text.find('\n', b);
-    if (e == std::string::npos) e = text.size();
-    std::string_view l(text.data() + b, e - b);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    ++line;
-    b = e + 1;
+  std::string found;
+  const int line = find_line(text, [&](std::string_view l) {
     const auto first = l.find_first_not_of(" \t");
-    if (first == std::string_view::npos || l[first] == '#' || l[0] == '%') continue;
+    if (first == std::string_view::npos || l[first] == '#' || l[0] == '%') return false;
     std::string_view t = l.substr(first);
     const auto hash = t.find(" #");
     if (hash != std::string_view::npos) t = t.substr(0, hash);
     while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.remove_suffix(1);
-    if (t == "---" || t == "...") continue;
-    return {line, std::string(t)};
-  }
-  return {0, ""};
+    if (t == "---" || t == "...") return false;
+    found = std::string(t);
+    return true;
+  });
+  return {line, found};
 }
 
 // Parses text into one YAML document; false (with a diagnostic) on failure.
