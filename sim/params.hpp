@@ -112,7 +112,7 @@ struct NeighbourParams {
 struct InitParams {
   enum class Kind { random, lattice, file };
   Kind kind = Kind::random;   ///< random non-overlapping, square lattice, or extended-XYZ file.
-  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm).
+  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file.
   std::string file;           ///< extended-XYZ file for kind = file (positions, velocities if present).
   double speed = 0.0;         ///< rms initial speed per component [m/s] of random velocities.
 };
