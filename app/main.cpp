@@ -26,6 +26,8 @@ const char* kUsage =
     "  run SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
     "      run a scene; OUTDIR defaults to runs/<scene>-<date>-<time>, a folder that holds\n"
     "      files is never written into without --force\n"
+    "  run SCENE.yaml -o OUTDIR --resume [--threads N]\n"
+    "      continue a killed or interrupted run from OUTDIR/checkpoint.bin, bit for bit\n"
     "  check SCENE.yaml [--set key=value]...\n"
     "      validate a scene and print derived quantities and stability margins\n"
     "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
@@ -45,6 +47,7 @@ struct Args {
   std::vector<std::string> sets;
   std::vector<std::pair<std::string, std::string>> options;  // other --key value pairs
   bool force = false;
+  bool resume = false;
 };
 
 // Parses argv; returns false with a message on a malformed command line.
@@ -81,6 +84,8 @@ bool parse_args(int argc, char** argv, Args& a, std::string& err) {
       a.options.emplace_back("gl", v);
     } else if (s == "--force") {
       a.force = true;
+    } else if (s == "--resume") {
+      a.resume = true;
     } else if (s == "--scene") {
       if (!value(a.scene)) return false;
     } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
@@ -121,7 +126,12 @@ int cmd_run(const Args& a) {
     return sim::exit_bad_input;
   }
   sim::RunOptions opt;
+  if (a.resume && a.outdir.empty()) {
+    std::cerr << "magbeads run --resume: name the run's folder with -o\n";
+    return sim::exit_bad_input;
+  }
   opt.outdir = a.outdir.empty() ? default_outdir(a.input) : a.outdir;
+  opt.resume = a.resume;
   opt.force = a.force;
   opt.scene_path = a.input;
   opt.make_hooks = [&p](const std::string& outdir) { return app::make_film_hooks(p, outdir); };

@@ -13,10 +13,11 @@ add_library(magbeads_sim
   world.cpp
   observables.cpp
   run.cpp
+  checkpoint.cpp
   analysis.cpp
 )
 target_include_directories(magbeads_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(magbeads_sim PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json magbeads_flags)
+target_link_libraries(magbeads_sim PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB magbeads_flags)
 if(MAGBEADS_OPENMP)
   target_link_libraries(magbeads_sim PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(magbeads_sim PUBLIC MAGBEADS_HAVE_OPENMP=1)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/checkpoint.hpp"
 #include "sim/init.hpp"
 #include "sim/observables.hpp"
 #include "sim/scene.hpp"
@@ -172,28 +173,78 @@ void print_check(const Params& p, std::ostream& out) {
 }
 
 int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
+  const fs::path out(opt.outdir);
+  const std::string csv_final = (out / "observables.csv").string();
+  const std::string csv_part = csv_final + ".part";
+  const std::string ckpt_path = (out / "checkpoint.bin").string();
+
   // Everything that can fail on bad input happens before a file is written.
-  if (const std::string e = check_outdir(opt.outdir, opt.force); !e.empty()) {
-    log << "magbeads: " << e << "\n";
-    return exit_bad_input;
-  }
   State s0;
-  try {
-    s0 = make_initial_state(p);
-  } catch (const InitError& e) {
-    log << "magbeads: " << e.what() << "\n";
-    return exit_bad_input;
+  RunCursor cursor;
+  if (opt.resume) {
+    // Continue only the same scene's unfinished run, from an intact checkpoint.
+    auto slurp = [](const std::string& path, std::string& text) {
+      std::ifstream f(path, std::ios::binary);
+      if (!f) return false;
+      std::ostringstream ss;
+      ss << f.rdbuf();
+      text = ss.str();
+      return true;
+    };
+    std::string saved, bytes;
+    if (!slurp((out / "scene.resolved.yaml").string(), saved)) {
+      log << "magbeads: --resume: " << opt.outdir << " holds no run (no scene.resolved.yaml)\n";
+      return exit_bad_input;
+    }
+    if (saved != resolved_yaml(p)) {
+      log << "magbeads: --resume: the scene differs from the one " << opt.outdir
+          << " was run with (scene.resolved.yaml); resume with that scene\n";
+      return exit_bad_input;
+    }
+    if (!fs::exists(ckpt_path)) {
+      log << "magbeads: --resume: no checkpoint in " << opt.outdir
+          << " (the run is complete, or stopped before its first checkpoint)\n";
+      return exit_bad_input;
+    }
+    if (!fs::exists(csv_part) && !fs::exists(csv_final)) {
+      log << "magbeads: --resume: " << opt.outdir << " has no observables.csv to continue\n";
+      return exit_bad_input;
+    }
+    if (!p.output.views.empty()) {
+      log << "magbeads: --resume: continuing movies is not supported yet; remove the scene's views or rerun\n";
+      return exit_bad_input;
+    }
+    if (!slurp(ckpt_path, bytes)) {
+      log << "magbeads: --resume: cannot read " << ckpt_path << "\n";
+      return exit_bad_input;
+    }
+    try {
+      decode_checkpoint(bytes, ckpt_path, s0, cursor);
+    } catch (const CheckpointError& e) {
+      log << "magbeads: --resume: " << e.what() << "\n";
+      return exit_bad_input;
+    }
+  } else {
+    if (const std::string e = check_outdir(opt.outdir, opt.force); !e.empty()) {
+      log << "magbeads: " << e << "\n";
+      return exit_bad_input;
+    }
+    try {
+      s0 = make_initial_state(p);
+    } catch (const InitError& e) {
+      log << "magbeads: " << e.what() << "\n";
+      return exit_bad_input;
+    }
   }
   World w(p, std::move(s0));
 
   std::error_code ec;
   const bool created = !fs::exists(opt.outdir, ec);
-  fs::create_directories(fs::path(opt.outdir) / "snapshots", ec);
+  fs::create_directories(out / "snapshots", ec);
   if (ec) {
     log << "magbeads: cannot create " << opt.outdir << ": " << ec.message() << "\n";
     return exit_bad_input;
   }
-  const fs::path out(opt.outdir);
   RunHooks hooks = opt.hooks;
   if (!p.output.views.empty() && opt.make_hooks) {
     try {
@@ -204,25 +255,37 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       return exit_bad_input;
     }
   }
-  write_file_atomic((out / "scene.resolved.yaml").string(), resolved_yaml(p));
+  if (!opt.resume) write_file_atomic((out / "scene.resolved.yaml").string(), resolved_yaml(p));
 
   const double dt = p.run.dt;
   const std::int64_t nsteps = std::llround(p.run.duration / dt);
   const std::int64_t obs_every = std::max<std::int64_t>(1, std::llround(p.output.observables_interval / dt));
   const std::int64_t snap_every =
       p.output.snapshot_interval > 0 ? std::max<std::int64_t>(1, std::llround(p.output.snapshot_interval / dt)) : 0;
+  const std::int64_t ckpt_every =
+      p.output.checkpoint_interval > 0 ? std::max<std::int64_t>(1, std::llround(p.output.checkpoint_interval / dt)) : 0;
 
-  // observables.csv grows as the run goes, under a temporary name until the end.
-  const std::string csv_final = (out / "observables.csv").string();
-  const std::string csv_part = csv_final + ".part";
-  std::ofstream csv(csv_part);
-  csv << csv_header() << "\n";
+  // observables.csv grows as the run goes, under a temporary name until the end.  A
+  // resumed run cuts it back to the rows the checkpoint had seen.
+  if (opt.resume) {
+    if (!fs::exists(csv_part)) fs::rename(csv_final, csv_part);  // an interrupted run had finalised it
+    fs::resize_file(csv_part, static_cast<std::uintmax_t>(cursor.csv_bytes));
+  }
+  std::ofstream csv(csv_part, opt.resume ? std::ios::app : std::ios::trunc);
+  if (!opt.resume) csv << csv_header() << "\n";
   std::vector<Observables> rows;
+  for (std::size_t k = 0; k < cursor.row_t.size(); ++k) {
+    Observables o;
+    o.t = cursor.row_t[k];
+    o.e_k = cursor.row_ek[k];
+    o.e_m = cursor.row_em[k];
+    rows.push_back(o);
+  }
   auto observe = [&] {
     rows.push_back(measure(w));
     csv << csv_row(rows.back()) << "\n";
   };
-  int snap_index = 0;
+  int snap_index = cursor.snapshots;
   auto snapshot = [&](const std::string& name) {
     write_xyz((out / "snapshots" / name).string(), take_snapshot(w, p.output.snapshot_forces));
   };
@@ -235,19 +298,37 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     if (!hooks.frame || !hooks.next_frame_time) return;
     if (hooks.next_frame_time() <= w.state().t + 0.5 * dt) hooks.frame(take_snapshot(w, false));
   };
+  // A checkpoint holds the state after step k and every output written up to it.
+  auto checkpoint = [&] {
+    csv.flush();
+    RunCursor c;
+    c.csv_bytes = static_cast<std::int64_t>(fs::file_size(csv_part));
+    c.snapshots = snap_index;
+    for (const auto& r : rows) {
+      c.row_t.push_back(r.t);
+      c.row_ek.push_back(r.e_k);
+      c.row_em.push_back(r.e_m);
+    }
+    write_file_atomic(ckpt_path, encode_checkpoint(w.state(), c));
+  };
 
-  log << "magbeads: running " << (opt.scene_path.empty() ? "scene" : opt.scene_path) << ": N = "
-      << w.state().size() << ", " << nsteps << " steps of " << dt << " s on " << w.threads()
-      << " thread(s)\n";
-  observe();
-  if (snap_every) snapshot(snap_name(snap_index++));
-  film();
+  log << "magbeads: " << (opt.resume ? "resuming " : "running ")
+      << (opt.scene_path.empty() ? "scene" : opt.scene_path) << ": N = " << w.state().size() << ", "
+      << nsteps << " steps of " << dt << " s on " << w.threads() << " thread(s)";
+  if (opt.resume) log << ", from step " << w.state().step;
+  log << "\n";
+  if (!opt.resume) {
+    observe();
+    if (snap_every) snapshot(snap_name(snap_index++));
+    film();
+  }
 
+  const std::int64_t first_step = w.state().step;
   Progress progress(log, p.run.duration);
   g_stop = false;
   StepStatus status;
   int code = exit_ok;
-  for (std::int64_t k = 1; k <= nsteps; ++k) {
+  for (std::int64_t k = w.state().step + 1; k <= nsteps; ++k) {
     status = w.step();
     if (!status.ok()) {
       code = exit_numerical;
@@ -256,13 +337,15 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     if (k % obs_every == 0) observe();
     if (snap_every && k % snap_every == 0) snapshot(snap_name(snap_index++));
     film();
-    progress.update(w.state().t, k);
+    if (ckpt_every && k % ckpt_every == 0 && k < nsteps) checkpoint();
+    progress.update(w.state().t, k - first_step);
     if (g_stop) {
       code = exit_interrupted;
+      if (ckpt_every) checkpoint();  // `--resume` continues from exactly here
       break;
     }
   }
-  progress.update(w.state().t, w.state().step, true);
+  progress.update(w.state().t, w.state().step - first_step, true);
   const double wall = progress.elapsed();
   if (hooks.finish) hooks.finish();
 
@@ -304,7 +387,9 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                   {"steps_per_contact", d.contact_time_bead / dt}};
   j["performance"] = {{"wall_time_s", wall},
                       {"steps", w.state().step},
-                      {"steps_per_s", wall > 0 ? w.state().step / wall : 0.0},
+                      {"steps_this_session", w.state().step - first_step},
+                      {"resumed_from_step", first_step},
+                      {"steps_per_s", wall > 0 ? (w.state().step - first_step) / wall : 0.0},
                       {"threads", w.threads()},
                       {"neighbour_rebuilds", w.rebuilds()},
                       {"dipole_kernel_calls", w.dipole_calls()}};
@@ -312,6 +397,8 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   j["last_2s"] = {{"E_k_J", avg.e_k}, {"E_m_J", avg.e_m}, {"epsilon", avg.epsilon()},
                   {"samples", avg.samples}};
   write_file_atomic((out / "summary.json").string(), j.dump(2) + "\n");
+  // A finished run needs no checkpoint; a failed or interrupted one keeps its last good one.
+  if (code == exit_ok) fs::remove(ckpt_path, ec);
 
   if (code == exit_numerical) {
     log << "magbeads: numerical failure: " << status.message << "\n"

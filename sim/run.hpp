@@ -41,6 +41,7 @@ struct RunHooks {
 struct RunOptions {
   std::string outdir;       ///< output folder
   bool force = false;       ///< write into a folder that already holds files
+  bool resume = false;      ///< continue the run in outdir from its checkpoint.bin
   std::string scene_path;   ///< for the summary
   RunHooks hooks;           ///< filming, if any
   /// Makes the hooks once the output folder exists (called only when views exist).

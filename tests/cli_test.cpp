@@ -203,3 +203,67 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
   EXPECT_FALSE(fs::exists(d / "bad.png"));
 }
 #endif
+
+// A run long enough to be killed mid-way on any machine, checkpointing every 100 steps.
+const std::string kLong = " --set run.duration=2s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.5s";
+
+TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
+  const fs::path ref = fresh_dir("resume_ref");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
+  EXPECT_FALSE(fs::exists(ref / "checkpoint.bin")) << "a finished run keeps no checkpoint";
+  int resumed = 0;
+  for (const char* when : {"0.3", "0.8", "1.4"}) {
+    const fs::path d = fresh_dir(std::string("resume_kill_") + when);
+    std::string log;
+    const int rc = sh("timeout -s KILL " + std::string(when) + " " + kBin + " run " + scene("tiny.yaml") + " -o " +
+                          d.string() + kLong,
+                      &log);
+    if (rc == 0) continue;  // this machine finished first: nothing to resume
+    ++resumed;
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed at " << when << " s before any checkpoint";
+    ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 0) << log;
+    EXPECT_NE(log.find("from step"), std::string::npos) << log;
+    EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << "killed at " << when << " s";
+    for (const char* f : {"final.xyz", "snap_000001.xyz", "snap_000004.xyz"})
+      EXPECT_EQ(slurp(ref / "snapshots" / f), slurp(d / "snapshots" / f)) << f << ", killed at " << when << " s";
+  }
+  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
+}
+
+TEST(Cli, InterruptThenResumeIsBitIdentical) {
+  const fs::path ref = fresh_dir("resume_int_ref"), d = fresh_dir("resume_int");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
+  std::string log;
+  const int rc = sh("timeout --preserve-status -s INT 0.7 " + kBin + " run " + scene("tiny.yaml") + " -o " +
+                        d.string() + kLong,
+                    &log);
+  ASSERT_EQ(rc, 4) << "the 2 s run should still be going after 0.7 s: " << log;
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 0) << log;
+  EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
+  EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
+}
+
+TEST(Cli, ResumeRefusesWhatItCannotContinue) {
+  const fs::path d = fresh_dir("resume_bad");
+  std::string log;
+  ASSERT_NE(sh("timeout -s KILL 0.6 " + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong), 0);
+  ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
+  const std::string csv_before = slurp(d / "observables.csv.part");
+  // Another scene than the one the folder was run with.
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --set run.seed=8 --resume", &log), 2);
+  EXPECT_NE(log.find("scene differs"), std::string::npos) << log;
+  // A damaged checkpoint.
+  {
+    std::fstream f(d / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('\x7f');
+  }
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 2);
+  EXPECT_NE(log.find("checksum"), std::string::npos) << log;
+  EXPECT_EQ(csv_before, slurp(d / "observables.csv.part")) << "a refused resume touched the outputs";
+  // A finished run.
+  const fs::path done = fresh_dir("resume_done");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + done.string()), 0);
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + done.string() + " --resume", &log), 2);
+  EXPECT_NE(log.find("complete"), std::string::npos) << log;
+}
