@@ -9,11 +9,16 @@ using namespace magbeads::sim;
 
 namespace {
 
-State running_state() {
+Params small_params() {
   Params p;
   p.cell.lx = p.cell.ly = 12e-3;
   p.init.n = 60;
   p.field.points = {{0.0, 0.03}};
+  return p;
+}
+
+State running_state() {
+  const Params p = small_params();
   World w(p, make_initial_state(p));
   EXPECT_TRUE(w.advance(500).ok());
   return w.state();
@@ -46,10 +51,7 @@ TEST(Checkpoint, RoundTripIsExact) {
 }
 
 TEST(Checkpoint, ContinuesBitForBit) {
-  Params p;
-  p.cell.lx = p.cell.ly = 12e-3;
-  p.init.n = 60;
-  p.field.points = {{0.0, 0.03}};
+  const Params p = small_params();
   World a(p, make_initial_state(p));
   ASSERT_TRUE(a.advance(700).ok());
   State restored;
