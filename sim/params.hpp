@@ -157,6 +157,7 @@ struct OutputParams {
   double central_fraction = 0.5;       ///< side of the central region used for Eq. 7-8, as a fraction of Lx, Ly.
   double max_overlap = 0.1;            ///< stop the run (exit 3) when an overlap exceeds this fraction of a.
   double checkpoint_interval = 0.1;    ///< [s] of simulated time between checkpoints (checkpoint.bin); 0 = none.
+  double checkpoint_wall_interval = 0; ///< [s] of wall-clock time between checkpoints as well; 0 = none.
   GlBackend gl = GlBackend::osmesa;    ///< off-screen GL backend for views.
   std::vector<ViewSpec> views;         ///< filmed views; none = no GL context is ever created.
 };

@@ -324,6 +324,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   }
 
   const std::int64_t first_step = w.state().step;
+  auto last_ckpt = std::chrono::steady_clock::now();
   Progress progress(log, p.run.duration);
   g_stop = false;
   StepStatus status;
@@ -337,11 +338,19 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     if (k % obs_every == 0) observe();
     if (snap_every && k % snap_every == 0) snapshot(snap_name(snap_index++));
     film();
-    if (ckpt_every && k % ckpt_every == 0 && k < nsteps) checkpoint();
+    // Checkpoints never change the state, so taking them on the wall clock keeps runs
+    // deterministic.
+    const bool wall_due = p.output.checkpoint_wall_interval > 0 &&
+                          std::chrono::steady_clock::now() - last_ckpt >=
+                              std::chrono::duration<double>(p.output.checkpoint_wall_interval);
+    if (k < nsteps && ((ckpt_every && k % ckpt_every == 0) || wall_due)) {
+      checkpoint();
+      last_ckpt = std::chrono::steady_clock::now();
+    }
     progress.update(w.state().t, k - first_step);
     if (g_stop) {
       code = exit_interrupted;
-      if (ckpt_every) checkpoint();  // `--resume` continues from exactly here
+      if (ckpt_every || p.output.checkpoint_wall_interval > 0) checkpoint();  // `--resume` continues from here
       break;
     }
   }

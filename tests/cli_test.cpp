@@ -267,3 +267,15 @@ TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + done.string() + " --resume", &log), 2);
   EXPECT_NE(log.find("complete"), std::string::npos) << log;
 }
+
+TEST(Cli, WallClockCheckpointsResumeBitIdentically) {
+  const std::string opts = " --set run.duration=2s --set output.checkpoint_interval=0 --set output.checkpoint_wall_interval=0.1s";
+  const fs::path ref = fresh_dir("wall_ref"), d = fresh_dir("wall_kill");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + opts), 0);
+  ASSERT_NE(sh("timeout -s KILL 0.8 " + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts), 0);
+  ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
+  std::string log;
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;
+  EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
+  EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
+}
