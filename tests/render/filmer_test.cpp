@@ -17,11 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magbeads_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+// Filmer creates its output folder itself (and none without views): start from nothing.
+fs::path temp_dir(const std::string& name) { return test::temp_dir(name, false); }
 
 sim::ViewSpec small_view(const std::string& name) {
   sim::ViewSpec v;

@@ -1,4 +1,5 @@
 // PNG writing and reading, image comparison.
+#include "render_test_util.hpp"
 #include "render/image.hpp"
 
 #include <gtest/gtest.h>
@@ -10,12 +11,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magbeads_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test::temp_dir;
 
 Image gradient(int w, int h) {
   Image img(w, h);

@@ -4,12 +4,24 @@
 #include "render/image.hpp"
 #include "sim/snapshot.hpp"
 
+#include <unistd.h>
+
 #include <array>
+#include <filesystem>
+#include <string>
 #include <cstdint>
 #include <random>
 #include <vector>
 
 namespace magbeads::render::test {
+
+/// An empty scratch folder private to this process (removed first); created unless `create` is false.
+inline std::filesystem::path temp_dir(const std::string& name, bool create = true) {
+  const auto d = std::filesystem::temp_directory_path() / ("magbeads_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  if (create) std::filesystem::create_directories(d);
+  return d;
+}
 
 /// A 20 mm x 20 mm x 1.8 mm cell at z_cell = 0.1 mm with the given bead centres [m].
 inline sim::Snapshot snapshot(const std::vector<std::array<double, 3>>& pos) {

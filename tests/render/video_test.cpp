@@ -1,5 +1,6 @@
 // MP4 output reopened with libavformat: frame count, size, codec; odd sizes refused; the
 // destructor finalises a movie abandoned by an exception.
+#include "render_test_util.hpp"
 #include "render/video.hpp"
 
 extern "C" {
@@ -57,12 +58,7 @@ Image frame_image(int w, int h, int k) {
   return img;
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magbeads_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test::temp_dir;
 
 TEST(VideoTest, H264MovieHasNFramesOfTheRightSize) {
   ASSERT_TRUE(have_libx264()) << "this libavcodec has no libx264";
