@@ -1,7 +1,10 @@
 // Whole-run benchmark of the paper's main case (N = 2291, 60 mm x 60 mm,
 // h = 1.8 mm, B = 300 G, r_c = 10 mm, dt = 1e-5 s): steps per second.
 //
-//   main_case_bench [threads] [settle_steps] [timed_steps] [start.xyz|-] [skin_m]
+//   main_case_bench [threads] [settle_steps] [timed_steps] [start.xyz|-] [skin_m] [key=value]...
+//
+// key=value arguments override scene keys as `magbeads run --set` does (for example
+// magnetic.far_every=10), so every accuracy knob can be timed on the same case.
 //
 // Starts from start.xyz (for example LAMMPS's start.data converted by
 // bench/lammps_to_xyz.py, so both codes time the same patterned state), or
@@ -12,21 +15,31 @@
 #include <cstdlib>
 #include <string>
 
+#include <vector>
+
 #include "sim/init.hpp"
+#include "sim/scene.hpp"
 #include "sim/world.hpp"
 
 int main(int argc, char** argv) {
   using namespace magbeads::sim;
-  const int threads = argc > 1 ? std::atoi(argv[1]) : 0;
-  const long settle = argc > 2 ? std::atol(argv[2]) : 5000;
-  const long timed = argc > 3 ? std::atol(argv[3]) : 3000;
+  std::vector<std::string> pos, sets;
+  for (int i = 1; i < argc; ++i) (std::string(argv[i]).find('=') != std::string::npos ? sets : pos).push_back(argv[i]);
+  const int threads = pos.size() > 0 ? std::atoi(pos[0].c_str()) : 0;
+  const long settle = pos.size() > 1 ? std::atol(pos[1].c_str()) : 5000;
+  const long timed = pos.size() > 2 ? std::atol(pos[2].c_str()) : 3000;
   Params p;  // the paper's defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 10 mm, dt = 1e-5 s
-  p.field.points = {{0.0, 0.03}};  // B = 300 G throughout
+  try {
+    p = load_scene_text("field: {b: 300 G}\n", "main_case_bench", sets);  // B = 300 G throughout
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
   p.run.threads = threads;
-  if (argc > 5) p.neighbour.skin = std::atof(argv[5]);
-  if (argc > 4 && std::string(argv[4]) != "-") {
+  if (pos.size() > 4) p.neighbour.skin = std::atof(pos[4].c_str());
+  if (pos.size() > 3 && pos[3] != "-") {
     p.init.kind = InitParams::Kind::file;
-    p.init.file = argv[4];
+    p.init.file = pos[3];
   }
   World w(p, make_initial_state(p));
   StepStatus st = w.advance(settle);

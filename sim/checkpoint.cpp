@@ -9,7 +9,7 @@ namespace magbeads::sim {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'B', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: far-field forces ffx, ffy, ffz (multiple time stepping)
 
 struct Writer {
   std::string out;
@@ -53,7 +53,7 @@ struct Reader {
 template <class F>
 void for_each_array(State& s, F f) {
   for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.tx,
-                  &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y})
+                  &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y, &s.ffx, &s.ffy, &s.ffz})
     f(*v);
 }
 

@@ -169,8 +169,8 @@ namespace {
 
 // Force on the eight i-beads of one cluster from every j-bead of its listed
 // clusters (Eq. 2), portable version: the loop over the eight i-lanes vectorises.
-template <bool Periodic>
-void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const Box& box,
+template <bool Periodic, bool Far>
+void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
                       double* fx, double* fy, double* fz) {
   constexpr int W = ClusterList::width;
   const double* xs = L.xs.data();
@@ -199,7 +199,10 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const B
         const bool in = r2 < law.rc2 && r2 > 0.0;  // r2 = 0 only for the bead itself
         const double r2s = in ? r2 : 1.0;
         double gx, gy, gz;
-        law.force(dx, dy, dz, r2s, gx, gy, gz);
+        if constexpr (Far)
+          split_dipole_force<true>(law, sp, dx, dy, dz, r2s, gx, gy, gz);
+        else
+          law.force(dx, dy, dz, r2s, gx, gy, gz);
         ax[l] -= in ? gx : 0.0;
         ay[l] -= in ? gy : 0.0;
         az[l] -= in ? gz : 0.0;
@@ -216,9 +219,9 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const B
 #if defined(__AVX512F__)
 // The same with AVX-512 intrinsics: 1/r from vrsqrt14pd refined by two Newton
 // steps (error ~1e-16, double precision) instead of a division and a square root.
-template <bool Periodic>
-void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Box& box, double* fx,
-                    double* fy, double* fz) {
+template <bool Periodic, bool Far>
+void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
+                    double* fx, double* fy, double* fz) {
   constexpr int W = ClusterList::width;
   const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
   const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
@@ -229,6 +232,10 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Box
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
   constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  // Far part only (DipoleSplit): switch constants.
+  const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w), three = _mm512_set1_pd(3.0);
+  const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
+  const __m512d k3 = _mm512_set1_pd(law.k / 3.0), m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
   __m512d ax = zero, ay = zero, az = zero;
   for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
     {
@@ -250,10 +257,26 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Box
       const __m512d ir2 = _mm512_mul_pd(ir, ir);
       // Eq. 2: force on j is s [(1 - 5 dz^2/r^2) r + 2 dz e_z], s = K / r^5; on i the opposite.
       const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
-      const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2), one));
-      ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
-      ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
-      az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
+      const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
+      const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
+      if constexpr (Far) {
+        // DipoleSplit far part: (1 - S) F + U S'(r) r/|r|, with u = clamp((r - r_in)/w, 0, 1),
+        // 1 - S = u^3 (10 - 15u + 6u^2), S' = -30 u^2 (1 - u)^2 / w, U = (K/3)(1 - 3 dz^2/r^2)/r^3.
+        __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
+        u = _mm512_min_pd(_mm512_max_pd(u, zero), one);
+        const __m512d u2 = _mm512_mul_pd(u, u), v = _mm512_sub_pd(one, u);
+        const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
+        const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
+        const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
+        const __m512d cf = _mm512_fmadd_pd(g, cv, _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir));
+        ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
+        ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
+        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, g), sv, cf), dz, az, in);
+      } else {
+        ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
+        ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
+        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
+      }
     }
   }
   _mm512_storeu_pd(fx, ax);
@@ -262,8 +285,11 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Box
 }
 #endif
 
-template <bool Periodic>
-void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, State& s) {
+template <bool Periodic, bool Far>
+void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, ClusterList& L, State& s) {
+  double* __restrict ox = Far ? s.ffx.data() : s.fx.data();
+  double* __restrict oy = Far ? s.ffy.data() : s.fy.data();
+  double* __restrict oz = Far ? s.ffz.data() : s.fz.data();
   constexpr int W = ClusterList::width;
   const int nslots = static_cast<int>(L.order.size());
   const int nc = L.clusters();
@@ -284,16 +310,16 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, St
   for (int c = 0; c < nc; ++c) {
     alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)
-    cluster_avx512<Periodic>(L, c, law, ctx.box, fx, fy, fz);
+    cluster_avx512<Periodic, Far>(L, c, law, sp, ctx.box, fx, fy, fz);
 #else
-    cluster_portable<Periodic>(L, c, law, ctx.box, fx, fy, fz);
+    cluster_portable<Periodic, Far>(L, c, law, sp, ctx.box, fx, fy, fz);
 #endif
     for (int l = 0; l < W; ++l) {
       const int i = L.order[c * W + l];
       if (i < 0) break;
-      s.fx[i] += fx[l];
-      s.fy[i] += fy[l];
-      s.fz[i] += fz[l];
+      ox[i] += fx[l];
+      oy[i] += fy[l];
+      oz[i] += fz[l];
     }
   }
   }  // omp parallel
@@ -303,10 +329,19 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& L, St
 
 void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list,
                                  State& s) {
+  const DipoleSplit none{};
   if (ctx.box.periodic)
-    clustered<true>(ctx, law, list, s);
+    clustered<true, false>(ctx, law, none, list, s);
   else
-    clustered<false>(ctx, law, list, s);
+    clustered<false, false>(ctx, law, none, list, s);
+}
+
+void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                     ClusterList& list, State& s) {
+  if (ctx.box.periodic)
+    clustered<true, true>(ctx, law, split, list, s);
+  else
+    clustered<false, true>(ctx, law, split, list, s);
 }
 
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,

@@ -51,6 +51,11 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
 void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list,
                                  State& s);
 
+/// Adds the far part (DipoleSplit) of the dipole forces of every pair within law's cutoff to
+/// s.ffx, s.ffy, s.ffz; as add_dipole_forces_clustered otherwise.
+void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                     ClusterList& list, State& s);
+
 /// Dipolar pair energy [J] of every pair within law's cutoff (each pair once), serial.
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& list,
                                const State& s);

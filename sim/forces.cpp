@@ -98,6 +98,43 @@ struct DipoleEval {
   void finish(int, const Local&) const {}
 };
 
+// The near part of Eq. 2 (DipoleSplit) as a pair-loop evaluator: pairs within r_s.
+struct NearDipoleEval {
+  struct Local {};
+  DipoleLaw law;
+  DipoleSplit split;
+  double rs2;  // r_s^2 [m^2]
+  inline PairForce operator()(int, int, double dx, double dy, double dz, double r2, Local&) const {
+    if (r2 >= rs2 || r2 >= law.rc2) return {};
+    double gx, gy, gz;
+    split_dipole_force<false>(law, split, dx, dy, dz, r2, gx, gy, gz);
+    return {-gx, -gy, -gz, 0.0, 0.0, 0.0};
+  }
+  void finish(int, const Local&) const {}
+};
+
+// Two evaluators in one pass over the same list: the force on i is the sum.
+template <class A, class B>
+struct BothEval {
+  struct Local {
+    typename A::Local a;
+    typename B::Local b;
+  };
+  A first;
+  B second;
+  inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2, Local& loc) const {
+    PairForce p = first(i, j, dx, dy, dz, r2, loc.a);
+    const PairForce q = second(i, j, dx, dy, dz, r2, loc.b);
+    p.fx += q.fx; p.fy += q.fy; p.fz += q.fz;
+    p.tx += q.tx; p.ty += q.ty; p.tz += q.tz;
+    return p;
+  }
+  void finish(int i, const Local& loc) const {
+    first.finish(i, loc.a);
+    second.finish(i, loc.b);
+  }
+};
+
 // Eq. 3-5 as a pair-loop evaluator, from bead i's side of the contact.
 struct ContactEval {
   struct Local {
@@ -179,14 +216,24 @@ double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const Neighb
   return u;
 }
 
-void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally) {
+namespace {
+ContactEval contact_eval(const ForceContext& ctx, State& s, Tally& tally) {
   const Params& p = *ctx.p;
   const Derived& d = *ctx.d;
   const double a = p.bead.diameter;
-  const ContactEval ev{ContactLaw::make(p.contact.k_n, d.gamma_bead, p.contact.mu, p.contact.k_t,
-                                        p.run.dt, d.mt_bead),
-                       a * a, a, d.radius, &s, &tally};
-  run_pair_loop(ctx, full, ev, s);
+  return ContactEval{ContactLaw::make(p.contact.k_n, d.gamma_bead, p.contact.mu, p.contact.k_t, p.run.dt, d.mt_bead),
+                     a * a, a, d.radius, &s, &tally};
+}
+}  // namespace
+
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally) {
+  run_pair_loop(ctx, full, contact_eval(ctx, s, tally), s);
+}
+
+void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
+                                        const DipoleSplit& split, State& s, Tally& tally) {
+  const NearDipoleEval near{law, split, split.r_out * split.r_out};
+  run_pair_loop(ctx, full, BothEval<ContactEval, NearDipoleEval>{contact_eval(ctx, s, tally), near}, s);
 }
 
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) {

@@ -55,6 +55,51 @@ struct DipoleLaw {
   }
 };
 
+/// Split of the dipole pair potential for multiple time stepping (not in the paper, issue 6).
+///
+/// U = U S(r) + U (1 - S(r)): the near part U S is integrated every step with the
+/// contacts, the far part U (1 - S) every k steps as an impulse (r-RESPA).  S = 1 below
+/// r_in = r_s - w, 0 beyond r_s, and 1 - u^3 (10 - 15u + 6u^2) with u = (r - r_in)/w between
+/// (C2: the split forces stay C1, so neither part has a kink that the integrators would see).
+/// Splitting the potential, not the force, keeps each part a gradient, so each part
+/// conserves energy on its own and the impulse scheme stays symplectic:
+///   F_near(j) = S F(j) - U S'(r) r/|r|,   F_far(j) = F(j) - F_near(j) = (1 - S) F(j) + U S'(r) r/|r|.
+struct DipoleSplit {
+  double r_in = 0.0;   ///< r_s - w [m]: pairs closer are wholly near
+  double r_out = 0.0;  ///< r_s [m]: pairs farther are wholly far
+  double inv_w = 0.0;  ///< 1/w [1/m]
+
+  static DipoleSplit make(double near_cutoff, double width) {
+    return {near_cutoff - width, near_cutoff, 1.0 / width};
+  }
+  /// S(r) [1] and dS/dr [1/m] (clamped outside the switching region).
+  inline void at(double r, double& S, double& dS) const {
+    double u = (r - r_in) * inv_w;
+    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    S = 1.0 - u * u * u * (10.0 + u * (6.0 * u - 15.0));
+    dS = -30.0 * u * u * (1.0 - u) * (1.0 - u) * inv_w;
+  }
+};
+
+/// Near (Far = false) or far (Far = true) part of the Eq. 2 force on bead j from bead i, for
+/// r = r_j - r_i within the cutoff (the caller masks r >= r_c); see DipoleSplit.
+template <bool Far>
+inline void split_dipole_force(const DipoleLaw& law, const DipoleSplit& sp, double dx, double dy, double dz,
+                               double r2, double& fx, double& fy, double& fz) {
+  const double inv_r2 = 1.0 / r2;
+  const double inv_r = std::sqrt(inv_r2);
+  const double s = law.k * inv_r2 * inv_r2 * inv_r;               // K / r^5 (Eq. 2)
+  const double c = s * (1.0 - 5.0 * dz * dz * inv_r2);
+  const double u = law.k / 3.0 * (1.0 - 3.0 * dz * dz * inv_r2) * inv_r2 * inv_r;  // pair energy U
+  double S, dS;
+  sp.at(r2 * inv_r, S, dS);
+  const double g = Far ? 1.0 - S : S;
+  const double h = (Far ? u : -u) * dS * inv_r;
+  fx = (g * c + h) * dx;
+  fy = (g * c + h) * dy;
+  fz = (g * c + h) * dz + 2.0 * g * s * dz;
+}
+
 /// Normal and tangential contact force of one contact (Eq. 3-5).
 ///
 /// Normal (Eq. 4): F_n = -k_n delta - gamma_n d(delta)/dt along the contact
@@ -158,6 +203,10 @@ double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const Neighb
 /// Bead-bead contact forces and torques (Eq. 3-5) from the full contact-range list;
 /// adds each contact to both beads' tallies.
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally);
+/// The same, plus the near part of the dipole forces (DipoleSplit) of the pairs in the same
+/// list, in the same pass: for multiple time stepping, the list must reach r_s + skin.
+void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
+                                        const DipoleSplit& split, State& s, Tally& tally);
 /// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts
 /// and ends floor contacts (drawing new tilted normals) first, serially.
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls);

@@ -92,6 +92,15 @@ struct FieldParams {
 struct MagneticParams {
   double chi = 2.98;       ///< chi_m [1], volume susceptibility of AISI 52100 steel (Sec. II).
   double cutoff = 10e-3;   ///< r_c [m], pairs farther apart than r_c feel no dipole force (Sec. II A).
+  /// Multiple time stepping (issue 6; not in the paper): the dipole sum is split into a near part,
+  /// evaluated every step with the contacts, and a far part evaluated every `far_every` steps and
+  /// applied as an impulse (r-RESPA, kick-drift-kick).  1 = the paper's direct sum every step.
+  int far_every = 1;
+  /// r_s [m]: pairs closer than r_s - w belong wholly to the near part, beyond r_s wholly to the far
+  /// part; between, the pair potential is split by a smooth switch S(r) (used when far_every > 1).
+  double near_cutoff = 1.5e-3;
+  /// w [m]: width of the switching region below near_cutoff (used when far_every > 1).
+  double switch_width = 0.3e-3;
 };
 
 /// Time stepping (Sec. II A: constant-step leapfrog).

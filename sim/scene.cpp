@@ -246,6 +246,9 @@ const std::vector<Key<Params>>& params_table() {
       {"field.points", Dim::field, any(), MB_REF(field.points)},
       {"magnetic.chi", Dim::none, any(), MB_REF(magnetic.chi)},
       {"magnetic.cutoff", Dim::length, ge(0), MB_REF(magnetic.cutoff)},
+      {"magnetic.far_every", Dim::none, within(1, 100000, false, false), MB_REF(magnetic.far_every)},
+      {"magnetic.near_cutoff", Dim::length, ge(0), MB_REF(magnetic.near_cutoff)},
+      {"magnetic.switch_width", Dim::length, gt(0), MB_REF(magnetic.switch_width)},
       {"run.dt", Dim::time, gt(0), MB_REF(run.dt)},
       {"run.duration", Dim::time, gt(0), MB_REF(run.duration)},
       {"run.gravity", Dim::accel, ge(0), MB_REF(run.gravity)},
@@ -1453,6 +1456,17 @@ std::vector<Diagnostic> validate(const Params& p) {
       add(key, "times must increase strictly: point " + std::to_string(i) + " (t = " + show(pts[i].t, Dim::time) +
                               ") does not come after point " + std::to_string(i - 1) + " (t = " + show(pts[i - 1].t, Dim::time) + ")");
     }
+  }
+
+  // Multiple time stepping: the switching region [r_s - w, r_s] lies within (0, r_c].
+  if (p.magnetic.far_every > 1 && std::isfinite(p.magnetic.near_cutoff) && std::isfinite(p.magnetic.switch_width)) {
+    const double rs = p.magnetic.near_cutoff, w = p.magnetic.switch_width;
+    if (!(rs - w >= 0.0))
+      add("magnetic.switch_width", show(w, Dim::length) + " exceeds magnetic.near_cutoff = " + show(rs, Dim::length) +
+                                       "; the switch runs from r_s - w to r_s and needs r_s - w >= 0");
+    if (std::isfinite(p.magnetic.cutoff) && !(rs <= p.magnetic.cutoff))
+      add("magnetic.near_cutoff", show(rs, Dim::length) + " is beyond magnetic.cutoff = " + show(p.magnetic.cutoff, Dim::length) +
+                                      "; the near part must lie within the cutoff");
   }
 
   // Time step: >= 10 steps per bead-bead contact, >= 20 per vibration period.

@@ -37,6 +37,9 @@ struct State {
   std::vector<double> wx, wy, wz;  ///< angular velocity [rad/s]
   std::vector<double> fx, fy, fz;  ///< total force of the last evaluation [N]
   std::vector<double> tx, ty, tz;  ///< total torque of the last evaluation [N m]
+  /// Far-field dipole force of the last far evaluation [N] (Eq. 2 beyond the near split), used
+  /// only with multiple time stepping (magnetic.far_every > 1); then f* above excludes it.
+  std::vector<double> ffx, ffy, ffz;
 
   /// Per-contact state of the sandpaper floor (Eq. 6): 1 while bead i touches it.
   std::vector<std::uint8_t> floor_contact;

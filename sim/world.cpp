@@ -23,8 +23,16 @@ World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) 
   ctx_.threads = 1;
 #endif
   const double skin = p_.neighbour.skin;
+  far_every_ = d_.magnetic_on ? std::max(1, p_.magnetic.far_every) : 1;
+  if (far_every_ > 1) split_ = DipoleSplit::make(p_.magnetic.near_cutoff, p_.magnetic.switch_width);
+  if (s_.ffx.size() != s_.size()) {
+    s_.ffx.assign(s_.size(), 0.0);
+    s_.ffy.assign(s_.size(), 0.0);
+    s_.ffz.assign(s_.size(), 0.0);
+  }
   contact_.half = false;
-  contact_.cutoff = p_.bead.diameter + skin;
+  // The near dipole part shares the contact list, which must then reach r_s.
+  contact_.cutoff = (far_every_ > 1 ? std::max(p_.bead.diameter, split_.r_out) : p_.bead.diameter) + skin;
   magnetic_.cutoff = p_.magnetic.cutoff + skin;
   if (s_.has_reference && s_.ref_x.size() == s_.size()) {
     // Rebuild the lists exactly as they were: from the last build's positions.  The
@@ -44,6 +52,7 @@ World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) 
 void World::refresh() {
   rebuild();
   evaluate_forces();
+  evaluate_far();
 }
 
 void World::rebuild() {
@@ -69,9 +78,15 @@ void World::evaluate_forces() {
   pair_tally_.reset(n);
   wall_tally_.reset(n);
   add_wall_forces(ctx_, s_.t, s_, wall_tally_);
-  add_contact_forces(ctx_, contact_, s_, pair_tally_);
+  const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
+  if (far_every_ > 1 && b_now != 0.0) {
+    add_contact_and_near_dipole_forces(ctx_, contact_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff),
+                                       split_, s_, pair_tally_);
+  } else {
+    add_contact_forces(ctx_, contact_, s_, pair_tally_);
+  }
   reduce_tallies(pair_tally_, wall_tally_, stats_);
-  if (d_.magnetic_on) {
+  if (d_.magnetic_on && far_every_ == 1) {
     const double b = p_.field.at(s_.t);
     if (b != 0.0) {
       add_dipole_forces_clustered(
@@ -81,9 +96,36 @@ void World::evaluate_forces() {
   }
 }
 
+void World::evaluate_far() {
+  if (far_every_ == 1) return;
+  const std::size_t n = s_.size();
+  std::fill_n(s_.ffx.begin(), n, 0.0);
+  std::fill_n(s_.ffy.begin(), n, 0.0);
+  std::fill_n(s_.ffz.begin(), n, 0.0);
+  const double b = p_.field.at(s_.t);
+  if (b == 0.0) return;
+  add_far_dipole_forces_clustered(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                  magnetic_, s_);
+  ++dipole_calls_;
+}
+
+void World::far_kick() {
+  // Half of the far impulse of a k-step block: v += F_far (k dt / 2) / m (r-RESPA).
+  const std::size_t n = s_.size();
+  const double hk = 0.5 * far_every_ * p_.run.dt / d_.mass;
+  double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
+  const double* __restrict fx = s_.ffx.data(); const double* __restrict fy = s_.ffy.data(); const double* __restrict fz = s_.ffz.data();
+#pragma omp parallel for simd schedule(static) num_threads(ctx_.threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += hk * fx[i]; vy[i] += hk * fy[i]; vz[i] += hk * fz[i];
+  }
+}
+
 StepStatus World::step() {
   const std::size_t n = s_.size();
   const double dt = p_.run.dt;
+  // 0. Opening far impulse of a k-step block (multiple time stepping only).
+  if (far_every_ > 1 && s_.step % far_every_ == 0) far_kick();
   const double hm = 0.5 * dt / d_.mass, hi = 0.5 * dt / d_.inertia;
   double* __restrict x = s_.x.data(); double* __restrict y = s_.y.data(); double* __restrict z = s_.z.data();
   double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
@@ -115,6 +157,12 @@ StepStatus World::step() {
     vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
     poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+  }
+  // 6. Closing far impulse at the end of a block, with the far forces at the new positions.
+  if (far_every_ > 1 && s_.step % far_every_ == 0) {
+    evaluate_far();
+    far_kick();
+    for (std::size_t i = 0; i < n; ++i) poison += (vx[i] + vy[i] + vz[i]) * 0.0;
   }
   return check(poison == 0.0);
 }

@@ -9,6 +9,11 @@
 //   4. forces     F(x, v, t): walls, gravity, contacts, dipoles at B(t)
 //   5. half kick  with the new forces, and check the state is finite and
 //      overlaps are within bounds.
+// With multiple time stepping (magnetic.far_every = k > 1) the dipole sum is split
+// (DipoleSplit) and the far part enters as an impulse (r-RESPA): at the start of
+// every k-step block v += F_far k dt / 2m, then k steps as above with the near
+// forces only, then F_far at the new positions and again v += F_far k dt / 2m.
+// Between steps at a block boundary the velocities are the synchronised ones.
 // Velocity-dependent forces (dashpots, friction) see the mid-step velocity, so
 // their full-step impulse F dt acts between two consecutive evaluations; this
 // is what makes the implicit tangential law (forces.hpp) non-reversing.
@@ -94,6 +99,8 @@ class World {
   void rebuild();
   void build_lists(const State& at);
   void evaluate_forces();
+  void evaluate_far();
+  void far_kick();
   StepStatus check(bool finite) const;
 
   Params p_;
@@ -102,6 +109,8 @@ class World {
   ForceContext ctx_;
   NeighbourList contact_;   // full list at a + skin
   ClusterList magnetic_;    // cluster pairs at r_c + skin (only when the field is ever on)
+  int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
+  DipoleSplit split_;         // the near/far split when far_every_ > 1
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::int64_t rebuilds_ = 0;

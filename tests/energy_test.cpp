@@ -57,9 +57,10 @@ std::vector<Bead> dense_beads(const Params& p) {
 struct EnergyRun {
   double worst = 0.0, ke0 = 0.0, u_mag = 0.0, events = 0.0, secs = 0.0;
 };
-EnergyRun run_conservative(double dt, int steps) {
+EnergyRun run_conservative(double dt, int steps, int far_every = 1) {
   Params p = conservative_params();
   p.run.dt = dt;
+  p.magnetic.far_every = far_every;
   World w = make_world(p, dense_beads(p));
   const auto t0 = std::chrono::steady_clock::now();
   const Energies e0 = w.energies();
@@ -112,6 +113,23 @@ TEST(Energy, ConservativeMagnetisedSystemAtQuarterStep) {
   std::printf("dt = %g: max |dE|/KE0 = %.3e over %.0f contact events; %.1f s\n", dt, r.worst, r.events, r.secs);
   EXPECT_GT(r.events, 1000);
   EXPECT_LT(r.worst, 2e-4);
+}
+
+// Multiple time stepping (r-RESPA, far part of the dipole sum every 10 steps as an impulse):
+// each part of the split potential is a gradient, so the scheme stays symplectic and the
+// energy must not drift either; the contact bound is the same random walk.  The far impulse
+// adds an O((k dt)^2) error of its own, which at 0.1 ms blocks must stay within the same bound.
+TEST(Energy, ConservativeSystemWithFarFieldEveryTenSteps) {
+  const double dt = 1e-5;
+  const EnergyRun r = run_conservative(dt, 100000, 10);
+  const Params p = conservative_params();
+  const double w0dt = std::sqrt(2.0 * p.contact.k_n / p.bead.mass()) * dt;
+  const double walk = std::sqrt(r.events) * w0dt * w0dt / 4.0 / 36.0;
+  std::printf("far_every = 10: max |dE|/KE0 = %.3e over %.0f contact events; random-walk scale %.3e; %.1f s\n",
+              r.worst, r.events, walk, r.secs);
+  EXPECT_GT(r.events, 5000);
+  EXPECT_GT(r.u_mag, 0.3 * r.ke0);
+  EXPECT_LT(r.worst, 3.0 * walk);
 }
 
 // Largest |E(t) - E(0)| [J] over 60 ms of three mutually repelling beads (no contacts, no walls

@@ -1,0 +1,200 @@
+// Multiple time stepping of the dipole sum (magnetic.far_every > 1, issue 6): the
+// split of Eq. 2 into a near and a far part (DipoleSplit), the far kernel of the
+// cluster layout and the near pass that shares the contact list, and the World's
+// impulse scheme (restart bit for bit in the middle of a block, same bits for every
+// thread count).  Energy conservation of the scheme is in energy_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sim/cluster.hpp"
+#include "sim/forces.hpp"
+#include "sim/init.hpp"
+#include "sim/world.hpp"
+#include "tests/world_test_util.hpp"
+
+using namespace magbeads::sim;
+
+namespace {
+
+const DipoleSplit kSplit = DipoleSplit::make(1.5e-3, 0.3e-3);
+
+DipoleLaw law300G(double rc = 10e-3) {
+  Params p;
+  return DipoleLaw::make(0.03, derive(p).moment_per_tesla, rc);
+}
+
+// Near + far is Eq. 2 exactly (to rounding), and the near force is minus the gradient of
+// U S(r) (central differences), for pairs inside, across and beyond the switching region.
+TEST(DipoleSplit, PartsSumToEq2AndNearIsAGradient) {
+  const DipoleLaw law = law300G();
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> r(0.9e-3, 2.2e-3), ang(0.0, 2.0 * constants::pi), dzs(-0.8e-3, 0.8e-3);
+  int in_switch = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double rho = r(gen), phi = ang(gen), dz = dzs(gen);
+    const double dx = rho * std::cos(phi), dy = rho * std::sin(phi), r2 = dx * dx + dy * dy + dz * dz;
+    double fx, fy, fz, nx, ny, nz, gx, gy, gz;
+    law.force(dx, dy, dz, r2, fx, fy, fz);
+    split_dipole_force<false>(law, kSplit, dx, dy, dz, r2, nx, ny, nz);
+    split_dipole_force<true>(law, kSplit, dx, dy, dz, r2, gx, gy, gz);
+    const double scale = std::hypot(fx, fy, fz);
+    EXPECT_NEAR(nx + gx, fx, 1e-13 * scale);
+    EXPECT_NEAR(ny + gy, fy, 1e-13 * scale);
+    EXPECT_NEAR(nz + gz, fz, 1e-13 * scale);
+    const double rr = std::sqrt(r2);
+    if (rr > kSplit.r_in && rr < kSplit.r_out) ++in_switch;
+    // U_near(r_j - r_i) = U S; the force on j is -dU_near/d(r_j).
+    auto unear = [&](double ax, double ay, double az) {
+      const double q2 = ax * ax + ay * ay + az * az;
+      double S, dS;
+      kSplit.at(std::sqrt(q2), S, dS);
+      return law.energy(az, q2) * S;
+    };
+    const double h = 1e-9;
+    const double ex = -(unear(dx + h, dy, dz) - unear(dx - h, dy, dz)) / (2 * h);
+    const double ey = -(unear(dx, dy + h, dz) - unear(dx, dy - h, dz)) / (2 * h);
+    const double ez = -(unear(dx, dy, dz + h) - unear(dx, dy, dz - h)) / (2 * h);
+    EXPECT_NEAR(nx, ex, 1e-6 * scale + 1e-12);
+    EXPECT_NEAR(ny, ey, 1e-6 * scale + 1e-12);
+    EXPECT_NEAR(nz, ez, 1e-6 * scale + 1e-12);
+  }
+  EXPECT_GT(in_switch, 200);  // the switching region was exercised
+  // Wholly near below r_s - w, wholly far beyond r_s.
+  double fx, fy, fz, gx, gy, gz;
+  law.force(1.1e-3, 0.0, 0.2e-3, 1.1e-3 * 1.1e-3 + 0.04e-6, fx, fy, fz);
+  split_dipole_force<true>(law, kSplit, 1.1e-3, 0.0, 0.2e-3, 1.1e-3 * 1.1e-3 + 0.04e-6, gx, gy, gz);
+  EXPECT_EQ(gx, 0.0);
+  EXPECT_EQ(gz, 0.0);
+  split_dipole_force<false>(law, kSplit, 1.6e-3, 0.0, 0.0, 1.6e-3 * 1.6e-3, gx, gy, gz);
+  EXPECT_EQ(gx, 0.0);
+}
+
+// The far kernel of the cluster layout and the near pass through the contact list add up to
+// the cluster kernel's full sum, on closed and periodic cells.
+class SplitKernels : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
+  Params p;
+  p.cell.periodic = GetParam();
+  p.cell.lx = p.cell.ly = 30e-3;
+  p.init.n = 573;
+  p.run.seed = 4;
+  p.magnetic.far_every = 10;
+  State s = make_initial_state(p);
+  s.ffx.assign(s.size(), 0.0);
+  s.ffy.assign(s.size(), 0.0);
+  s.ffz.assign(s.size(), 0.0);
+  const Derived d = derive(p);
+  ForceContext ctx{&p, &d, Box{p.cell.lx, p.cell.ly, p.cell.periodic}, 2};
+  const DipoleLaw law = law300G(p.magnetic.cutoff);
+  const double skin = 0.5e-3;
+
+  ClusterList cl;
+  cl.cutoff = p.magnetic.cutoff + skin;
+  build_clusters(s, ctx.box, cl);
+  State full = s;
+  add_dipole_forces_clustered(ctx, law, cl, full);
+  State far = s;
+  add_far_dipole_forces_clustered(ctx, law, kSplit, cl, far);
+
+  NeighbourList nl;
+  nl.half = false;
+  nl.cutoff = kSplit.r_out + skin;
+  build_list(s, ctx.box, nl, 2);
+  // Contacts alone, and contacts with the near dipoles: the difference is the near part.
+  State c0 = s, c1 = s;
+  Tally t0, t1;
+  t0.reset(s.size());
+  t1.reset(s.size());
+  add_contact_forces(ctx, nl, c0, t0);
+  add_contact_and_near_dipole_forces(ctx, nl, law, kSplit, c1, t1);
+
+  double fmax = 0.0, near_max = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    fmax = std::max(fmax, std::hypot(full.fx[i], full.fy[i], full.fz[i]));
+    near_max = std::max(near_max, std::abs(c1.fz[i] - c0.fz[i]));
+  }
+  ASSERT_GT(near_max, 0.01 * fmax);  // the near part is not empty
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_NEAR(c1.fx[i] - c0.fx[i] + far.ffx[i], full.fx[i], 1e-11 * fmax) << "bead " << i;
+    EXPECT_NEAR(c1.fy[i] - c0.fy[i] + far.ffy[i], full.fy[i], 1e-11 * fmax) << "bead " << i;
+    EXPECT_NEAR(c1.fz[i] - c0.fz[i] + far.ffz[i], full.fz[i], 1e-11 * fmax) << "bead " << i;
+    EXPECT_EQ(far.fx[i], s.fx[i]);  // the far kernel writes only ff*
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sides, SplitKernels, ::testing::Values(false, true));
+
+Params mts_params() {
+  Params p;
+  p.cell.lx = p.cell.ly = 20e-3;
+  p.init.n = 254;
+  p.field.points = {{0.0, 0.0}, {0.02, 0.03}};
+  p.magnetic.far_every = 7;
+  p.run.seed = 9;
+  p.run.threads = 1;
+  return p;
+}
+
+// A World built from a running World's State in the middle of a k-step block continues
+// bit for bit (the far forces of the block start travel in the State).
+TEST(MultipleTimeStepping, RestartInTheMiddleOfABlockIsBitIdentical) {
+  const Params p = mts_params();
+  World a(p, make_initial_state(p));
+  ASSERT_TRUE(a.advance(1003).ok());  // 1003 = 143 * 7 + 2: mid-block
+  World b(p, a.state());
+  ASSERT_TRUE(a.advance(1500).ok());
+  ASSERT_TRUE(b.advance(1500).ok());
+  EXPECT_EQ(state_hash(a.state()), state_hash(b.state()));
+}
+
+TEST(MultipleTimeStepping, ThreadCountDoesNotChangeTheBits) {
+  Params p = mts_params();
+  World one(p, make_initial_state(p));
+  p.run.threads = 2;
+  World two(p, make_initial_state(p));
+  ASSERT_TRUE(one.advance(1500).ok());
+  ASSERT_TRUE(two.advance(1500).ok());
+  EXPECT_EQ(state_hash(one.state()), state_hash(two.state()));
+}
+
+// Without contacts the motion is smooth, and r-RESPA is a second-order scheme: three
+// mutually repelling beads (pairs starting inside, across and beyond the switching region)
+// follow the every-step trajectory with an error that shrinks as (k dt)^2, so halving k
+// divides it by about four.  A first-order mistake (a far kick of k dt instead of k dt / 2,
+// or a missing opening half) gives a ratio near two and a far larger error.
+double three_bead_error(int far_every) {
+  Params p = test::isolated_params();
+  p.field.points = {{0.0, 0.03}};
+  p.cell.h = 20e-3;
+  p.magnetic.cutoff = 25e-3;
+  const double z = 10e-3;
+  const std::vector<test::Bead> beads{{30e-3, 30e-3, z}, {31.35e-3, 30e-3, z}, {30.5e-3, 32.3e-3, z + 0.3e-3}};
+  World ref = test::make_world(p, beads);
+  p.magnetic.far_every = far_every;
+  World mts = test::make_world(p, beads);
+  const int steps = 2000;  // 20 ms: the beads move apart by about a
+  EXPECT_TRUE(ref.advance(steps).ok());
+  EXPECT_TRUE(mts.advance(steps).ok());
+  double worst = 0.0, moved = 0.0;
+  for (std::size_t i = 0; i < beads.size(); ++i) {
+    worst = std::max(worst, std::hypot(ref.state().x[i] - mts.state().x[i], ref.state().y[i] - mts.state().y[i],
+                                       ref.state().z[i] - mts.state().z[i]));
+    moved = std::max(moved, std::hypot(ref.state().x[i] - beads[i].x, ref.state().y[i] - beads[i].y));
+  }
+  EXPECT_GT(moved, 0.3e-3);  // the dipoles did push the beads apart
+  return worst;
+}
+
+TEST(MultipleTimeStepping, SecondOrderInTheBlockLength) {
+  const double e20 = three_bead_error(10), e10 = three_bead_error(5);  // named by ratio: e(2k), e(k)
+  std::printf("position error after 20 ms: k = 10: %.3e a, k = 5: %.3e a, ratio %.2f\n", e20 / 1e-3, e10 / 1e-3,
+              e20 / e10);
+  EXPECT_LT(e20, 2e-3 * 1e-3);  // k = 10: below a/500 (1e-6 a when no pair sits in the switching region)
+  EXPECT_GT(e20 / e10, 3.0);
+  EXPECT_LT(e20 / e10, 5.5);
+}
+
+}  // namespace
