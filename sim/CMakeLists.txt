@@ -15,6 +15,7 @@ add_library(magbeads_sim
   run.cpp
   checkpoint.cpp
   analysis.cpp
+  run_analysis.cpp
 )
 target_include_directories(magbeads_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(magbeads_sim PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB magbeads_flags)

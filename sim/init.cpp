@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "sim/analysis.hpp"
 #include "sim/forces.hpp"
 #include "sim/snapshot.hpp"
 
@@ -233,6 +234,30 @@ State make_initial_state(const Params& p) {
       s.resize(static_cast<std::size_t>(p.init.n));
       place_lattice(p, s.size(), s);
       break;
+    case InitParams::Kind::idealized: {
+      // Sec. V: upright triangles, top beads on the hexagonal lattice of the cell that the
+      // scene loader derived from n_x, n_y, phi (validate() checks that cell and N agree).
+      Snapshot snap;
+      try {
+        snap = idealized_triangles(p.init.n_x, p.init.n_y, p.init.phi, p.cell.h, p.run.seed, p.bead.diameter,
+                                   p.cell.sandpaper_thickness);
+      } catch (const std::invalid_argument& e) {
+        throw InitError(std::string("init.kind idealized: ") + e.what());
+      }
+      if (std::fabs(snap.lx - p.cell.lx) > 1e-9 * snap.lx || std::fabs(snap.ly - p.cell.ly) > 1e-9 * snap.ly ||
+          !p.cell.periodic)
+        throw InitError("init.kind idealized: the cell must be the lattice's, L_x = n_x s, L_y = n_y sqrt(3) s, "
+                        "with periodic sides (leave cell.lx, cell.ly, cell.periodic out of the scene)");
+      // idealized_triangles() builds the lab frame at z_cell = 0; shift to z_cell(0).
+      const double zc = cell_motion(p.cell, derive(p), 0.0).z;
+      s.resize(snap.size());
+      for (std::size_t i = 0; i < snap.size(); ++i) {
+        s.x[i] = snap.pos[i][0];
+        s.y[i] = snap.pos[i][1];
+        s.z[i] = snap.pos[i][2] + zc;
+      }
+      break;
+    }
     case InitParams::Kind::file: {
       Snapshot snap;
       try {
@@ -259,7 +284,8 @@ State make_initial_state(const Params& p) {
       break;
     }
   }
-  if (p.init.kind != InitParams::Kind::file) sort_spatially(p, s);
+  // The idealized state keeps its per-site bead order (bottom, bottom, top).
+  if (p.init.kind == InitParams::Kind::random || p.init.kind == InitParams::Kind::lattice) sort_spatially(p, s);
   if (p.init.speed > 0.0)
     for (std::size_t i = 0; i < s.size(); ++i) {
       s.vx[i] = p.init.speed * s.rng.normal();

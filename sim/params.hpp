@@ -119,11 +119,36 @@ struct NeighbourParams {
 
 /// How the first State is made.
 struct InitParams {
-  enum class Kind { random, lattice, file };
-  Kind kind = Kind::random;   ///< random non-overlapping, square lattice, or extended-XYZ file.
-  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file.
+  enum class Kind { random, lattice, file, idealized };
+  Kind kind = Kind::random;   ///< random non-overlapping, square lattice, extended-XYZ file, or the idealized triangles (Sec. V).
+  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file, kind = idealized from Eq. 11.
   std::string file;           ///< extended-XYZ file for kind = file (positions, velocities if present).
   double speed = 0.0;         ///< rms initial speed per component [m/s] of random velocities.
+  /// kind = idealized: n_x [1], top-bead lattice sites per row; L_x = n_x s (Sec. V, Eq. 10-11).
+  int n_x = 14;
+  /// kind = idealized: n_y [1], pairs of rows; L_y = n_y sqrt(3) s (Sec. V, Eq. 10-11).
+  int n_y = 8;
+  /// kind = idealized: phi [1], area fraction that sets the mesh s (Eq. 10) and N (Eq. 11).
+  double phi = 0.5;
+};
+
+/// Observables computed during a run on their own cadence (Figs. 3, 6-8, 10), over a
+/// trailing averaging window; only those switched on are computed.
+struct AnalysisParams {
+  double window = 2.0;             ///< [s] averaging window at the end of the run (Eq. 7-8: the last 2 s); 0 = the whole run.
+  double interval = 0.1;           ///< [s] between structural samples (structure, g_rho, theta).
+  bool velocity_pdf = false;       ///< PDFs of v_x, v_y with a Gaussian fit (Fig. 3) -> velocity_pdf.csv.
+  double velocity_interval = 1e-3; ///< [s] between velocity samples.
+  bool velocity_central = false;   ///< sample only the beads of the central region (output.central_fraction); false = all beads.
+  double velocity_bin = 0.002;     ///< [m/s] histogram bin width of the velocity PDF.
+  double velocity_max = 0.3;       ///< [m/s] histogram range [-velocity_max, velocity_max] (outside: counted, reported).
+  bool structure = false;          ///< d_z, d_rho (Fig. 6), N_c (Fig. 7), contacts, triangles per sample -> structure.csv.
+  bool g_rho = false;              ///< g(rho) averaged over samples with its spread, and the top-bead variant (Fig. 8) -> g_rho.csv.
+  double g_rho_max = 8e-3;         ///< [m] range of g(rho) (Fig. 8: 8 a).
+  double g_rho_bin = 0.04e-3;      ///< [m] bin width of g(rho).
+  bool theta = false;              ///< wedge angle theta (Fig. 10b) and opening-angle distributions -> theta.csv.
+  double theta_bin = 5.0 * constants::pi / 180.0;  ///< [rad] bin width of the theta and opening-angle histograms (5 deg).
+  double contact_tol = 0.02;       ///< [1] first neighbours: |r_ij| < a (1 + contact_tol) (Fig. 6).
 };
 
 /// One filmed view (issue: renderer): what to draw, how, and how often.
@@ -182,6 +207,7 @@ struct Params {
   NeighbourParams neighbour;
   InitParams init;
   OutputParams output;
+  AnalysisParams analysis;
 };
 
 /// Quantities derived from Params once, used by the step and reported by `check`.

@@ -18,6 +18,7 @@
 #include "sim/checkpoint.hpp"
 #include "sim/init.hpp"
 #include "sim/observables.hpp"
+#include "sim/run_analysis.hpp"
 #include "sim/scene.hpp"
 
 namespace magbeads::sim {
@@ -151,7 +152,7 @@ void print_check(const Params& p, std::ostream& out) {
   const double fmax = 2.0 * law.k / std::pow(a, 4);
   const double t_mag = fmax > 0 ? std::sqrt(2.0 * 0.01 * a * d.mass / fmax) : INFINITY;
   out << std::setprecision(6);
-  out << "beads                 N = " << p.init.n << " (init." << (p.init.kind == InitParams::Kind::random ? "random" : p.init.kind == InitParams::Kind::lattice ? "lattice" : "file") << ")\n";
+  out << "beads                 N = " << p.init.n << " (init." << (p.init.kind == InitParams::Kind::random ? "random" : p.init.kind == InitParams::Kind::lattice ? "lattice" : p.init.kind == InitParams::Kind::file ? "file" : "idealized") << ")\n";
   out << "area fraction         phi = N pi a^2 / (4 Lx Ly) = "
       << p.init.n * constants::pi * a * a / (4.0 * p.cell.lx * p.cell.ly) << "\n";
   out << "bead mass             m = " << d.mass << " kg, I = " << d.inertia << " kg m^2\n";
@@ -214,6 +215,11 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       log << "magbeads: --resume: continuing movies is not supported yet; remove the scene's views or rerun\n";
       return exit_bad_input;
     }
+    if (RunAnalysis(p).enabled()) {
+      log << "magbeads: --resume: the scene's analysis: histograms are kept in memory only, so a run with"
+             " analysis cannot be resumed yet; rerun it\n";
+      return exit_bad_input;
+    }
     if (!slurp(ckpt_path, bytes)) {
       log << "magbeads: --resume: cannot read " << ckpt_path << "\n";
       return exit_bad_input;
@@ -237,6 +243,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     }
   }
   World w(p, std::move(s0));
+  RunAnalysis analysis(p);  // the scene's analysis: observables, sampled on their own cadence
 
   std::error_code ec;
   const bool created = !fs::exists(opt.outdir, ec);
@@ -321,6 +328,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     observe();
     if (snap_every) snapshot(snap_name(snap_index++));
     film();
+    if (analysis.enabled()) analysis.sample(w, 0);
   }
 
   const std::int64_t first_step = w.state().step;
@@ -336,6 +344,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       break;
     }
     if (k % obs_every == 0) observe();
+    if (analysis.enabled()) analysis.sample(w, k);
     if (snap_every && k % snap_every == 0) snapshot(snap_name(snap_index++));
     film();
     // Checkpoints never change the state, so taking them on the wall clock keeps runs
@@ -405,6 +414,10 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   j["final"] = rows.empty() ? nlohmann::json() : observables_json(rows.back());
   j["last_2s"] = {{"E_k_J", avg.e_k}, {"E_m_J", avg.e_m}, {"epsilon", avg.epsilon()},
                   {"samples", avg.samples}};
+  if (analysis.enabled()) {
+    analysis.write(opt.outdir);
+    j["analysis"] = nlohmann::json::parse(analysis.summary_json());
+  }
   write_file_atomic((out / "summary.json").string(), j.dump(2) + "\n");
   // A finished run needs no checkpoint; a failed or interrupted one keeps its last good one.
   if (code == exit_ok) fs::remove(ckpt_path, ec);

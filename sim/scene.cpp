@@ -36,6 +36,7 @@
 #include <tuple>
 #include <variant>
 
+#include "sim/analysis.hpp"
 #include "sim/units.hpp"
 
 namespace magbeads::sim {
@@ -255,10 +256,13 @@ const std::vector<Key<Params>>& params_table() {
       {"run.seed", Dim::none, any(), MB_REF(run.seed)},
       {"run.threads", Dim::none, ge(0), MB_REF(run.threads)},
       {"neighbour.skin", Dim::length, ge(0), MB_REF(neighbour.skin)},
-      {"init.kind", Dim::none, any(), MB_CHOICE(init.kind, "random", "lattice", "file")},
+      {"init.kind", Dim::none, any(), MB_CHOICE(init.kind, "random", "lattice", "file", "idealized")},
       {"init.n", Dim::none, ge(1), MB_REF(init.n)},
       {"init.file", Dim::none, any(), MB_REF(init.file), {}, Flag::path},
       {"init.speed", Dim::speed, ge(0), MB_REF(init.speed)},
+      {"init.n_x", Dim::none, ge(1), MB_REF(init.n_x)},
+      {"init.n_y", Dim::none, ge(1), MB_REF(init.n_y)},
+      {"init.phi", Dim::none, within(0, 0.9069, true, false), MB_REF(init.phi)},
       {"output.observables_interval", Dim::time, ge(0), MB_REF(output.observables_interval)},
       {"output.snapshot_interval", Dim::time, ge(0), MB_REF(output.snapshot_interval)},
       {"output.checkpoint_interval", Dim::time, ge(0), MB_REF(output.checkpoint_interval)},
@@ -268,6 +272,20 @@ const std::vector<Key<Params>>& params_table() {
       {"output.max_overlap", Dim::none, within(0, 1, true, false), MB_REF(output.max_overlap)},
       {"output.gl", Dim::none, any(), MB_CHOICE(output.gl, "osmesa", "egl")},
       {"output.views", Dim::none, any(), MB_REF(output.views)},
+      {"analysis.window", Dim::time, ge(0), MB_REF(analysis.window)},
+      {"analysis.interval", Dim::time, gt(0), MB_REF(analysis.interval)},
+      {"analysis.velocity_pdf", Dim::none, any(), MB_REF(analysis.velocity_pdf)},
+      {"analysis.velocity_interval", Dim::time, gt(0), MB_REF(analysis.velocity_interval)},
+      {"analysis.velocity_central", Dim::none, any(), MB_REF(analysis.velocity_central)},
+      {"analysis.velocity_bin", Dim::speed, gt(0), MB_REF(analysis.velocity_bin)},
+      {"analysis.velocity_max", Dim::speed, gt(0), MB_REF(analysis.velocity_max)},
+      {"analysis.structure", Dim::none, any(), MB_REF(analysis.structure)},
+      {"analysis.g_rho", Dim::none, any(), MB_REF(analysis.g_rho)},
+      {"analysis.g_rho_max", Dim::length, gt(0), MB_REF(analysis.g_rho_max)},
+      {"analysis.g_rho_bin", Dim::length, gt(0), MB_REF(analysis.g_rho_bin)},
+      {"analysis.theta", Dim::none, any(), MB_REF(analysis.theta)},
+      {"analysis.theta_bin", Dim::angle, within(0, pi, true, false), MB_REF(analysis.theta_bin)},
+      {"analysis.contact_tol", Dim::none, within(0, 0.5, false, false), MB_REF(analysis.contact_tol)},
   };
   return t;
 }
@@ -1136,6 +1154,18 @@ Params load(const std::string& text, const std::string& name, const std::vector<
                 vo.a.value_at, true, {});
   }
 
+  // 2b. The idealized system (Sec. V) derives its cell from the lattice: L_x = n_x s,
+  //     L_y = n_y sqrt(3) s (s from Eq. 10), N from Eq. 11, periodic sides.  Keys the scene
+  //     sets anyway are kept, and validate() requires them to agree with the lattice.
+  if (p.init.kind == InitParams::Kind::idealized && p.init.n_x >= 1 && p.init.n_y >= 1 && p.init.phi > 0 &&
+      p.init.phi < 1 && p.bead.diameter > 0 && std::isfinite(p.bead.diameter)) {
+    const IdealizedCell c = idealized_cell(p.init.n_x, p.init.n_y, p.init.phi, p.bead.diameter);
+    if (!final_of.count("cell.lx")) p.cell.lx = c.lx;
+    if (!final_of.count("cell.ly")) p.cell.ly = c.ly;
+    if (!final_of.count("init.n")) p.init.n = c.n;
+    if (!final_of.count("cell.periodic")) p.cell.periodic = true;
+  }
+
   // 3. Validate, placing each problem at the key it names.
   for (Diagnostic d : validate(p)) {
     bool skip = false;
@@ -1500,6 +1530,44 @@ std::vector<Diagnostic> validate(const Params& p) {
       else if (std::filesystem::is_directory(st)) add("init.file", "\"" + p.init.file + "\" is a directory, expected an extended-XYZ file");
     }
   }
+
+  // The idealized system (Sec. V): the cell must be the lattice's (the loader derives it
+  // when the scene leaves it out), periodic, and tall enough for upright triangles.
+  if (p.init.kind == InitParams::Kind::idealized && p.init.n_x >= 1 && p.init.n_y >= 1 && p.init.phi > 0 &&
+      p.init.phi < 1 && a_ok) {
+    const IdealizedCell c = idealized_cell(p.init.n_x, p.init.n_y, p.init.phi, a);
+    auto agrees = [](double x, double y) { return std::fabs(x - y) <= 1e-9 * std::fabs(y); };
+    const std::string lattice = " (n_x = " + std::to_string(p.init.n_x) + ", n_y = " + std::to_string(p.init.n_y) +
+                                ", phi = " + num(p.init.phi, 4) + ", s = " + show(c.s, Dim::length, 4) + ")";
+    if (!agrees(p.cell.lx, c.lx))
+      add("cell.lx", "init.kind idealized needs L_x = n_x s = " + show(c.lx, Dim::length, 6) + lattice + ", got " +
+                         show(p.cell.lx, Dim::length, 6) + "; leave cell.lx out and it is derived");
+    if (!agrees(p.cell.ly, c.ly))
+      add("cell.ly", "init.kind idealized needs L_y = n_y sqrt(3) s = " + show(c.ly, Dim::length, 6) + lattice +
+                         ", got " + show(p.cell.ly, Dim::length, 6) + "; leave cell.ly out and it is derived");
+    if (p.init.n != c.n)
+      add("init.n", "init.kind idealized needs N = " + std::to_string(c.n) + " (Eq. 11)" + lattice + ", got " +
+                        std::to_string(p.init.n) + "; leave init.n out and it is derived");
+    if (!p.cell.periodic) add("cell.periodic", "init.kind idealized needs periodic sides (Sec. V); leave cell.periodic out");
+    const double need = p.cell.sandpaper_thickness + (1.0 + std::sqrt(3.0) / 2.0) * a;
+    if (std::isfinite(p.cell.h) && p.cell.h < need)
+      add("cell.h", "init.kind idealized needs h >= xi + (1 + sqrt(3)/2) a = " + show(need, Dim::length, 4) +
+                        " for upright triangles, got " + show(p.cell.h, Dim::length, 4));
+  }
+
+  // Analysis.
+  if (p.analysis.velocity_pdf && p.analysis.velocity_bin > 0 && p.analysis.velocity_max > 0 &&
+      p.analysis.velocity_max / p.analysis.velocity_bin > 1e6)
+    add("analysis.velocity_bin", "gives more than 10^6 bins over [-velocity_max, velocity_max]; use a wider bin");
+  if (p.analysis.g_rho && p.analysis.g_rho_bin > 0 && p.analysis.g_rho_max > 0 &&
+      !(p.analysis.g_rho_bin < p.analysis.g_rho_max))
+    add("analysis.g_rho_bin", "must be smaller than analysis.g_rho_max = " + show(p.analysis.g_rho_max, Dim::length));
+  if (std::isfinite(p.analysis.interval) && std::isfinite(p.run.dt) && p.run.dt > 0 &&
+      (p.analysis.structure || p.analysis.g_rho || p.analysis.theta) && p.analysis.interval < p.run.dt)
+    add("analysis.interval", "is shorter than run.dt = " + show(p.run.dt, Dim::time));
+  if (std::isfinite(p.analysis.velocity_interval) && std::isfinite(p.run.dt) && p.run.dt > 0 && p.analysis.velocity_pdf &&
+      p.analysis.velocity_interval < p.run.dt)
+    add("analysis.velocity_interval", "is shorter than run.dt = " + show(p.run.dt, Dim::time));
 
   // Views.
   std::map<std::string, std::size_t> names;

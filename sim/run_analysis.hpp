@@ -1,0 +1,110 @@
+// Design note: the paper's observables computed during a run (scene section `analysis:`).
+//
+// A run samples on two cadences, both only inside the averaging window at its end
+// (analysis.window, the last 2 s as in the paper; 0 = the whole run):
+//   * every analysis.velocity_interval: v_x, v_y of every bead (or of the central region's,
+//     analysis.velocity_central) into two histograms (Fig. 3);
+//   * every analysis.interval: one snapshot's structure (analysis.hpp): d_z, d_rho, N_c,
+//     contacts and triangles (Figs. 6-7), g(rho) and its top-bead variant (Fig. 8), the
+//     wedges' theta and opening angles (Fig. 10).
+// Only what the scene switches on is computed.  At the end, write() puts velocity_pdf.csv,
+// structure.csv, g_rho.csv, theta.csv and wedges.csv into the run folder, and
+// summary_json() the numbers that summary.json reports under "analysis".
+// The histograms live in memory only: a run with analysis cannot be resumed (run.cpp refuses).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/analysis.hpp"
+#include "sim/params.hpp"
+#include "sim/world.hpp"
+
+namespace magbeads::sim {
+
+/// Histogram of one velocity component on [-max, max] with its raw moments (Fig. 3).
+struct VelocityHistogram {
+  double bin = 0.0;             ///< bin width [m/s]
+  double max = 0.0;             ///< range [-max, max] [m/s]
+  std::vector<double> counts;   ///< samples per bin, bin k = [-max + k bin, -max + (k+1) bin)
+  std::int64_t samples = 0;     ///< every sample, those outside the range included
+  std::int64_t outside = 0;     ///< samples with |v| >= max (counted in the moments, not the bins)
+  double s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0;  ///< sums of v, v^2, v^3, v^4 [(m/s)^k]
+
+  /// Empty histogram of ceil(2 max / bin) bins.  Throws std::invalid_argument unless bin, max > 0.
+  VelocityHistogram(double bin_width, double range);
+  /// Adds one sample v [m/s].
+  void add(double v);
+  /// Bin centre k [m/s].
+  double centre(std::size_t k) const { return -max + (static_cast<double>(k) + 0.5) * bin; }
+  /// PDF of bin k [s/m]: counts_k / (samples bin), so the PDF integrates to the in-range fraction.
+  double pdf(std::size_t k) const;
+};
+
+/// Gaussian fit of a velocity histogram and its moments.
+struct GaussianFit {
+  double mean = 0.0;      ///< fitted centre mu [m/s]
+  double sigma = 0.0;     ///< fitted width sigma [m/s]
+  double moment_mean = 0.0;  ///< sample mean [m/s]
+  double moment_std = 0.0;   ///< sample standard deviation [m/s]
+  double kurtosis = 0.0;  ///< <(v - mean)^4> / <(v - mean)^2>^2 [1]: 3 for a Gaussian, larger for fat tails
+  int bins_used = 0;      ///< non-empty bins that entered the fit
+  bool ok = false;        ///< false when the fit has too few bins or the log-parabola opens upwards
+};
+
+/// Fits pdf(v) = exp(-(v - mu)^2 / (2 sigma^2)) / (sqrt(2 pi) sigma) to the histogram: a
+/// least-squares parabola through ln(counts_k) weighted by counts_k (the inverse variance
+/// of ln of a Poisson count), over the non-empty bins; mu = -b / 2c, sigma = sqrt(-1 / 2c).
+/// Also gives the moment mean, standard deviation and kurtosis of every sample.
+GaussianFit fit_gaussian(const VelocityHistogram& h);
+
+/// The observables of one run (see the design note).
+class RunAnalysis {
+ public:
+  /// Prepares the histograms and cadences of p.analysis for a run of p.run.duration.
+  explicit RunAnalysis(const Params& p);
+  /// True when the scene asks for any observable.
+  bool enabled() const { return vel_ || structural_; }
+  /// Samples what is due after step number `step` of w (t = step dt); cheap when nothing is.
+  void sample(const World& w, std::int64_t step);
+  /// Writes the CSV files of the observables switched on into outdir.
+  void write(const std::string& outdir) const;
+  /// The "analysis" object of summary.json, as JSON text.
+  std::string summary_json() const;
+
+  /// One structure.csv row (Figs. 6-7).
+  struct StructureRow {
+    double t = 0, b = 0;
+    NeighbourDistances d;
+    double nc = 0, nc_std = 0, nc_bead = 0;
+    int chains = 0, triangles = 0, wedges = 0;
+  };
+  /// One wedge seen in a sample (Fig. 10).
+  struct WedgeRow {
+    double t = 0, theta_deg = 0, opening_deg = 0;
+    int domain = -1;
+  };
+  const VelocityHistogram& vx() const { return vx_; }
+  const VelocityHistogram& vy() const { return vy_; }
+  const std::vector<StructureRow>& structure() const { return rows_; }
+  const std::vector<WedgeRow>& wedge_rows() const { return wedges_; }
+  /// g(rho) averaged over the samples so far (samples = 0 before the first).
+  PairCorrelation g_rho() const { return average_or_empty(g_); }
+  /// Top-bead g(rho) averaged over the samples that had at least two triangles.
+  PairCorrelation g_top() const { return average_or_empty(g_top_); }
+
+ private:
+  static PairCorrelation average_or_empty(const std::vector<PairCorrelation>& gs);
+  void sample_structure(const World& w);
+
+  Params p_;
+  bool vel_ = false, structural_ = false;
+  std::int64_t vel_every_ = 0, struct_every_ = 0, first_step_ = 0;
+  VelocityHistogram vx_, vy_;
+  std::vector<StructureRow> rows_;
+  std::vector<PairCorrelation> g_, g_top_;
+  std::vector<WedgeRow> wedges_;
+};
+
+}  // namespace magbeads::sim

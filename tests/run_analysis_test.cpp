@@ -1,0 +1,290 @@
+// Observables during a run (scene section analysis:): the velocity PDF and its Gaussian fit
+// on samples with a known answer, the cadence and window of the samples, the files a run
+// writes (only those asked for), the analysis keys of the scene loader and the idealized
+// initial state of Sec. V (N = 672, the cell from the lattice, periodic, 224 triangles).
+#include "sim/run_analysis.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sim/init.hpp"
+#include "sim/run.hpp"
+#include "sim/scene.hpp"
+#include "tests/world_test_util.hpp"
+
+namespace magbeads::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string all(const std::vector<Diagnostic>& d) {
+  std::string s;
+  for (const auto& x : d) s += x.str() + "\n";
+  return s;
+}
+
+std::vector<Diagnostic> errors_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_scene_text(text, "scene.yaml", overrides);
+  } catch (const SceneError& e) {
+    return e.diagnostics;
+  }
+  return {};
+}
+
+bool has(const std::vector<Diagnostic>& d, const std::string& key, const std::string& part) {
+  for (const auto& x : d)
+    if (x.key == key && x.message.find(part) != std::string::npos) return true;
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------
+// Velocity PDF (Fig. 3)
+
+TEST(VelocityPdf, GaussianSampleGivesItsSigma) {
+  const double sigma = 0.04, mu = 0.003;  // [m/s]
+  VelocityHistogram h(0.002, 0.3);
+  Rng rng(7);
+  for (int i = 0; i < 200000; ++i) h.add(mu + sigma * rng.normal());
+  const GaussianFit f = fit_gaussian(h);
+  ASSERT_TRUE(f.ok);
+  EXPECT_NEAR(f.sigma, sigma, 0.01 * sigma);
+  EXPECT_NEAR(f.mean, mu, 0.01 * sigma);
+  EXPECT_NEAR(f.moment_std, sigma, 0.01 * sigma);
+  EXPECT_NEAR(f.kurtosis, 3.0, 0.05);
+  // The PDF is normalised: it integrates to the fraction of samples inside the range.
+  double integral = 0.0;
+  for (std::size_t k = 0; k < h.counts.size(); ++k) integral += h.pdf(k) * h.bin;
+  EXPECT_NEAR(integral, 1.0 - static_cast<double>(h.outside) / h.samples, 1e-12);
+  EXPECT_EQ(h.samples, 200000);
+}
+
+TEST(VelocityPdf, FatTailsShowInTheKurtosis) {
+  // Laplace samples (kurtosis 6): the fit still returns a width, the kurtosis flags the tails.
+  VelocityHistogram h(0.002, 0.5);
+  Rng rng(3);
+  for (int i = 0; i < 200000; ++i) {
+    const double u = rng.uniform() - 0.5;
+    h.add(-0.02 * std::copysign(1.0, u) * std::log(1.0 - 2.0 * std::fabs(u)));
+  }
+  const GaussianFit f = fit_gaussian(h);
+  EXPECT_TRUE(f.ok);
+  EXPECT_NEAR(f.kurtosis, 6.0, 0.3);
+  EXPECT_NEAR(f.moment_std, 0.02 * std::sqrt(2.0), 0.001);
+}
+
+TEST(VelocityPdf, OutOfRangeSamplesAreCountedNotBinned) {
+  VelocityHistogram h(0.01, 0.1);
+  EXPECT_EQ(h.counts.size(), 20u);
+  h.add(0.5);
+  h.add(-0.1000001);
+  h.add(0.0);
+  EXPECT_EQ(h.samples, 3);
+  EXPECT_EQ(h.outside, 2);
+  EXPECT_EQ(h.counts[10], 1.0);
+  EXPECT_FALSE(fit_gaussian(h).ok);  // one bin: nothing to fit
+  EXPECT_THROW(VelocityHistogram(0.0, 1.0), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------
+// Cadence and window
+
+// Three beads of a triangle resting on the floor of a quiet cell, 50 ms at dt = 1e-5 s.
+Params quiet_params() {
+  Params p = test::isolated_params();
+  p.cell.h = 2.0e-3;
+  p.run.duration = 0.05;
+  p.analysis.window = 0.02;
+  p.analysis.interval = 0.005;
+  p.analysis.velocity_interval = 0.001;
+  return p;
+}
+
+TEST(RunAnalysis, SamplesOnlyWhatIsAskedInsideTheWindow) {
+  Params p = quiet_params();
+  p.analysis.structure = true;
+  p.analysis.velocity_pdf = true;
+  const Snapshot tri = idealized_triangles(1, 1, 0.5, p.cell.h, 1);
+  std::vector<test::Bead> beads;
+  for (int i = 0; i < 3; ++i) beads.push_back({10e-3 + tri.pos[i][0], 10e-3 + tri.pos[i][1], tri.pos[i][2]});
+  World w(p, test::make_state(p, beads));
+  RunAnalysis ra(p);
+  ASSERT_TRUE(ra.enabled());
+  const std::int64_t steps = std::llround(p.run.duration / p.run.dt);
+  ra.sample(w, 0);
+  for (std::int64_t k = 1; k <= steps; ++k) {
+    ASSERT_TRUE(w.step().ok());
+    ra.sample(w, k);
+  }
+  // Window [0.03, 0.05] s: structure at 0.030, 0.035, ..., 0.050; velocities every 1 ms.
+  ASSERT_EQ(ra.structure().size(), 5u);
+  EXPECT_NEAR(ra.structure().front().t, 0.03, 1e-9);
+  EXPECT_NEAR(ra.structure().back().t, 0.05, 1e-9);
+  EXPECT_EQ(ra.vx().samples, 21 * 3);
+  for (const auto& r : ra.structure()) {
+    EXPECT_EQ(r.chains, 1);
+    EXPECT_DOUBLE_EQ(r.nc, 3.0);
+    EXPECT_EQ(r.d.pairs, 3u);
+  }
+  // Not asked for: no g(rho), no wedges.
+  EXPECT_EQ(ra.g_rho().samples, 0);
+  EXPECT_TRUE(ra.wedge_rows().empty());
+  const auto j = nlohmann::json::parse(ra.summary_json());
+  EXPECT_TRUE(j.contains("structure"));
+  EXPECT_TRUE(j.contains("velocity_pdf"));
+  EXPECT_FALSE(j.contains("g_rho"));
+  EXPECT_FALSE(j.contains("theta"));
+  EXPECT_EQ(j["structure"]["samples"], 5);
+  EXPECT_DOUBLE_EQ(j["structure"]["N_c"].get<double>(), 3.0);
+}
+
+TEST(RunAnalysis, NothingAskedNothingComputed) {
+  const Params p = quiet_params();
+  EXPECT_FALSE(RunAnalysis(p).enabled());
+}
+
+TEST(RunAnalysis, RunWritesTheFilesAskedForAndSummarises) {
+  Params p = quiet_params();
+  p.init.kind = InitParams::Kind::random;
+  p.init.n = 20;
+  p.cell.lx = p.cell.ly = 20e-3;
+  p.cell.periodic = false;
+  p.output.snapshot_interval = 0.0;
+  p.output.checkpoint_interval = 0.0;
+  p.analysis.g_rho = true;
+  p.analysis.theta = true;
+  const fs::path dir = fs::temp_directory_path() / ("magbeads_run_analysis_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  RunOptions opt;
+  opt.outdir = dir.string();
+  std::ostringstream log;
+  ASSERT_EQ(run_scene(p, opt, log), exit_ok) << log.str();
+  EXPECT_TRUE(fs::exists(dir / "g_rho.csv"));
+  EXPECT_TRUE(fs::exists(dir / "theta.csv"));
+  EXPECT_TRUE(fs::exists(dir / "wedges.csv"));
+  EXPECT_FALSE(fs::exists(dir / "structure.csv"));
+  EXPECT_FALSE(fs::exists(dir / "velocity_pdf.csv"));
+  std::ifstream f(dir / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  ASSERT_TRUE(j.contains("analysis"));
+  EXPECT_EQ(j["analysis"]["g_rho"]["samples"], 5);
+  EXPECT_TRUE(j["analysis"]["theta"].contains("sectors"));
+  // g_rho.csv: header and one row per bin of 0.04 mm up to 8 mm.
+  std::ifstream g(dir / "g_rho.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(g, line)) ++rows;
+  EXPECT_EQ(rows, 200);
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------------
+// Scene keys
+
+TEST(AnalysisKeys, ParseWithUnitsAndDefaultOff) {
+  const Params d = load_scene_text("", "s.yaml");
+  EXPECT_FALSE(d.analysis.velocity_pdf || d.analysis.structure || d.analysis.g_rho || d.analysis.theta);
+  const Params p = load_scene_text(
+      "analysis:\n  window: 1 s\n  interval: 50 ms\n  velocity_pdf: true\n  velocity_interval: 2 ms\n"
+      "  velocity_central: true\n  velocity_bin: 0.5 mm/s\n  velocity_max: 0.2\n  structure: true\n"
+      "  g_rho: true\n  g_rho_max: 6 mm\n  g_rho_bin: 20 um\n  theta: true\n  theta_bin: 10 deg\n"
+      "  contact_tol: 0.03\n",
+      "s.yaml");
+  EXPECT_DOUBLE_EQ(p.analysis.window, 1.0);
+  EXPECT_DOUBLE_EQ(p.analysis.interval, 0.05);
+  EXPECT_DOUBLE_EQ(p.analysis.velocity_interval, 0.002);
+  EXPECT_TRUE(p.analysis.velocity_central);
+  EXPECT_DOUBLE_EQ(p.analysis.velocity_bin, 0.5e-3);
+  EXPECT_DOUBLE_EQ(p.analysis.g_rho_max, 6e-3);
+  EXPECT_DOUBLE_EQ(p.analysis.g_rho_bin, 20e-6);
+  EXPECT_NEAR(p.analysis.theta_bin, 10.0 * constants::pi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(p.analysis.contact_tol, 0.03);
+  EXPECT_TRUE(p.analysis.structure && p.analysis.g_rho && p.analysis.theta && p.analysis.velocity_pdf);
+  // The resolved scene carries them and reads back exactly.
+  EXPECT_TRUE(same_params(load_scene_text(resolved_yaml(p), "r.yaml"), p));
+  EXPECT_NE(resolved_yaml(p).find("analysis:\n  window: 1\n"), std::string::npos);
+}
+
+TEST(AnalysisKeys, BadValuesAreReportedWithTheirKey) {
+  const auto d = errors_of(
+      "analysis:\n  interval: -1 s\n  velocity_pdf: maybe\n  g_rho_bin: 2 G\n  theta_bin: 0 deg\n  structur: true\n"
+      "  contact_tol: 0.9\n");
+  EXPECT_TRUE(has(d, "analysis.interval", "must be > 0")) << all(d);
+  EXPECT_TRUE(has(d, "analysis.velocity_pdf", "true or false")) << all(d);
+  EXPECT_TRUE(has(d, "analysis.g_rho_bin", "")) << all(d);
+  EXPECT_TRUE(has(d, "analysis.theta_bin", "must be in")) << all(d);
+  EXPECT_TRUE(has(d, "analysis.structur", "did you mean `analysis.structure`")) << all(d);
+  EXPECT_TRUE(has(d, "analysis.contact_tol", "must be in")) << all(d);
+  const auto e = errors_of("analysis: {g_rho: true, g_rho_max: 1 mm, g_rho_bin: 2 mm}\n");
+  EXPECT_TRUE(has(e, "analysis.g_rho_bin", "smaller than analysis.g_rho_max")) << all(e);
+  const auto f = errors_of("analysis: {structure: true, interval: 1 us}\n");
+  EXPECT_TRUE(has(f, "analysis.interval", "shorter than run.dt")) << all(f);
+  for (const auto& x : d) EXPECT_GT(x.line, 0) << x.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// The idealized system (Sec. V)
+
+TEST(Idealized, SceneDerivesTheCellFromTheLattice) {
+  const Params p = load_scene_text("init: {kind: idealized}\ncell: {h: 2 mm}\nfield: {b: 300 G}\n", "s.yaml");
+  EXPECT_EQ(p.init.n, 672);  // Eq. 11, n_x = 14, n_y = 8, phi = 0.5
+  const double s = std::sqrt(std::sqrt(3.0) * constants::pi / (2.0 * 0.5)) * 1e-3;  // Eq. 10
+  EXPECT_NEAR(p.cell.lx, 14 * s, 1e-15);
+  EXPECT_NEAR(p.cell.ly, 8 * std::sqrt(3.0) * s, 1e-15);
+  EXPECT_NEAR(p.cell.lx, 32.6e-3, 0.1e-3);  // Sec. V: 32.6 mm x 32.3 mm (ours 32.66 x 32.33)
+  EXPECT_NEAR(p.cell.ly, 32.3e-3, 0.1e-3);
+  EXPECT_TRUE(p.cell.periodic);
+  EXPECT_TRUE(same_params(load_scene_text(resolved_yaml(p), "r.yaml"), p));
+  // Another lattice: n_x = 6, n_y = 4 gives 3 * 2 * 6 * 4 beads.
+  const Params q = load_scene_text("init: {kind: idealized, n_x: 6, n_y: 4}\ncell: {h: 2 mm}\nmagnetic: {cutoff: 5 mm}\n", "s.yaml");
+  EXPECT_EQ(q.init.n, 144);
+  EXPECT_NEAR(q.cell.lx, 6 * s, 1e-15);
+}
+
+TEST(Idealized, ACellThatIsNotTheLatticeIsAnError) {
+  const auto d = errors_of("init: {kind: idealized, n: 600}\ncell: {h: 2 mm, lx: 30 mm, periodic: false}\n");
+  EXPECT_TRUE(has(d, "cell.lx", "L_x = n_x s")) << all(d);
+  EXPECT_TRUE(has(d, "init.n", "N = 672")) << all(d);
+  EXPECT_TRUE(has(d, "cell.periodic", "periodic")) << all(d);
+  const auto e = errors_of("init: {kind: idealized}\ncell: {h: 1.8 mm}\n");
+  EXPECT_TRUE(has(e, "cell.h", "upright triangles")) << all(e);
+}
+
+TEST(Idealized, InitialStateIsTrianglesOnTheLattice) {
+  const Params p = load_scene_text("init: {kind: idealized}\ncell: {h: 2 mm}\nfield: {b: 300 G}\n", "s.yaml");
+  const State s = make_initial_state(p);
+  ASSERT_EQ(s.size(), 672u);
+  Snapshot snap;
+  snap.lx = p.cell.lx, snap.ly = p.cell.ly, snap.h = p.cell.h, snap.diameter = p.bead.diameter;
+  snap.periodic = true;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    snap.pos.push_back({s.x[i], s.y[i], s.z[i]});
+    EXPECT_TRUE(s.x[i] >= 0 && s.x[i] < p.cell.lx && s.y[i] >= 0 && s.y[i] < p.cell.ly) << i;
+  }
+  const Structure st = annotate(snap);
+  EXPECT_EQ(st.triangles.size(), 224u);
+  EXPECT_DOUBLE_EQ(st.chain.mean, 3.0);
+  // No overlaps (minimum image), beads within the gap.
+  const auto& nb = st.neighbours;
+  for (const auto& [i, j] : nb.pairs) {
+    double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+    dx -= p.cell.lx * std::round(dx / p.cell.lx);
+    dy -= p.cell.ly * std::round(dy / p.cell.ly);
+    const double dz = s.z[j] - s.z[i];
+    EXPECT_GE(std::sqrt(dx * dx + dy * dy + dz * dz), p.bead.diameter * (1 - 1e-9));
+  }
+  // It runs: 2 ms at 300 G without a numerical failure, triangles still there.
+  World w(p, make_initial_state(p));
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(w.step().ok());
+  Snapshot after = take_snapshot(w, false);
+  EXPECT_GE(annotate(after).triangles.size(), 200u);
+}
+
+}  // namespace
+}  // namespace magbeads::sim
