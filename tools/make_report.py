@@ -80,7 +80,7 @@ def main():
         w("> **These are the reduced runs** (`scenes/ci/*.yaml`): 20 mm x 20 mm cells of N = 255 beads "
           "instead of 60 mm x 60 mm of N = 2291, the field ramped in 0.5 s instead of 10 s and held 0.5 s "
           "instead of 10 s, averages over the last 0.3 s instead of 2 s; Fig. 3 over 10 s, Fig. 4 in 45 mm x "
-          "45 mm (N = 500) for 2 s, the idealized system for 0.5 s instead of 10 s. They show the qualitative "
+          "45 mm (N = 500) for 1 s, the idealized system for 0.5 s instead of 10 s. They show the qualitative "
           "effects; they are not the paper's runs, and where they differ from the paper that is the first "
           "reason to suspect. The full runs (`tools/reproduce.sh`, ~13 min per 20-s run of 2291 beads on 2 "
           "cores) were not made for this report.")
@@ -105,7 +105,7 @@ def main():
     for b, s in fig4:
         if s:
             w(f"| Fig. 4: phi = 0.194, B = {b} G | {regimes[b]} | epsilon = {f(s['last_2s']['epsilon'], 2)} "
-              f"(E_m / E_k, Eq. 7-8) | see the snapshot |")
+              f"(E_m / E_k, Eq. 7-8, averaged over the last 2 s or the whole run if shorter) | see the snapshot |")
     if heights:
         below = [(h, s["analysis"]["structure"]) for h, s in heights if h < THRESHOLD]
         devs = [abs(st["dz_over_a"] - st["eq9_dz_over_a"]) for h, st in below if st["dz_over_a"] is not None]
@@ -152,8 +152,10 @@ def main():
             w(f"| Fig. 10b: six theta peaks near multiples of 60 deg | 0, 60, ..., 300 | sector means {means} deg "
               f"(wedges per sector {counts}; {th['wedges']} wedges) | "
               f"{'yes' if len(offs) == 6 and max(offs) < 15 else 'partly' if offs else '—'} |")
-            w(f"| Sec. V: wedges open at roughly 75 deg | ~75 | {f(th['opening_mean_deg'], 1)} ± "
-              f"{f(th['opening_std_deg'], 1)} deg | {'yes' if th['opening_mean_deg'] and abs(th['opening_mean_deg'] - 75) < 10 else 'no'} |")
+            om = th["opening_mean_deg"]
+            w(f"| Sec. V: wedges open at roughly 75 deg | ~75 | V interior angle {f(180 - om if om is not None else None, 1)} ± "
+              f"{f(th['opening_std_deg'], 1)} deg (180 - angle between b and b') | "
+              f"{'yes' if om is not None and abs(180 - om - 75) < 10 else 'no'} |")
     w("")
 
     # ------------------------------------------------------------------ per height
@@ -215,6 +217,11 @@ def main():
     w("- Fig. 6: above h/a = 1.95 our d_z, d_rho average over all three contacts of a triangle (the "
       "flat bottom-bottom one included), so the free-triangle values to compare with are 1/sqrt(3) = 0.577 "
       "and 2/3, not the top-bottom legs' sqrt(3)/2 and 1/2 that Fig. 6 draws.")
+    if ideal and ideal.get("analysis", {}).get("theta", {}).get("opening_mean_deg") is not None:
+        om = ideal["analysis"]["theta"]["opening_mean_deg"]
+        w(f"- Wedge opening: `opening_deg` is the angle between b and b' oriented to point at each other "
+          f"(Fig. 10a); the interior angle of the V that the paper calls the wedge is its supplement, "
+          f"180 - {om:.1f} = {180 - om:.1f} deg, to compare with the paper's ~75 deg.")
     if a.reduced:
         w("- All the structural numbers come from reduced runs: ~1 s of simulated time after a 0.5-s ramp "
           "(the paper: 10 s ramp plus 10 s) in a 20 mm cell with side walls. Chains have no time to grow "
