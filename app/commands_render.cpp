@@ -17,7 +17,9 @@ sim::RunHooks make_film_hooks(const sim::Params& p, const std::string& outdir) {
   sim::RunHooks h;
   h.next_frame_time = [filmer] { return filmer->next_time(); };
   h.frame = [filmer](const sim::Snapshot& s) { filmer->capture(s); };
-  h.finish = [filmer] { filmer->finish(); };
+  h.finish = [filmer](bool keep_segments) { filmer->finish(keep_segments); };
+  h.checkpoint = [filmer] { return filmer->checkpoint(); };
+  h.resume = [filmer](const std::vector<std::int64_t>& cursor) { filmer->resume(cursor); };
   return h;
 }
 

@@ -15,6 +15,8 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -35,6 +37,7 @@ bool have_libx264() { return avcodec_find_encoder_by_name("libx264") != nullptr;
 
 struct VideoWriter::Impl {
   std::string path, tmp, codec_name, preset = "veryfast", requested;
+  bool b_frames = true;
   AVFormatContext* fmt = nullptr;
   AVCodecContext* enc = nullptr;
   AVStream* stream = nullptr;
@@ -91,6 +94,7 @@ VideoWriter::~VideoWriter() {
 
 void VideoWriter::set_codec(const std::string& name) { impl_->requested = name; }
 void VideoWriter::set_preset(const std::string& preset) { impl_->preset = preset; }
+void VideoWriter::set_b_frames(bool allow) { impl_->b_frames = allow; }
 bool VideoWriter::is_open() const { return impl_->open; }
 long VideoWriter::frames() const { return impl_->count; }
 std::string VideoWriter::codec() const { return impl_->codec_name; }
@@ -140,6 +144,7 @@ void VideoWriter::open(const std::string& path, int w, int h, double fps, int qu
     if (m.codec_name == "libx264") {
       av_opt_set(m.enc->priv_data, "preset", m.preset.c_str(), 0);
       av_opt_set_double(m.enc->priv_data, "crf", std::clamp(quality, 0, 51), 0);
+      if (!m.b_frames) m.enc->max_b_frames = 0;
     } else {
       // CRF 0..51 -> qscale 2..31 (mpeg4 quantiser; 23 -> about 6).
       const int q = std::clamp(2 + quality * 29 / 51 / 2, 2, 31);
@@ -209,6 +214,85 @@ void VideoWriter::close() {
   std::error_code ec;
   std::filesystem::rename(m.tmp, m.path, ec);
   if (ec) throw VideoError(m.path + ": rename from " + m.tmp + " failed: " + ec.message());
+}
+
+void concat_mp4(const std::vector<std::string>& parts, const std::string& path) {
+  if (parts.empty()) throw VideoError(path + ": no movie segments to join");
+  const std::string tmp = path + ".part";
+  AVFormatContext* out = nullptr;
+  AVFormatContext* in = nullptr;
+  AVPacket* pkt = av_packet_alloc();
+  auto fail = [&](const std::string& what, int err) {
+    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+    if (err < 0) av_strerror(err, buf, sizeof buf);
+    throw VideoError(what + (err < 0 ? std::string(": ") + buf : std::string()));
+  };
+  try {
+    if (!pkt) fail(path + ": out of memory", 0);
+    int err = avformat_alloc_output_context2(&out, nullptr, "mp4", tmp.c_str());
+    if (err < 0 || !out) fail(path + ": avformat_alloc_output_context2", err);
+    AVStream* os = nullptr;
+    std::int64_t offset = 0;  // in os->time_base: where the next segment starts
+    for (const std::string& part : parts) {
+      err = avformat_open_input(&in, part.c_str(), nullptr, nullptr);
+      if (err < 0) fail(part + ": cannot open movie segment", err);
+      err = avformat_find_stream_info(in, nullptr);
+      if (err < 0 || in->nb_streams != 1) fail(part + ": not a one-stream movie segment", err);
+      const AVStream* is = in->streams[0];
+      const AVCodecParameters* cp = is->codecpar;
+      if (!os) {
+        os = avformat_new_stream(out, nullptr);
+        if (!os) fail(path + ": avformat_new_stream", 0);
+        err = avcodec_parameters_copy(os->codecpar, cp);
+        if (err < 0) fail(path + ": avcodec_parameters_copy", err);
+        os->codecpar->codec_tag = 0;
+        os->time_base = is->time_base;
+        os->avg_frame_rate = is->avg_frame_rate;
+        err = avio_open(&out->pb, tmp.c_str(), AVIO_FLAG_WRITE);
+        if (err < 0) fail("cannot create " + tmp, err);
+        err = avformat_write_header(out, nullptr);
+        if (err < 0) fail(path + ": avformat_write_header", err);
+      } else {
+        const AVCodecParameters* op = os->codecpar;
+        if (cp->codec_id != op->codec_id || cp->width != op->width || cp->height != op->height ||
+            cp->extradata_size != op->extradata_size ||
+            (cp->extradata_size > 0 && std::memcmp(cp->extradata, op->extradata, cp->extradata_size) != 0))
+          fail(part + ": segment does not match the first one (codec, size or stream headers differ)", 0);
+      }
+      std::int64_t end = offset;
+      while ((err = av_read_frame(in, pkt)) >= 0) {
+        av_packet_rescale_ts(pkt, is->time_base, os->time_base);
+        if (pkt->pts != AV_NOPTS_VALUE) pkt->pts += offset;
+        if (pkt->dts != AV_NOPTS_VALUE) pkt->dts += offset;
+        const std::int64_t stop = (pkt->pts != AV_NOPTS_VALUE ? pkt->pts : pkt->dts) + pkt->duration;
+        end = std::max(end, stop);
+        pkt->stream_index = 0;
+        pkt->pos = -1;
+        err = av_interleaved_write_frame(out, pkt);
+        if (err < 0) fail(path + ": writing " + part, err);
+      }
+      if (err != AVERROR_EOF) fail(part + ": reading", err);
+      offset = end;
+      avformat_close_input(&in);
+    }
+    err = av_write_trailer(out);
+    if (err < 0) fail(path + ": av_write_trailer", err);
+  } catch (...) {
+    if (in) avformat_close_input(&in);
+    if (out) {
+      if (out->pb) avio_closep(&out->pb);
+      avformat_free_context(out);
+    }
+    av_packet_free(&pkt);
+    std::remove(tmp.c_str());
+    throw;
+  }
+  avio_closep(&out->pb);
+  avformat_free_context(out);
+  av_packet_free(&pkt);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw VideoError(path + ": rename from " + tmp + " failed: " + ec.message());
 }
 
 }  // namespace magbeads::render

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace magbeads::render {
 
@@ -28,6 +29,9 @@ class VideoWriter {
   void set_codec(const std::string& name);
   /// x264 speed preset before open() (default "veryfast"; ignored by mpeg4).
   void set_preset(const std::string& preset);
+  /// Allows B-frames (the encoder's default) or not, before open().  Movies that are
+  /// concatenated (concat_mp4) need none: then decoding and presentation order agree.
+  void set_b_frames(bool allow);
 
   /// Starts a movie of w x h frames (both even, else VideoError) at fps frames per second of
   /// movie time; quality is the H.264 CRF (0-51, lower is better; mapped to a qscale for mpeg4).
@@ -51,5 +55,10 @@ class VideoWriter {
 
 /// True when this libavcodec has the libx264 encoder.
 bool have_libx264();
+
+/// Joins MP4 movies of the same codec, size and frame rate, written without B-frames, into
+/// one at path (stream copy, no re-encoding; written to path + ".part" and renamed).
+/// Throws VideoError naming the file that cannot be read or does not match the first.
+void concat_mp4(const std::vector<std::string>& parts, const std::string& path);
 
 }  // namespace magbeads::render

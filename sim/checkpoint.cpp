@@ -9,7 +9,7 @@ namespace magbeads::sim {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'B', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: far-field forces ffx, ffy, ffz (multiple time stepping)
+constexpr std::uint32_t kVersion = 2;  // 2: far-field forces ffx, ffy, ffz (multiple time stepping), filming cursor
 
 struct Writer {
   std::string out;
@@ -75,6 +75,7 @@ std::string encode_checkpoint(const State& s, const RunCursor& c) {
   w.put_vec(c.row_t);
   w.put_vec(c.row_ek);
   w.put_vec(c.row_em);
+  w.put_vec(c.film);
   const auto crc = static_cast<std::uint32_t>(
       crc32(0L, reinterpret_cast<const Bytef*>(w.out.data()), static_cast<uInt>(w.out.size())));
   w.put(crc);
@@ -109,6 +110,7 @@ void decode_checkpoint(const std::string& bytes, const std::string& name, State&
   r.get_vec(k.row_t, UINT64_MAX);
   r.get_vec(k.row_ek, k.row_t.size());
   r.get_vec(k.row_em, k.row_t.size());
+  r.get_vec(k.film, UINT64_MAX);
   if (r.pos != body.size()) throw CheckpointError(name + ": trailing bytes in checkpoint");
   s = std::move(t);
   c = std::move(k);

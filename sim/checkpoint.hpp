@@ -22,6 +22,7 @@ struct RunCursor {
   std::vector<double> row_t;    ///< t [s] of every observables row so far
   std::vector<double> row_ek;   ///< E_k [J] of every row (Eq. 8), for the 2-s averages
   std::vector<double> row_em;   ///< E_m [J] of every row (Eq. 7)
+  std::vector<std::int64_t> film;  ///< filming cursor (render::Filmer::checkpoint()); empty without views
 };
 
 /// A checkpoint that cannot be used; what() says why.

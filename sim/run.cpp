@@ -211,10 +211,6 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       log << "magbeads: --resume: " << opt.outdir << " has no observables.csv to continue\n";
       return exit_bad_input;
     }
-    if (!p.output.views.empty()) {
-      log << "magbeads: --resume: continuing movies is not supported yet; remove the scene's views or rerun\n";
-      return exit_bad_input;
-    }
     if (RunAnalysis(p).enabled()) {
       log << "magbeads: --resume: the scene's analysis: histograms are kept in memory only, so a run with"
              " analysis cannot be resumed yet; rerun it\n";
@@ -256,6 +252,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   if (!p.output.views.empty() && opt.make_hooks) {
     try {
       hooks = opt.make_hooks(opt.outdir);
+      if (opt.resume && hooks.resume) hooks.resume(cursor.film);
     } catch (const std::exception& e) {
       log << "magbeads: cannot film the scene's views: " << e.what() << "\n";
       if (created) fs::remove_all(out, ec);
@@ -316,6 +313,9 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       c.row_ek.push_back(r.e_k);
       c.row_em.push_back(r.e_m);
     }
+    // Movies: the segment filmed since the last checkpoint is closed first, so the checkpoint
+    // never points at frames that are not safely on disk.
+    if (hooks.checkpoint) c.film = hooks.checkpoint();
     write_file_atomic(ckpt_path, encode_checkpoint(w.state(), c));
   };
 
@@ -365,7 +365,9 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   }
   progress.update(w.state().t, w.state().step - first_step, true);
   const double wall = progress.elapsed();
-  if (hooks.finish) hooks.finish();
+  // Movie segments stay next to a checkpoint that stays (failed or interrupted runs), for --resume.
+  const bool ckpt_stays = code != exit_ok && fs::exists(ckpt_path);
+  if (hooks.finish) hooks.finish(ckpt_stays);
 
   // Final outputs, also after a failure or an interruption: nothing is lost.
   if (code == exit_ok && (rows.empty() || rows.back().t < w.state().t)) observe();

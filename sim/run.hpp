@@ -33,8 +33,14 @@ struct RunHooks {
   std::function<double()> next_frame_time;
   /// Renders the views that are due for this snapshot.
   std::function<void(const Snapshot&)> frame;
-  /// Finalises movies (also called when the run fails or is interrupted).
-  std::function<void()> finish;
+  /// Finalises movies (also called when the run fails or is interrupted); keep_segments is true
+  /// when a checkpoint stays behind for --resume, so the movie segments must stay too.
+  std::function<void(bool keep_segments)> finish;
+  /// At a checkpoint: closes the current movie segments and returns the filming cursor
+  /// (stored in the checkpoint, RunCursor::film).
+  std::function<std::vector<std::int64_t>()> checkpoint;
+  /// On --resume, before the first frame: continue from a checkpoint's filming cursor.
+  std::function<void(const std::vector<std::int64_t>&)> resume;
 };
 
 /// How to run.

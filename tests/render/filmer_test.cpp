@@ -1,7 +1,9 @@
 // Filming: frames at a fixed interval of simulated time, PNG sequences and movies, and no GL
 // context at all when there are no views.
+#include "movie_probe.hpp"
 #include "render/filmer.hpp"
 #include "render/gl_context.hpp"
+#include "render/video.hpp"
 #include "render/image.hpp"
 #include "render_test_util.hpp"
 #include "sim/params.hpp"
@@ -9,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 namespace magbeads::render {
@@ -109,6 +113,111 @@ TEST(FilmerTest, BadViewsAreRefusedUpFront) {
     EXPECT_NE(std::string(e.what()).find("odd"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("even"), std::string::npos);
   }
+}
+
+// Films frames first..last (interval 0.1 s) of a small top view.
+void film(Filmer& f, sim::Snapshot& s, int first, int last) {
+  for (int k = first; k <= last; ++k) {
+    s.time = 0.1 * k;
+    f.capture(s);
+  }
+}
+
+// A checkpointing run writes its movie in segments and joins them at the end: every frame
+// once, in one playable H.264 file, and no segments left behind.
+TEST(FilmerTest, SegmentsBetweenCheckpointsJoinIntoOneMovie) {
+  const fs::path d = temp_dir("segments");
+  sim::Params p;
+  p.output.checkpoint_interval = 0.3;
+  p.output.views = {small_view("top")};
+  auto s = test::random_snapshot(20, 7);
+  {
+    Filmer f(p, d.string());
+    film(f, s, 0, 3);
+    EXPECT_EQ(f.checkpoint(), (std::vector<std::int64_t>{4, 1}));
+    film(f, s, 4, 8);
+    EXPECT_EQ(f.checkpoint(), (std::vector<std::int64_t>{9, 2}));
+    EXPECT_EQ(f.checkpoint(), (std::vector<std::int64_t>{9, 2}));  // nothing filmed: no empty segment
+    film(f, s, 9, 11);
+    f.finish();
+  }
+  const MovieInfo info = probe((d / "top.mp4").string());
+  EXPECT_EQ(info.frames, 12);
+  EXPECT_EQ(info.width, 64);
+  EXPECT_EQ(info.codec, have_libx264() ? AV_CODEC_ID_H264 : AV_CODEC_ID_MPEG4);
+  EXPECT_FALSE(fs::exists(d / "top.segments"));
+  fs::remove_all(d);
+}
+
+// An interrupted run leaves its joined movie and its segments; a run killed while filming leaves
+// a half-written segment (and maybe a finished one the checkpoint never saw).  resume() drops
+// what came after the checkpoint, the frames are filmed again, and the movie has each once.
+TEST(FilmerTest, ResumeDropsWhatCameAfterTheCheckpointAndContinues) {
+  const fs::path d = temp_dir("film_resume");
+  sim::Params p;
+  p.output.checkpoint_interval = 0.3;
+  p.output.views = {small_view("top")};
+  auto s = test::random_snapshot(20, 8);
+  std::vector<std::int64_t> cursor;
+  {
+    Filmer f(p, d.string());
+    film(f, s, 0, 4);
+    cursor = f.checkpoint();
+    film(f, s, 5, 7);
+    f.checkpoint();  // a checkpoint the (simulated) kill prevented from being written
+    film(f, s, 8, 9);
+    f.finish(true);  // as after SIGINT: joined movie written, segments kept
+  }
+  EXPECT_EQ(probe((d / "top.mp4").string()).frames, 10);
+  std::ofstream(d / "top.segments" / "000002.mp4.part") << "half a segment";
+  {
+    Filmer f(p, d.string());
+    f.resume(cursor);
+    EXPECT_NEAR(f.next_time(), 0.5, 1e-12);
+    EXPECT_TRUE(fs::exists(d / "top.segments" / "000000.mp4"));
+    EXPECT_FALSE(fs::exists(d / "top.segments" / "000001.mp4"));
+    EXPECT_FALSE(fs::exists(d / "top.segments" / "000002.mp4.part"));
+    film(f, s, 5, 14);
+    f.finish();
+  }
+  EXPECT_EQ(probe((d / "top.mp4").string()).frames, 15);
+  EXPECT_FALSE(fs::exists(d / "top.segments"));
+  // A cursor for other views, or a missing segment, is refused.
+  {
+    Filmer f(p, d.string());
+    EXPECT_THROW(f.resume({1, 0, 2, 0}), std::runtime_error);
+    EXPECT_THROW(f.resume({5, 1}), std::runtime_error);  // segment 000000.mp4 no longer exists
+  }
+  fs::remove_all(d);
+}
+
+// The whole command: a filmed run killed with SIGKILL at random moments and resumed has a
+// movie with exactly the frames of an uninterrupted run.
+TEST(FilmerTest, KilledFilmedRunResumesWithEveryFrameOnce) {
+  const std::string bin = MAGBEADS_BINARY, scene = std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/scenes/tiny.yaml";
+  const std::string opts =
+      " --set run.duration=1.5s --set output.checkpoint_interval=20ms --set output.snapshot_interval=0"
+      " --set 'output.views=[{name: top, width: 64, height: 48, interval: 10 ms}]'";
+  const fs::path ref = test::temp_dir("film_kill_ref", false);
+  fs::remove_all(ref);
+  ASSERT_EQ(std::system((bin + " run " + scene + " -o " + ref.string() + opts + " > /dev/null 2>&1").c_str()), 0);
+  const long want = probe((ref / "top.mp4").string()).frames;
+  EXPECT_EQ(want, 151);
+  int resumed = 0;
+  for (const char* when : {"0.4", "0.9"}) {
+    const fs::path d = test::temp_dir(std::string("film_kill_") + when, false);
+    fs::remove_all(d);
+    const int rc = std::system(("timeout -s KILL " + std::string(when) + " " + bin + " run " + scene + " -o " +
+                                d.string() + opts + " > /dev/null 2>&1").c_str());
+    if (rc == 0 || !fs::exists(d / "checkpoint.bin")) continue;  // finished first, or killed before a checkpoint
+    ++resumed;
+    ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()), 0);
+    EXPECT_EQ(probe((d / "top.mp4").string()).frames, want) << "killed at " << when << " s";
+    EXPECT_FALSE(fs::exists(d / "top.segments"));
+    fs::remove_all(d);
+  }
+  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
+  fs::remove_all(ref);
 }
 
 }  // namespace
