@@ -27,6 +27,13 @@ find_package(ZLIB REQUIRED)
 if(MAGBEADS_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
+# MPI (Open MPI: libopenmpi-dev) spreads `magbeads sweep` over ranks; ON when found.
+enable_language(C)  # FindMPI's C component needs it
+find_package(MPI COMPONENTS C QUIET)
+option(MAGBEADS_MPI "Spread `magbeads sweep` over MPI ranks (mpirun -np K magbeads sweep ...)" ${MPI_C_FOUND})
+if(MAGBEADS_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
 
 # Warnings and flags for our own targets ---------------------------------------
 add_library(magbeads_flags INTERFACE)

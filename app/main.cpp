@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/sweep.hpp"
 #include "sim/analysis.hpp"
 #include "sim/snapshot.hpp"
 #include "sim/run.hpp"
@@ -28,6 +29,9 @@ const char* kUsage =
     "      files is never written into without --force\n"
     "  run SCENE.yaml -o OUTDIR --resume [--threads N]\n"
     "      continue a killed or interrupted run from OUTDIR/checkpoint.bin, bit for bit\n"
+    "  sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n"
+    "      run every variant of a scene's sweep: section into DIR/<key=value_...>/ and write\n"
+    "      DIR/sweep.csv and DIR/sweep.json; `mpirun -np K magbeads sweep ...` spreads them\n"
     "  check SCENE.yaml [--set key=value]...\n"
     "      validate a scene and print derived quantities and stability margins\n"
     "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
@@ -146,6 +150,12 @@ int cmd_check(const Args& a) {
     return sim::exit_bad_input;
   }
   try {
+    if (sim::is_sweep_scene(a.input)) {
+      const sim::Sweep sw = sim::load_sweep(a.input, a.sets);
+      std::cout << a.input << ": valid sweep of " << sw.variants.size() << " variant(s):\n";
+      for (const auto& v : sw.variants) std::cout << "  " << v.name << "\n";
+      return sim::exit_ok;
+    }
     const sim::Params p = sim::load_scene(a.input, a.sets);
     std::cout << a.input << ": valid scene\n";
     sim::print_check(p, std::cout);
@@ -224,6 +234,7 @@ int main(int argc, char** argv) {
     if (a.command == "render") return app::cmd_render(a.input, a.outdir, a.scene, a.options, std::cerr);
     if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
     if (a.command == "analyze") return cmd_analyze(a);
+    if (a.command == "sweep") return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume, {}}, std::cerr);
     std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
     return sim::exit_bad_input;
   } catch (const std::exception& e) {

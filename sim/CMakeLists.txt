@@ -15,6 +15,7 @@ add_library(magbeads_sim
   run.cpp
   checkpoint.cpp
   analysis.cpp
+  sweep.cpp
   run_analysis.cpp
 )
 target_include_directories(magbeads_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

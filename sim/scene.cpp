@@ -464,6 +464,7 @@ struct Loader {
   std::vector<Diagnostic> diags;
   std::map<std::string, Origin> origins;  // dotted key -> where its value came from
   std::set<std::string> failed;           // keys whose value could not be converted
+  bool sweep_mode = false;                // the top-level sweep: section is read by load_sweep()
 
   void error(const Origin& o, const std::string& key, const std::string& msg) {
     diags.push_back(Diagnostic{o.file, o.line, o.col, key, msg});
@@ -606,6 +607,12 @@ void collect_root(Loader& L, const YAML::Node& root, const Origin& file_origin, 
                 [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
                   if (std::find(sections.begin(), sections.end(), key) != sections.end()) {
                     collect_section(L, key, val, vo, from_set, out);
+                  } else if (key == "sweep") {
+                    // Each variant of a sweep is one scene; only `magbeads sweep` expands them.
+                    if (!L.sweep_mode)
+                      L.error(ko, key,
+                              "this scene is a sweep (a list of values per key); run it with `magbeads sweep " +
+                                  (L.name.empty() ? std::string("SCENE.yaml") : L.name) + " -o DIR`");
                   } else if (key.find('.') != std::string::npos && is_known_dotted(key)) {
                     out.push_back(Assign{key, val, ko, vo, from_set});  // "cell.h: 2 mm" at the top
                   } else if (key.find('.') != std::string::npos) {
@@ -1002,9 +1009,13 @@ std::string strip_index(const std::string& key) {
 // ---------------------------------------------------------------------------------------
 // The loader
 
-Params load(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+// sweep: the swept values of one variant of a sweep (load_sweep()), or null for a plain
+// scene, which must not have a sweep: section.
+Params load(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
+            const std::vector<Assign>* sweep = nullptr) {
   Loader L;
   L.name = name;
+  L.sweep_mode = sweep != nullptr;
   L.base_dir = std::filesystem::path(name).parent_path();
   const Origin file_origin{name, 0, 0};
   std::vector<Assign> assigns;
@@ -1034,6 +1045,29 @@ Params load(const std::string& text, const std::string& name, const std::vector<
       if (!fresh)
         L.error(a.key_at, a.key, "duplicate key (first given on line " + std::to_string(it->second->key_at.line) + ")");
     }
+  }
+
+  // 1a. A sweep variant: its values count as the file's; a swept key (any form of the field)
+  // must not also be given outside sweep:.
+  if (sweep) {
+    const std::size_t n_plain = assigns.size();
+    std::vector<bool> dropped(n_plain, false);
+    for (const Assign& sw : *sweep) {
+      const bool field = sw.key.rfind("field.", 0) == 0;
+      for (std::size_t i = 0; i < n_plain; ++i)
+        if (assigns[i].key == sw.key || (field && assigns[i].key.rfind("field.", 0) == 0)) {
+          L.error(assigns[i].key_at, assigns[i].key,
+                  "also swept (sweep: " + sw.key +
+                      (sw.key_at.line > 0 ? " on line " + std::to_string(sw.key_at.line) : std::string()) +
+                      "); give it in one place");
+          dropped[i] = true;  // the swept value is the one checked
+        }
+    }
+    std::vector<Assign> kept;
+    for (std::size_t i = 0; i < n_plain; ++i)
+      if (!dropped[i]) kept.push_back(assigns[i]);
+    kept.insert(kept.end(), sweep->begin(), sweep->end());
+    assigns = std::move(kept);
   }
 
   // 1b. Collect: the overrides, which replace what the file says.
@@ -1611,6 +1645,281 @@ Params load_scene(const std::string& path, const std::vector<std::string>& overr
   ss << in.rdbuf();
   if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
   return load(ss.str(), path, overrides);
+}
+
+
+// ---------------------------------------------------------------------------------------
+// Sweeps
+//
+// A sweep scene is a scene with a top-level `sweep:` map of dotted keys to lists of
+// values.  load_sweep() reads that map, forms the Cartesian product (first key slowest)
+// and loads each variant through load() with its values as if the file gave them at the
+// list element's line and column, so every value is checked by the same rules as a plain
+// scene.  Every problem of every variant is collected before anything is thrown.
+
+namespace {
+
+std::string read_scene_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a scene file"}});
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError({Diagnostic{path, 0, 0, "", std::string("cannot open the scene file: ") + std::strerror(errno)}});
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
+  return ss.str();
+}
+
+// A swept value as text: the scalar as written ("1.2 mm"), a collection in YAML flow form.
+std::string value_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsNull()) return "null";
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+// The part of a folder name for one value: letters, digits and . + - kept, blanks dropped,
+// everything else (/ , [ ] { } : = and so on) becomes '-'.
+std::string safe_name(const std::string& text) {
+  std::string s;
+  for (const char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-') s += c;
+    else if (!std::isspace(static_cast<unsigned char>(c))) s += '-';
+  }
+  if (s.empty() || s == "." || s == "..") s = "empty";
+  return s;
+}
+
+// The SI value of key in p when the key holds one number, else NaN.
+double si_value(const std::string& key, const Params& p, const YAML::Node& v) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (key == "field.b") {
+    try {
+      return read_real(v, Dim::field);
+    } catch (const ValueError&) {
+      return nan;
+    }
+  }
+  const Key<Params>* k = find_key(params_table(), key);
+  if (!k) return nan;
+  Params q = p;
+  return std::visit(
+      [&](auto&& ref) -> double {
+        using R = std::decay_t<decltype(ref)>;
+        if constexpr (std::is_same_v<R, Acc<Params, double>> || std::is_same_v<R, Acc<Params, int>> ||
+                      std::is_same_v<R, Acc<Params, std::uint64_t>> || std::is_same_v<R, Acc<Params, bool>>)
+          return static_cast<double>(ref(q));
+        else
+          return nan;
+      },
+      k->ref);
+}
+
+}  // namespace
+
+bool is_sweep_scene(const std::string& path) {
+  try {
+    const std::string text = read_scene_file(path);
+    if (first_binary_byte(text) != std::string::npos || second_document_line(text)) return false;
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) return false;
+    for (auto it = root.begin(); it != root.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == "sweep") return true;
+  } catch (...) {
+  }
+  return false;
+}
+
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::string text = read_scene_file(path);
+  Loader L;
+  L.name = path;
+  L.sweep_mode = true;
+  const Origin file_origin{path, 0, 0};
+  const std::vector<Assign> none;
+
+  // The file must parse; if it does not, load() reports it exactly as for a plain scene.
+  YAML::Node root;
+  if (first_binary_byte(text) != std::string::npos || !parse_document(L, text, file_origin, "", false, root) ||
+      !root.IsMap()) {
+    load(text, path, overrides, &none);  // throws the file's problems
+    throw SceneError({Diagnostic{path, 0, 0, "sweep", "no sweep: section; give one, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, "
+                                                      "or run the scene with `magbeads run`"}});
+  }
+
+  // The axes: the file's sweep: map, then --set sweep.KEY=[...] (replacing or adding one
+  // key) and --set sweep={...} (replacing them all).
+  struct Axis {
+    std::string key;
+    std::vector<Assign> values;
+  };
+  std::vector<Axis> axes;
+  Origin sweep_at = file_origin;
+  const auto sections = section_names();
+  auto read_axis = [&](const std::string& key, const YAML::Node& v, const Origin& ko, const Origin& vo, bool from_set) {
+    const std::string where = "sweep." + key;
+    if (std::find(sections.begin(), sections.end(), key) != sections.end()) {
+      L.error(ko, where, "sweep one key, not a section: e.g. sweep: {" + key + ".<key>: [...]}");
+    } else if (!is_known_dotted(key)) {
+      L.error(ko, where, unknown_key_message(key));
+    } else if (!v.IsSequence()) {
+      L.error(vo, where, "expected a list of values to sweep, e.g. [1.2 mm, 1.6 mm], got " + kind_of(v));
+    } else if (v.size() == 0) {
+      L.error(vo, where, "an empty list gives no variants");
+    } else {
+      Axis a{key, {}};
+      for (const auto& e : v) a.values.push_back(Assign{key, e, ko, L.at(e, vo, from_set), from_set});
+      auto same = std::find_if(axes.begin(), axes.end(), [&](const Axis& x) { return x.key == key; });
+      if (same != axes.end()) *same = std::move(a);
+      else axes.push_back(std::move(a));
+    }
+  };
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const YAML::Node k = it->first, v = it->second;
+    if (!k.IsScalar() || k.Scalar() != "sweep") continue;
+    sweep_at = L.at(k, file_origin, false);
+    if (v.IsMap()) {
+      for_each_pair(L, v, "sweep.", file_origin, false,
+                    [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko,
+                        const Origin& vo) { read_axis(key, val, ko, vo, false); });
+    } else {
+      L.error(L.at(v, sweep_at, false), "sweep",
+              "expected a map of dotted keys to lists of values, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, got " + kind_of(v));
+    }
+  }
+  std::vector<std::string> rest;
+  for (const auto& o : overrides) {
+    const Origin so{"--set", 0, 0};
+    const auto eq = o.find('=');
+    std::string key = eq == std::string::npos ? o : o.substr(0, eq);
+    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+    if (key != "sweep" && key.rfind("sweep.", 0) != 0) {
+      rest.push_back(o);
+      continue;
+    }
+    YAML::Node node;
+    if (eq == std::string::npos) {
+      L.error(so, key, "expected key=value, e.g. sweep.cell.h=[1.2 mm, 1.6 mm]");
+    } else if (parse_document(L, o.substr(eq + 1), so, key, true, node)) {
+      if (key == "sweep") {
+        axes.clear();
+        if (node.IsMap())
+          for_each_pair(L, node, "sweep.", so, true,
+                        [&](const std::string& k2, const YAML::Node&, const YAML::Node& val, const Origin& ko,
+                            const Origin& vo) { read_axis(k2, val, ko, vo, true); });
+        else
+          L.error(so, key, "expected a map of dotted keys to lists of values, e.g. sweep={cell.h: [1.2 mm, 1.6 mm]}");
+      } else {
+        read_axis(key.substr(6), node, so, so, true);
+      }
+    }
+  }
+  // A swept key cannot also be overridden: the override would silently win or lose.
+  for (const auto& o : rest) {
+    std::string key = o.substr(0, o.find('='));
+    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+    for (const auto& a : axes)
+      if (key == a.key || (key.rfind("field", 0) == 0 && a.key.rfind("field.", 0) == 0))
+        L.error(Origin{"--set", 0, 0}, key,
+                "is swept by this scene (" + a.key + "); change its values with --set sweep." + a.key + "=[...]");
+  }
+  if (axes.empty() && L.diags.empty())
+    L.error(sweep_at, "sweep",
+            "nothing to sweep; give sweep: {cell.h: [1.2 mm, 1.6 mm]}, or run the scene with `magbeads run`");
+  std::size_t total = 1;
+  for (const auto& a : axes) {
+    total *= a.values.size();
+    if (total > 100000) {
+      L.error(sweep_at, "sweep", "more than 100000 variants; split the sweep");
+      break;
+    }
+  }
+  if (!L.diags.empty()) throw SceneError(std::move(L.diags));
+
+  // Every variant, loaded and checked.  A problem located at one of the variant's own
+  // values, or common to every variant, is reported once; others name their variant.
+  Sweep sw;
+  for (const auto& a : axes) sw.keys.push_back(a.key);
+  struct Found {
+    Diagnostic d;
+    std::size_t count = 0;
+    bool at_value = false;
+    std::vector<std::string> variants;
+  };
+  std::vector<Found> found;
+  std::map<std::string, std::string> by_name, by_scene;
+  for (std::size_t v = 0; v < total; ++v) {
+    SweepVariant var;
+    std::vector<Assign> choice;
+    std::size_t rem = v;
+    std::vector<std::size_t> idx(axes.size());
+    for (std::size_t k = axes.size(); k-- > 0;) {
+      idx[k] = rem % axes[k].values.size();
+      rem /= axes[k].values.size();
+    }
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const Assign& a = axes[k].values[idx[k]];
+      choice.push_back(a);
+      var.values.push_back(value_text(a.value));
+      var.name += (k ? "_" : "") + a.key + "=" + safe_name(var.values.back());
+    }
+    if (var.name.size() > 200) var.name = var.name.substr(0, 180) + "~" + std::to_string(v);
+    try {
+      var.params = load(text, path, rest, &choice);
+      for (std::size_t k = 0; k < axes.size(); ++k) var.si.push_back(si_value(axes[k].key, var.params, choice[k].value));
+      const std::string resolved = resolved_yaml(var.params);
+      if (auto [it, fresh] = by_scene.emplace(resolved, var.name); !fresh)
+        found.push_back(Found{Diagnostic{sweep_at.file, sweep_at.line, sweep_at.col, "sweep",
+                                         "variants " + it->second + " and " + var.name +
+                                             " are the same scene; each value of a key must differ"},
+                              1, true, {}});
+    } catch (const SceneError& e) {
+      for (const Diagnostic& d : e.diagnostics) {
+        auto f = std::find_if(found.begin(), found.end(), [&](const Found& x) { return x.d.str() == d.str(); });
+        if (f == found.end()) {
+          found.push_back(Found{d, 0, false, {}});
+          f = found.end() - 1;
+        }
+        ++f->count;
+        f->variants.push_back(var.name);
+        for (const Assign& a : choice)
+          if (a.value_at.file == d.file && a.value_at.line == d.line && a.value_at.col == d.col) f->at_value = true;
+      }
+    }
+    if (auto [it, fresh] = by_name.emplace(var.name, var.name); !fresh)
+      found.push_back(Found{Diagnostic{sweep_at.file, sweep_at.line, sweep_at.col, "sweep",
+                                       "two variants get the folder name " + var.name +
+                                           "; make the values differ in more than blanks and punctuation"},
+                            1, true, {}});
+    sw.variants.push_back(std::move(var));
+  }
+  if (!found.empty()) {
+    std::vector<Diagnostic> diags;
+    for (const Found& f : found) {
+      if (f.at_value || f.count == total) {
+        diags.push_back(f.d);
+      } else {
+        for (const auto& name : f.variants) {
+          Diagnostic d = f.d;
+          d.message += " (in variant " + name + ")";
+          diags.push_back(d);
+        }
+      }
+    }
+    auto rank = [&](const Diagnostic& d) { return d.file == path ? 0 : d.file == "--set" ? 1 : 2; };
+    std::stable_sort(diags.begin(), diags.end(), [&](const Diagnostic& a, const Diagnostic& b) {
+      const int ra = rank(a), rb = rank(b);
+      if (ra != rb) return ra < rb;
+      if (ra != 0) return false;
+      const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
+      const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
+      return std::tie(la, a.col) < std::tie(lb, b.col);
+    });
+    throw SceneError(std::move(diags));
+  }
+  return sw;
 }
 
 }  // namespace magbeads::sim

@@ -80,4 +80,30 @@ std::vector<std::string> scene_keys();
 /// Colour maps accepted for ViewSpec::colormap.
 const std::vector<std::string>& known_colormaps();
 
+/// One variant of a sweep: the values it gives the swept keys, and its whole scene.
+struct SweepVariant {
+  std::string name;                 ///< folder name, "cell.h=1.2mm_run.seed=1" (letters, digits, . + - = _)
+  std::vector<std::string> values;  ///< per swept key, the value as written ("1.2 mm")
+  std::vector<double> si;           ///< per swept key, the value in SI units when it is one number, else NaN
+  Params params;                    ///< the scene with these values
+};
+
+/// A sweep scene expanded (`magbeads sweep`).
+struct Sweep {
+  std::vector<std::string> keys;       ///< swept keys, in the order the sweep: map gives them
+  std::vector<SweepVariant> variants;  ///< the Cartesian product of the values, first key slowest
+};
+
+/// Loads a sweep scene: a scene with a top-level map `sweep: {dotted.key: [v1, v2, ...], ...}`.
+/// Each variant is loaded as a plain scene whose swept keys take one combination of the
+/// values (a swept key must not also be given elsewhere in the file or by --set); overrides
+/// apply to every variant, and "sweep.KEY=[...]" replaces or adds one swept key
+/// ("sweep={...}" all of them).  Every variant is validated; SceneError lists the problems
+/// of all of them, each value's at its own line and column.  Plain load_scene() refuses a
+/// scene with a sweep: section.
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// True when the file is a YAML map with a top-level sweep: key (false on any problem).
+bool is_sweep_scene(const std::string& path);
+
 }  // namespace magbeads::sim

@@ -1,0 +1,229 @@
+// `magbeads sweep` end to end: the table's rows and values, a failing variant, bad values
+// refused up front, --resume, and mpirun -np 2 giving the serial table bit for bit.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = MAGBEADS_BINARY;
+const std::string kSrc = MAGBEADS_SOURCE_DIR;
+const std::string kMpiexec = MAGBEADS_MPIEXEC;
+
+// Runs the command line with stdout and stderr into log; returns the exit code.
+int sh(const std::string& cmd, std::string* log = nullptr) {
+  const std::string out =
+      (fs::temp_directory_path() / ("magbeads_sweep_out_" + std::to_string(::getpid()) + ".txt")).string();
+  const int rc = std::system((cmd + " > " + out + " 2>&1").c_str());
+  if (log) {
+    std::ifstream f(out);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    *log = ss.str();
+  }
+  std::error_code ec;
+  fs::remove(out, ec);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("magbeads_sweep_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string scene(const std::string& name) { return kSrc + "/tests/data/scenes/" + name; }
+
+// sweep.csv as rows of cells (no quoted commas in these tables' numbers).
+using Table = std::vector<std::vector<std::string>>;
+Table read_csv(const fs::path& p) {
+  Table t;
+  std::istringstream in(slurp(p));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::string cell;
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) {
+        row.push_back(cell);
+        cell.clear();
+      } else cell += c;
+    }
+    row.push_back(cell);
+    t.push_back(row);
+  }
+  return t;
+}
+std::size_t column(const Table& t, const std::string& name) {
+  const auto it = std::find(t.at(0).begin(), t.at(0).end(), name);
+  EXPECT_NE(it, t.at(0).end()) << "no column " << name;
+  return static_cast<std::size_t>(it - t.at(0).begin());
+}
+// The table without its wall times, which are the only cells allowed to differ between runs.
+Table without_wall(Table t) {
+  const std::size_t w = column(t, "wall_s");
+  for (auto& row : t) row.erase(row.begin() + static_cast<long>(w));
+  return t;
+}
+
+}  // namespace
+
+TEST(Sweep, OneRowPerVariantWithItsValuesAndObservables) {
+  const fs::path d = fresh_dir("rows");
+  std::string log;
+  ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string(), &log), 0) << log;
+  const Table t = read_csv(d / "sweep.csv");
+  ASSERT_EQ(t.size(), 1u + 4u) << slurp(d / "sweep.csv");
+  EXPECT_TRUE(fs::exists(d / "sweep.json"));
+  EXPECT_FALSE(fs::exists(d / "sweep.csv.tmp"));
+  const std::size_t ch = column(t, "cell.h"), cs = column(t, "run.seed"), cst = column(t, "status");
+  // Cartesian product, first key slowest: (1.6, 1), (1.6, 2), (1.8, 1), (1.8, 2).
+  const std::vector<std::pair<std::string, std::string>> want = {
+      {"0.0016", "1"}, {"0.0016", "2"}, {"0.0018", "1"}, {"0.0018", "2"}};
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    const auto& row = t[i + 1];
+    EXPECT_EQ(row[ch], want[i].first);
+    EXPECT_EQ(row[cs], want[i].second);
+    EXPECT_EQ(row[cst], "ok");
+    const fs::path v = d / row[0];
+    EXPECT_EQ(row[0], "cell.h=" + std::string(i < 2 ? "1.6mm" : "1.8mm") + "_run.seed=" + want[i].second);
+    ASSERT_TRUE(fs::exists(v / "summary.json")) << v;
+    EXPECT_TRUE(fs::exists(v / "snapshots" / "final.xyz"));
+    EXPECT_NE(slurp(v / "scene.resolved.yaml").find("h: " + want[i].first), std::string::npos)
+        << "the swept value did not reach the run";
+    for (const char* c : {"epsilon", "epsilon_err", "d_z_over_a", "d_z_std_over_a", "d_rho_over_a", "N_c", "N_c_std",
+                          "contacts"})
+      EXPECT_FALSE(row[column(t, c)].empty()) << c << " of " << row[0];
+    EXPECT_GE(std::stod(row[column(t, "N_c")]), 1.0);
+  }
+  // A taller gap lets first neighbours stack higher: d_z grows with h at each seed.
+  const std::size_t dz = column(t, "d_z_over_a");
+  EXPECT_GT(std::stod(t[3][dz]), std::stod(t[1][dz]));
+  EXPECT_GT(std::stod(t[4][dz]), std::stod(t[2][dz]));
+  // A variant is the plain run of its resolved scene, bit for bit.
+  const fs::path again = fresh_dir("rows_again");
+  const fs::path v = d / t[2][0];
+  ASSERT_EQ(sh(kBin + " run " + (v / "scene.resolved.yaml").string() + " -o " + again.string()), 0);
+  EXPECT_EQ(slurp(v / "snapshots" / "final.xyz"), slurp(again / "snapshots" / "final.xyz"));
+  // The folder now holds a sweep: a second one is refused without --force.
+  EXPECT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string(), &log), 2);
+  EXPECT_NE(log.find("--force"), std::string::npos) << log;
+}
+
+TEST(Sweep, AFailingVariantIsReportedAndTheOthersComplete) {
+  const fs::path d = fresh_dir("fail");
+  std::string log;
+  // A bound of 1e-4 a on the overlap is crossed by the first magnetised contacts: exit 3.
+  const int rc = sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() +
+                        " --set 'sweep={output.max_overlap: [0.1, 0.0001], run.seed: [1, 2]}' --set cell.h=1.8mm",
+                    &log);
+  EXPECT_EQ(rc, 3) << log;
+  const Table t = read_csv(d / "sweep.csv");
+  ASSERT_EQ(t.size(), 1u + 4u) << log;
+  const std::size_t st = column(t, "status"), ec = column(t, "exit_code"), er = column(t, "error");
+  for (std::size_t i = 1; i <= 4; ++i) {
+    const bool bad = i > 2;
+    EXPECT_EQ(t[i][st], bad ? "failed" : "ok") << t[i][0];
+    EXPECT_EQ(t[i][ec], bad ? "3" : "0") << t[i][0];
+    if (bad) {
+      EXPECT_NE(t[i][er].find("max_overlap"), std::string::npos) << t[i][er];
+      EXPECT_TRUE(t[i][column(t, "d_z_over_a")].empty()) << "a failed state's observables would mislead";
+      EXPECT_TRUE(fs::exists(d / t[i][0] / "snapshots" / "failed.xyz"));
+    } else {
+      EXPECT_FALSE(t[i][column(t, "epsilon")].empty());
+    }
+  }
+}
+
+TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
+  const fs::path d = fresh_dir("bad");
+  std::string log;
+  EXPECT_EQ(sh(kBin + " sweep " + scene("bad_sweep.yaml") + " -o " + d.string(), &log), 2);
+  EXPECT_FALSE(fs::exists(d)) << "a refused sweep must not create its folder";
+  EXPECT_NE(log.find("bad_sweep.yaml:8:3: sweep.contact.k_nn: unknown key; did you mean `contact.k_n`?"),
+            std::string::npos)
+      << log;
+  // Values given with --set sweep.KEY=[...] are checked the same way.
+  EXPECT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + " --set 'sweep.cell.h=[1.8 mm, 0.5 mm]'",
+               &log),
+            2);
+  EXPECT_NE(log.find("--set: cell.h: the gap"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d));
+  // With the bad key gone, every bad value is named at its own line and column.
+  const std::string sw = kSrc + "/tests/data/scenes/bad_sweep.yaml";
+  std::ofstream(d.string() + ".yaml") << slurp(sw).substr(0, slurp(sw).find("  contact.k_nn"));
+  EXPECT_EQ(sh(kBin + " sweep " + d.string() + ".yaml -o " + d.string(), &log), 2);
+  EXPECT_NE(log.find(".yaml:6:20: cell.h: the gap"), std::string::npos) << log;
+  EXPECT_NE(log.find(".yaml:6:28: cell.h: \"3 kg\" has dimension mass"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d));
+  fs::remove(d.string() + ".yaml");
+  // A plain run of a sweep scene points to `magbeads sweep`.
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny_sweep.yaml") + " -o " + d.string(), &log), 2);
+  EXPECT_NE(log.find("magbeads sweep"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d));
+}
+
+TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
+  const std::string opts = " --set run.duration=1s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
+                           " --set cell.h=1.8mm";
+  const fs::path ref = fresh_dir("resume_ref");
+  ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
+  int resumed = 0;
+  for (const char* when : {"0.8", "1.5"}) {
+    const fs::path d = fresh_dir(std::string("resume_") + when);
+    if (sh("timeout -s KILL " + std::string(when) + " " + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " +
+           d.string() + opts) == 0)
+      continue;  // finished before the kill: nothing to resume
+    ++resumed;
+    const fs::path first = d / "run.seed=1";
+    const bool first_done = fs::exists(first / "summary.json") && !fs::exists(first / "checkpoint.bin");
+    const std::string first_summary = slurp(first / "summary.json");
+    std::string log;
+    ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;
+    EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv"))) << "killed at " << when;
+    for (const char* v : {"run.seed=1", "run.seed=2"})
+      EXPECT_EQ(slurp(ref / v / "snapshots" / "final.xyz"), slurp(d / v / "snapshots" / "final.xyz")) << v;
+    if (first_done) {
+      EXPECT_EQ(first_summary, slurp(first / "summary.json")) << "a finished variant was run again";
+    }
+  }
+  EXPECT_GT(resumed, 0) << "every sweep finished before its kill: nothing was tested";
+}
+
+TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
+  if (kMpiexec.empty() || !fs::exists(kMpiexec)) GTEST_SKIP() << "built without MPI, or no mpirun";
+  const fs::path serial = fresh_dir("serial"), mpi = fresh_dir("mpi");
+  std::string log;
+  ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + serial.string(), &log), 0) << log;
+  ASSERT_EQ(sh(kMpiexec + " --allow-run-as-root --oversubscribe -np 2 " + kBin + " sweep " + scene("tiny_sweep.yaml") +
+                   " -o " + mpi.string(),
+               &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("on 2 MPI ranks"), std::string::npos) << log;
+  EXPECT_NE(log.find("[rank 1]"), std::string::npos) << "rank 1 ran no variant: " << log;
+  const Table a = read_csv(serial / "sweep.csv"), b = read_csv(mpi / "sweep.csv");
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_EQ(without_wall(a), without_wall(b));
+  for (std::size_t i = 1; i < a.size(); ++i)
+    EXPECT_EQ(slurp(serial / a[i][0] / "snapshots" / "final.xyz"), slurp(mpi / a[i][0] / "snapshots" / "final.xyz"));
+}
