@@ -49,9 +49,10 @@ int main(int argc, char** argv) {
   st = w.advance(timed);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
-  std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu  "
+  std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near %zu)  "
               "rebuilds %lld  contacts %d\n",
               w.threads(), timed, sec, timed / sec, w.magnetic_clusters().evaluated_pairs(),
+              w.near_clusters().evaluated_pairs(),
               static_cast<long long>(w.rebuilds() - r0), w.stats().contacts);
   return 0;
 }

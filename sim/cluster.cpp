@@ -167,9 +167,12 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
 
 namespace {
 
+// Which part of the Eq. 2 sum a kernel adds: all of it, or the near or far part of a DipoleSplit.
+enum class Part { full, near, far };
+
 // Force on the eight i-beads of one cluster from every j-bead of its listed
 // clusters (Eq. 2), portable version: the loop over the eight i-lanes vectorises.
-template <bool Periodic, bool Far>
+template <bool Periodic, Part P>
 void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
                       double* fx, double* fy, double* fz) {
   constexpr int W = ClusterList::width;
@@ -199,8 +202,10 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
         const bool in = r2 < law.rc2 && r2 > 0.0;  // r2 = 0 only for the bead itself
         const double r2s = in ? r2 : 1.0;
         double gx, gy, gz;
-        if constexpr (Far)
+        if constexpr (P == Part::far)
           split_dipole_force<true>(law, sp, dx, dy, dz, r2s, gx, gy, gz);
+        else if constexpr (P == Part::near)
+          split_dipole_force<false>(law, sp, dx, dy, dz, r2s, gx, gy, gz);
         else
           law.force(dx, dy, dz, r2s, gx, gy, gz);
         ax[l] -= in ? gx : 0.0;
@@ -219,7 +224,7 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
 #if defined(__AVX512F__)
 // The same with AVX-512 intrinsics: 1/r from vrsqrt14pd refined by two Newton
 // steps (error ~1e-16, double precision) instead of a division and a square root.
-template <bool Periodic, bool Far>
+template <bool Periodic, Part P>
 void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
                     double* fx, double* fy, double* fz) {
   constexpr int W = ClusterList::width;
@@ -232,7 +237,7 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
   constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-  // Far part only (DipoleSplit): switch constants.
+  // Near and far parts only (DipoleSplit): switch constants.
   const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w), three = _mm512_set1_pd(3.0);
   const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
   const __m512d k3 = _mm512_set1_pd(law.k / 3.0), m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
@@ -259,7 +264,7 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
       const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
       const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
       const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
-      if constexpr (Far) {
+      if constexpr (P != Part::full) {
         // DipoleSplit far part: (1 - S) F + U S'(r) r/|r|, with u = clamp((r - r_in)/w, 0, 1),
         // 1 - S = u^3 (10 - 15u + 6u^2), S' = -30 u^2 (1 - u)^2 / w, U = (K/3)(1 - 3 dz^2/r^2)/r^3.
         __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
@@ -268,10 +273,13 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
         const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
         const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
         const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
-        const __m512d cf = _mm512_fmadd_pd(g, cv, _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir));
+        const __m512d gg = P == Part::far ? g : _mm512_sub_pd(one, g);  // 1 - S (far) or S (near)
+        const __m512d hh = P == Part::far ? _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir)
+                                          : _mm512_mul_pd(_mm512_mul_pd(uu, ds), _mm512_sub_pd(zero, ir));
+        const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
         ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
         ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
-        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, g), sv, cf), dz, az, in);
+        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
       } else {
         ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
         ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
@@ -285,8 +293,9 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
 }
 #endif
 
-template <bool Periodic, bool Far>
+template <bool Periodic, Part P>
 void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, ClusterList& L, State& s) {
+  constexpr bool Far = P == Part::far;
   double* __restrict ox = Far ? s.ffx.data() : s.fx.data();
   double* __restrict oy = Far ? s.ffy.data() : s.fy.data();
   double* __restrict oz = Far ? s.ffz.data() : s.fz.data();
@@ -310,9 +319,9 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   for (int c = 0; c < nc; ++c) {
     alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)
-    cluster_avx512<Periodic, Far>(L, c, law, sp, ctx.box, fx, fy, fz);
+    cluster_avx512<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #else
-    cluster_portable<Periodic, Far>(L, c, law, sp, ctx.box, fx, fy, fz);
+    cluster_portable<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #endif
     for (int l = 0; l < W; ++l) {
       const int i = L.order[c * W + l];
@@ -331,17 +340,28 @@ void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, 
                                  State& s) {
   const DipoleSplit none{};
   if (ctx.box.periodic)
-    clustered<true, false>(ctx, law, none, list, s);
+    clustered<true, Part::full>(ctx, law, none, list, s);
   else
-    clustered<false, false>(ctx, law, none, list, s);
+    clustered<false, Part::full>(ctx, law, none, list, s);
 }
 
 void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
                                      ClusterList& list, State& s) {
   if (ctx.box.periodic)
-    clustered<true, true>(ctx, law, split, list, s);
+    clustered<true, Part::far>(ctx, law, split, list, s);
   else
-    clustered<false, true>(ctx, law, split, list, s);
+    clustered<false, Part::far>(ctx, law, split, list, s);
+}
+
+void add_near_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                      ClusterList& list, State& s) {
+  // The near part vanishes beyond r_s: evaluate only there.
+  DipoleLaw near = law;
+  near.rc2 = std::min(law.rc2, split.r_out * split.r_out);
+  if (ctx.box.periodic)
+    clustered<true, Part::near>(ctx, near, split, list, s);
+  else
+    clustered<false, Part::near>(ctx, near, split, list, s);
 }
 
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,

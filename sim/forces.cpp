@@ -36,7 +36,9 @@ struct PairForce {
 
 // The pair loop, written once.  For each bead i (in parallel), stream its
 // neighbours j in list order, compute r = r_j - r_i with the minimum image,
-// and let the evaluator add the force and torque on i.
+// and let the evaluator add the force and torque on i.  Pairs beyond the
+// evaluator's reach (Ev::reach2(), its squared range) are skipped here, before
+// the call: most listed neighbours of a contact list are not touching.
 template <class Ev, bool Periodic>
 void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev, State& s) {
   const int n = static_cast<int>(s.size());
@@ -46,6 +48,7 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
   const std::int32_t* __restrict idx = list.index.data();
   const std::int32_t* __restrict off = list.offset.data();
   const double lx = ctx.box.lx, ly = ctx.box.ly, ilx = 1.0 / lx, ily = 1.0 / ly;
+  const double reach2 = ev.reach2();
 #pragma omp parallel for schedule(static) num_threads(ctx.threads)
   for (int i = 0; i < n; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i];
@@ -60,7 +63,9 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
         dx -= lx * std::nearbyint(dx * ilx);
         dy -= ly * std::nearbyint(dy * ily);
       }
-      const PairForce pf = ev(i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz, loc);
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= reach2) continue;
+      const PairForce pf = ev(i, j, dx, dy, dz, r2, loc);
       fx += pf.fx;
       fy += pf.fy;
       fz += pf.fz;
@@ -90,6 +95,7 @@ void run_pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev&
 struct DipoleEval {
   struct Local {};
   DipoleLaw law;
+  double reach2() const { return law.rc2; }
   inline PairForce operator()(int, int, double dx, double dy, double dz, double r2, Local&) const {
     double gx, gy, gz;
     law.force(dx, dy, dz, r2, gx, gy, gz);
@@ -104,6 +110,7 @@ struct NearDipoleEval {
   DipoleLaw law;
   DipoleSplit split;
   double rs2;  // r_s^2 [m^2]
+  double reach2() const { return std::min(rs2, law.rc2); }
   inline PairForce operator()(int, int, double dx, double dy, double dz, double r2, Local&) const {
     if (r2 >= rs2 || r2 >= law.rc2) return {};
     double gx, gy, gz;
@@ -122,6 +129,7 @@ struct BothEval {
   };
   A first;
   B second;
+  double reach2() const { return std::max(first.reach2(), second.reach2()); }
   inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2, Local& loc) const {
     PairForce p = first(i, j, dx, dy, dz, r2, loc.a);
     const PairForce q = second(i, j, dx, dy, dz, r2, loc.b);
@@ -145,6 +153,7 @@ struct ContactEval {
   double a2, a, radius;
   const State* s;
   Tally* tally;
+  double reach2() const { return a2; }
   inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2,
                               Local& loc) const {
     if (r2 >= a2) return {};

@@ -31,8 +31,8 @@ World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) 
     s_.ffz.assign(s_.size(), 0.0);
   }
   contact_.half = false;
-  // The near dipole part shares the contact list, which must then reach r_s.
-  contact_.cutoff = (far_every_ > 1 ? std::max(p_.bead.diameter, split_.r_out) : p_.bead.diameter) + skin;
+  contact_.cutoff = p_.bead.diameter + skin;
+  near_.cutoff = split_.r_out + skin;
   magnetic_.cutoff = p_.magnetic.cutoff + skin;
   if (s_.has_reference && s_.ref_x.size() == s_.size()) {
     // Rebuild the lists exactly as they were: from the last build's positions.  The
@@ -65,6 +65,7 @@ void World::build_lists(const State& at) {
   build_list(at, ctx_.box, contact_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
+  if (far_every_ > 1) build_clusters(at, ctx_.box, near_, ctx_.threads);
 }
 
 void World::evaluate_forces() {
@@ -78,14 +79,12 @@ void World::evaluate_forces() {
   pair_tally_.reset(n);
   wall_tally_.reset(n);
   add_wall_forces(ctx_, s_.t, s_, wall_tally_);
-  const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
-  if (far_every_ > 1 && b_now != 0.0) {
-    add_contact_and_near_dipole_forces(ctx_, contact_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff),
-                                       split_, s_, pair_tally_);
-  } else {
-    add_contact_forces(ctx_, contact_, s_, pair_tally_);
-  }
+  add_contact_forces(ctx_, contact_, s_, pair_tally_);
   reduce_tallies(pair_tally_, wall_tally_, stats_);
+  const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
+  if (far_every_ > 1 && b_now != 0.0)
+    add_near_dipole_forces_clustered(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                     near_, s_);
   if (d_.magnetic_on && far_every_ == 1) {
     const double b = p_.field.at(s_.t);
     if (b != 0.0) {

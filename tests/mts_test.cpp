@@ -72,7 +72,8 @@ TEST(DipoleSplit, PartsSumToEq2AndNearIsAGradient) {
 }
 
 // The far kernel of the cluster layout and the near pass through the contact list add up to
-// the cluster kernel's full sum, on closed and periodic cells.
+// the cluster kernel's full sum, and the near cluster kernel agrees with that near pass, on
+// closed and periodic cells.
 class SplitKernels : public ::testing::TestWithParam<bool> {};
 
 TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
@@ -117,6 +118,17 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
     near_max = std::max(near_max, std::abs(c1.fz[i] - c0.fz[i]));
   }
   ASSERT_GT(near_max, 0.01 * fmax);  // the near part is not empty
+  // The near cluster kernel (what World runs) against the near pass of the plain list.
+  ClusterList ncl;
+  ncl.cutoff = kSplit.r_out + skin;
+  build_clusters(s, ctx.box, ncl);
+  State nc = s;
+  add_near_dipole_forces_clustered(ctx, law, kSplit, ncl, nc);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_NEAR(nc.fx[i] - s.fx[i], c1.fx[i] - c0.fx[i], 1e-11 * fmax) << "bead " << i;
+    EXPECT_NEAR(nc.fy[i] - s.fy[i], c1.fy[i] - c0.fy[i], 1e-11 * fmax) << "bead " << i;
+    EXPECT_NEAR(nc.fz[i] - s.fz[i], c1.fz[i] - c0.fz[i], 1e-11 * fmax) << "bead " << i;
+  }
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR(c1.fx[i] - c0.fx[i] + far.ffx[i], full.fx[i], 1e-11 * fmax) << "bead " << i;
     EXPECT_NEAR(c1.fy[i] - c0.fy[i] + far.ffy[i], full.fy[i], 1e-11 * fmax) << "bead " << i;
