@@ -25,6 +25,7 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  run SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
+    "      [--allow-unstable]\n"
     "      run a scene; OUTDIR defaults to runs/<scene>-<date>-<time>, a folder that holds\n"
     "      files is never written into without --force\n"
     "  run SCENE.yaml -o OUTDIR --resume [--threads N]\n"
@@ -32,8 +33,9 @@ const char* kUsage =
     "  sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n"
     "      run every variant of a scene's sweep: section into DIR/<key=value_...>/ and write\n"
     "      DIR/sweep.csv and DIR/sweep.json; `mpirun -np K magbeads sweep ...` spreads them\n"
-    "  check SCENE.yaml [--set key=value]...\n"
-    "      validate a scene and print derived quantities and stability margins\n"
+    "  check SCENE.yaml [--set key=value]... [--allow-unstable]\n"
+    "      validate a scene and print derived quantities and stability margins; a dt or k_n\n"
+    "      that the margins refuse is accepted (and reported) only with --allow-unstable\n"
     "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
     "         [--width W] [--height H] [--gl osmesa|egl] [-o out.png]\n"
     "      render a saved snapshot without simulating\n"
@@ -52,6 +54,7 @@ struct Args {
   std::vector<std::pair<std::string, std::string>> options;  // other --key value pairs
   bool force = false;
   bool resume = false;
+  bool allow_unstable = false;  // --allow-unstable: run/check a scene whose stability margins are short
 };
 
 // Parses argv; returns false with a message on a malformed command line.
@@ -90,6 +93,8 @@ bool parse_args(int argc, char** argv, Args& a, std::string& err) {
       a.force = true;
     } else if (s == "--resume") {
       a.resume = true;
+    } else if (s == "--allow-unstable") {
+      a.allow_unstable = true;
     } else if (s == "--scene") {
       if (!value(a.scene)) return false;
     } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
@@ -123,7 +128,7 @@ int cmd_run(const Args& a) {
   }
   sim::Params p;
   try {
-    p = sim::load_scene(a.input, a.sets);
+    p = sim::load_scene(a.input, a.sets, {.allow_unstable = a.allow_unstable});
   } catch (const sim::SceneError& e) {
     std::cerr << e.what() << "\nmagbeads: " << e.diagnostics.size()
               << " problem(s) in the scene; nothing was written\n";
@@ -151,12 +156,12 @@ int cmd_check(const Args& a) {
   }
   try {
     if (sim::is_sweep_scene(a.input)) {
-      const sim::Sweep sw = sim::load_sweep(a.input, a.sets);
+      const sim::Sweep sw = sim::load_sweep(a.input, a.sets, {.allow_unstable = a.allow_unstable});
       std::cout << a.input << ": valid sweep of " << sw.variants.size() << " variant(s):\n";
       for (const auto& v : sw.variants) std::cout << "  " << v.name << "\n";
       return sim::exit_ok;
     }
-    const sim::Params p = sim::load_scene(a.input, a.sets);
+    const sim::Params p = sim::load_scene(a.input, a.sets, {.allow_unstable = a.allow_unstable});
     std::cout << a.input << ": valid scene\n";
     sim::print_check(p, std::cout);
     return sim::exit_ok;
@@ -234,7 +239,12 @@ int main(int argc, char** argv) {
     if (a.command == "render") return app::cmd_render(a.input, a.outdir, a.scene, a.options, std::cerr);
     if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
     if (a.command == "analyze") return cmd_analyze(a);
-    if (a.command == "sweep") return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume, {}}, std::cerr);
+    if (a.command == "sweep")
+      return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume,
+                             [&a](const std::string& s, const std::vector<std::string>& sets) {
+                               return sim::load_sweep(s, sets, {.allow_unstable = a.allow_unstable});
+                             }},
+                            std::cerr);
     std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
     return sim::exit_bad_input;
   } catch (const std::exception& e) {

@@ -16,6 +16,7 @@ add_library(magbeads_sim
   checkpoint.cpp
   analysis.cpp
   sweep.cpp
+  stability.cpp
   run_analysis.cpp
 )
 target_include_directories(magbeads_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -20,6 +20,7 @@
 #include "sim/observables.hpp"
 #include "sim/run_analysis.hpp"
 #include "sim/scene.hpp"
+#include "sim/stability.hpp"
 
 namespace magbeads::sim {
 
@@ -143,14 +144,9 @@ std::string check_outdir(const std::string& outdir, bool force) {
 void print_check(const Params& p, std::ostream& out) {
   const Derived d = derive(p);
   const double dt = p.run.dt;
-  const double kt_ratio = p.contact.k_t * dt / d.mt_bead;
-  const double period = 1.0 / p.cell.frequency;
-  // Fastest magnetic time: a stacked touching pair at the largest field, F = 2K/a^4 (Eq. 2),
-  // accelerating a bead over a distance a/100, t = sqrt(2 (a/100) m / F).
   const double a = p.bead.diameter;
   const DipoleLaw law = DipoleLaw::make(d.b_max, d.moment_per_tesla, p.magnetic.cutoff);
   const double fmax = 2.0 * law.k / std::pow(a, 4);
-  const double t_mag = fmax > 0 ? std::sqrt(2.0 * 0.01 * a * d.mass / fmax) : INFINITY;
   out << std::setprecision(6);
   out << "beads                 N = " << p.init.n << " (init." << (p.init.kind == InitParams::Kind::random ? "random" : p.init.kind == InitParams::Kind::lattice ? "lattice" : p.init.kind == InitParams::Kind::file ? "file" : "idealized") << ")\n";
   out << "area fraction         phi = N pi a^2 / (4 Lx Ly) = "
@@ -165,11 +161,11 @@ void print_check(const Params& p, std::ostream& out) {
   out << "dipole moment         m(B_max = " << d.b_max * 1e4 << " G) = " << d.moment_per_tesla * d.b_max << " A m^2 (Eq. 1)\n";
   out << "stacked-pair force    2K/a^4 = " << fmax << " N at B_max (Eq. 2); static overlap "
       << (fmax + d.mass * p.run.gravity) / p.contact.k_n / a << " a\n";
-  out << "stability margins (dt = " << dt << " s):\n";
-  out << "  contact             " << d.contact_time_bead / dt << " steps per bead-bead contact (need >= 10)\n";
-  out << "  vibration           " << period / dt << " steps per period (need >= 20)\n";
-  out << "  tangential          k_t dt / m_t = " << kt_ratio << " (integrated implicitly: stable at any value)\n";
-  out << "  magnetic            " << t_mag / dt << " steps per fastest magnetic time\n";
+  const Margins mg = stability_margins(p);
+  out << "stability margins (dt = " << dt << " s; sim/stability.hpp, docs/stability.md):\n" << format_margins(mg);
+  out << "energy bound          " << kinetic_energy_bound(p) << " J per bead (100 x the plausible "
+      << plausible_kinetic_energy(p) << " J): a run stops beyond it (exit 3)\n";
+  if (!mg.stable()) out << "UNSTABLE              the margins above marked TOO are not met (--allow-unstable)\n";
   out << "steps                 " << std::llround(p.run.duration / dt) << " for " << p.run.duration << " s\n";
 }
 
@@ -324,6 +320,10 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       << nsteps << " steps of " << dt << " s on " << w.threads() << " thread(s)";
   if (opt.resume) log << ", from step " << w.state().step;
   log << "\n";
+  const Margins margins = stability_margins(p);
+  log << "magbeads: stability: " << summarize_margins(margins) << "\n";
+  if (!margins.stable())
+    log << "magbeads: warning: running with margins that are not met (--allow-unstable); `magbeads check` lists them\n";
   if (!opt.resume) {
     observe();
     if (snap_every) snapshot(snap_name(snap_index++));
@@ -405,6 +405,11 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                   {"contact_time_wall_s", d.contact_time_wall},
                   {"dipole_moment_at_B_max_A_m2", d.moment_per_tesla * d.b_max},
                   {"steps_per_contact", d.contact_time_bead / dt}};
+  j["stability"] = nlohmann::json::object();
+  for (const auto& m : margins.items)
+    j["stability"][m.name] = {{"tau", m.tau}, {"steps", m.steps}, {"need", m.need}, {"ok", m.ok()}};
+  j["stability"]["max_stable_dt_s"] = margins.max_stable_dt;
+  j["stability"]["kinetic_energy_bound_J"] = kinetic_energy_bound(p);
   j["performance"] = {{"wall_time_s", wall},
                       {"steps", w.state().step},
                       {"steps_this_session", w.state().step - first_step},

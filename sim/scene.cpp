@@ -37,6 +37,7 @@
 #include <variant>
 
 #include "sim/analysis.hpp"
+#include "sim/stability.hpp"
 #include "sim/units.hpp"
 
 namespace magbeads::sim {
@@ -131,15 +132,6 @@ std::string exact(double v) {
   char buf[64];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, ptr);
-}
-
-// Rounds v > 0 down to two significant digits (a suggestion that satisfies "<= v").
-double floor2(double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) return v;
-  const double scale = std::pow(10.0, std::floor(std::log10(v)) - 1.0);
-  double r = std::floor(v / scale) * scale;
-  if (r > v) r -= scale;
-  return r;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1012,7 +1004,7 @@ std::string strip_index(const std::string& key) {
 // sweep: the swept values of one variant of a sweep (load_sweep()), or null for a plain
 // scene, which must not have a sweep: section.
 Params load(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
-            const std::vector<Assign>* sweep = nullptr) {
+            const std::vector<Assign>* sweep = nullptr, const LoadOptions& opt = {}) {
   Loader L;
   L.name = name;
   L.sweep_mode = sweep != nullptr;
@@ -1201,7 +1193,7 @@ Params load(const std::string& text, const std::string& name, const std::vector<
   }
 
   // 3. Validate, placing each problem at the key it names.
-  for (Diagnostic d : validate(p)) {
+  for (Diagnostic d : validate(p, opt)) {
     bool skip = false;
     for (std::string k = d.key; !k.empty(); k = strip_index(k))
       if (L.failed.count(k)) skip = true;
@@ -1471,7 +1463,7 @@ std::string resolved_yaml(const Params& p) {
   return out;
 }
 
-std::vector<Diagnostic> validate(const Params& p) {
+std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   std::vector<Diagnostic> out;
   auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };
   check_table(params_table(), p, "", out);
@@ -1533,25 +1525,12 @@ std::vector<Diagnostic> validate(const Params& p) {
                                       "; the near part must lie within the cutoff");
   }
 
-  // Time step: >= 10 steps per bead-bead contact, >= 20 per vibration period.
-  const double dt = p.run.dt;
-  if (std::isfinite(dt) && dt > 0) {
-    const double m = p.bead.mass();
-    const double e = p.contact.e_bead;
-    if (std::isfinite(m) && m > 0 && p.contact.k_n > 0 && std::isfinite(p.contact.k_n) && e > 0 && e <= 1) {
-      const double gam = damping_for_restitution(p.contact.k_n, 0.5 * m, e);
-      const double tc = contact_duration(p.contact.k_n, 0.5 * m, gam);
-      if (std::isfinite(tc) && dt > tc / 10.0)
-        add("run.dt", num(dt, 3) + " s gives only " + num(tc / dt, 2) + " steps per bead-bead contact (t_c = " + num(tc, 2) +
-                          " s); use run.dt <= " + num(floor2(tc / 10.0), 2) + " s");
-    }
-    const double f = p.cell.frequency;
-    if (std::isfinite(f) && f > 0 && dt > 1.0 / (20.0 * f))
-      add("run.dt", num(dt, 3) + " s gives only " + num(1.0 / (f * dt), 2) + " steps per vibration period (1/f = " +
-                        num(1.0 / f, 2) + " s); use run.dt <= " + num(floor2(1.0 / (20.0 * f)), 2) + " s");
-    if (std::isfinite(p.run.duration) && p.run.duration > 0 && dt > p.run.duration)
-      add("run.dt", "is longer than run.duration = " + show(p.run.duration, Dim::time));
-  }
+  // Time step and overlap: the stability margins (sim/stability.hpp), unless --allow-unstable.
+  if (!opt.allow_unstable)
+    for (Diagnostic& d : stability_diagnostics(p)) out.push_back(std::move(d));
+  if (std::isfinite(p.run.dt) && p.run.dt > 0 && std::isfinite(p.run.duration) && p.run.duration > 0 &&
+      p.run.dt > p.run.duration)
+    add("run.dt", "is longer than run.duration = " + show(p.run.duration, Dim::time));
 
   // Initial state.
   if (p.init.kind == InitParams::Kind::file) {
@@ -1631,11 +1610,12 @@ std::vector<Diagnostic> validate(const Params& p) {
   return out;
 }
 
-Params load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
-  return load(text, name, overrides);
+Params load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
+                       const LoadOptions& opt) {
+  return load(text, name, overrides, nullptr, opt);
 }
 
-Params load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+Params load_scene(const std::string& path, const std::vector<std::string>& overrides, const LoadOptions& opt) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a scene file"}});
@@ -1644,7 +1624,11 @@ Params load_scene(const std::string& path, const std::vector<std::string>& overr
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
-  return load(ss.str(), path, overrides);
+  // A zero-byte or blank file is a failed copy far more often than a wish for every default
+  // (the paper's whole 20 s main case).
+  if (ss.str().find_first_not_of(" \t\r\n") == std::string::npos)
+    throw SceneError({Diagnostic{path, 0, 0, "", "the scene file is empty; write {} to run every default"}});
+  return load(ss.str(), path, overrides, nullptr, opt);
 }
 
 
@@ -1732,7 +1716,7 @@ bool is_sweep_scene(const std::string& path) {
   return false;
 }
 
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides, const LoadOptions& opt) {
   const std::string text = read_scene_file(path);
   Loader L;
   L.name = path;
@@ -1744,7 +1728,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
   YAML::Node root;
   if (first_binary_byte(text) != std::string::npos || !parse_document(L, text, file_origin, "", false, root) ||
       !root.IsMap()) {
-    load(text, path, overrides, &none);  // throws the file's problems
+    load(text, path, overrides, &none, opt);  // throws the file's problems
     throw SceneError({Diagnostic{path, 0, 0, "sweep", "no sweep: section; give one, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, "
                                                       "or run the scene with `magbeads run`"}});
   }
@@ -1867,7 +1851,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
     }
     if (var.name.size() > 200) var.name = var.name.substr(0, 180) + "~" + std::to_string(v);
     try {
-      var.params = load(text, path, rest, &choice);
+      var.params = load(text, path, rest, &choice, opt);
       for (std::size_t k = 0; k < axes.size(); ++k) var.si.push_back(si_value(axes[k].key, var.params, choice[k].value));
       const std::string resolved = resolved_yaml(var.params);
       if (auto [it, fresh] = by_scene.emplace(resolved, var.name); !fresh)

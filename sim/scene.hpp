@@ -43,6 +43,13 @@ struct SceneError : std::runtime_error {
   std::vector<Diagnostic> diagnostics;
 };
 
+/// How to load a scene.
+struct LoadOptions {
+  /// Accept a scene whose stability margins (sim/stability.hpp: dt against the contact,
+  /// vibration and magnetic times, the predicted overlap) are short; `--allow-unstable`.
+  bool allow_unstable = false;
+};
+
 /// Loads a scene file, applies overrides ("dotted.key=value", value parsed as a YAML
 /// scalar or flow collection, e.g. "cell.h=2 mm", "field.points=[[0 s, 0 G], [5 s, 1 mT]]",
 /// "output.views[0].width=1280"), validates everything and throws SceneError listing every
@@ -50,10 +57,11 @@ struct SceneError : std::runtime_error {
 /// override of any form of the field replaces the file's field.  Relative init.file paths
 /// are resolved against the scene file's directory (against the working directory for
 /// --set) and stored absolute, so a resolved scene can be loaded from anywhere.
-Params load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+Params load_scene(const std::string& path, const std::vector<std::string>& overrides = {},
+                  const LoadOptions& opt = {});
 /// As load_scene, from text; name is used in diagnostics and its directory resolves init.file.
 Params load_scene_text(const std::string& text, const std::string& name,
-                       const std::vector<std::string>& overrides = {});
+                       const std::vector<std::string>& overrides = {}, const LoadOptions& opt = {});
 
 /// Every key with its value (SI numbers in the shortest text that reads back exactly,
 /// std::to_chars, as exact as "%.17g"), one section per struct; the field is
@@ -62,13 +70,14 @@ std::string resolved_yaml(const Params& p);
 
 /// Semantic checks on an assembled Params (also used by the CLI `check`): ranges of single
 /// keys and the cross-key rules (gap h - xi > a, beads fit, dt resolves contacts and the
-/// vibration, field points increasing, init file exists, views encodable, ...).
+/// vibration and the overlap stays below a/100, field points increasing, init file exists, views encodable, ...).
 /// Each problem is a Diagnostic with its key; file and line are left empty.
 ///
 /// Bead capacity: N <= floor(0.9 Lx Ly / (a^2 sqrt(3)/2)) * layers, i.e. 90% of hexagonal
 /// close packing per layer, with layers = 1 + floor((h - xi - a) / (a sqrt(2/3))) stacked
-/// close-packed layers in the gap.
-std::vector<Diagnostic> validate(const Params& p);
+/// close-packed layers in the gap.  The stability margins come from stability_diagnostics()
+/// (sim/stability.hpp) and are left out with opt.allow_unstable.
+std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt = {});
 
 /// Exact equality of every field (used by the round-trip rule of resolved_yaml).
 bool same_params(const Params& a, const Params& b);
@@ -101,7 +110,8 @@ struct Sweep {
 /// ("sweep={...}" all of them).  Every variant is validated; SceneError lists the problems
 /// of all of them, each value's at its own line and column.  Plain load_scene() refuses a
 /// scene with a sweep: section.
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {},
+                 const LoadOptions& opt = {});
 
 /// True when the file is a YAML map with a top-level sweep: key (false on any problem).
 bool is_sweep_scene(const std::string& path);

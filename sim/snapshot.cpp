@@ -394,10 +394,17 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
     else if (c.name == "velo" || c.name == "vel" || c.name == "velocities") vec3(velo);
     else if (c.name == "omega") vec3(omega);
     else if (c.name == "force" || c.name == "forces") vec3(force);
-    else if ((c.type == 'R' || c.type == 'I') && c.count == 1) extra.push_back(&c);
-    // Other columns (species, strings, flags, vectors) are skipped.
+    else if ((c.type == 'R' || c.type == 'I') && c.count == 1 && valid_name(c.name) && !reserved(c.name))
+      extra.push_back(&c);
+    // Other columns (species, strings, flags, vectors, names format_xyz could not write
+    // back) are skipped.
   }
   if (!pos) r.fail(2, "Properties has no pos:R:3 column");
+  // A count beyond the lines present is a truncated file, found before any allocation
+  // (a mistyped "1000000000000" must not ask for terabytes).
+  if (n > lines.size() - 2)
+    r.fail(lines.size() + 1, "truncated: expected " + std::to_string(n) + " bead lines, got " +
+                                 std::to_string(lines.size() - 2));
 
   s.pos.resize(n);
   if (velo) s.vel.resize(n);

@@ -1,5 +1,7 @@
 #include "sim/world.hpp"
 
+#include "sim/stability.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -9,7 +11,13 @@
 
 namespace magbeads::sim {
 
-World::World(const Params& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)) {
+World::World(const Params& p, State s)
+    : p_(p), d_(derive(p)), s_(std::move(s)), ke_bound_(kinetic_energy_bound(p)) {
+  // A state handed in with faster beads than the drive explains (a test, a file) raises
+  // the bound to 100 times its own largest kinetic energy.
+  for (std::size_t i = 0; i < s_.size(); ++i)
+    ke_bound_ = std::max(ke_bound_, 50.0 * (d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]) +
+                                            d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i])));
   ctx_.p = &p_;
   ctx_.d = &d_;
   ctx_.box = Box{p_.cell.lx, p_.cell.ly, p_.cell.periodic};
@@ -202,6 +210,32 @@ StepStatus World::check(bool finite) const {
       << " or lower the drive (cell.gamma) or field";
     st.error = StepError::overlap;
     st.bead = stats_.max_overlap_bead;
+    st.message = m.str();
+    return st;
+  }
+  // Energy blow-up: no bead can hold 100 times the largest energy the drive, gravity and
+  // the field could give it (kinetic_energy_bound(), sim/stability.hpp).
+  double ke_max = 0.0;
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ke = d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]) +
+                      d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i]);
+    if (ke > ke_max) {
+      ke_max = ke;
+      worst = i;
+    }
+  }
+  ke_max *= 0.5;
+  if (ke_bound_ > 0.0 && ke_max > ke_bound_) {
+    const Margins mg = stability_margins(p_);
+    std::ostringstream m;
+    m << "bead " << worst << " has kinetic energy " << ke_max << " J at t = " << s_.t << " s (step " << s_.step
+      << "), beyond the bound " << ke_bound_ << " J (100 times the largest the drive, gravity and field can give"
+      << " a bead; docs/stability.md): the integration has blown up; reduce run.dt (now " << p_.run.dt << " s";
+    if (mg.max_stable_dt > 0) m << ", the margins allow at most " << mg.max_stable_dt << " s; try half of it";
+    m << ") or raise contact.k_n if beads sink into each other";
+    st.error = StepError::energy;
+    st.bead = static_cast<int>(worst);
     st.message = m.str();
   }
   return st;

@@ -31,7 +31,12 @@
 namespace magbeads::sim {
 
 /// Why a step failed; the message says what to change.
-enum class StepError { none, non_finite, overlap };
+enum class StepError {
+  none,
+  non_finite,  ///< a position or velocity is NaN or Inf: reduce run.dt
+  overlap,     ///< an overlap beyond output.max_overlap: stiffer contacts, smaller dt or gentler drive
+  energy,      ///< a bead's kinetic energy beyond kinetic_energy_bound() (sim/stability.hpp): a blow-up
+};
 
 /// Result of a step.
 struct StepStatus {
@@ -118,6 +123,7 @@ class World {
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::int64_t rebuilds_ = 0;
   std::int64_t dipole_calls_ = 0;
+  double ke_bound_ = 0.0;  // [J] per bead, kinetic_energy_bound(p_): beyond it the step has blown up
 };
 
 }  // namespace magbeads::sim

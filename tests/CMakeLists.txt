@@ -43,5 +43,11 @@ magbeads_test(mts_test unit mts_test.cpp)
 magbeads_test(world_test unit world_test.cpp)
 magbeads_test(analysis_test unit analysis_test.cpp)
 magbeads_test(checkpoint_test unit checkpoint_test.cpp)
+magbeads_test(stability_test unit stability_test.cpp)
+# The stability matrix (docs/stability.md): stiff and extreme cases, refused or run briefly.
+magbeads_test(stability_matrix_test validation stability_matrix_test.cpp)
+# Prints the matrix as docs/stability.md's table (not a test).
+add_executable(stability_table stability_table.cpp)
+target_link_libraries(stability_table PRIVATE magbeads_sim magbeads_flags)
 magbeads_test(run_analysis_test unit run_analysis_test.cpp)
 magbeads_test(height_sweep_test validation height_sweep_test.cpp)

@@ -132,7 +132,11 @@ TEST(Cli, RefusesToOverwriteAnEarlierRun) {
 TEST(Cli, NumericalFailureExitsThreeNamingTheBeadAndKeepsOutputs) {
   const fs::path d = fresh_dir("blowup");
   std::string log;
-  EXPECT_EQ(sh(kBin + " run " + scene("soft_blowup.yaml") + " -o " + d.string(), &log), 3) << log;
+  // The margins refuse it up front (predicted overlap); --allow-unstable runs it into the failure.
+  EXPECT_EQ(sh(kBin + " run " + scene("soft_blowup.yaml") + " -o " + d.string(), &log), 2) << log;
+  EXPECT_NE(log.find("--allow-unstable"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d)) << "a refused scene writes nothing";
+  EXPECT_EQ(sh(kBin + " run " + scene("soft_blowup.yaml") + " -o " + d.string() + " --allow-unstable", &log), 3) << log;
   EXPECT_NE(log.find("bead "), std::string::npos) << log;
   EXPECT_NE(log.find("contact.k_n"), std::string::npos) << "says what to change: " << log;
   EXPECT_TRUE(fs::exists(d / "observables.csv"));
@@ -145,6 +149,20 @@ TEST(Cli, CheckPrintsDerivedQuantitiesAndMargins) {
   ASSERT_EQ(sh(kBin + " check " + kSrc + "/scenes/demo.yaml", &log), 0) << log;
   EXPECT_NE(log.find("steps per bead-bead contact"), std::string::npos) << log;
   EXPECT_NE(log.find("gamma_n"), std::string::npos) << log;
+}
+
+TEST(Cli, CheckAndRunRefuseAnUnstableDtUnlessAllowed) {
+  const fs::path d = fresh_dir("unstable");
+  std::string log;
+  EXPECT_EQ(sh(kBin + " check " + scene("tiny.yaml") + " --set contact.k_n=1e5", &log), 2) << log;
+  EXPECT_NE(log.find("use run.dt <= 1.4e-06 s"), std::string::npos) << "suggests a dt: " << log;
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " --set contact.k_n=1e5 -o " + d.string(), &log), 2) << log;
+  EXPECT_FALSE(fs::exists(d));
+  ASSERT_EQ(sh(kBin + " check " + scene("tiny.yaml") + " --set contact.k_n=1e5 --allow-unstable", &log), 0) << log;
+  EXPECT_NE(log.find("TOO SHORT"), std::string::npos) << log;
+  EXPECT_NE(log.find("tangential"), std::string::npos) << log;
+  EXPECT_NE(log.find("magnetic"), std::string::npos) << log;
+  EXPECT_NE(log.find("implicit"), std::string::npos) << log;
 }
 
 TEST(Cli, UnknownCommandAndHelp) {

@@ -313,7 +313,8 @@ TEST(Scene, BadOverridesNameTheOverride) {
 TEST(Scene, ResolvedYamlRoundTripsExactly) {
   for (const Params& p : {Params{}, everything_changed()}) {
     const std::string text = resolved_yaml(p);
-    const Params q = load_scene_text(text, "resolved.yaml");
+    // everything_changed() is about representation, not physics: its margins may be short.
+    const Params q = load_scene_text(text, "resolved.yaml", {}, {.allow_unstable = true});
     EXPECT_TRUE(same_params(p, q)) << text << "\n---\n" << resolved_yaml(q);
     EXPECT_EQ(resolved_yaml(q), text);
   }
@@ -536,6 +537,10 @@ const Bad kBad[] = {
     {"bad_view.yaml", "output.views[0].width", "is odd", 5},
     {"several_errors.yaml", "cel", "did you mean `cell`?", 2},
     {"periodic_cutoff.yaml", "cell.periodic", "must be below half the smaller side", 2},
+    {"empty.yaml", "", "the scene file is empty", 0},
+    {"inf.yaml", "run.duration", "not a finite number", 3},
+    {"huge_n.yaml", "init.n", "out of range", 3},
+    {"deeply_nested.yaml", "", "YAML syntax error", 2},
 };
 
 class BadScene : public ::testing::TestWithParam<Bad> {};
