@@ -1,10 +1,96 @@
 #include "sim/observables.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
+#include "sim/neighbour.hpp"
+
 namespace magbeads::sim {
+
+namespace {
+
+// Squared horizontal distance between beads i and j, minimum image on periodic sides: the one
+// expression both nearest-neighbour searches minimise, so that their minima agree to the bit.
+inline double rho2_of(const State& s, const Box& box, int i, int j) {
+  double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+  displacement(box, dx, dy);
+  return dx * dx + dy * dy;
+}
+
+}  // namespace
+
+std::vector<double> nearest_rho2_brute(const State& s, const Box& box, const std::vector<int>& beads) {
+  const int n = static_cast<int>(s.size());
+  std::vector<double> out(beads.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < beads.size(); ++k)
+    for (int j = 0; j < n; ++j)
+      if (j != beads[k]) out[k] = std::min(out[k], rho2_of(s, box, beads[k], j));
+  return out;
+}
+
+std::vector<double> nearest_rho2(const State& s, const Box& box, const std::vector<int>& beads) {
+  const int n = static_cast<int>(s.size());
+  std::vector<double> out(beads.size(), std::numeric_limits<double>::infinity());
+  if (n < 2 || beads.empty()) return out;
+  // A grid of about two beads per bin over [0, Lx) x [0, Ly), beads sorted into bins (counting
+  // sort).  Beads outside the box (between rebuilds on periodic sides, or pressed into a side
+  // wall) go to the wrapped or the nearest edge bin: a bin index is then off by at most one.
+  const double side = std::sqrt(2.0 * box.lx * box.ly / n);
+  const int nx = std::clamp(static_cast<int>(box.lx / side), 1, 4096);
+  const int ny = std::clamp(static_cast<int>(box.ly / side), 1, 4096);
+  const double cx = box.lx / nx, cy = box.ly / ny;
+  auto axis_bin = [&](double v, double c, int nb) {
+    const double f = std::floor(v / c);
+    if (box.periodic) {
+      const long q = static_cast<long>(std::clamp(f, -1e9, 1e9));
+      return static_cast<int>(((q % nb) + nb) % nb);
+    }
+    return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(nb - 1)));
+  };
+  std::vector<int> bx(n), by(n), start(static_cast<std::size_t>(nx) * ny + 1, 0), order(n);
+  for (int i = 0; i < n; ++i) {
+    bx[i] = axis_bin(s.x[i], cx, nx);
+    by[i] = axis_bin(s.y[i], cy, ny);
+    ++start[by[i] * nx + bx[i] + 1];
+  }
+  for (std::size_t b = 0; b + 1 < start.size(); ++b) start[b + 1] += start[b];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int i = 0; i < n; ++i) order[fill[by[i] * nx + bx[i]]++] = i;
+
+  // Ring search around each bead's bin.  After rings 0..r every bead closer than (r - 1) min(cx, cy)
+  // has been seen (its bin offset is at most |dx|/cx + 1), so once the best distance is below
+  // that, no farther ring can improve it.  Beyond r = max(nx, ny) every bin has been seen.
+  const double cmin = std::min(cx, cy) * (1.0 - 1e-9);
+  const int rmax = std::max(nx, ny);
+  for (std::size_t k = 0; k < beads.size(); ++k) {
+    const int i = beads[k];
+    double best = std::numeric_limits<double>::infinity();
+    auto scan = [&](int jx, int jy) {
+      if (box.periodic) {
+        jx = ((jx % nx) + nx) % nx;
+        jy = ((jy % ny) + ny) % ny;
+      } else if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) {
+        return;
+      }
+      const int b = jy * nx + jx;
+      for (int q = start[b]; q < start[b + 1]; ++q)
+        if (order[q] != i) best = std::min(best, rho2_of(s, box, i, order[q]));
+    };
+    for (int r = 0;; ++r) {
+      for (int oy = -r; oy <= r; ++oy) {
+        const bool edge = oy == -r || oy == r;
+        for (int ox = -r; ox <= r; ox += (edge || r == 0) ? 1 : 2 * r) scan(bx[i] + ox, by[i] + oy);
+      }
+      if (r >= rmax) break;
+      const double reach = (r - 1) * cmin;
+      if (r >= 1 && best < reach * reach) break;
+    }
+    out[k] = best;
+  }
+  return out;
+}
 
 Observables measure(const World& w) {
   const Params& p = w.params();
@@ -27,19 +113,16 @@ Observables measure(const World& w) {
   const double x0 = 0.5 * (1 - f) * p.cell.lx, x1 = 0.5 * (1 + f) * p.cell.lx;
   const double y0 = 0.5 * (1 - f) * p.cell.ly, y1 = 0.5 * (1 + f) * p.cell.ly;
   const std::size_t n = s.size();
+  std::vector<int> central;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(s.x[i] < x0 || s.x[i] > x1 || s.y[i] < y0 || s.y[i] > y1)) central.push_back(static_cast<int>(i));
+  const std::vector<double> rho2 = nearest_rho2(s, w.box(), central);
   double v2 = 0.0, inv_rho3 = 0.0;
-  int nc = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s.x[i] < x0 || s.x[i] > x1 || s.y[i] < y0 || s.y[i] > y1) continue;
-    ++nc;
+  const int nc = static_cast<int>(central.size());
+  for (int k = 0; k < nc; ++k) {
+    const int i = central[k];
     v2 += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
-      displacement(w.box(), dx, dy);
-      best = std::min(best, dx * dx + dy * dy);
-    }
+    const double best = rho2[k];
     if (std::isfinite(best) && best > 0) inv_rho3 += 1.0 / (best * std::sqrt(best));
   }
   o.central = nc;

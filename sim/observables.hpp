@@ -29,8 +29,17 @@ struct Observables {
   double max_overlap = 0.0;    ///< largest overlap / a [1]
 };
 
-/// Measures the observables of the world's current state.
+/// Measures the observables of the world's current state.  O(N): nearest neighbours come from
+/// nearest_rho2(), a grid search.
 Observables measure(const World& w);
+
+/// Squared horizontal distance rho^2 = r_x^2 + r_y^2 [m^2] from bead beads[k] to its nearest other
+/// bead (minimum image on periodic sides), for each k; infinity when the state has no other bead.
+/// A ring search on a 2-D grid of about two beads per bin, O(N) for a layer of uniform density,
+/// and bit-identical to nearest_rho2_brute(): both take the minimum of the same expression.
+std::vector<double> nearest_rho2(const State& s, const Box& box, const std::vector<int>& beads);
+/// The same by brute force over every bead, O(N^2); for tests.
+std::vector<double> nearest_rho2_brute(const State& s, const Box& box, const std::vector<int>& beads);
 
 /// CSV header of observables.csv, matching csv_row().
 std::string csv_header();
