@@ -78,75 +78,87 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
   }
 
   // 3. Cluster pairs whose boxes come within the list range, found through a
-  // coarse grid of cluster centres (O(N)): a cell is searched when its centre
-  // range can hold a box within reach.
-  double ext = 0.0;
-  for (int c = 0; c < nc; ++c) ext = std::max({ext, x1[c] - x0[c], y1[c] - y0[c]});
+  // coarse grid of cells about the range wide: each cluster is entered in every
+  // cell its box overlaps, and cluster c searches the cells that its own box,
+  // widened by the range, overlaps.  Each search is as wide as its own cluster, so
+  // the few clusters the Morton curve stretches (where it jumps between quadrants;
+  // at the top-level jump one spans the whole box) cost only their own rows: O(N)
+  // however large the box.  (A search radius from the largest extent of all
+  // clusters made every search span the box: O(N^2), 2.5 s per build at 10^5 beads
+  // against 0.5 s now; docs/benchmarks.md.)
   const double cut = list.cutoff;
   const double cell = std::max(cut, 1e-6);
   const int gx = std::max(1, static_cast<int>(box.lx / cell));
   const int gy = std::max(1, static_cast<int>(box.ly / cell));
   const double cx = box.lx / gx, cy = box.ly / gy;
-  const int rx = static_cast<int>(std::ceil((cut + ext) / cx)), ry = static_cast<int>(std::ceil((cut + ext) / cy));
-  std::vector<std::vector<std::int32_t>> grid(static_cast<std::size_t>(gx) * gy);
-  auto cell_of = [&](int c, int& ix, int& iy) {
-    const double mx = 0.5 * (x0[c] + x1[c]), my = 0.5 * (y0[c] + y1[c]);
-    ix = static_cast<int>(std::floor(mx / cx));
-    iy = static_cast<int>(std::floor(my / cy));
+  // Cells [lo, hi] along one axis that cover [v0, v1]: clamped on closed sides; on
+  // periodic sides at most one period of cells, wrapped when used.
+  auto span = [&](double v0, double v1, double c, int g, int& lo, int& hi) {
+    lo = static_cast<int>(std::clamp(std::floor(v0 / c), -1e8, 1e8));
+    hi = static_cast<int>(std::clamp(std::floor(v1 / c), -1e8, 1e8));
     if (box.periodic) {
-      ix = ((ix % gx) + gx) % gx;
-      iy = ((iy % gy) + gy) % gy;
+      hi = std::min(hi, lo + g - 1);
     } else {
-      ix = std::clamp(ix, 0, gx - 1);
-      iy = std::clamp(iy, 0, gy - 1);
+      lo = std::clamp(lo, 0, g - 1);
+      hi = std::clamp(hi, 0, g - 1);
     }
   };
-  for (int c = 0; c < nc; ++c) {
-    int ix, iy;
-    cell_of(c, ix, iy);
-    grid[static_cast<std::size_t>(iy) * gx + ix].push_back(c);
+  auto wrap = [](int i, int g) { return ((i % g) + g) % g; };
+  // Visits the cells of the box [a0, a1] x [b0, b1].
+  auto for_cells = [&](double a0, double a1, double b0, double b1, auto&& f) {
+    int xlo, xhi, ylo, yhi;
+    span(a0, a1, cx, gx, xlo, xhi);
+    span(b0, b1, cy, gy, ylo, yhi);
+    for (int iy = ylo; iy <= yhi; ++iy)
+      for (int ix = xlo; ix <= xhi; ++ix) f(static_cast<std::size_t>(wrap(iy, gy)) * gx + wrap(ix, gx));
+  };
+  // The grid in compressed-row form: the clusters overlapping each cell, increasing.
+  std::vector<std::int32_t> gstart(static_cast<std::size_t>(gx) * gy + 1, 0), gitem;
+  for (int c = 0; c < nc; ++c) for_cells(x0[c], x1[c], y0[c], y1[c], [&](std::size_t g) { ++gstart[g + 1]; });
+  for (std::size_t g = 0; g + 1 < gstart.size(); ++g) gstart[g + 1] += gstart[g];
+  gitem.resize(gstart.back());
+  {
+    std::vector<std::int32_t> fill(gstart.begin(), gstart.end() - 1);
+    for (int c = 0; c < nc; ++c) for_cells(x0[c], x1[c], y0[c], y1[c], [&](std::size_t g) { gitem[fill[g]++] = c; });
   }
+  // The search box is widened by a hair beyond the range, so that a periodic image
+  // whose cell index rounds the other way at a cell edge is still found.
+  const double reach = cut * (1.0 + 1e-6);
   const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
   // Visits the listed j-slots of cluster c in a fixed order; counting and filling
   // (two passes, each parallel over clusters) see the same sequence.
-  auto visit = [&](int c, std::vector<std::int32_t>& row) {
+  // `seen` (one per thread) marks the clusters already tested for c: a cluster that
+  // overlaps several of the searched cells is tested once.
+  auto visit = [&](int c, std::vector<std::int32_t>& row, std::vector<std::int32_t>& seen) {
     row.clear();
-    int ix, iy;
-    cell_of(c, ix, iy);
-    for (int dy = -ry; dy <= ry; ++dy)
-      for (int dx = -rx; dx <= rx; ++dx) {
-        int jx = ix + dx, jy = iy + dy;
-        if (box.periodic) {
-          jx = ((jx % gx) + gx) % gx;
-          jy = ((jy % gy) + gy) % gy;
-        } else if (jx < 0 || jy < 0 || jx >= gx || jy >= gy) {
-          continue;
-        }
-        for (const int d : grid[static_cast<std::size_t>(jy) * gx + jx]) {
-          const double g1 = gap(x0[c], x1[c], x0[d], x1[d], px);
-          const double g2 = gap(y0[c], y1[c], y0[d], y1[d], py);
-          if (g1 * g1 + g2 * g2 >= cut * cut) continue;
-          // Keep the j-beads of cluster d that come within reach of c's box.
-          for (int m = 0; m < W; ++m) {
-            const int k = d * W + m, j = list.order[k];
-            if (j < 0) break;
-            const double b1 = gap(x0[c], x1[c], s.x[j], s.x[j], px);
-            const double b2 = gap(y0[c], y1[c], s.y[j], s.y[j], py);
-            if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
-          }
+    for_cells(x0[c] - reach, x1[c] + reach, y0[c] - reach, y1[c] + reach, [&](std::size_t g) {
+      for (std::int32_t q = gstart[g]; q < gstart[g + 1]; ++q) {
+        const int d = gitem[q];
+        if (seen[d] == c) continue;
+        seen[d] = c;
+        const double g1 = gap(x0[c], x1[c], x0[d], x1[d], px);
+        const double g2 = gap(y0[c], y1[c], y0[d], y1[d], py);
+        if (g1 * g1 + g2 * g2 >= cut * cut) continue;
+        // Keep the j-beads of cluster d that come within reach of c's box.
+        for (int m = 0; m < W; ++m) {
+          const int k = d * W + m, j = list.order[k];
+          if (j < 0) break;
+          const double b1 = gap(x0[c], x1[c], s.x[j], s.x[j], px);
+          const double b2 = gap(y0[c], y1[c], s.y[j], s.y[j], py);
+          if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
         }
       }
-    // Small periodic boxes wrap the search onto the same cells: keep each slot once.
+    });
+    // The cells are met in grid order: put the slots in increasing order.
     std::sort(row.begin(), row.end());
-    row.erase(std::unique(row.begin(), row.end()), row.end());
   };
   list.offset.assign(nc + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<std::int32_t> row;
+    std::vector<std::int32_t> row, seen(nc, -1);
 #pragma omp for schedule(dynamic, 8)
     for (int c = 0; c < nc; ++c) {
-      visit(c, row);
+      visit(c, row, seen);
       list.offset[c + 1] = static_cast<std::int32_t>(row.size());
     }
 #pragma omp single
@@ -154,9 +166,10 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
       for (int c = 0; c < nc; ++c) list.offset[c + 1] += list.offset[c];
       list.jslot.resize(list.offset[nc]);
     }
+    std::fill(seen.begin(), seen.end(), -1);
 #pragma omp for schedule(dynamic, 8)
     for (int c = 0; c < nc; ++c) {
-      visit(c, row);
+      visit(c, row, seen);
       std::copy(row.begin(), row.end(), list.jslot.begin() + list.offset[c]);
     }
   }
