@@ -30,7 +30,9 @@ int main(int argc, char** argv) {
   const long timed = pos.size() > 2 ? std::atol(pos[2].c_str()) : 3000;
   Params p;  // the paper's defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 10 mm, dt = 1e-5 s
   try {
-    p = load_scene_text("field: {b: 300 G}\n", "main_case_bench", sets);  // B = 300 G throughout
+    LoadOptions opt;
+    opt.allow_unstable = true;  // a benchmark times settings the margins refuse too (far_every = 50)
+    p = load_scene_text("field: {b: 300 G}\n", "main_case_bench", sets, opt);  // B = 300 G throughout
   } catch (const SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;

@@ -81,6 +81,16 @@ Derived derive(const Params& p) {
   d.moment_per_tesla = constants::pi * a * a * a / 6.0 * p.magnetic.chi / constants::mu0;
   d.b_max = p.field.max_abs();
   d.magnetic_on = d.b_max > 0.0;
+  // magnetic.far_every = 0 (auto): the largest k <= 20 with k dt <= 2 t_c / 3, a third of the
+  // bead-bead contact period (the r-RESPA resonance margin of sim/stability.hpp).
+  if (!d.magnetic_on) {
+    d.far_every = 1;
+  } else if (p.magnetic.far_every > 0) {
+    d.far_every = p.magnetic.far_every;
+  } else {
+    const double kmax = 2.0 * d.contact_time_bead / 3.0 / p.run.dt;
+    d.far_every = std::isfinite(kmax) ? static_cast<int>(std::clamp(std::floor(kmax), 1.0, 20.0)) : 1;
+  }
   return d;
 }
 

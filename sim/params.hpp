@@ -94,13 +94,17 @@ struct MagneticParams {
   double cutoff = 10e-3;   ///< r_c [m], pairs farther apart than r_c feel no dipole force (Sec. II A).
   /// Multiple time stepping (issue 6; not in the paper): the dipole sum is split into a near part,
   /// evaluated every step with the contacts, and a far part evaluated every `far_every` steps and
-  /// applied as an impulse (r-RESPA, kick-drift-kick).  1 = the paper's direct sum every step.
-  int far_every = 1;
+  /// applied as an impulse (r-RESPA, kick-drift-kick).  1 = the paper's direct sum every step;
+  /// 0 = auto (the default): the largest k <= 20 whose block k dt stays within a third of the
+  /// bead-bead contact period (sim/stability.hpp), 20 for the paper's k_n and dt.  Chosen from the
+  /// error-against-run-time front in docs/accuracy.md: at 20 with the split below, the force error
+  /// is the paper's 10 a truncation error to 0.1%, and the run about twice as fast.
+  int far_every = 0;
   /// r_s [m]: pairs closer than r_s - w belong wholly to the near part, beyond r_s wholly to the far
-  /// part; between, the pair potential is split by a smooth switch S(r) (used when far_every > 1).
-  double near_cutoff = 1.5e-3;
-  /// w [m]: width of the switching region below near_cutoff (used when far_every > 1).
-  double switch_width = 0.3e-3;
+  /// part; between, the pair potential is split by a smooth switch S(r) (used when far_every != 1).
+  double near_cutoff = 2.0e-3;
+  /// w [m]: width of the switching region below near_cutoff (used when far_every != 1).
+  double switch_width = 0.8e-3;
 };
 
 /// Time stepping (Sec. II A: constant-step leapfrog).
@@ -228,6 +232,7 @@ struct Derived {
   double moment_per_tesla = 0;///< m/B = (pi a^3/6) chi/mu0 [A m^2 / T] (Eq. 1)
   double b_max = 0;           ///< largest |B| of the schedule [T]
   bool magnetic_on = false;   ///< false when B = 0 throughout: the dipole kernel never runs.
+  int far_every = 1;          ///< k of the far-field impulse split, magnetic.far_every resolved (0 = auto); 1 without a field
 };
 
 /// Damping gamma_n [kg/s] that gives restitution e to a linear spring k [N/m]

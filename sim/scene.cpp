@@ -239,7 +239,7 @@ const std::vector<Key<Params>>& params_table() {
       {"field.points", Dim::field, any(), MB_REF(field.points)},
       {"magnetic.chi", Dim::none, any(), MB_REF(magnetic.chi)},
       {"magnetic.cutoff", Dim::length, ge(0), MB_REF(magnetic.cutoff)},
-      {"magnetic.far_every", Dim::none, within(1, 100000, false, false), MB_REF(magnetic.far_every)},
+      {"magnetic.far_every", Dim::none, within(0, 100000, false, false), MB_REF(magnetic.far_every)},
       {"magnetic.near_cutoff", Dim::length, ge(0), MB_REF(magnetic.near_cutoff)},
       {"magnetic.switch_width", Dim::length, gt(0), MB_REF(magnetic.switch_width)},
       {"run.dt", Dim::time, gt(0), MB_REF(run.dt)},
@@ -1515,7 +1515,7 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   }
 
   // Multiple time stepping: the switching region [r_s - w, r_s] lies within (0, r_c].
-  if (p.magnetic.far_every > 1 && std::isfinite(p.magnetic.near_cutoff) && std::isfinite(p.magnetic.switch_width)) {
+  if (p.magnetic.far_every != 1 && std::isfinite(p.magnetic.near_cutoff) && std::isfinite(p.magnetic.switch_width)) {
     const double rs = p.magnetic.near_cutoff, w = p.magnetic.switch_width;
     if (!(rs - w >= 0.0))
       add("magnetic.switch_width", show(w, Dim::length) + " exceeds magnetic.near_cutoff = " + show(rs, Dim::length) +

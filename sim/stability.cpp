@@ -127,6 +127,24 @@ Margins stability_margins(const Params& p) {
     out.items.push_back(dt_margin("magnetic", "fastest magnetic time pi sqrt(m/2 / (8K/a^5))",
                                   constants::pi * std::sqrt(0.5 * m / k_mag), dt, 10.0));
 
+  // Multiple time stepping (magnetic.far_every = k > 1): the far impulse every k dt is safe only
+  // while the block is well below the period of the fastest motion it kicks, the bead-bead
+  // contact (period 2 t_c): r-RESPA's nonlinear resonances set in near a third of a period
+  // (Ma, Izaguirre & Skeel, SIAM J. Sci. Comput. 24, 1951 (2003)).  Measured (bench/accuracy.sh,
+  // docs/accuracy.md): k = 20 at dt = 1e-5 s (0.2 ms blocks) conserves energy as well as k = 1;
+  // k = 50 (0.5 ms) heats a conservative system by half its kinetic energy in 0.1 s.
+  if (d.far_every > 1 && d.magnetic_on && std::isfinite(d.contact_time_bead) && dt > 0) {
+    Margin b;
+    b.name = "far_block";
+    b.what = "multiple-time-stepping block k dt against a third of the contact period 2 t_c";
+    b.tau = 2.0 * d.contact_time_bead / 3.0;
+    b.steps = b.tau / (d.far_every * dt);
+    b.need = 1.0;
+    b.key = "magnetic.far_every";
+    if (!b.ok()) b.suggest = std::max(1.0, std::floor(b.tau / dt));
+    out.items.push_back(b);
+  }
+
   // Overlap: the largest of a stacked pair pressed by the field and gravity, F / k_n; a pair
   // falling together from afar into the most attractive contact the gap allows, whose
   // dipolar energy dU goes into the spring, sqrt(2 dU / k_n); and a wall impact at twice
@@ -192,6 +210,10 @@ std::vector<Diagnostic> stability_diagnostics(const Params& p) {
       // Keep the historical wording: tests and users search for it.
       msg = dt + " s gives only " + num(m.steps, 2) + " steps per bead-bead contact (t_c = " + num(m.tau, 2) +
             " s); use run.dt <= " + num(m.suggest, 2) + " s, or a softer contact.k_n" + escape;
+    } else if (m.name == "far_block") {
+      msg = "magnetic.far_every = " + std::to_string(p.magnetic.far_every) + " gives far-field blocks of " +
+            num(derive(p).far_every * ms.dt, 2) + " s, beyond a third of the bead-bead contact period (" + num(m.tau, 2) +
+            " s), where the impulse scheme resonates; use magnetic.far_every <= " + num(m.suggest, 3) + escape;
     } else if (m.name == "vibration") {
       msg = dt + " s gives only " + num(m.steps, 2) + " steps per vibration period (1/f = " + num(m.tau, 2) +
             " s); use run.dt <= " + num(m.suggest, 2) + " s" + escape;

@@ -11,6 +11,8 @@
 //   magnetic                        pi sqrt(m_eff / k_mag) with k_mag = |dF/dr| = 8 K / a^5, the
 //                                   'stiffness' of Eq. 2 for a stacked touching pair at the
 //                                   largest field (m_eff = m/2): the fastest magnetic time, need 10
+//   far_block (far_every = k > 1)   k dt against 2 t_c / 3, a third of the bead-bead contact
+//                                   period (r-RESPA resonance), need 1; key magnetic.far_every
 // and one margin that is not about dt but about the contacts:
 //   overlap                         the predicted largest overlap / a, the largest of
 //                                   a stacked pair pressed by the field and gravity, (2K/a^4 + m g) / k_n;

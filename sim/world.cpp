@@ -31,7 +31,7 @@ World::World(const Params& p, State s)
   ctx_.threads = 1;
 #endif
   const double skin = p_.neighbour.skin;
-  far_every_ = d_.magnetic_on ? std::max(1, p_.magnetic.far_every) : 1;
+  far_every_ = d_.far_every;
   if (far_every_ > 1) split_ = DipoleSplit::make(p_.magnetic.near_cutoff, p_.magnetic.switch_width);
   if (s_.ffx.size() != s_.size()) {
     s_.ffx.assign(s_.size(), 0.0);

@@ -14,6 +14,12 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kBin = MAGBEADS_BINARY;
+// Sends a signal a delay after a file appears (tests/data/signal_after.sh): kills relative to
+// the first checkpoint, not to the start, so slow machines test the same thing.
+std::string signal_after(const std::string& sig, const std::string& delay, const fs::path& file) {
+  return "bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh " + sig + " " + delay + " " +
+         file.string() + " ";
+}
 const std::string kSrc = MAGBEADS_SOURCE_DIR;
 
 // Runs the command line, stderr and stdout into `log`; returns the exit code.  The log file
@@ -187,11 +193,15 @@ TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
 TEST(Cli, InterruptFinishesTheStepFinalisesOutputsAndExitsFour) {
   const fs::path d = fresh_dir("interrupt");
   std::string log;
-  // A run far longer than the 1.5 s before SIGINT; it films a view, so the movie must be
-  // finalised too.
-  const int rc = sh("timeout --preserve-status -s INT 1.5 " + kBin + " run " + scene("tiny.yaml") + " -o " +
-                        d.string() + " --set run.duration=100s" +
-                        " --set 'output.views=[{name: top, width: 64, height: 64}]'",
+  // A run far longer than the 1.5 s before SIGINT; with the renderer it films a view, so the
+  // movie must be finalised too.
+#ifdef MAGBEADS_HAVE_RENDER_TESTS
+  const std::string view = " --set 'output.views=[{name: top, width: 64, height: 64}]'";
+#else
+  const std::string view;  // a build without the renderer refuses views (exit 2)
+#endif
+  const int rc = sh(signal_after("INT", "0.5", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
+                        d.string() + " --set run.duration=100s" + view,
                     &log);
   EXPECT_EQ(rc, 4) << log;
   EXPECT_TRUE(fs::exists(d / "observables.csv")) << log;
@@ -230,10 +240,10 @@ TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
   EXPECT_FALSE(fs::exists(ref / "checkpoint.bin")) << "a finished run keeps no checkpoint";
   int resumed = 0;
-  for (const char* when : {"0.3", "0.8", "1.4"}) {
+  for (const char* when : {"0", "0.3", "0.9"}) {  // seconds after the first checkpoint
     const fs::path d = fresh_dir(std::string("resume_kill_") + when);
     std::string log;
-    const int rc = sh("timeout -s KILL " + std::string(when) + " " + kBin + " run " + scene("tiny.yaml") + " -o " +
+    const int rc = sh(signal_after("KILL", when, d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
                           d.string() + kLong,
                       &log);
     if (rc == 0) continue;  // this machine finished first: nothing to resume
@@ -252,10 +262,10 @@ TEST(Cli, InterruptThenResumeIsBitIdentical) {
   const fs::path ref = fresh_dir("resume_int_ref"), d = fresh_dir("resume_int");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
   std::string log;
-  const int rc = sh("timeout --preserve-status -s INT 0.7 " + kBin + " run " + scene("tiny.yaml") + " -o " +
+  const int rc = sh(signal_after("INT", "0.3", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
                         d.string() + kLong,
                     &log);
-  ASSERT_EQ(rc, 4) << "the 2 s run should still be going after 0.7 s: " << log;
+  ASSERT_EQ(rc, 4) << "the 2 s run should still be going 0.3 s after its first checkpoint: " << log;
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 0) << log;
   EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
   EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
@@ -264,7 +274,7 @@ TEST(Cli, InterruptThenResumeIsBitIdentical) {
 TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   const fs::path d = fresh_dir("resume_bad");
   std::string log;
-  ASSERT_NE(sh("timeout -s KILL 0.6 " + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong), 0);
+  ASSERT_NE(sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong), 0);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
   const std::string csv_before = slurp(d / "observables.csv.part");
   // Another scene than the one the folder was run with.
@@ -290,7 +300,7 @@ TEST(Cli, WallClockCheckpointsResumeBitIdentically) {
   const std::string opts = " --set run.duration=2s --set output.checkpoint_interval=0 --set output.checkpoint_wall_interval=0.1s";
   const fs::path ref = fresh_dir("wall_ref"), d = fresh_dir("wall_kill");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + opts), 0);
-  ASSERT_NE(sh("timeout -s KILL 0.8 " + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts), 0);
+  ASSERT_NE(sh(signal_after("KILL", "0.15", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts), 0);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
   std::string log;
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;

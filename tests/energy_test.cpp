@@ -34,6 +34,7 @@ Params conservative_params() {
   p.field.points = {{0.0, 0.03}};
   // Farther than any two beads can be (diagonal of 8 x 8 x 1.8 mm is 11.5 mm).
   p.magnetic.cutoff = 14e-3;
+  p.magnetic.far_every = 1;  // the paper's direct sum every step unless a test asks for the split
   p.run.threads = 1;
   return p;
 }

@@ -52,6 +52,35 @@ TEST(Stability, MagneticMarginFollowsTheField) {
   EXPECT_NEAR(t300 / t600, 2.0, 1e-12) << "k_mag ~ B^2, so tau ~ 1/B";
 }
 
+// Multiple time stepping: blocks beyond a third of the contact period are refused with a
+// far_every that passes (k = 50 at dt = 1e-5 s heats a conservative system, docs/accuracy.md).
+TEST(Stability, LongFarFieldBlocksAreRefusedWithAFarEveryThatPasses) {
+  Params p;
+  p.magnetic.far_every = 1;
+  EXPECT_EQ(stability_margins(p).find("far_block"), nullptr) << "far_every = 1: no block";
+  p.magnetic.far_every = 0;  // auto: the largest k <= 20 within the margin
+  EXPECT_EQ(derive(p).far_every, 20);
+  ASSERT_NE(stability_margins(p).find("far_block"), nullptr);
+  EXPECT_TRUE(stability_margins(p).find("far_block")->ok());
+  p.contact.k_n = 2000;  // 10 times stiffer: t_c / sqrt(10), so auto takes k = 6
+  EXPECT_EQ(derive(p).far_every, static_cast<int>(2.0 * derive(p).contact_time_bead / 3.0 / p.run.dt));
+  EXPECT_LT(derive(p).far_every, 20);
+  EXPECT_TRUE(stability_margins(p).find("far_block")->ok());
+  p = Params{};
+  p.magnetic.far_every = 20;
+  ASSERT_NE(stability_margins(p).find("far_block"), nullptr);
+  EXPECT_TRUE(stability_margins(p).stable()) << format_margins(stability_margins(p));
+  p.magnetic.far_every = 50;
+  const auto d = stability_diagnostics(p);
+  ASSERT_TRUE(has(d, "magnetic.far_every", "contact period")) << (d.empty() ? "" : d[0].message);
+  p.magnetic.far_every = static_cast<int>(stability_margins(p).find("far_block")->suggest);
+  EXPECT_GE(p.magnetic.far_every, 20);
+  EXPECT_TRUE(stability_margins(p).stable()) << format_margins(stability_margins(p));
+  p.field.points = {{0.0, 0.0}};
+  p.magnetic.far_every = 50;
+  EXPECT_EQ(stability_margins(p).find("far_block"), nullptr) << "no field: the split never runs";
+}
+
 TEST(Stability, ShortDtIsRefusedWithADtThatPasses) {
   Params p;
   p.contact.k_n = 1e5;

@@ -188,10 +188,10 @@ TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
   const fs::path ref = fresh_dir("resume_ref");
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
   int resumed = 0;
-  for (const char* when : {"0.8", "1.5"}) {
+  for (const char* when : {"0", "0.8"}) {  // seconds after the first variant's first checkpoint
     const fs::path d = fresh_dir(std::string("resume_") + when);
-    if (sh("timeout -s KILL " + std::string(when) + " " + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " +
-           d.string() + opts) == 0)
+    if (sh("bash " + kSrc + "/tests/data/signal_after.sh KILL " + when + " " + (d / "run.seed=1" / "checkpoint.bin").string() +
+           " " + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
       continue;  // finished before the kill: nothing to resume
     ++resumed;
     const fs::path first = d / "run.seed=1";

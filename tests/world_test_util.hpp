@@ -26,7 +26,7 @@ struct Bead {
 };
 
 /// Defaults with no gravity, no drive (gamma = 0, so z_cell = 0), B = 0, periodic
-/// sides on a 50 mm x 50 mm cell, a 10 mm gap, one thread.
+/// sides on a 50 mm x 50 mm cell, a 10 mm gap, one thread, the dipole sum every step.
 inline Params isolated_params() {
   Params p;
   p.run.gravity = 0.0;
@@ -37,6 +37,7 @@ inline Params isolated_params() {
   p.cell.ly = 50e-3;
   p.cell.h = 10e-3;
   p.run.threads = 1;
+  p.magnetic.far_every = 1;  // the paper's direct sum every step; tests of the split (mts_test) set theirs
   return p;
 }
 

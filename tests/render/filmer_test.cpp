@@ -204,11 +204,12 @@ TEST(FilmerTest, KilledFilmedRunResumesWithEveryFrameOnce) {
   const long want = probe((ref / "top.mp4").string()).frames;
   EXPECT_EQ(want, 151);
   int resumed = 0;
-  for (const char* when : {"0.4", "0.9"}) {
+  for (const char* when : {"0", "0.4"}) {  // seconds after the first checkpoint
     const fs::path d = test::temp_dir(std::string("film_kill_") + when, false);
     fs::remove_all(d);
-    const int rc = std::system(("timeout -s KILL " + std::string(when) + " " + bin + " run " + scene + " -o " +
-                                d.string() + opts + " > /dev/null 2>&1").c_str());
+    const int rc = std::system(("bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh KILL " + when +
+                                " " + (d / "checkpoint.bin").string() + " " + bin + " run " + scene + " -o " + d.string() +
+                                opts + " > /dev/null 2>&1").c_str());
     if (rc == 0 || !fs::exists(d / "checkpoint.bin")) continue;  // finished first, or killed before a checkpoint
     ++resumed;
     ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()), 0);

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Error against run time for every accuracy knob (issue 6): runs bench/accuracy_bench (force
+# error, energy drift, observables) and bench/main_case_bench (steps/s, 1 and 2 threads) for
+# each setting below, then tools/accuracy_report.py writes docs/accuracy.md and its plot.
+#
+#   bash bench/accuracy.sh [OUTDIR]          # everything (about 30 min on 2 quiet cores)
+#   PARTS="speed" bash bench/accuracy.sh D   # only some parts: forces energy observables speed
+#
+# Settings: the paper's (direct sum within r_c = 10 a, every step, dt = 1e-5 s) and one knob
+# changed at a time, plus the combinations the defaults are chosen from.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build/release}
+OUT=${1:-runs/accuracy}
+PARTS=${PARTS:-"forces energy observables speed"}
+mkdir -p "$OUT"
+SETTINGS=(
+  "paper"
+  "rc5|magnetic.cutoff=5mm"
+  "rc7.5|magnetic.cutoff=7.5mm"
+  "rc12.5|magnetic.cutoff=12.5mm"
+  "rc15|magnetic.cutoff=15mm"
+  "k2|magnetic.far_every=2"
+  "k5|magnetic.far_every=5"
+  "k10|magnetic.far_every=10"
+  "k20|magnetic.far_every=20"
+  "k50|magnetic.far_every=50"
+  "k10_rs1.2|magnetic.far_every=10|magnetic.near_cutoff=1.2mm|magnetic.switch_width=0.2mm"
+  "k10_rs2|magnetic.far_every=10|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
+  "k20_rs2|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
+  "k10_rc12.5|magnetic.far_every=10|magnetic.cutoff=12.5mm"
+  "k20_rs2_rc12.5|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.cutoff=12.5mm"
+  "dt5e-6|run.dt=5e-6s"
+  "dt2e-5|run.dt=2e-5s"
+)
+for part in $PARTS; do
+  case $part in
+    forces) "$BUILD/bench/accuracy_bench" forces "${SETTINGS[@]}" > "$OUT/forces.csv" ;;
+    energy) "$BUILD/bench/accuracy_bench" energy "${SETTINGS[@]}" > "$OUT/energy.csv" ;;
+    observables) "$BUILD/bench/accuracy_bench" observables "${SETTINGS[@]}" > "$OUT/observables.csv" ;;
+    speed)
+      # Steps/s of the main case (N = 2291, 300 G) from a settled state, interleaved so that
+      # drifts of the machine touch every setting alike; median of RUNS.
+      echo "setting,threads,steps_per_s" > "$OUT/speed.csv"
+      for run in $(seq "${RUNS:-3}"); do
+        for s in "${SETTINGS[@]}"; do
+          name=${s%%|*}; sets=()
+          [[ "$s" == *"|"* ]] && IFS='|' read -ra sets <<< "${s#*|}"
+          for th in 1 2; do
+            sps=$("$BUILD/bench/main_case_bench" $th 3000 3000 - 0.0005 "${sets[@]}" | awk '{print $9}')
+            echo "$name,$th,$sps" >> "$OUT/speed.csv"
+          done
+        done
+      done ;;
+  esac
+done
+/usr/bin/python3 tools/accuracy_report.py "$OUT" docs/accuracy.md docs/img/accuracy.png
