@@ -5,3 +5,11 @@ target_link_libraries(main_case_bench PRIVATE magbeads_sim magbeads_flags)
 # Error against run time of the accuracy knobs (docs/accuracy.md, bench/accuracy.sh).
 add_executable(accuracy_bench accuracy.cpp)
 target_link_libraries(accuracy_bench PRIVATE magbeads_sim magbeads_flags)
+
+# Kernels on the main case (Google Benchmark, found by the top-level CMakeLists.txt).
+add_executable(kernel_bench kernels.cpp)
+target_link_libraries(kernel_bench PRIVATE magbeads_sim magbeads_flags benchmark::benchmark)
+
+# Cost per bead-step from N = 2,000 to 100,000 at phi = 0.5 (bench/scaling.sh runs the sweep).
+add_executable(scaling_bench scaling.cpp)
+target_link_libraries(scaling_bench PRIVATE magbeads_sim magbeads_flags)

@@ -1,0 +1,229 @@
+// Kernel benchmarks (Google Benchmark) on the paper's main case: N = 2291 beads in
+// 60 mm x 60 mm (phi = 0.5), h = 1.8 mm, B = 300 G, r_c = 10 mm, skin 0.5 mm, dt = 1e-5 s.
+//
+//   kernel_bench [--settle=STEPS] [benchmark flags, e.g. --benchmark_repetitions=5]
+//
+// The state is make_initial_state()'s random one, advanced STEPS steps (default 2000,
+// 0.02 s at 300 G) so that contacts and chains have formed; every kernel then runs on
+// that one state, with 1 and 2 OpenMP threads (the argument).  Counters:
+//   pairs/s  pair evaluations per second (the dipole kernels: every (i, j) lane the
+//            kernel computes, masked ones included for the cluster layout; the
+//            Verlet and contact passes: every directed pair of their full list)
+//   beads/s  beads per second (wall pass, list builds)
+// Benchmarks measure; they assert nothing and are not part of ctest.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/cluster.hpp"
+#include "sim/forces.hpp"
+#include "sim/init.hpp"
+#include "sim/neighbour.hpp"
+#include "sim/scene.hpp"
+#include "sim/world.hpp"
+
+using namespace magbeads::sim;
+
+namespace {
+
+long g_settle = 2000;  // steps of the main case before the kernels are timed
+
+/// The main case after the settle, with every list the kernels need, built once.
+struct MainCase {
+  Params p;
+  Derived d;
+  State s;
+  NeighbourList contact;   // full, a + skin (contacts)
+  NeighbourList verlet;    // full, r_c + skin (reference dipole sum)
+  ClusterList clusters;    // r_c + skin (the run's dipole sum)
+  DipoleLaw law;
+  DipoleSplit split;
+
+  MainCase() {
+    p = load_scene_text("field: {b: 300 G}\n", "kernel_bench");  // the paper's defaults, B = 300 G throughout
+    p.run.threads = 1;
+    d = derive(p);
+    {
+      World w(p, make_initial_state(p));
+      const StepStatus st = w.advance(g_settle);
+      if (!st.ok()) {
+        std::fprintf(stderr, "settle failed: %s\n", st.message.c_str());
+        std::exit(3);
+      }
+      s = w.state();
+    }
+    const Box box{p.cell.lx, p.cell.ly, p.cell.periodic};
+    set_reference(s, box);
+    contact.half = verlet.half = false;
+    contact.cutoff = p.bead.diameter + p.neighbour.skin;
+    verlet.cutoff = p.magnetic.cutoff + p.neighbour.skin;
+    clusters.cutoff = p.magnetic.cutoff + p.neighbour.skin;
+    build_list(s, box, contact, 1);
+    build_list(s, box, verlet, 1);
+    build_clusters(s, box, clusters, 1);
+    law = DipoleLaw::make(p.field.at(s.t), d.moment_per_tesla, p.magnetic.cutoff);
+    split = DipoleSplit::make(p.magnetic.near_cutoff, p.magnetic.switch_width);
+  }
+  ForceContext ctx(int threads) const { return {&p, &d, Box{p.cell.lx, p.cell.ly, p.cell.periodic}, threads}; }
+};
+
+MainCase& main_case() {
+  static MainCase m;
+  return m;
+}
+
+benchmark::Counter rate(double per_iteration) {
+  return benchmark::Counter(per_iteration, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_DipoleClustered(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  for (auto _ : st) {
+    add_dipole_forces_clustered(ctx, m.law, m.clusters, s);
+    benchmark::DoNotOptimize(s.fx.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["pairs/s"] = rate(static_cast<double>(m.clusters.evaluated_pairs()));
+  st.counters["pairs"] = static_cast<double>(m.clusters.evaluated_pairs());
+}
+
+void BM_DipoleFarClustered(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  for (auto _ : st) {
+    add_far_dipole_forces_clustered(ctx, m.law, m.split, m.clusters, s);
+    benchmark::DoNotOptimize(s.ffx.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["pairs/s"] = rate(static_cast<double>(m.clusters.evaluated_pairs()));
+  st.counters["pairs"] = static_cast<double>(m.clusters.evaluated_pairs());
+}
+
+void BM_DipoleVerlet(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  for (auto _ : st) {
+    add_dipole_forces(ctx, m.law, m.verlet, s);
+    benchmark::DoNotOptimize(s.fx.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["pairs/s"] = rate(static_cast<double>(m.verlet.pairs()));
+  st.counters["pairs"] = static_cast<double>(m.verlet.pairs());
+}
+
+void BM_Contacts(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  Tally tally;
+  for (auto _ : st) {
+    tally.reset(s.size());  // as World does before each pass
+    add_contact_forces(ctx, m.contact, s, tally);
+    benchmark::DoNotOptimize(s.fx.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["pairs/s"] = rate(static_cast<double>(m.contact.pairs()));
+  st.counters["pairs"] = static_cast<double>(m.contact.pairs());
+}
+
+void BM_Walls(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  Tally walls;
+  for (auto _ : st) {
+    walls.reset(s.size());
+    add_wall_forces(ctx, s.t, s, walls);
+    benchmark::DoNotOptimize(s.fz.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["beads/s"] = rate(static_cast<double>(s.size()));
+}
+
+void BM_BuildContactList(benchmark::State& st) {
+  MainCase& m = main_case();
+  const Box box{m.p.cell.lx, m.p.cell.ly, m.p.cell.periodic};
+  NeighbourList list;
+  list.half = false;
+  list.cutoff = m.contact.cutoff;
+  for (auto _ : st) {
+    build_list(m.s, box, list, static_cast<int>(st.range(0)));
+    benchmark::DoNotOptimize(list.index.data());
+  }
+  st.counters["beads/s"] = rate(static_cast<double>(m.s.size()));
+  st.counters["pairs"] = static_cast<double>(list.pairs());
+}
+
+void BM_BuildVerletList(benchmark::State& st) {
+  MainCase& m = main_case();
+  const Box box{m.p.cell.lx, m.p.cell.ly, m.p.cell.periodic};
+  NeighbourList list;
+  list.half = false;
+  list.cutoff = m.verlet.cutoff;
+  for (auto _ : st) {
+    build_list(m.s, box, list, static_cast<int>(st.range(0)));
+    benchmark::DoNotOptimize(list.index.data());
+  }
+  st.counters["beads/s"] = rate(static_cast<double>(m.s.size()));
+  st.counters["pairs"] = static_cast<double>(list.pairs());
+}
+
+void BM_BuildClusters(benchmark::State& st) {
+  MainCase& m = main_case();
+  const Box box{m.p.cell.lx, m.p.cell.ly, m.p.cell.periodic};
+  ClusterList list;
+  list.cutoff = m.clusters.cutoff;
+  for (auto _ : st) {
+    build_clusters(m.s, box, list, static_cast<int>(st.range(0)));
+    benchmark::DoNotOptimize(list.jslot.data());
+  }
+  st.counters["beads/s"] = rate(static_cast<double>(m.s.size()));
+  st.counters["pairs"] = static_cast<double>(list.evaluated_pairs());
+}
+
+// Real time: the OpenMP threads' work is invisible to the main thread's CPU clock.
+#define MAGBEADS_KERNEL(fn) BENCHMARK(fn)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond)
+MAGBEADS_KERNEL(BM_DipoleClustered);
+MAGBEADS_KERNEL(BM_DipoleFarClustered);
+MAGBEADS_KERNEL(BM_DipoleVerlet);
+MAGBEADS_KERNEL(BM_Contacts);
+MAGBEADS_KERNEL(BM_Walls);
+MAGBEADS_KERNEL(BM_BuildContactList);
+MAGBEADS_KERNEL(BM_BuildVerletList);
+MAGBEADS_KERNEL(BM_BuildClusters);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Our own flag first; Google Benchmark rejects flags it does not know.
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--settle=", 9) == 0) {
+      char* end = nullptr;
+      g_settle = std::strtol(argv[i] + 9, &end, 10);
+      if (*end != '\0' || g_settle < 0) {
+        std::fprintf(stderr, "kernel_bench: --settle needs a step count >= 0, got '%s'\n", argv[i] + 9);
+        return 2;
+      }
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  benchmark::AddCustomContext("case", "main case: N = 2291, 60 x 60 mm, h = 1.8 mm, B = 300 G, r_c = 10 mm, skin 0.5 mm");
+  benchmark::AddCustomContext("settle_steps", std::to_string(g_settle));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
