@@ -7,7 +7,9 @@
 #   PARTS="speed" bash bench/accuracy.sh D   # only some parts: forces energy observables speed
 #
 # Settings: the paper's (direct sum within r_c = 10 a, every step, dt = 1e-5 s) and one knob
-# changed at a time, plus the combinations the defaults are chosen from.
+# changed at a time, plus the combinations the defaults are chosen from; every setting names
+# its knobs explicitly, so the table does not change meaning when the defaults do (the
+# default, magnetic.far_every auto = 20 with r_s = 2 mm, w = 0.8 mm, is "k20_rs2(default)").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build/release}
@@ -15,23 +17,23 @@ OUT=${1:-runs/accuracy}
 PARTS=${PARTS:-"forces energy observables speed"}
 mkdir -p "$OUT"
 SETTINGS=(
-  "paper"
-  "rc5|magnetic.cutoff=5mm"
-  "rc7.5|magnetic.cutoff=7.5mm"
-  "rc12.5|magnetic.cutoff=12.5mm"
-  "rc15|magnetic.cutoff=15mm"
-  "k2|magnetic.far_every=2"
-  "k5|magnetic.far_every=5"
-  "k10|magnetic.far_every=10"
-  "k20|magnetic.far_every=20"
-  "k50|magnetic.far_every=50"
+  "paper|magnetic.far_every=1"
+  "rc5|magnetic.far_every=1|magnetic.cutoff=5mm"
+  "rc7.5|magnetic.far_every=1|magnetic.cutoff=7.5mm"
+  "rc12.5|magnetic.far_every=1|magnetic.cutoff=12.5mm"
+  "rc15|magnetic.far_every=1|magnetic.cutoff=15mm"
+  "k2_rs1.5|magnetic.far_every=2|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
+  "k5_rs1.5|magnetic.far_every=5|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
+  "k10_rs1.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
+  "k20_rs1.5|magnetic.far_every=20|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
+  "k50_rs1.5|magnetic.far_every=50|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
   "k10_rs1.2|magnetic.far_every=10|magnetic.near_cutoff=1.2mm|magnetic.switch_width=0.2mm"
   "k10_rs2|magnetic.far_every=10|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
-  "k20_rs2|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
-  "k10_rc12.5|magnetic.far_every=10|magnetic.cutoff=12.5mm"
+  "k20_rs2(default)|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
+  "k10_rs1.5_rc12.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.cutoff=12.5mm"
   "k20_rs2_rc12.5|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.cutoff=12.5mm"
-  "dt5e-6|run.dt=5e-6s"
-  "dt2e-5|run.dt=2e-5s"
+  "dt5e-6|magnetic.far_every=1|run.dt=5e-6s"
+  "dt2e-5|magnetic.far_every=1|run.dt=2e-5s"
 )
 for part in $PARTS; do
   case $part in

@@ -11,6 +11,7 @@
 // from a random state settled under the field for settle_steps, then times
 // timed_steps steps.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -47,14 +48,23 @@ int main(int argc, char** argv) {
   StepStatus st = w.advance(settle);
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
   const auto r0 = w.rebuilds();
+  // CPU time of the process as well: with one thread on a shared machine, steps per CPU
+  // second is the cost that other jobs do not change much (wall time they do).
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double c0 = cpu_now();
   const auto t0 = std::chrono::steady_clock::now();
   st = w.advance(timed);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu_now() - c0;
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
   std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near %zu)  "
-              "rebuilds %lld  contacts %d\n",
+              "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f\n",
               w.threads(), timed, sec, timed / sec, w.magnetic_clusters().evaluated_pairs(),
               w.near_clusters().evaluated_pairs(),
-              static_cast<long long>(w.rebuilds() - r0), w.stats().contacts);
+              static_cast<long long>(w.rebuilds() - r0), w.stats().contacts, cpu, timed / cpu);
   return 0;
 }

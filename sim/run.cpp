@@ -126,7 +126,12 @@ Snapshot take_snapshot(const World& w, bool with_forces) {
   }
   if (with_forces) {
     snap.force.resize(n);
-    for (std::size_t i = 0; i < n; ++i) snap.force[i] = {s.fx[i], s.fy[i], s.fz[i]};
+    // With multiple time stepping f* holds the near forces and ff* the far part of the last
+    // block start: the sum is the total force the integrator works with.
+    const bool split = s.ffx.size() == n;
+    for (std::size_t i = 0; i < n; ++i)
+      snap.force[i] = {s.fx[i] + (split ? s.ffx[i] : 0.0), s.fy[i] + (split ? s.ffy[i] : 0.0),
+                       s.fz[i] + (split ? s.ffz[i] : 0.0)};
   }
   return snap;
 }

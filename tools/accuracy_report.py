@@ -54,9 +54,9 @@ def main():
     ref_obs = obs.get("paper")
     lines = []
     lines.append("| setting | force error (total) | truncation | splitting | energy max \\|dE\\|/KE0 | "
-                 "d_z/a | d_rho/a | N_c | steps/s 1 thr | steps/s 2 thr | speed-up (2 thr) |")
+                 "d_z/a | d_rho/a | N_c | steps/s 1 thr | steps/s 2 thr | speed-up vs paper |")
     lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
-    base2 = sp.get(("paper", 2))
+    base1, base2 = sp.get(("paper", 1)), sp.get(("paper", 2))
     for n in names:
         o = obs.get(n)
         def pm(key, sem, fmt):
@@ -69,7 +69,8 @@ def main():
             f(energy, n, "max_abs_dE_over_ke0"), pm("dz_over_a", "dz_sem", "{:.3f}"),
             pm("drho_over_a", "drho_sem", "{:.3f}"), pm("nc", "nc_sem", "{:.2f}"),
             "{:.0f}".format(s1) if s1 else "", "{:.0f}".format(s2) if s2 else "",
-            "{:.2f}x".format(s2 / base2) if s2 and base2 else ""))
+            "{:.2f}x (2 thr)".format(s2 / base2) if s2 and base2 else
+            ("{:.2f}x (1 thr)".format(s1 / base1) if s1 and base1 else "")))
 
     # Plot: force error and energy drift against wall time per step (2 threads, else 1).
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -90,7 +91,7 @@ def main():
         ax[0].axhline(float(forces["paper"]["err_total"]), color="C3", lw=0.8, ls="--",
                       label="paper's 10 a cutoff")
         ax[0].legend(fontsize=8)
-    for a, t in zip(ax, ["RMS force (impulse) error vs uncut sum", "max |dE| / KE0, conservative 0.2 s"]):
+    for a, t in zip(ax, ["RMS force (impulse) error vs uncut sum", "max |dE| / KE0, conservative 0.1 s"]):
         a.set_xscale("log")
         a.set_yscale("log")
         a.set_xlabel("wall time per step of the main case [us]")
