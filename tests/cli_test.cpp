@@ -1,57 +1,24 @@
 // The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "tests/command_test_util.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBin = MAGBEADS_BINARY;
-// Sends a signal a delay after a file appears (tests/data/signal_after.sh): kills relative to
-// the first checkpoint, not to the start, so slow machines test the same thing.
-std::string signal_after(const std::string& sig, const std::string& delay, const fs::path& file) {
-  return "bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh " + sig + " " + delay + " " +
-         file.string() + " ";
-}
-const std::string kSrc = MAGBEADS_SOURCE_DIR;
+using magbeads::test::kBin;
+using magbeads::test::kSrc;
+using magbeads::test::scene;
+using magbeads::test::signal_after;
+using magbeads::test::slurp;
 
-// Runs the command line, stderr and stdout into `log`; returns the exit code.  The log file
-// and the run folders carry the process id: ctest -j runs these tests side by side.
-int sh(const std::string& cmd, std::string* log = nullptr) {
-  const std::string out = (fs::temp_directory_path() / ("magbeads_cli_out_" + std::to_string(::getpid()) + ".txt")).string();
-  const int rc = std::system((cmd + " > " + out + " 2>&1").c_str());
-  if (log) {
-    std::ifstream f(out);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    *log = ss.str();
-  }
-  std::error_code ec;
-  fs::remove(out, ec);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magbeads_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-std::string scene(const std::string& name) { return kSrc + "/tests/data/scenes/" + name; }
+int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("cli", cmd, log); }
+fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("cli", name); }
 
 }  // namespace
 

@@ -1,55 +1,28 @@
 // `magbeads sweep` end to end: the table's rows and values, a failing variant, bad values
 // refused up front, --resume, and mpirun -np 2 giving the serial table bit for bit.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/command_test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBin = MAGBEADS_BINARY;
-const std::string kSrc = MAGBEADS_SOURCE_DIR;
+using magbeads::test::kBin;
+using magbeads::test::kSrc;
+using magbeads::test::scene;
+using magbeads::test::slurp;
 const std::string kMpiexec = MAGBEADS_MPIEXEC;
 
-// Runs the command line with stdout and stderr into log; returns the exit code.
-int sh(const std::string& cmd, std::string* log = nullptr) {
-  const std::string out =
-      (fs::temp_directory_path() / ("magbeads_sweep_out_" + std::to_string(::getpid()) + ".txt")).string();
-  const int rc = std::system((cmd + " > " + out + " 2>&1").c_str());
-  if (log) {
-    std::ifstream f(out);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    *log = ss.str();
-  }
-  std::error_code ec;
-  fs::remove(out, ec);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magbeads_sweep_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-std::string scene(const std::string& name) { return kSrc + "/tests/data/scenes/" + name; }
+int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("sweep", cmd, log); }
+fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("sweep", name); }
 
 // sweep.csv as rows of cells (no quoted commas in these tables' numbers).
 using Table = std::vector<std::vector<std::string>>;
@@ -190,8 +163,7 @@ TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
   int resumed = 0;
   for (const char* when : {"0", "0.8"}) {  // seconds after the first variant's first checkpoint
     const fs::path d = fresh_dir(std::string("resume_") + when);
-    if (sh("bash " + kSrc + "/tests/data/signal_after.sh KILL " + when + " " + (d / "run.seed=1" / "checkpoint.bin").string() +
-           " " + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
+    if (sh(magbeads::test::signal_after("KILL", when, d / "run.seed=1" / "checkpoint.bin") + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
       continue;  // finished before the kill: nothing to resume
     ++resumed;
     const fs::path first = d / "run.seed=1";
