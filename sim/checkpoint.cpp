@@ -20,7 +20,7 @@ struct Writer {
   template <class T>
   void put_vec(const std::vector<T>& v) {
     put(static_cast<std::uint64_t>(v.size()));
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
 };
 
@@ -45,7 +45,7 @@ struct Reader {
     if (expect != UINT64_MAX && n != expect) throw CheckpointError(name + ": inconsistent array size in checkpoint");
     if (n > (in.size() - pos) / sizeof(T)) throw CheckpointError(name + ": truncated checkpoint");
     v.resize(n);
-    std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), in.data() + pos, n * sizeof(T));  // an empty vector's data() may be null
     pos += n * sizeof(T);
   }
 };

@@ -33,7 +33,8 @@ TEST(Stability, PaperDefaultsAreStableAndEveryMarginIsReported) {
 TEST(Stability, TangentialIsImplicitAndNeverRefused) {
   Params p;
   p.contact.k_t = 1e12;  // k_t dt / m_t ~ 1e13
-  const Margin* t = stability_margins(p).find("tangential");
+  const Margins ms = stability_margins(p);  // find() points into it: keep it alive
+  const Margin* t = ms.find("tangential");
   ASSERT_NE(t, nullptr);
   EXPECT_TRUE(t->implicit);
   EXPECT_TRUE(t->ok());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -186,7 +187,12 @@ TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
   const fs::path serial = fresh_dir("serial"), mpi = fresh_dir("mpi");
   std::string log;
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + serial.string(), &log), 0) << log;
-  ASSERT_EQ(sh(kMpiexec + " --allow-run-as-root --oversubscribe -np 2 " + kBin + " sweep " + scene("tiny_sweep.yaml") +
+  // Under AddressSanitizer, Open MPI's own allocations at MPI_Finalize (some from plugins it
+  // has unloaded, so no suppression can name them) would fail the ranks' leak check: the
+  // ranks run without it; every other test keeps it.
+  const std::string no_mpi_leak_check = std::getenv("ASAN_OPTIONS") ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "";
+  const std::string forward = no_mpi_leak_check.empty() ? "" : " -x ASAN_OPTIONS";
+  ASSERT_EQ(sh(no_mpi_leak_check + kMpiexec + forward + " --allow-run-as-root --oversubscribe -np 2 " + kBin + " sweep " + scene("tiny_sweep.yaml") +
                    " -o " + mpi.string(),
                &log),
             0)
