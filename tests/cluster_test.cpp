@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "sim/cluster.hpp"
@@ -21,17 +22,23 @@ struct Case {
   double cutoff;
 };
 
-class ClusterVsVerlet : public ::testing::TestWithParam<Case> {};
-
-TEST_P(ClusterVsVerlet, SameForcesAndEnergy) {
-  const Case c = GetParam();
+// The defaults with the case's cell, bead count and random seed.
+Params case_params(const Case& c, std::uint64_t seed) {
   Params p;
   p.cell.lx = c.lx;
   p.cell.ly = c.ly;
   p.cell.periodic = c.periodic;
   p.init.n = c.n;
+  p.run.seed = seed;
+  return p;
+}
+
+class ClusterVsVerlet : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ClusterVsVerlet, SameForcesAndEnergy) {
+  const Case c = GetParam();
+  Params p = case_params(c, 11);
   p.magnetic.cutoff = c.cutoff;
-  p.run.seed = 11;
   State s = make_initial_state(p);
   const Derived d = derive(p);
   ForceContext ctx{&p, &d, Box{p.cell.lx, p.cell.ly, p.cell.periodic}, 2};
@@ -93,12 +100,7 @@ class ClusterRows : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ClusterRows, EqualBruteForceOverClusterPairs) {
   const Case c = GetParam();
-  Params p;
-  p.cell.lx = c.lx;
-  p.cell.ly = c.ly;
-  p.cell.periodic = c.periodic;
-  p.init.n = c.n;
-  p.run.seed = 5;
+  const Params p = case_params(c, 5);
   const State s = make_initial_state(p);
   const Box box{p.cell.lx, p.cell.ly, p.cell.periodic};
   ClusterList cl;
@@ -138,7 +140,9 @@ TEST_P(ClusterRows, EqualBruteForceOverClusterPairs) {
     const std::vector<std::int32_t> got(cl.jslot.begin() + cl.offset[i], cl.jslot.begin() + cl.offset[i + 1]);
     EXPECT_EQ(got, want) << "cluster " << i;
   }
-  if (c.n * 1e-6 < 0.05 * c.lx * c.ly) EXPECT_GT(widest, 2 * c.cutoff) << "the sparse case should stretch clusters";
+  if (c.n * 1e-6 < 0.05 * c.lx * c.ly) {
+    EXPECT_GT(widest, 2 * c.cutoff) << "the sparse case should stretch clusters";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Cells, ClusterRows,
