@@ -28,6 +28,7 @@ else()
 endif()
 if(MAGBEADS_RENDER)
   target_compile_definitions(cli_test PRIVATE MAGBEADS_HAVE_RENDER_TESTS=1)
+  target_link_libraries(cli_test PRIVATE magbeads_render)  # read_png for the pictures it checks
 endif()
 
 # Physics suite: closed forms (unit), hashes (regression), longer physics checks (validation).

@@ -1,11 +1,15 @@
 // The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "tests/command_test_util.hpp"
+#ifdef MAGBEADS_HAVE_RENDER_TESTS
+#include "render/image.hpp"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -195,6 +199,33 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
   EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "bad.png").string() + " --view topp", &log), 2);
   EXPECT_NE(log.find("did you mean"), std::string::npos) << log;
   EXPECT_EQ(sh(kBin + " render " + (d / "none.xyz").string() + " -o " + (d / "bad.png").string(), &log), 2);
+  EXPECT_FALSE(fs::exists(d / "bad.png"));
+}
+
+// --crop draws a window of the cell (the paper's 30 mm x 30 mm panels of a 60 mm cell): the
+// quarter [0, 6 mm]^2 of the 12 mm cell, drawn at the same size, shows its beads twice as wide,
+// so it is a different picture with foreground where that quarter has beads; a crop that is not
+// four lengths is refused and writes nothing.
+TEST(Cli, RenderCropsAWindowAndRefusesABadOne) {
+  const fs::path d = fresh_dir("render_crop");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
+  const std::string xyz = (d / "snapshots" / "final.xyz").string();
+  std::string log;
+  const std::string size = " --width 120 --height 120";
+  ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "whole.png").string() + size, &log), 0) << log;
+  ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "crop.png").string() + size +
+                   " --crop '[0 mm, 0 mm, 6 mm, 6 mm]'", &log), 0) << log;
+  const magbeads::render::Image whole = magbeads::render::read_png((d / "whole.png").string());
+  const magbeads::render::Image crop = magbeads::render::read_png((d / "crop.png").string());
+  ASSERT_EQ(crop.width, 120);
+  ASSERT_EQ(crop.height, 120);
+  // Background: the corner pixel of the whole-cell picture (the cell outline is inside it).
+  const std::array<std::uint8_t, 3> bg{whole.rgba[0], whole.rgba[1], whole.rgba[2]};
+  const magbeads::render::ImageDiff diff = magbeads::render::compare_images(whole, crop, bg);
+  EXPECT_GT(diff.coverage_b, 0.05) << "the window has beads";
+  EXPECT_GT(diff.mse, 100.0) << "the window is not the whole cell";
+  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "bad.png").string() + " --crop '[0 mm, 6 mm]'", &log), 2);
+  EXPECT_NE(log.find("crop"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(d / "bad.png"));
 }
 #endif

@@ -3,22 +3,28 @@
 # plots (tools/plot_figures.py) and writes docs/reproduction.md (tools/make_report.py) with
 # every number taken from the runs' outputs and the wall time of each run.
 #
-#   tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N]
+#   tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J]
+#
+# --jobs J runs J simulations at once (each with --threads N, default 1 when J > 1): on a
+# 2-core machine two 1-thread runs side by side do more steps per second in all than one
+# 2-thread run. Fig. 1 is the h = 1.8 mm run of Figs. 5-8 (scenes/fig1.yaml is that scene),
+# rendered top and side, so it is not simulated twice.
 #
 # --reduced runs scenes/ci/*.yaml (small cells, ~1 s of simulated time: minutes in all) and
 # writes docs/reproduction.md labelled as such; without it, the full scenes/fig*.yaml
-# (20 s runs of 2291 beads: ~13 min each on 2 cores, hours in all).
+# (20 s runs of 2291 beads: ~14 min each on one core, about 75 min in all with --jobs 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 orig="$*"
-reduced=0; bin=build/release/magbeads; out=""; threads=()
+reduced=0; bin=build/release/magbeads; out=""; threads=(); jobs=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --reduced) reduced=1 ;;
     --bin) bin="$2"; shift ;;
     --out) out="$2"; shift ;;
     --threads) threads=(--threads "$2"); shift ;;
-    *) echo "usage: tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N]" >&2; exit 2 ;;
+    --jobs) jobs="$2"; shift ;;
+    *) echo "usage: tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J]" >&2; exit 2 ;;
   esac
   shift
 done
@@ -29,44 +35,64 @@ else
   sc=scenes; out=${out:-runs/reproduction}; img=docs/img/reproduction
   heights="1.2 1.3 1.4 1.5 1.6 1.7 1.8 1.9 2.0"
 fi
+case "$jobs" in ''|*[!0-9]*|0) echo "reproduce: --jobs wants a positive integer" >&2; exit 2 ;; esac
+[ "$jobs" -gt 1 ] && [ ${#threads[@]} = 0 ] && threads=(--threads 1)
 [ -x "$bin" ] || { echo "reproduce: no magbeads binary at $bin (build first, or --bin)" >&2; exit 2; }
 py=/usr/bin/python3
 mkdir -p "$out" "$img"
 times="$out/walltimes.tsv"
 : > "$times"
 
-# run NAME SCENE [--set ...]: one run into $out/NAME, its wall time into walltimes.tsv.
+# run NAME SCENE [--set ...]: one run into $out/NAME, its wall time into walltimes.tsv and
+# a failure into failed.txt (so that runs in the background report it too).
 run() {
   local name=$1 scene=$2; shift 2
   local t0; t0=$(date +%s%N)
   mkdir -p "$(dirname "$out/$name")"
-  "$bin" run "$scene" -o "$out/$name" --force "${threads[@]}" "$@" > "$out/$name.log" 2>&1 ||
-    { echo "reproduce: $name failed, see $out/$name.log" >&2; tail -3 "$out/$name.log" >&2; return 1; }
+  if ! "$bin" run "$scene" -o "$out/$name" --force "${threads[@]}" "$@" > "$out/$name.log" 2>&1; then
+    echo "reproduce: $name failed, see $out/$name.log" >&2; tail -3 "$out/$name.log" >&2
+    echo "$name" >> "$out/failed.txt"; return 1
+  fi
   local ms=$(( ($(date +%s%N) - t0) / 1000000 ))
   printf '%s\t%d.%03d\t%s %s\n' "$name" $((ms / 1000)) $((ms % 1000)) "$scene" "$*" >> "$times"
-  echo "reproduce: $name done"
+  echo "reproduce: $name done ($((ms / 1000)) s)"
 }
-# render NAME VIEW COLOUR SNAPSHOT: a PNG into the image folder.
-render() { "$bin" render "$4" --view "$2" --color "$3" --width 800 --height 800 -o "$img/$1.png" > /dev/null; }
+# launch NAME SCENE [--set ...]: run, in the background while fewer than --jobs are running.
+launch() {
+  if [ "$jobs" = 1 ]; then run "$@" || true; return; fi
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  run "$@" &
+}
+# render NAME VIEW COLOUR SNAPSHOT [option ...]: a PNG into the image folder.
+render() {
+  local name=$1 view=$2 colour=$3 snap=$4; shift 4
+  "$bin" render "$snap" --view "$view" --color "$colour" --width 800 --height 800 "$@" \
+    -o "$img/$name.png" > /dev/null
+}
+rm -f "$out/failed.txt"
 
-# Fig. 1: buckled chains, top and side.
-run fig1 $sc/fig1.yaml
+# The runs, longest first so that --jobs packs them well.
+# Figs. 5-8 (and Fig. 1 at h = 1.8 mm): one run per height.
+for h in $heights; do launch fig5_8/h=${h}mm $sc/fig5_8.yaml --set cell.h=${h}mm; done
+# Fig. 4: three fields.
+for b in 30 100 300; do launch fig4/B=${b}G $sc/fig4.yaml --set field.b=${b}G; done
+# Figs. 9-10: the idealized system.
+launch fig9_10 $sc/fig9_10.yaml
+# Fig. 3: one bead, velocity PDFs.
+launch fig3 $sc/fig3.yaml
+wait
+if [ -s "$out/failed.txt" ]; then
+  echo "reproduce: failed runs: $(tr '\n' ' ' < "$out/failed.txt")" >&2; exit 1
+fi
+
+# The pictures. Fig. 1(b): the h = 1.8 mm run, top and side. Fig. 5: 30 mm x 30 mm windows at
+# the centre of the cell, as the paper's panels (the reduced runs' cells are 20 mm: whole cell).
+rm -rf "$out/fig1"; ln -s fig5_8/h=1.8mm "$out/fig1"
 render fig1_top top height "$out/fig1/snapshots/final.xyz"
 render fig1_side side height "$out/fig1/snapshots/final.xyz"
-# Fig. 3: one bead, velocity PDFs.
-run fig3 $sc/fig3.yaml
-# Fig. 4: three fields.
-for b in 30 100 300; do
-  run fig4/B=${b}G $sc/fig4.yaml --set field.b=${b}G
-  render fig4_B${b}G top fixed "$out/fig4/B=${b}G/snapshots/final.xyz"
-done
-# Figs. 5-8: one run per height.
-for h in $heights; do
-  run fig5_8/h=${h}mm $sc/fig5_8.yaml --set cell.h=${h}mm
-  render fig5_h${h} top height "$out/fig5_8/h=${h}mm/snapshots/final.xyz"
-done
-# Figs. 9-10: the idealized system, coloured by herringbone domain.
-run fig9_10 $sc/fig9_10.yaml
+for b in 30 100 300; do render fig4_B${b}G top fixed "$out/fig4/B=${b}G/snapshots/final.xyz"; done
+crop=(); [ $reduced = 0 ] && crop=(--crop "[15 mm, 15 mm, 45 mm, 45 mm]")
+for h in $heights; do render fig5_h${h} top height "$out/fig5_8/h=${h}mm/snapshots/final.xyz" "${crop[@]}"; done
 "$bin" analyze "$out/fig9_10/snapshots/final.xyz" -o "$out/fig9_10/annotated.xyz" > "$out/fig9_10/analyze.json"
 render fig9_domains top domain "$out/fig9_10/annotated.xyz"
 
