@@ -16,7 +16,13 @@ glm::vec3 shade(const glm::vec3& base, const glm::vec3& n, const Lighting& light
   const glm::vec3 v(0.0f, 0.0f, 1.0f);
   const float diffuse = std::max(glm::dot(n, l), 0.0f);
   const glm::vec3 h = glm::normalize(l + v);
-  const float spec = diffuse > 0.0f ? std::pow(std::max(glm::dot(n, h), 0.0f), light.shininess) : 0.0f;
+  // The Blinn-Phong lobe x^s as (1 - s (1 - x) / 8)^8, as sphere.frag computes it (cheaper
+  // than pow() on llvmpipe, and the same highlight to within a few percent of its peak).
+  const float x = std::max(glm::dot(n, h), 0.0f);
+  float t = std::max(1.0f - light.shininess * (1.0f - x) * 0.125f, 0.0f);
+  t *= t;
+  t *= t;
+  const float spec = diffuse > 0.0f ? t * t : 0.0f;
   return glm::min(base * (light.ambient + light.diffuse * diffuse) + glm::vec3(light.specular * spec), glm::vec3(1.0f));
 }
 

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     v.width = width;
     v.height = height;
     v.antialias = samples;
-    Stats draw, png, h264;
+    Stats draw, png, h264, build, order, upload, raster, readback, overlay;
     std::size_t png_bytes = 0;
     render::VideoWriter movie;
     movie.set_preset(preset);
@@ -89,8 +89,15 @@ int main(int argc, char** argv) {
       for (auto& p : s.pos) p[2] = 0.585e-3 + std::fmod(p[2] + 0.01e-3, 0.63e-3);
       auto t0 = std::chrono::steady_clock::now();
       const render::Frame f = render::build_frame(s, v);
+      build.v.push_back(ms_since(t0));
       r.render_into(f, width, height, samples, img);  // as the Filmer does: one buffer per view
       draw.v.push_back(ms_since(t0));
+      const auto& tm = r.last_timings();
+      order.v.push_back(tm.order);
+      upload.v.push_back(tm.upload);
+      raster.v.push_back(tm.raster);
+      readback.v.push_back(tm.readback);
+      overlay.v.push_back(tm.overlay);
       t0 = std::chrono::steady_clock::now();
       png_bytes = render::encode_png(img, false, png_level).size();
       png.v.push_back(ms_since(t0));
@@ -103,6 +110,8 @@ int main(int argc, char** argv) {
     const double flush = ms_since(t0) / frames;  // encoder lookahead drained at close
     std::printf("%-6s %12.1f %12.1f %12.1f %12zu   (median; mean draw %.1f, h264 incl. flush %.1f)\n", name,
                 draw.median(), png.median(), h264.median(), png_bytes / 1024, draw.mean(), h264.mean() + flush);
+    std::printf("%-6s draw = frame %.2f + order/cull %.2f + upload %.2f + raster %.2f + read-back %.2f + overlay %.2f ms (medians)\n",
+                name, build.median(), order.median(), upload.median(), raster.median(), readback.median(), overlay.median());
   }
   std::filesystem::remove(tmp);
   return 0;

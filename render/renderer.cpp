@@ -2,9 +2,11 @@
 //
 // 1. An FBO of the requested size (colour RGBA8 + depth 24, multisampled when samples > 1) is
 //    taken from a small cache, so a movie allocates once.
-// 2. Spheres: one instanced draw of 8-vertex octagons; sphere.frag ray-casts each bead and
-//    writes gl_FragDepth, which rules out early depth rejection in llvmpipe, so in orthographic
-//    views beads hidden behind nearer ones are culled on the CPU first (occlusion_cull: a side
+// 2. Spheres: one instanced draw of 4-vertex squares; sphere.frag ray-casts each bead.  With
+//    MSAA or a perspective camera it writes gl_FragDepth, which rules out early depth rejection
+//    in llvmpipe; an orthographic view with one sample keeps the square's depth (the bead
+//    centre's) and relies on the back-to-front order.  In orthographic views beads hidden
+//    behind nearer ones are culled on the CPU first (occlusion_cull: a side
 //    view of a whole cell has ~60 beads along each line of sight).  Rim coverage goes to alpha:
 //    with MSAA through alpha-to-coverage (alpha-to-one keeps alpha 1); with one sample the
 //    beads are drawn back to front and their rims blended (for disjoint equal spheres in an
@@ -22,6 +24,8 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -56,11 +60,21 @@ unsigned compile_shader(const GlApi& gl, unsigned type, std::string_view file_na
 
 namespace {
 
-GLuint link_program(const GlApi& gl, std::string_view vert, std::string_view frag) {
+// A shader's source with `#define` lines after its #version line, and a #line directive so
+// that compile errors still quote the file's own line numbers.
+std::string with_defines(std::string_view source, std::string_view defines) {
+  if (defines.empty()) return std::string(source);
+  const std::size_t eol = source.find('\n');
+  if (eol == std::string_view::npos) return std::string(source);
+  return std::string(source.substr(0, eol + 1)) + std::string(defines) + "#line 2\n" + std::string(source.substr(eol + 1));
+}
+
+// Links vert + frag; `defines` ("#define NAME\n" lines) go into the fragment shader.
+GLuint link_program(const GlApi& gl, std::string_view vert, std::string_view frag, std::string_view defines = {}) {
   const GLuint vs = compile_shader(gl, GL_VERTEX_SHADER, vert, shader_source(vert));
   GLuint fs = 0;
   try {
-    fs = compile_shader(gl, GL_FRAGMENT_SHADER, frag, shader_source(frag));
+    fs = compile_shader(gl, GL_FRAGMENT_SHADER, frag, with_defines(shader_source(frag), defines));
   } catch (...) {
     gl.DeleteShader(vs);
     throw;
@@ -177,16 +191,20 @@ struct Target {
 
 struct Renderer::Impl {
   std::unique_ptr<GlContext> ctx;
-  GLuint sphere_prog = 0, line_prog = 0;
+  // The sphere program in three variants: [0] perspective with exact depth, [1] orthographic
+  // with exact depth (MSAA), [2] orthographic, one sample, depth from the draw order.
+  struct SphereProgram {
+    GLuint prog = 0;
+    GLint view, proj, depth, ortho, pixel, light, half, shading;
+  };
+  SphereProgram spheres[3]{};
+  GLuint line_prog = 0;
   GLuint quad_vbo = 0, line_quad_vbo = 0, sphere_vbo = 0, line_vbo = 0;
   GLuint sphere_vao = 0, line_vao = 0;
   GLint max_samples = 1;
   std::vector<Target> targets;  // most recently used last
   std::vector<float> scratch;
 
-  struct {
-    GLint view, proj, depth, ortho, pixel, light, shading;
-  } su{};
   struct {
     GLint view_proj, viewport;
   } lu{};
@@ -195,23 +213,30 @@ struct Renderer::Impl {
 
   explicit Impl(std::unique_ptr<GlContext> c) : ctx(std::move(c)) {
     const GlApi& g = gl();
-    sphere_prog = link_program(g, "sphere.vert", "sphere.frag");
+    const char* defines[3] = {"#define EXACT_DEPTH\n", "#define ORTHO\n#define EXACT_DEPTH\n", "#define ORTHO\n"};
+    for (int k = 0; k < 3; ++k) {
+      SphereProgram& sp = spheres[k];
+      sp.prog = link_program(g, "sphere.vert", "sphere.frag", defines[k]);
+      const auto loc = [&](const char* name) { return g.GetUniformLocation(sp.prog, name); };
+      sp.view = loc("u_view");
+      sp.proj = loc("u_proj");
+      sp.depth = loc("u_depth");
+      sp.ortho = loc("u_ortho");
+      sp.pixel = loc("u_pixel");
+      sp.light = loc("u_light");
+      sp.half = loc("u_half");
+      sp.shading = loc("u_shading");
+    }
     line_prog = link_program(g, "line.vert", "line.frag");
-    su = {g.GetUniformLocation(sphere_prog, "u_view"),  g.GetUniformLocation(sphere_prog, "u_proj"),
-          g.GetUniformLocation(sphere_prog, "u_depth"), g.GetUniformLocation(sphere_prog, "u_ortho"),
-          g.GetUniformLocation(sphere_prog, "u_pixel"), g.GetUniformLocation(sphere_prog, "u_light"),
-          g.GetUniformLocation(sphere_prog, "u_shading")};
     lu = {g.GetUniformLocation(line_prog, "u_view_proj"), g.GetUniformLocation(line_prog, "u_viewport")};
     g.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
 
     // Quad corners, shared by both programs.
-    // Octagon circumscribing the unit circle (a triangle fan), and the line quad.
-    float sphere_quad[16];
-    for (int k = 0; k < 8; ++k) {
-      const double a = (k + 0.5) * 3.14159265358979323846 / 4.0;
-      sphere_quad[2 * k] = static_cast<float>(std::cos(a) / std::cos(3.14159265358979323846 / 8.0));
-      sphere_quad[2 * k + 1] = static_cast<float>(std::sin(a) / std::cos(3.14159265358979323846 / 8.0));
-    }
+    // The square circumscribing the unit circle (a triangle strip), and the line quad.  A square
+    // wastes 21% of its area around the silhouette where an octagon wastes 5%, but llvmpipe's
+    // cost is per triangle as much as per fragment: 2 triangles per bead instead of 6 draw a
+    // 1080p frame of 2291 beads in 12 ms instead of 15 (docs/benchmarks.md).
+    const float sphere_quad[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
     const float line_quad[] = {0, -1, 1, -1, 0, 1, 1, 1};
     GLuint quads[2];
     g.GenBuffers(2, quads);
@@ -262,7 +287,7 @@ struct Renderer::Impl {
     g.DeleteBuffers(1, &line_vbo);
     const GLuint quads[2] = {quad_vbo, line_quad_vbo};
     g.DeleteBuffers(2, quads);
-    g.DeleteProgram(sphere_prog);
+    for (const SphereProgram& sp : spheres) g.DeleteProgram(sp.prog);
     g.DeleteProgram(line_prog);
   }
 
@@ -327,7 +352,18 @@ struct Renderer::Impl {
     return targets.back();
   }
 
+  Renderer::Timings timings;
+
   void render(const Frame& frame, int w, int h, int samples, Image& img) {
+    using clock = std::chrono::steady_clock;
+    auto mark = clock::now();
+    const auto lap = [&mark] {
+      const auto now = clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(now - mark).count();
+      mark = now;
+      return ms;
+    };
+    timings = {};
     if (w <= 0 || h <= 0) throw GlError("image size must be positive");
     ctx->make_current();
     const GlApi& g = gl();
@@ -355,7 +391,9 @@ struct Renderer::Impl {
     const bool ortho = cam.projection == Camera::Projection::orthographic;
 
     if (!frame.spheres.empty()) {
+      timings.raster = lap();  // setup; the clear is queued here and done with the draws
       const std::vector<std::uint32_t> order = draw_order(frame, view, w, h);
+      timings.order = lap();
       scratch.resize(order.size() * 8);
       float* p = scratch.data();
       for (std::uint32_t i : order) {
@@ -365,15 +403,21 @@ struct Renderer::Impl {
       }
       g.BindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
       g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
-      g.UseProgram(sphere_prog);
-      g.UniformMatrix4fv(su.view, 1, GL_FALSE, glm::value_ptr(view));
-      g.UniformMatrix4fv(su.proj, 1, GL_FALSE, glm::value_ptr(proj));
-      g.Uniform1i(su.ortho, ortho ? 1 : 0);
-      g.Uniform1f(su.pixel, cam.pixel_size(w, h));
-      g.Uniform4f(su.depth, proj[2][2], proj[3][2], proj[2][3], proj[3][3]);
+      timings.upload = lap();
+      // One sample in an orthographic view: the back-to-front order alone decides what is seen
+      // (draw_order), so the shader keeps the impostor's depth and llvmpipe tests it early.
+      const SphereProgram& sp = spheres[!ortho ? 0 : samples > 1 ? 1 : 2];
+      g.UseProgram(sp.prog);
+      g.UniformMatrix4fv(sp.view, 1, GL_FALSE, glm::value_ptr(view));
+      g.UniformMatrix4fv(sp.proj, 1, GL_FALSE, glm::value_ptr(proj));
+      g.Uniform1i(sp.ortho, ortho ? 1 : 0);
+      g.Uniform1f(sp.pixel, cam.pixel_size(w, h));
+      g.Uniform4f(sp.depth, proj[2][2], proj[3][2], proj[2][3], proj[3][3]);
       const glm::vec3 l = glm::normalize(frame.lighting.direction);
-      g.Uniform3f(su.light, l.x, l.y, l.z);
-      g.Uniform4f(su.shading, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.specular,
+      g.Uniform3f(sp.light, l.x, l.y, l.z);
+      const glm::vec3 half = glm::normalize(l + glm::vec3(0.0f, 0.0f, 1.0f));  // towards the eye: +z
+      g.Uniform3f(sp.half, half.x, half.y, half.z);
+      g.Uniform4f(sp.shading, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.specular,
                   frame.lighting.shininess);
       if (samples > 1) {
         g.Enable(GL_SAMPLE_ALPHA_TO_COVERAGE);
@@ -383,7 +427,7 @@ struct Renderer::Impl {
         g.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
       }
       g.BindVertexArray(sphere_vao);
-      g.DrawArraysInstanced(GL_TRIANGLE_FAN, 0, 8, static_cast<GLsizei>(order.size()));
+      g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(order.size()));
       g.Disable(GL_SAMPLE_ALPHA_TO_COVERAGE);
       g.Disable(GL_SAMPLE_ALPHA_TO_ONE);
       g.Disable(GL_BLEND);
@@ -416,6 +460,7 @@ struct Renderer::Impl {
       g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.draw_fbo);
     }
     g.Finish();
+    timings.raster += lap();
     // Every byte is overwritten by the read-back: resize without filling.
     img.width = w;
     img.height = h;
@@ -425,7 +470,9 @@ struct Renderer::Impl {
     g.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
     g.BindFramebuffer(GL_FRAMEBUFFER, 0);
     check("render");
+    timings.readback = lap();
     draw_overlays(img, frame);
+    timings.overlay = lap();
   }
 };
 
@@ -445,5 +492,6 @@ void Renderer::render_into(const Frame& frame, int width, int height, int sample
 }
 
 const GlContext& Renderer::context() const { return *impl_->ctx; }
+const Renderer::Timings& Renderer::last_timings() const { return impl_->timings; }
 
 }  // namespace magbeads::render

@@ -17,6 +17,15 @@ namespace magbeads::render {
 /// before main returns (not in a static): GL drivers tear down their state in atexit handlers.
 class Renderer {
  public:
+  /// Where the last render() spent its wall time [ms], for benchmarks (render_bench).
+  struct Timings {
+    double order = 0;     ///< [ms] depth sort and occlusion culling on the CPU
+    double upload = 0;    ///< [ms] instance buffer filled and sent
+    double raster = 0;    ///< [ms] clear, draw calls and glFinish (the GL driver's work)
+    double readback = 0;  ///< [ms] glReadPixels into the image
+    double overlay = 0;   ///< [ms] text, colour bar and scale bar on the CPU
+  };
+
   /// Creates the context (falling back to the other backend with a warning when allowed).
   explicit Renderer(Backend backend, bool fallback = true);
   /// Same, from the run parameters' enum.
@@ -33,6 +42,8 @@ class Renderer {
   void render_into(const Frame& frame, int width, int height, int samples, Image& out);
   /// The context in use.
   const GlContext& context() const;
+  /// The phases of the last render() or render_into().
+  const Timings& last_timings() const;
 
  private:
   struct Impl;
