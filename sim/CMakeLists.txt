@@ -9,6 +9,7 @@ add_library(magbeads_sim
   init.cpp
   neighbour.cpp
   cluster.cpp
+  near.cpp
   forces.cpp
   world.cpp
   observables.cpp
@@ -26,4 +27,4 @@ if(MAGBEADS_OPENMP)
   target_compile_definitions(magbeads_sim PUBLIC MAGBEADS_HAVE_OPENMP=1)
 endif()
 # GCC 12 warns inside its own AVX-512 gather intrinsics (a known false positive).
-set_source_files_properties(forces.cpp cluster.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(forces.cpp cluster.cpp near.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -125,12 +125,14 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
   // whose cell index rounds the other way at a cell edge is still found.
   const double reach = cut * (1.0 + 1e-6);
   const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
-  // Visits the listed j-slots of cluster c in a fixed order; counting and filling
-  // (two passes, each parallel over clusters) see the same sequence.
+  // Visits the listed j-slots of cluster c and sorts them: the row does not depend on
+  // which thread visits it.
   // `seen` (one per thread) marks the clusters already tested for c: a cluster that
   // overlaps several of the searched cells is tested once.
-  auto visit = [&](int c, std::vector<std::int32_t>& row, std::vector<std::int32_t>& seen) {
+  auto visit = [&](int c, std::vector<std::int32_t>& row, std::vector<std::int32_t>& seen,
+                   std::vector<std::int32_t>& near) {
     row.clear();
+    near.clear();
     for_cells(x0[c] - reach, x1[c] + reach, y0[c] - reach, y1[c] + reach, [&](std::size_t g) {
       for (std::int32_t q = gstart[g]; q < gstart[g + 1]; ++q) {
         const int d = gitem[q];
@@ -138,40 +140,37 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
         seen[d] = c;
         const double g1 = gap(x0[c], x1[c], x0[d], x1[d], px);
         const double g2 = gap(y0[c], y1[c], y0[d], y1[d], py);
-        if (g1 * g1 + g2 * g2 >= cut * cut) continue;
-        // Keep the j-beads of cluster d that come within reach of c's box.
-        for (int m = 0; m < W; ++m) {
-          const int k = d * W + m, j = list.order[k];
-          if (j < 0) break;
-          const double b1 = gap(x0[c], x1[c], s.x[j], s.x[j], px);
-          const double b2 = gap(y0[c], y1[c], s.y[j], s.y[j], py);
-          if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
-        }
+        if (g1 * g1 + g2 * g2 < cut * cut) near.push_back(d);
       }
     });
-    // The cells are met in grid order: put the slots in increasing order.
-    std::sort(row.begin(), row.end());
+    // The cells are met in grid order: put the clusters, and so their slots, in increasing order.
+    std::sort(near.begin(), near.end());
+    // Keep the j-beads of each cluster d that come within reach of c's box.
+    for (const int d : near)
+      for (int m = 0; m < W; ++m) {
+        const int k = d * W + m, j = list.order[k];
+        if (j < 0) break;
+        const double b1 = gap(x0[c], x1[c], s.x[j], s.x[j], px);
+        const double b2 = gap(y0[c], y1[c], s.y[j], s.y[j], py);
+        if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
+      }
   };
+  // One visit per cluster into its own row (the search and its sort are the cost of a
+  // build: visiting twice, to count and then to fill, doubled it), then the rows joined.
+  std::vector<std::vector<std::int32_t>> rows(nc);
   list.offset.assign(nc + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<std::int32_t> row, seen(nc, -1);
+    std::vector<std::int32_t> seen(nc, -1), near;
 #pragma omp for schedule(dynamic, 8)
-    for (int c = 0; c < nc; ++c) {
-      visit(c, row, seen);
-      list.offset[c + 1] = static_cast<std::int32_t>(row.size());
-    }
+    for (int c = 0; c < nc; ++c) visit(c, rows[c], seen, near);
 #pragma omp single
     {
-      for (int c = 0; c < nc; ++c) list.offset[c + 1] += list.offset[c];
+      for (int c = 0; c < nc; ++c) list.offset[c + 1] = list.offset[c] + static_cast<std::int32_t>(rows[c].size());
       list.jslot.resize(list.offset[nc]);
     }
-    std::fill(seen.begin(), seen.end(), -1);
 #pragma omp for schedule(dynamic, 8)
-    for (int c = 0; c < nc; ++c) {
-      visit(c, row, seen);
-      std::copy(row.begin(), row.end(), list.jslot.begin() + list.offset[c]);
-    }
+    for (int c = 0; c < nc; ++c) std::copy(rows[c].begin(), rows[c].end(), list.jslot.begin() + list.offset[c]);
   }
   list.xs.assign(list.order.size(), 0.0);
   list.ys.assign(list.order.size(), 0.0);
@@ -180,8 +179,9 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
 
 namespace {
 
-// Which part of the Eq. 2 sum a kernel adds: all of it, or the near or far part of a DipoleSplit.
-enum class Part { full, near, far };
+// Which part of the Eq. 2 sum a kernel adds: all of it, or the far part of a DipoleSplit (the
+// near part runs on per-bead lists, near.hpp).
+enum class Part { full, far };
 
 // Force on the eight i-beads of one cluster from every j-bead of its listed
 // clusters (Eq. 2), portable version: the loop over the eight i-lanes vectorises.
@@ -217,8 +217,6 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
         double gx, gy, gz;
         if constexpr (P == Part::far)
           split_dipole_force<true>(law, sp, dx, dy, dz, r2s, gx, gy, gz);
-        else if constexpr (P == Part::near)
-          split_dipole_force<false>(law, sp, dx, dy, dz, r2s, gx, gy, gz);
         else
           law.force(dx, dy, dz, r2s, gx, gy, gz);
         ax[l] -= in ? gx : 0.0;
@@ -250,7 +248,7 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
   constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-  // Near and far parts only (DipoleSplit): switch constants.
+  // Far part only (DipoleSplit): switch constants.
   const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w), three = _mm512_set1_pd(3.0);
   const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
   const __m512d k3 = _mm512_set1_pd(law.k / 3.0), m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
@@ -286,9 +284,8 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
         const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
         const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
         const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
-        const __m512d gg = P == Part::far ? g : _mm512_sub_pd(one, g);  // 1 - S (far) or S (near)
-        const __m512d hh = P == Part::far ? _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir)
-                                          : _mm512_mul_pd(_mm512_mul_pd(uu, ds), _mm512_sub_pd(zero, ir));
+        const __m512d gg = g;  // 1 - S
+        const __m512d hh = _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir);
         const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
         ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
         ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
@@ -364,17 +361,6 @@ void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& l
     clustered<true, Part::far>(ctx, law, split, list, s);
   else
     clustered<false, Part::far>(ctx, law, split, list, s);
-}
-
-void add_near_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                      ClusterList& list, State& s) {
-  // The near part vanishes beyond r_s: evaluate only there.
-  DipoleLaw near = law;
-  near.rc2 = std::min(law.rc2, split.r_out * split.r_out);
-  if (ctx.box.periodic)
-    clustered<true, Part::near>(ctx, near, split, list, s);
-  else
-    clustered<false, Part::near>(ctx, near, split, list, s);
 }
 
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,

@@ -56,11 +56,6 @@ void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, 
 void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
                                      ClusterList& list, State& s);
 
-/// Adds the near part (DipoleSplit, pairs within r_s) of the dipole forces to s.fx, s.fy, s.fz;
-/// the list needs only r_s + skin.
-void add_near_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                      ClusterList& list, State& s);
-
 /// Dipolar pair energy [J] of every pair within law's cutoff (each pair once), serial.
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& list,
                                const State& s);

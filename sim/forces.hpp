@@ -205,7 +205,7 @@ double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const Neighb
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally);
 /// The same, plus the near part of the dipole forces (DipoleSplit) of the pairs in the same
 /// list, in the same pass (the list must reach r_s + skin): the plain reference of the near
-/// cluster kernel (add_near_dipole_forces_clustered), which World uses.
+/// per-bead list kernel (add_near_dipole_forces_listed, near.hpp), which World uses.
 void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
                                         const DipoleSplit& split, State& s, Tally& tally);
 /// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts

@@ -1,6 +1,7 @@
 #include "sim/neighbour.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace magbeads::sim {
 
@@ -117,6 +118,33 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
   for (int i = 0; i < n; ++i) {
     std::int32_t* out = list.index.data() + list.offset[i];
     visit(i, [&out](std::int32_t j) { *out++ = j; });
+  }
+}
+
+void filter_list(const State& s, const Box& box, const NeighbourList& from, NeighbourList& list, int threads) {
+  if (list.cutoff > from.cutoff || list.half != from.half)
+    throw std::invalid_argument("filter_list: the list must be as full as `from` and no longer-ranged");
+  const int n = static_cast<int>(s.size());
+  const double cut2 = list.cutoff * list.cutoff;
+  auto keep = [&](int i, std::int32_t j) {
+    double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+    displacement(box, dx, dy);
+    return dx * dx + dy * dy < cut2;
+  };
+  list.offset.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    int c = 0;
+    for (int k = from.offset[i]; k < from.offset[i + 1]; ++k) c += keep(i, from.index[k]) ? 1 : 0;
+    list.offset[i + 1] = c;
+  }
+  for (int i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
+  list.index.resize(list.offset[n]);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    std::int32_t* out = list.index.data() + list.offset[i];
+    for (int k = from.offset[i]; k < from.offset[i + 1]; ++k)
+      if (keep(i, from.index[k])) *out++ = from.index[k];
   }
 }
 

@@ -57,6 +57,12 @@ struct NeighbourList {
 /// result does not depend on the thread count.
 void build_list(const State& s, const Box& box, NeighbourList& list, int threads = 1);
 
+/// Fills list with the pairs of `from` whose horizontal distance (at s) is below list.cutoff,
+/// in from's order: a shorter-ranged list from a longer one built from the same positions,
+/// without a second grid search (the contact list from the near dipole list).  list.half must
+/// equal from.half and list.cutoff must not exceed from.cutoff (std::invalid_argument).
+void filter_list(const State& s, const Box& box, const NeighbourList& from, NeighbourList& list, int threads = 1);
+
 /// The same pairs by brute force, as (i, j) with i < j, sorted; for tests.
 std::vector<std::pair<int, int>> brute_force_pairs(const State& s, const Box& box, double cutoff);
 

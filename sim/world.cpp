@@ -1,5 +1,6 @@
 #include "sim/world.hpp"
 
+#include "sim/near.hpp"
 #include "sim/stability.hpp"
 
 #include <cmath>
@@ -40,6 +41,7 @@ World::World(const Params& p, State s)
   }
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
+  near_.half = false;
   near_.cutoff = split_.r_out + skin;
   magnetic_.cutoff = p_.magnetic.cutoff + skin;
   if (s_.has_reference && s_.ref_x.size() == s_.size()) {
@@ -70,10 +72,15 @@ void World::rebuild() {
 }
 
 void World::build_lists(const State& at) {
-  build_list(at, ctx_.box, contact_, ctx_.threads);
+  // With multiple time stepping the contact list (a + skin) is the near list (r_s + skin)
+  // filtered: one grid search for both.
+  if (far_every_ > 1) build_list(at, ctx_.box, near_, ctx_.threads);
+  if (far_every_ > 1 && near_.cutoff >= contact_.cutoff)
+    filter_list(at, ctx_.box, near_, contact_, ctx_.threads);
+  else
+    build_list(at, ctx_.box, contact_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
-  if (far_every_ > 1) build_clusters(at, ctx_.box, near_, ctx_.threads);
 }
 
 void World::evaluate_forces() {
@@ -91,8 +98,8 @@ void World::evaluate_forces() {
   reduce_tallies(pair_tally_, wall_tally_, stats_);
   const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
   if (far_every_ > 1 && b_now != 0.0)
-    add_near_dipole_forces_clustered(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                     near_, s_);
+    add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                  near_, s_);
   if (d_.magnetic_on && far_every_ == 1) {
     const double b = p_.field.at(s_.t);
     if (b != 0.0) {

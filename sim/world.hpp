@@ -98,8 +98,8 @@ class World {
   const NeighbourList& contact_list() const { return contact_; }
   /// Cluster-pair layout of the dipole sum (r_c + skin); empty when the field is never on.
   const ClusterList& magnetic_clusters() const { return magnetic_; }
-  /// Cluster-pair layout of the near dipole part (r_s + skin); empty unless magnetic.far_every > 1.
-  const ClusterList& near_clusters() const { return near_; }
+  /// Verlet list of the near dipole part (r_s + skin), full; empty unless magnetic.far_every > 1.
+  const NeighbourList& near_list() const { return near_; }
   const Box& box() const { return ctx_.box; }
 
  private:
@@ -116,7 +116,7 @@ class World {
   ForceContext ctx_;
   NeighbourList contact_;   // full list at a + skin
   ClusterList magnetic_;    // cluster pairs at r_c + skin (only when the field is ever on)
-  ClusterList near_;        // cluster pairs at r_s + skin for the near dipole part (far_every > 1)
+  NeighbourList near_;      // full list at r_s + skin for the near dipole part (far_every > 1)
   int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
   DipoleSplit split_;         // the near/far split when far_every_ > 1
   ForceStats stats_;

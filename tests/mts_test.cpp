@@ -9,6 +9,7 @@
 #include <random>
 
 #include "sim/cluster.hpp"
+#include "sim/near.hpp"
 #include "sim/forces.hpp"
 #include "sim/init.hpp"
 #include "sim/world.hpp"
@@ -118,12 +119,15 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
     near_max = std::max(near_max, std::abs(c1.fz[i] - c0.fz[i]));
   }
   ASSERT_GT(near_max, 0.01 * fmax);  // the near part is not empty
-  // The near cluster kernel (what World runs) against the near pass of the plain list.
-  ClusterList ncl;
-  ncl.cutoff = kSplit.r_out + skin;
-  build_clusters(s, ctx.box, ncl);
-  State nc = s;
-  add_near_dipole_forces_clustered(ctx, law, kSplit, ncl, nc);
+  // The near list kernel (what World runs: AVX-512 gathers) against the near pass of the
+  // plain pair loop, on 1 and 2 threads.
+  State nc = s, nc2 = s;
+  add_near_dipole_forces_listed(ctx, law, kSplit, nl, nc);
+  ForceContext ctx1 = ctx;  // ctx has 2 threads
+  ctx1.threads = 1;
+  add_near_dipole_forces_listed(ctx1, law, kSplit, nl, nc2);
+  EXPECT_EQ(nc.fx, nc2.fx);
+  EXPECT_EQ(nc.fz, nc2.fz);
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR(nc.fx[i] - s.fx[i], c1.fx[i] - c0.fx[i], 1e-11 * fmax) << "bead " << i;
     EXPECT_NEAR(nc.fy[i] - s.fy[i], c1.fy[i] - c0.fy[i], 1e-11 * fmax) << "bead " << i;

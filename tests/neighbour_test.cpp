@@ -115,6 +115,15 @@ void check_all(const State& s, const Box& b, double cut) {
       l.half = half;
       build_list(s, b, l, threads);
       EXPECT_EQ(pairs_of(l, s.size()), want) << "half " << half << " threads " << threads;
+      // The same list filtered out of a longer-ranged one (the contact list from the near list).
+      NeighbourList wide, f;
+      wide.cutoff = 1.7 * cut;
+      wide.half = f.half = half;
+      f.cutoff = cut;
+      build_list(s, b, wide, threads);
+      filter_list(s, b, wide, f, threads);
+      EXPECT_EQ(pairs_of(f, s.size()), want) << "filtered, half " << half << " threads " << threads;
+      EXPECT_LE(f.pairs(), wide.pairs());
     }
   // The dipole kernel's cluster layout must cover every pair within range.
   ClusterList cl;
@@ -187,6 +196,20 @@ TEST(Neighbour, RowsHoldEachNeighbourOnceInBinThenIndexOrder) {
     // Increasing runs: at most one per stencil bin (5 x 5 bins of >= cutoff/2).
     EXPECT_LE(runs, static_cast<int>(s.size()) * 25) << "cutoff " << cut;
   }
+}
+
+TEST(Neighbour, FilterRefusesAWiderOrDifferentlyHalvedList) {
+  const State s = random_state(50, 10e-3, 10e-3, 4);
+  const Box b{10e-3, 10e-3, false};
+  NeighbourList from, l;
+  from.cutoff = 2e-3;
+  from.half = l.half = false;
+  build_list(s, b, from);
+  l.cutoff = 3e-3;
+  EXPECT_THROW(filter_list(s, b, from, l), std::invalid_argument);
+  l.cutoff = 1e-3;
+  l.half = true;
+  EXPECT_THROW(filter_list(s, b, from, l), std::invalid_argument);
 }
 
 TEST(Neighbour, ListsAreThreadIndependentBitForBit) {

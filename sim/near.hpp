@@ -1,0 +1,28 @@
+// Design note: the near part of the dipole sum on a per-bead Verlet list.
+//
+// With multiple time stepping (DipoleSplit) the near part, pairs within r_s = 2 mm, runs every
+// step and the far part every k steps, so the near part is the largest single cost of a step.
+// The cluster-pair layout that suits the far part (cluster.hpp: ~200 neighbours per bead, eight
+// i-beads per register, no gathers) wastes most of its lanes at r_s: an i-cluster's list holds
+// every bead within r_s + skin of the cluster's bounding box, ~52 j-beads per cluster at the
+// paper's density, where each i-bead has ~12 within r_s + skin of itself and ~8 within r_s.
+// Here each bead walks its own full Verlet list (neighbour.hpp, range r_s + skin) eight
+// neighbours at a time, gathering their coordinates (AVX-512 gathers; a portable loop
+// otherwise): ~4x fewer pair evaluations for the price of the gathers.  Each bead's force is
+// summed over its own list in a fixed order on whichever thread owns it: bit-identical for
+// every thread count.
+#pragma once
+
+#include "sim/forces.hpp"
+#include "sim/neighbour.hpp"
+#include "sim/state.hpp"
+
+namespace magbeads::sim {
+
+/// Adds the near part (DipoleSplit: S(r) times Eq. 2 plus the switch's gradient term) of the
+/// dipole forces of every pair within min(r_s, r_c) to s.fx, s.fy, s.fz, from a FULL Verlet list
+/// whose range reaches r_s + skin; on ctx.threads threads, bit-identical for every thread count.
+void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                   const NeighbourList& full, State& s);
+
+}  // namespace magbeads::sim
