@@ -76,11 +76,125 @@ double disc_rect_area(double cx, double cy, double r, double x0, double x1, doub
          signed_area(a0, b0, r);
 }
 
+// Uniform grid of the horizontal plane for the pair searches: every pair of items closer
+// than `range` horizontally (minimum image on periodic sides) lies in the same or in
+// neighbouring cells.  Cells are at least range (1 + 1e-6) wide, so rounding in the binning
+// or in the distances never matters; along a side with fewer than 3 cells the stencil is the
+// whole side (nothing missed, nothing visited twice).  Periodic sides wrap positions into
+// [0, L) and the stencil around the box; closed sides clamp beads outside [0, L] into the
+// edge cells (clamping keeps neighbouring positions in neighbouring cells).  A side that is
+// not a positive finite length, or a range that is not positive, gets one cell; the number of
+// cells is capped at about 4 per item (wider cells only add candidates).  The grid only
+// proposes candidates: callers apply the brute-force test to each, in the same arithmetic.
+class PlaneGrid {
+ public:
+  template <class Pos>  // pos(p) -> const std::array<double, 3>&, p = 0 .. count - 1
+  PlaneGrid(const Box& box, double range, int count, Pos pos) : periodic_(box.periodic) {
+    nx_ = cells_along(box.lx, range), ny_ = cells_along(box.ly, range);
+    const double limit = 4.0 * count + 16.0;
+    if (static_cast<double>(nx_) * ny_ > limit) {
+      const double f = std::sqrt(limit / (static_cast<double>(nx_) * ny_));
+      nx_ = std::max(1, static_cast<int>(nx_ * f)), ny_ = std::max(1, static_cast<int>(ny_ * f));
+    }
+    cx_.resize(count), cy_.resize(count);
+    start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+    for (int p = 0; p < count; ++p) {
+      const auto& r = pos(p);
+      cx_[p] = bin(r[0], box.lx, nx_), cy_[p] = bin(r[1], box.ly, ny_);
+      ++start_[cell(cx_[p], cy_[p]) + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    item_.resize(count);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (int p = 0; p < count; ++p) item_[fill[cell(cx_[p], cy_[p])]++] = p;  // increasing p per cell
+  }
+
+  /// f(q) for every item q (p itself included) in the cells around item p's cell.
+  template <class F>
+  void for_each_near(int p, F&& f) const {
+    int xs[3], ys[3];
+    const int mx = stencil(cx_[p], nx_, xs), my = stencil(cy_[p], ny_, ys);
+    for (int b = 0; b < my; ++b)
+      for (int a = 0; a < mx; ++a) {
+        const std::size_t c = cell(xs[a], ys[b]);
+        for (int k = start_[c]; k < start_[c + 1]; ++k) f(item_[k]);
+      }
+  }
+
+ private:
+  static int cells_along(double l, double range) {
+    if (!(range > 0.0) || !(l > 0.0) || !std::isfinite(l)) return 1;
+    const double n = std::floor(l / (range * (1.0 + 1e-6)));
+    if (!(n >= 1.0)) return 1;
+    return static_cast<int>(std::min(n, 1048576.0));
+  }
+  int bin(double x, double l, int n) const {
+    if (n == 1) return 0;
+    if (periodic_) x -= l * std::floor(x / l);
+    const double k = std::floor(x * (n / l));
+    if (!(k >= 0.0)) return 0;  // also NaN: such a bead passes no distance test anyway
+    return k > n - 1.0 ? n - 1 : static_cast<int>(k);
+  }
+  // The distinct cells around cell c along a side of n cells, into out; returns how many.
+  int stencil(int c, int n, int* out) const {
+    if (n < 3) {
+      for (int k = 0; k < n; ++k) out[k] = k;
+      return n;
+    }
+    if (periodic_) {
+      out[0] = c == 0 ? n - 1 : c - 1, out[1] = c, out[2] = c == n - 1 ? 0 : c + 1;
+      return 3;
+    }
+    int m = 0;
+    for (int k = std::max(0, c - 1); k <= std::min(n - 1, c + 1); ++k) out[m++] = k;
+    return m;
+  }
+  std::size_t cell(int x, int y) const { return static_cast<std::size_t>(y) * nx_ + x; }
+
+  bool periodic_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<int> cx_, cy_;   // per item, its cell
+  std::vector<int> start_;     // CSR: items of cell c are item_[start_[c] .. start_[c + 1])
+  std::vector<int> item_;
+};
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
 
 Neighbours first_neighbours(const Snapshot& s, double tol) {
+  Neighbours nb;
+  nb.tol = tol;
+  nb.cutoff = s.diameter * (1.0 + tol);
+  const Box box = box_of(s);
+  const int n = static_cast<int>(s.size());
+  nb.adjacency.assign(n, {});
+  const double c2 = nb.cutoff * nb.cutoff;
+  // |r_ij| < cutoff needs a horizontal distance below it: cells of the cutoff.
+  const PlaneGrid grid(box, nb.cutoff, n, [&](int p) -> const auto& { return s.pos[p]; });
+  std::vector<int> found;
+  for (int i = 0; i < n; ++i) {
+    found.clear();
+    grid.for_each_near(i, [&](int j) {
+      if (j <= i) return;
+      const auto d = hsep(s, box, i, j);
+      const double dz = s.pos[j][2] - s.pos[i][2];
+      if (d[0] * d[0] + d[1] * d[1] + dz * dz < c2) found.push_back(j);
+    });
+    std::sort(found.begin(), found.end());  // pairs in the brute-force order (i, then j)
+    for (const int j : found) {
+      nb.pairs.emplace_back(i, j);
+      nb.adjacency[i].push_back(j);
+      nb.adjacency[j].push_back(i);
+    }
+  }
+  for (auto& a : nb.adjacency) std::sort(a.begin(), a.end());
+  return nb;
+}
+
+namespace detail {
+
+Neighbours first_neighbours_brute_force(const Snapshot& s, double tol) {
   Neighbours nb;
   nb.tol = tol;
   nb.cutoff = s.diameter * (1.0 + tol);
@@ -101,6 +215,8 @@ Neighbours first_neighbours(const Snapshot& s, double tol) {
   for (auto& a : nb.adjacency) std::sort(a.begin(), a.end());
   return nb;
 }
+
+}  // namespace detail
 
 NeighbourDistances neighbour_distances(const Snapshot& s, const Neighbours& nb, double min_dz) {
   NeighbourDistances d;
@@ -164,8 +280,15 @@ Chains chains(const Snapshot& s, const Neighbours& nb) {
 
 // ---------------------------------------------------------------------------------------
 
-PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt,
-                                 const std::vector<int>& subset) {
+namespace {
+
+// g(rho) of one snapshot (see analysis.hpp); brute_force: every pair and every annulus area
+// computed, the O(N^2) reference; otherwise the pairs from a grid of cells rho_max wide and the
+// annuli of beads far from every wall taken from a table.  The same numbers either way: the
+// counts are sums of 2.0 (exact in any order) and the table holds what disc_rect_area returns
+// for such a bead, accumulated into area[] in the same order.
+PairCorrelation pair_correlation_impl(const Snapshot& s, const PairCorrelationOptions& opt,
+                                      const std::vector<int>& subset, bool brute_force) {
   if (!(opt.bin_width > 0.0) || !(opt.rho_max > 0.0))
     throw std::invalid_argument("pair_correlation: bin width and range must be positive");
   double rho_max = opt.rho_max;
@@ -190,14 +313,26 @@ PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions
   const Box box = box_of(s);
   const double w = opt.bin_width, rmax = bins * w;
   std::vector<double> count(bins, 0.0);
-  for (int p = 0; p < m; ++p)
-    for (int q = p + 1; q < m; ++q) {
-      const auto d = hsep(s, box, idx[p], idx[q]);
-      const double r = std::hypot(d[0], d[1]);
-      if (r >= rmax) continue;
-      const int k = static_cast<int>(r / w);
-      if (k < bins) count[k] += 2.0;  // both beads are references
-    }
+  auto add_pair = [&](const std::array<double, 2>& d) {
+    const double r = std::hypot(d[0], d[1]);
+    if (r >= rmax) return;
+    const int k = static_cast<int>(r / w);
+    if (k < bins) count[k] += 2.0;  // both beads are references
+  };
+  if (brute_force) {
+    for (int p = 0; p < m; ++p)
+      for (int q = p + 1; q < m; ++q) add_pair(hsep(s, box, idx[p], idx[q]));
+  } else {
+    const PlaneGrid grid(box, rmax, m, [&](int p) -> const auto& { return s.pos[idx[p]]; });
+    // dx^2 + dy^2 >= rmax^2 (1 + 1e-12) puts hypot (within an ulp) beyond rmax: no hypot needed.
+    const double far2 = rmax * rmax * (1.0 + 1e-12);
+    for (int p = 0; p < m; ++p)
+      grid.for_each_near(p, [&](int q) {
+        if (q <= p) return;
+        const auto d = hsep(s, box, idx[p], idx[q]);
+        if (d[0] * d[0] + d[1] * d[1] < far2) add_pair(d);
+      });
+  }
 
   // Sum over references of the area of each annulus that can hold a bead centre.
   std::vector<double> area(bins, 0.0);
@@ -210,11 +345,23 @@ PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions
     const double x0 = r0, x1 = s.lx - r0, y0 = r0, y1 = s.ly - r0;
     if (!(x1 > x0) || !(y1 > y0)) throw std::invalid_argument("pair_correlation: cell narrower than a bead");
     cell_area = (x1 - x0) * (y1 - y0);
+    // A disc of radius r whose centre is at least r inside every side: each corner term of
+    // disc_rect_area clips to (r, r), whatever the distances, so it returns interior[k].
+    std::vector<double> interior;
+    if (!brute_force) {
+      interior.resize(bins);
+      const double far = 2.0 * rmax;
+      for (int k = 0; k < bins; ++k) interior[k] = disc_rect_area(0.0, 0.0, (k + 1) * w, -far, far, -far, far);
+    }
     for (int p = 0; p < m; ++p) {
       const double cx = s.pos[idx[p]][0], cy = s.pos[idx[p]][1];
+      // The same differences disc_rect_area forms; r <= inside means every one clips (NaN: none).
+      double inside = std::min({-(x0 - cx), x1 - cx, -(y0 - cy), y1 - cy});
+      if (std::isnan(cx) || std::isnan(cy)) inside = -std::numeric_limits<double>::infinity();
       double inner = 0.0;
       for (int k = 0; k < bins; ++k) {
-        const double outer = disc_rect_area(cx, cy, (k + 1) * w, x0, x1, y0, y1);
+        const double r = (k + 1) * w;
+        const double outer = !brute_force && r <= inside ? interior[k] : disc_rect_area(cx, cy, r, x0, x1, y0, y1);
         area[k] += outer - inner;
         inner = outer;
       }
@@ -223,6 +370,18 @@ PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions
   const double rho0 = (m - 1.0) / cell_area;
   for (int k = 0; k < bins; ++k) g.g[k] = area[k] > 0.0 ? count[k] / (rho0 * area[k]) : 0.0;
   return g;
+}
+
+}  // namespace
+
+PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt,
+                                 const std::vector<int>& subset) {
+  return pair_correlation_impl(s, opt, subset, false);
+}
+
+PairCorrelation detail::pair_correlation_brute_force(const Snapshot& s, const PairCorrelationOptions& opt,
+                                                     const std::vector<int>& subset) {
+  return pair_correlation_impl(s, opt, subset, true);
 }
 
 PairCorrelation average(const std::vector<PairCorrelation>& gs) {
@@ -319,7 +478,12 @@ std::vector<Triangle> upright_triangles(const Snapshot& s, const Neighbours& nb,
   return out;
 }
 
-std::vector<Wedge> wedges(const Snapshot& s, const std::vector<Triangle>& tris, const WedgeOptions& opt) {
+namespace {
+
+// Every wedge among tris, pairs t0 < t1 sorted; brute_force: every pair of triangles (the
+// O(M^2) reference), otherwise the pairs from a grid of cells of the neighbour cutoff.
+std::vector<Wedge> wedges_impl(const Snapshot& s, const std::vector<Triangle>& tris, const WedgeOptions& opt,
+                               bool brute_force) {
   std::vector<Wedge> out;
   const int m = static_cast<int>(tris.size());
   if (m < 2) return out;
@@ -331,26 +495,51 @@ std::vector<Wedge> wedges(const Snapshot& s, const std::vector<Triangle>& tris, 
   }
   const Box box = box_of(s);
   const double cos_max = std::cos(opt.max_opening_deg / rad_to_deg);
-  for (int p = 0; p < m; ++p)
-    for (int q = p + 1; q < m; ++q) {
-      const auto d = hsep(s, box, tris[p].top, tris[q].top);
-      if (std::hypot(d[0], d[1]) >= cutoff) continue;
-      auto b0 = tris[p].b, b1 = tris[q].b;
-      if (b0[0] * d[0] + b0[1] * d[1] < 0.0) b0 = {-b0[0], -b0[1]};  // b points to the other one
-      if (b1[0] * d[0] + b1[1] * d[1] > 0.0) b1 = {-b1[0], -b1[1]};  // b' points back
-      const double n0 = std::hypot(b0[0], b0[1]), n1 = std::hypot(b1[0], b1[1]);
-      if (n0 == 0.0 || n1 == 0.0) continue;
-      const double c = std::clamp((b0[0] * b1[0] + b0[1] * b1[1]) / (n0 * n1), -1.0, 1.0);
-      if (c < cos_max) continue;
-      Wedge w;
-      w.t0 = p, w.t1 = q;
-      w.b0 = b0, w.b1 = b1;
-      w.opening_deg = std::acos(c) * rad_to_deg;
-      w.theta_deg = angle_deg(b0[0] + b1[0], b0[1] + b1[1]);
-      w.domain = domain_of_angle(w.theta_deg);
-      out.push_back(w);
-    }
+  auto add_pair = [&](int p, int q) {
+    const auto d = hsep(s, box, tris[p].top, tris[q].top);
+    if (std::hypot(d[0], d[1]) >= cutoff) return;
+    auto b0 = tris[p].b, b1 = tris[q].b;
+    if (b0[0] * d[0] + b0[1] * d[1] < 0.0) b0 = {-b0[0], -b0[1]};  // b points to the other one
+    if (b1[0] * d[0] + b1[1] * d[1] > 0.0) b1 = {-b1[0], -b1[1]};  // b' points back
+    const double n0 = std::hypot(b0[0], b0[1]), n1 = std::hypot(b1[0], b1[1]);
+    if (n0 == 0.0 || n1 == 0.0) return;
+    const double c = std::clamp((b0[0] * b1[0] + b0[1] * b1[1]) / (n0 * n1), -1.0, 1.0);
+    if (c < cos_max) return;
+    Wedge w;
+    w.t0 = p, w.t1 = q;
+    w.b0 = b0, w.b1 = b1;
+    w.opening_deg = std::acos(c) * rad_to_deg;
+    w.theta_deg = angle_deg(b0[0] + b1[0], b0[1] + b1[1]);
+    w.domain = domain_of_angle(w.theta_deg);
+    out.push_back(w);
+  };
+  if (brute_force) {
+    for (int p = 0; p < m; ++p)
+      for (int q = p + 1; q < m; ++q) add_pair(p, q);
+    return out;
+  }
+  const PlaneGrid grid(box, cutoff, m, [&](int p) -> const auto& { return s.pos[tris[p].top]; });
+  std::vector<int> found;
+  for (int p = 0; p < m; ++p) {
+    found.clear();
+    grid.for_each_near(p, [&](int q) {
+      if (q > p) found.push_back(q);
+    });
+    std::sort(found.begin(), found.end());  // wedges in the brute-force order (t0, then t1)
+    for (const int q : found) add_pair(p, q);
+  }
   return out;
+}
+
+}  // namespace
+
+std::vector<Wedge> wedges(const Snapshot& s, const std::vector<Triangle>& tris, const WedgeOptions& opt) {
+  return wedges_impl(s, tris, opt, false);
+}
+
+std::vector<Wedge> detail::wedges_brute_force(const Snapshot& s, const std::vector<Triangle>& tris,
+                                              const WedgeOptions& opt) {
+  return wedges_impl(s, tris, opt, true);
 }
 
 int domain_of_angle(double theta_deg) {

@@ -11,8 +11,11 @@
 //  * The idealized initial state of Sec. V (Eq. 10-11).
 //
 // Horizontal distances use the minimum image (neighbour.hpp displacement()) when
-// Snapshot::periodic is set.  Pair searches are brute force O(N^2): N = 2291 beads is
-// 2.6e6 pairs, milliseconds, and the code stays obviously right.
+// Snapshot::periodic is set.  Pair searches (contacts, g(rho), wedges) take their candidates
+// from a uniform grid of the horizontal plane, cells at least the search range wide (wrapped
+// on periodic sides, clamped on closed ones), and apply the brute-force test to each in the
+// same arithmetic, so they are O(N) and give the results of the O(N^2) loops over all pairs
+// bit for bit; those loops stay in detail:: as the reference the tests compare with.
 #pragma once
 
 #include <array>
@@ -258,5 +261,25 @@ IdealizedCell idealized_cell(int n_x, int n_y, double phi, double a = 1.0e-3);
 /// fit under the lid (h < xi + (1 + sqrt(3)/2) a) or n_x, n_y < 1, phi <= 0.
 Snapshot idealized_triangles(int n_x, int n_y, double phi, double h, std::uint64_t seed,
                              double a = 1.0e-3, double xi = 85e-6);
+
+// ---------------------------------------------------------------------------------------
+// Brute-force references (for tests)
+// ---------------------------------------------------------------------------------------
+
+namespace detail {
+
+/// first_neighbours over every pair i < j, O(N^2): the same Neighbours, bit for bit.
+Neighbours first_neighbours_brute_force(const Snapshot& s, double tol = default_contact_tol);
+
+/// pair_correlation over every pair of subset beads, O(M^2), every annulus area computed
+/// (no table for the beads far from the walls): the same PairCorrelation, bit for bit.
+PairCorrelation pair_correlation_brute_force(const Snapshot& s, const PairCorrelationOptions& opt = {},
+                                             const std::vector<int>& subset = {});
+
+/// wedges over every pair of triangles, O(M^2): the same wedges in the same order, bit for bit.
+std::vector<Wedge> wedges_brute_force(const Snapshot& s, const std::vector<Triangle>& tris,
+                                      const WedgeOptions& opt = {});
+
+}  // namespace detail
 
 }  // namespace magbeads::sim

@@ -5,8 +5,11 @@
 // and the idealized state of Sec. V (Eq. 10-11: 672 beads, 32.6 mm x 32.3 mm).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <string>
 
 #include "sim/analysis.hpp"
 #include "sim/state.hpp"
@@ -415,6 +418,255 @@ TEST(Analysis, IdealizedTrianglesState) {
   EXPECT_GT(s.fields.at("chain").back(), 200.0);
   // Too low a lid for an upright triangle.
   EXPECT_THROW(idealized_triangles(14, 8, 0.5, 1.9e-3, 3), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------
+// The grid pair searches give what the brute-force loops over all pairs give, bit for bit.
+// ---------------------------------------------------------------------------------------
+
+void expect_same(const Neighbours& got, const Neighbours& ref, const std::string& what) {
+  EXPECT_EQ(got.tol, ref.tol) << what;
+  EXPECT_EQ(got.cutoff, ref.cutoff) << what;
+  EXPECT_EQ(got.pairs, ref.pairs) << what;
+  EXPECT_EQ(got.adjacency, ref.adjacency) << what;
+}
+
+void expect_same(const PairCorrelation& got, const PairCorrelation& ref, const std::string& what) {
+  EXPECT_EQ(got.bin_width, ref.bin_width) << what;
+  EXPECT_EQ(got.samples, ref.samples) << what;
+  EXPECT_EQ(got.rho, ref.rho) << what;
+  EXPECT_EQ(got.g, ref.g) << what;  // exact: same counts, same areas summed in the same order
+  EXPECT_EQ(got.g_std, ref.g_std) << what;
+}
+
+void expect_same(const std::vector<Wedge>& got, const std::vector<Wedge>& ref, const std::string& what) {
+  ASSERT_EQ(got.size(), ref.size()) << what;
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].t0, ref[k].t0) << what << " wedge " << k;
+    EXPECT_EQ(got[k].t1, ref[k].t1) << what << " wedge " << k;
+    EXPECT_EQ(got[k].b0, ref[k].b0) << what << " wedge " << k;
+    EXPECT_EQ(got[k].b1, ref[k].b1) << what << " wedge " << k;
+    EXPECT_EQ(got[k].theta_deg, ref[k].theta_deg) << what << " wedge " << k;
+    EXPECT_EQ(got[k].opening_deg, ref[k].opening_deg) << what << " wedge " << k;
+    EXPECT_EQ(got[k].domain, ref[k].domain) << what << " wedge " << k;
+  }
+}
+
+// The whole structure (contacts, chains, triangles, wedges, domains) from the grid searches
+// against the same chain of functions on the brute-force contacts and wedges.
+void expect_same_structure(const Snapshot& s, const std::string& what) {
+  Snapshot annotated = s;
+  const Structure st = annotate(annotated);
+  const Neighbours nb = detail::first_neighbours_brute_force(s);
+  expect_same(st.neighbours, nb, what);
+  const Chains c = chains(s, nb);
+  EXPECT_EQ(st.chain.id, c.id) << what;
+  EXPECT_EQ(st.chain.size, c.size) << what;
+  EXPECT_EQ(st.chain.mean, c.mean) << what;
+  EXPECT_EQ(st.chain.std_dev, c.std_dev) << what;
+  EXPECT_EQ(st.chain.bead_mean, c.bead_mean) << what;
+  const NeighbourDistances d = neighbour_distances(s, nb);
+  EXPECT_EQ(st.distances.pairs, d.pairs) << what;
+  EXPECT_EQ(st.distances.dz, d.dz) << what;
+  EXPECT_EQ(st.distances.drho, d.drho) << what;
+  const auto tris = upright_triangles(s, nb, c);
+  ASSERT_EQ(st.triangles.size(), tris.size()) << what;
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    EXPECT_EQ(st.triangles[k].top, tris[k].top) << what;
+    EXPECT_EQ(st.triangles[k].bottom, tris[k].bottom) << what;
+    EXPECT_EQ(st.triangles[k].b, tris[k].b) << what;
+  }
+  const auto ws = detail::wedges_brute_force(s, tris);
+  expect_same(st.wedge, ws, what);
+  EXPECT_EQ(st.domain, domain_labels(s, tris, ws)) << what;
+}
+
+// Random beads: centres uniform over the cell (closed cells: a few on and beyond the walls
+// too), heights between floor and lid, so that contacts in 3-D are common.
+Snapshot random_beads(bool periodic, std::uint64_t seed, int n, double lx, double ly) {
+  Snapshot s = empty_cell(lx, ly, 1.8e-3, periodic);
+  Rng rng(seed);
+  const double z0 = xi + a / 2, dz = 1.8e-3 - a - xi;
+  for (int i = 0; i < n; ++i) s.pos.push_back({lx * rng.uniform(), ly * rng.uniform(), z0 + dz * rng.uniform()});
+  if (!periodic)  // on the centre rectangle's edges, on the walls, beyond them
+    for (double x : {a / 2, 0.0, -0.2e-3, lx - a / 2, lx, lx + 0.2e-3})
+      for (int k = 0; k < 3; ++k) {
+        s.pos.push_back({x, ly * rng.uniform(), z0 + dz * rng.uniform()});
+        s.pos.push_back({lx * rng.uniform(), x / lx * ly, z0 + dz * rng.uniform()});
+      }
+  return s;
+}
+
+// Beads on the lines where a grid of cells `range` wide may cut the cell (k L / M for the
+// M around L / range, 0 and L included) and partners just within range of them across
+// those lines: along x, along y, diagonally, and across the periodic edge (some of those
+// left unwrapped, beyond L or below 0).  All at one height, so 3-D and horizontal distances
+// agree.  Random order.
+Snapshot edge_beads(bool periodic, std::uint64_t seed, double lx, double ly, double range) {
+  Snapshot s = empty_cell(lx, ly, 1.8e-3, periodic);
+  Rng rng(seed);
+  const double z = xi + a / 2, r = range * (1.0 - 1e-9), r2 = r / std::sqrt(2.0);
+  auto lines = [&](double l) {
+    std::vector<double> out;
+    const int m0 = static_cast<int>(std::floor(l / range));
+    for (int m = std::max(1, m0 - 1); m <= m0 + 1; ++m)
+      for (int k = 0; k <= m; ++k) out.push_back(k * l / m);
+    out.push_back(std::nextafter(l, 0.0));
+    out.push_back(std::nextafter(0.0, -1.0));
+    return out;
+  };
+  for (const double x : lines(lx)) {
+    const double y = ly * rng.uniform();
+    for (const auto& d : {std::array<double, 2>{0, 0}, {r, 0}, {-r, 0}, {r2, r2}, {-r2, -r2}, {r2, -r2}})
+      s.pos.push_back({x + d[0], y + d[1], z});
+  }
+  for (const double y : lines(ly)) {
+    const double x = lx * rng.uniform();
+    for (const auto& d : {std::array<double, 2>{0, 0}, {0, r}, {0, -r}, {r2, r2}, {-r2, r2}})
+      s.pos.push_back({x + d[0], y + d[1], z});
+  }
+  for (const double x : lines(lx))  // cell corners
+    for (const double y : lines(ly))
+      if (rng.uniform() < 0.2) {
+        s.pos.push_back({x, y, z});
+        s.pos.push_back({x + r2, y - r2, z});
+      }
+  if (periodic)  // wrap most into [0, L), leave the rest as they are
+    for (auto& p : s.pos)
+      if (rng.uniform() < 0.7) {
+        p[0] -= lx * std::floor(p[0] / lx);
+        p[1] -= ly * std::floor(p[1] / ly);
+      }
+  for (std::size_t i = s.pos.size(); i > 1; --i)
+    std::swap(s.pos[i - 1], s.pos[static_cast<std::size_t>(rng.uniform() * i)]);
+  return s;
+}
+
+// Triangles in name only (wedges() reads only their top beads and b): every bead a top with a
+// random b of length a.
+std::vector<Triangle> every_bead_a_top(const Snapshot& s, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Triangle> tris(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double phi = 2 * pi * rng.uniform();
+    tris[i].top = static_cast<int>(i);
+    tris[i].b = {a * std::cos(phi), a * std::sin(phi)};
+  }
+  return tris;
+}
+
+TEST(AnalysisGrid, ContactsOfRandomBeadsMatchBruteForce) {
+  int pairs = 0;
+  for (const bool periodic : {false, true})
+    for (const int n : {300, 1500, 3000}) {
+      const double l = std::sqrt(n / 1.4) * 1e-3;  // 1.4 beads per mm^2: many contacts
+      const Snapshot s = random_beads(periodic, 10 + n, n, l, 0.8 * l);
+      const std::string what = (periodic ? "periodic N=" : "closed N=") + std::to_string(n);
+      const auto ref = detail::first_neighbours_brute_force(s);
+      expect_same(first_neighbours(s), ref, what);
+      expect_same(first_neighbours(s, 0.3), detail::first_neighbours_brute_force(s, 0.3), what + " tol 0.3");
+      pairs += static_cast<int>(ref.pairs.size());
+    }
+  EXPECT_GT(pairs, 5000);  // the comparison is not between two empty lists
+}
+
+TEST(AnalysisGrid, ContactsAcrossCellLinesAndThePeriodicEdge) {
+  const double cutoff = a * (1 + default_contact_tol);
+  for (const bool periodic : {false, true})
+    for (const double lx : {20e-3, 20.4e-3, 2.5 * cutoff}) {  // 2.5 cutoffs: fewer than 3 cells
+      const Snapshot s = edge_beads(periodic, 3, lx, 17.3e-3, cutoff);
+      const std::string what = std::string(periodic ? "periodic" : "closed") + " Lx=" + std::to_string(lx);
+      const auto ref = detail::first_neighbours_brute_force(s);
+      EXPECT_GT(ref.pairs.size(), s.size() / 2) << what;
+      expect_same(first_neighbours(s), ref, what);
+    }
+}
+
+TEST(AnalysisGrid, PairCorrelationMatchesBruteForce) {
+  PairCorrelationOptions opt;  // 0.02 mm bins to 6 mm
+  PairCorrelationOptions coarse;
+  coarse.bin_width = 0.1e-3;
+  coarse.rho_max = 2.5e-3;
+  for (const bool periodic : {false, true})
+    for (const int n : {300, 2000}) {
+      const double l = std::sqrt(n / 1.4) * 1e-3;
+      const Snapshot s = random_beads(periodic, 20 + n, n, l, 0.8 * l);
+      const std::string what = (periodic ? "periodic N=" : "closed N=") + std::to_string(n);
+      const auto ref = detail::pair_correlation_brute_force(s, opt);
+      ASSERT_GE(ref.g.size(), 290u);  // 300, or Ly / 2 in the smallest periodic cell
+      EXPECT_GT(*std::max_element(ref.g.begin(), ref.g.end()), 0.5) << what;
+      expect_same(pair_correlation(s, opt), ref, what);
+      expect_same(pair_correlation(s, coarse), detail::pair_correlation_brute_force(s, coarse), what + " coarse");
+      // A subset in random order (pairs p < q of the subset's order).
+      Rng rng(n);
+      std::vector<int> sub;
+      for (int i = 0; i < static_cast<int>(s.size()); ++i)
+        if (rng.uniform() < 0.3) sub.push_back(i);
+      for (std::size_t i = sub.size(); i > 1; --i) std::swap(sub[i - 1], sub[static_cast<std::size_t>(rng.uniform() * i)]);
+      expect_same(pair_correlation(s, opt, sub), detail::pair_correlation_brute_force(s, opt, sub), what + " subset");
+    }
+  // Periodic range capped at L/2 (rho_max = Ly/2: one or two cells), and the top-bead g.
+  const Snapshot tiny = random_beads(true, 5, 400, 14e-3, 12e-3);
+  expect_same(pair_correlation(tiny, opt), detail::pair_correlation_brute_force(tiny, opt), "Ly/2");
+  const Snapshot tri = idealized_triangles(14, 8, 0.5, 2e-3, 9);
+  const auto tops = triangle_top_beads(tri, chains(tri, detail::first_neighbours_brute_force(tri)));
+  ASSERT_EQ(tops.size(), 224u);
+  expect_same(top_pair_correlation(tri, opt), detail::pair_correlation_brute_force(tri, opt, tops), "top");
+}
+
+TEST(AnalysisGrid, PairCorrelationAcrossCellLinesAndThePeriodicEdge) {
+  PairCorrelationOptions opt;
+  opt.bin_width = 0.02e-3;
+  opt.rho_max = 3e-3;
+  const double rmax = 150 * opt.bin_width;  // the range the grid is built for
+  for (const bool periodic : {false, true})
+    for (const double lx : {30e-3, 31.5e-3, 7.2e-3}) {  // 7.2 mm: two cells
+      const Snapshot s = edge_beads(periodic, 4, lx, 25e-3, rmax);
+      const std::string what = std::string(periodic ? "periodic" : "closed") + " Lx=" + std::to_string(lx);
+      const auto ref = detail::pair_correlation_brute_force(s, opt);
+      ASSERT_EQ(ref.g.size(), 150u);
+      EXPECT_GT(ref.g.back(), 0.0) << what;  // pairs just within range were counted
+      expect_same(pair_correlation(s, opt), ref, what);
+    }
+}
+
+TEST(AnalysisGrid, WedgesMatchBruteForce) {
+  // Idealized triangles, jittered so that b and the top-bead distances vary, in the periodic
+  // cell and, shifted inside it, in a closed one: the whole structure.
+  for (const bool periodic : {true, false}) {
+    Snapshot s = idealized_triangles(28, 16, 0.5, 2e-3, 11);  // 2688 beads
+    Rng rng(12);
+    for (std::size_t i = 2; i < s.size(); i += 3) {  // move whole triangles
+      const double dx = 0.3e-3 * (rng.uniform() - 0.5), dy = 0.3e-3 * (rng.uniform() - 0.5);
+      for (std::size_t j = i - 2; j <= i; ++j) s.pos[j][0] += dx, s.pos[j][1] += dy;
+    }
+    if (!periodic) {
+      s.periodic = false;
+      s.lx += 2 * a, s.ly += 2 * a;
+      for (auto& p : s.pos) p[0] += a, p[1] += a;
+    }
+    Snapshot annotated = s;
+    const Structure st = annotate(annotated);
+    EXPECT_GT(st.triangles.size(), 800u);
+    EXPECT_GT(st.wedge.size(), 100u);
+    expect_same_structure(s, periodic ? "periodic triangles" : "closed triangles");
+  }
+  // Random beads (few triangles) and wedges among synthetic triangles at cell lines, with the
+  // default cutoff and with given ones.
+  for (const bool periodic : {false, true}) {
+    expect_same_structure(random_beads(periodic, 30, 2000, 40e-3, 35e-3), periodic ? "random periodic" : "random closed");
+    for (const double cutoff : {2.5e-3, 4e-3}) {
+      const Snapshot s = edge_beads(periodic, 5, 30e-3, 26e-3, cutoff);
+      const auto tris = every_bead_a_top(s, 6);
+      WedgeOptions opt;
+      opt.neighbour_cutoff = cutoff;
+      const std::string what = std::string(periodic ? "periodic" : "closed") + " cutoff " + std::to_string(cutoff);
+      const auto ref = detail::wedges_brute_force(s, tris, opt);
+      EXPECT_GT(ref.size(), 50u) << what;
+      expect_same(wedges(s, tris, opt), ref, what);
+      expect_same(wedges(s, tris), detail::wedges_brute_force(s, tris), what + " default cutoff");
+    }
+  }
 }
 
 }  // namespace
