@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <stdexcept>
 
 namespace magbeads::sim {
 
@@ -157,9 +158,19 @@ struct ContactEval {
   inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2,
                               Local& loc) const {
     if (r2 >= a2) return {};
+    double delta;
+    const PairForce f = pair(i, j, dx, dy, dz, r2, delta);
+    count(delta, loc);
+    return f;
+  }
+  // Force and torque on i of the contact (i, j), r2 < a2; its overlap in delta.  Exactly
+  // antisymmetric: pair(j, i, -dx, -dy, -dz, r2) is the force on i negated, the same torque,
+  // bit for bit (every operation below is exact under the sign change of r and of v_j - v_i),
+  // which the one-sided contact pass relies on.
+  inline PairForce pair(int i, int j, double dx, double dy, double dz, double r2, double& delta) const {
     // Eq. 3-4: overlap delta = |r| - a < 0, unit normal n from i to j.
     const double r = std::sqrt(r2);
-    const double delta = r - a;
+    delta = r - a;
     const Vec3 nn(dx / r, dy / r, dz / r);
     const Vec3 vij(s->vx[j] - s->vx[i], s->vy[j] - s->vy[i], s->vz[j] - s->vz[i]);
     const Vec3 wsum(s->wx[i] + s->wx[j], s->wy[i] + s->wy[j], s->wz[i] + s->wz[j]);
@@ -172,11 +183,13 @@ struct ContactEval {
     law.tangential(u.x(), u.y(), u.z(), std::abs(fn), ft.x(), ft.y(), ft.z());
     // Force on j is fn n + F_t; on i the opposite.  Torque on i: (R n) x (-F_t).
     const Vec3 tq = (radius * nn).cross(-ft);
+    return {-(fn * nn.x() + ft.x()), -(fn * nn.y() + ft.y()), -(fn * nn.z() + ft.z()),
+            tq.x(), tq.y(), tq.z()};
+  }
+  inline void count(double delta, Local& loc) const {
     ++loc.contacts;
     loc.spring += 0.5 * law.k_n * delta * delta;
     loc.overlap = std::max(loc.overlap, -delta);
-    return {-(fn * nn.x() + ft.x()), -(fn * nn.y() + ft.y()), -(fn * nn.z() + ft.z()),
-            tq.x(), tq.y(), tq.z()};
   }
   void finish(int i, const Local& loc) const {
     tally->overlap[i] = loc.overlap;
@@ -237,6 +250,86 @@ ContactEval contact_eval(const ForceContext& ctx, State& s, Tally& tally) {
 
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally) {
   run_pair_loop(ctx, full, contact_eval(ctx, s, tally), s);
+}
+
+void index_contact_pairs(const NeighbourList& full, ContactPairs& cp) {
+  if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
+  const int n = static_cast<int>(full.offset.size()) - 1;
+  cp.mirror.assign(full.index.size(), -1);
+  cp.rec.resize(full.index.size());
+  for (int i = 0; i < n; ++i)
+    for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
+      const int j = full.index[k];
+      if (j > i) continue;
+      // Entry k is (i, j) with j < i: find (j, i) in j's row.
+      for (int q = full.offset[j]; q < full.offset[j + 1]; ++q)
+        if (full.index[q] == i) {
+          cp.mirror[k] = q;
+          break;
+        }
+      if (cp.mirror[k] < 0) throw std::logic_error("index_contact_pairs: the list is not symmetric");
+    }
+}
+
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
+                        Tally& tally) {
+  const ContactEval ev = contact_eval(ctx, s, tally);
+  const int n = static_cast<int>(s.size());
+  const double* __restrict x = s.x.data();
+  const double* __restrict y = s.y.data();
+  const double* __restrict z = s.z.data();
+  const std::int32_t* __restrict idx = full.index.data();
+  const std::int32_t* __restrict off = full.offset.data();
+  const double lx = ctx.box.lx, ly = ctx.box.ly;
+  const bool periodic = ctx.box.periodic;
+  ContactPairs::Record* __restrict rec = cp.rec.data();
+  const std::int32_t* __restrict mirror = cp.mirror.data();
+#pragma omp parallel num_threads(ctx.threads)
+  {
+    // 1. Each contact once, from its lower-numbered bead: the force and torque on that bead.
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i)
+      for (int k = off[i]; k < off[i + 1]; ++k) {
+        const int j = idx[k];
+        if (j < i) continue;
+        double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double dz = z[j] - z[i];
+        if (periodic) {
+          dx -= lx * std::nearbyint(dx * (1.0 / lx));
+          dy -= ly * std::nearbyint(dy * (1.0 / ly));
+        }
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        ContactPairs::Record& r = rec[k];
+        r.touch = r2 < ev.a2;
+        if (!r.touch) continue;
+        const PairForce f = ev.pair(i, j, dx, dy, dz, r2, r.delta);
+        r.fx = f.fx; r.fy = f.fy; r.fz = f.fz;
+        r.tx = f.tx; r.ty = f.ty; r.tz = f.tz;
+      }
+    // 2. Each bead sums its contacts in its row's order: its own records, and the mirrored
+    // records of its lower-numbered partners with the force negated (Newton's third law) and
+    // the same torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
+      ContactEval::Local loc{};
+      for (int k = off[i]; k < off[i + 1]; ++k) {
+        const bool own = idx[k] > i;
+        const ContactPairs::Record& r = rec[own ? k : mirror[k]];
+        if (!r.touch) continue;
+        if (own) {
+          fx += r.fx; fy += r.fy; fz += r.fz;
+        } else {
+          fx += -r.fx; fy += -r.fy; fz += -r.fz;
+        }
+        tx += r.tx; ty += r.ty; tz += r.tz;
+        ev.count(r.delta, loc);
+      }
+      s.fx[i] += fx; s.fy[i] += fy; s.fz[i] += fz;
+      s.tx[i] += tx; s.ty[i] += ty; s.tz[i] += tz;
+      ev.finish(i, loc);
+    }
+  }
 }
 
 void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,

@@ -201,8 +201,29 @@ void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const Neig
 double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
                      const State& s);
 /// Bead-bead contact forces and torques (Eq. 3-5) from the full contact-range list;
-/// adds each contact to both beads' tallies.
+/// adds each contact to both beads' tallies.  Evaluates each contact from both beads: the
+/// plain reference of the one-sided pass below.
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally);
+
+/// What the one-sided contact pass keeps per entry of a full contact list: for entry k of
+/// bead i's row holding j > i, the contact's force and torque on i; for j < i, where j's row
+/// holds i (`mirror`).  Indexed once per list build (index_contact_pairs).
+struct ContactPairs {
+  struct Record {
+    double fx = 0.0, fy = 0.0, fz = 0.0;  ///< force on the lower-numbered bead [N]
+    double tx = 0.0, ty = 0.0, tz = 0.0;  ///< torque on either bead (the same on both) [N m]
+    double delta = 0.0;                   ///< overlap |r| - a < 0 [m]
+    bool touch = false;                   ///< the pair is in contact this step
+  };
+  std::vector<std::int32_t> mirror;  ///< entry (i, j), j < i -> the entry (j, i) in j's row; -1 otherwise
+  std::vector<Record> rec;           ///< per entry with j > i; scratch of each pass
+};
+/// Indexes a full, symmetric list for the one-sided pass (after every list build).
+void index_contact_pairs(const NeighbourList& full, ContactPairs& cp);
+/// The same forces, torques and tallies as add_contact_forces, bit for bit, evaluating each
+/// contact once (from its lower-numbered bead) and handing it to the other bead negated.
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
+                        Tally& tally);
 /// The same, plus the near part of the dipole forces (DipoleSplit) of the pairs in the same
 /// list, in the same pass (the list must reach r_s + skin): the plain reference of the near
 /// per-bead list kernel (add_near_dipole_forces_listed, near.hpp), which World uses.

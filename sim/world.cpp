@@ -79,6 +79,7 @@ void World::build_lists(const State& at) {
     filter_list(at, ctx_.box, near_, contact_, ctx_.threads);
   else
     build_list(at, ctx_.box, contact_, ctx_.threads);
+  index_contact_pairs(contact_, contact_pairs_);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
 }
@@ -94,7 +95,7 @@ void World::evaluate_forces() {
   pair_tally_.reset(n);
   wall_tally_.reset(n);
   add_wall_forces(ctx_, s_.t, s_, wall_tally_);
-  add_contact_forces(ctx_, contact_, s_, pair_tally_);
+  add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
   reduce_tallies(pair_tally_, wall_tally_, stats_);
   const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
   if (far_every_ > 1 && b_now != 0.0)

@@ -115,6 +115,7 @@ class World {
   State s_;
   ForceContext ctx_;
   NeighbourList contact_;   // full list at a + skin
+  ContactPairs contact_pairs_;  // its one-sided pass's index and scratch
   ClusterList magnetic_;    // cluster pairs at r_c + skin (only when the field is ever on)
   NeighbourList near_;      // full list at r_s + skin for the near dipole part (far_every > 1)
   int far_every_ = 1;         // k of the impulse split; 1 = every step, no split

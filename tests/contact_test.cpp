@@ -3,11 +3,15 @@
 // without slipping at 5/7 of the launch speed, with no chatter at k_t = 1e6 N s/m).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "sim/forces.hpp"
+#include "sim/init.hpp"
+#include "sim/neighbour.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {
@@ -389,6 +393,61 @@ TEST(Friction, FrictionlessFloorKeepsSliding) {
   const Slide s = slide(0.1, 0.0, 1e6);
   EXPECT_EQ(s.v_final, 0.1);
   EXPECT_EQ(s.omega_final, 0.0);
+}
+
+// The one-sided contact pass (each contact evaluated once, from its lower-numbered bead, and
+// handed to the other negated) gives the two-sided pass's forces, torques and tallies bit for
+// bit, on closed and periodic sides and for 1 and 2 threads: a jammed, moving, spinning pack.
+TEST(ContactPass, OneSidedEqualsTwoSidedBitForBit) {
+  for (const bool periodic : {false, true}) {
+    Params p;
+    p.cell.periodic = periodic;
+    p.cell.lx = p.cell.ly = 16e-3;
+    p.init.n = 160;  // phi = 0.49
+    p.run.seed = 3;
+    State s = make_initial_state(p);
+    std::mt19937 gen(5);
+    std::normal_distribution<double> jitter(0.0, 0.3e-3), vel(0.0, 0.05), spin(0.0, 60.0);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s.x[i] = std::clamp(s.x[i] + jitter(gen), 0.0, p.cell.lx - 1e-9);
+      s.y[i] = std::clamp(s.y[i] + jitter(gen), 0.0, p.cell.ly - 1e-9);
+      s.z[i] += jitter(gen);
+      s.vx[i] = vel(gen); s.vy[i] = vel(gen); s.vz[i] = vel(gen);
+      s.wx[i] = spin(gen); s.wy[i] = spin(gen); s.wz[i] = spin(gen);
+    }
+    const Derived d = derive(p);
+    const Box box{p.cell.lx, p.cell.ly, periodic};
+    set_reference(s, box);
+    NeighbourList nl;
+    nl.half = false;
+    nl.cutoff = p.bead.diameter + 0.5e-3;
+    build_list(s, box, nl, 2);
+    ContactPairs cp;
+    index_contact_pairs(nl, cp);
+    const std::size_t n = s.size();
+    State two = s;
+    Tally t_two;
+    t_two.reset(n);
+    add_contact_forces(ForceContext{&p, &d, box, 2}, nl, two, t_two);
+    int contacts = 0;
+    for (const int c : t_two.contacts) contacts += c;
+    ASSERT_GT(contacts / 2, 30) << "the pack has contacts";
+    for (const int threads : {1, 2}) {
+      State one = s;
+      Tally t_one;
+      t_one.reset(n);
+      add_contact_forces(ForceContext{&p, &d, box, threads}, nl, cp, one, t_one);
+      int differ = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        differ += !test::same_bits(one.fx[i], two.fx[i]) + !test::same_bits(one.fy[i], two.fy[i]) +
+                  !test::same_bits(one.fz[i], two.fz[i]) + !test::same_bits(one.tx[i], two.tx[i]) +
+                  !test::same_bits(one.ty[i], two.ty[i]) + !test::same_bits(one.tz[i], two.tz[i]) +
+                  !test::same_bits(t_one.spring[i], t_two.spring[i]) +
+                  !test::same_bits(t_one.overlap[i], t_two.overlap[i]) + (t_one.contacts[i] != t_two.contacts[i]);
+      }
+      EXPECT_EQ(differ, 0) << "periodic " << periodic << ", " << threads << " threads";
+    }
+  }
 }
 
 }  // namespace
