@@ -23,6 +23,7 @@
 #include "sim/cluster.hpp"
 #include "sim/forces.hpp"
 #include "sim/init.hpp"
+#include "sim/near.hpp"
 #include "sim/neighbour.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
@@ -39,6 +40,8 @@ struct MainCase {
   Derived d;
   State s;
   NeighbourList contact;   // full, a + skin (contacts)
+  ContactPairs contact_pairs;  // its index for the one-sided pass (the run's)
+  NeighbourList near;      // full, r_s + skin (the run's near dipole part)
   NeighbourList verlet;    // full, r_c + skin (reference dipole sum)
   ClusterList clusters;    // r_c + skin (the run's dipole sum)
   DipoleLaw law;
@@ -59,15 +62,18 @@ struct MainCase {
     }
     const Box box{p.cell.lx, p.cell.ly, p.cell.periodic};
     set_reference(s, box);
-    contact.half = verlet.half = false;
+    contact.half = verlet.half = near.half = false;
     contact.cutoff = p.bead.diameter + p.neighbour.skin;
     verlet.cutoff = p.magnetic.cutoff + p.neighbour.skin;
     clusters.cutoff = p.magnetic.cutoff + p.neighbour.skin;
     build_list(s, box, contact, 1);
+    index_contact_pairs(contact, contact_pairs);
     build_list(s, box, verlet, 1);
     build_clusters(s, box, clusters, 1);
     law = DipoleLaw::make(p.field.at(s.t), d.moment_per_tesla, p.magnetic.cutoff);
     split = DipoleSplit::make(p.magnetic.near_cutoff, p.magnetic.switch_width);
+    near.cutoff = split.r_out + p.neighbour.skin;
+    build_list(s, box, near, 1);
   }
   ForceContext ctx(int threads) const { return {&p, &d, Box{p.cell.lx, p.cell.ly, p.cell.periodic}, threads}; }
 };
@@ -107,6 +113,19 @@ void BM_DipoleFarClustered(benchmark::State& st) {
   st.counters["pairs"] = static_cast<double>(m.clusters.evaluated_pairs());
 }
 
+void BM_DipoleNearListed(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  for (auto _ : st) {
+    add_near_dipole_forces_listed(ctx, m.law, m.split, m.near, s);
+    benchmark::DoNotOptimize(s.fx.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["pairs/s"] = rate(static_cast<double>(m.near.pairs()));
+  st.counters["pairs"] = static_cast<double>(m.near.pairs());
+}
+
 void BM_DipoleVerlet(benchmark::State& st) {
   MainCase& m = main_case();
   const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
@@ -128,6 +147,21 @@ void BM_Contacts(benchmark::State& st) {
   for (auto _ : st) {
     tally.reset(s.size());  // as World does before each pass
     add_contact_forces(ctx, m.contact, s, tally);
+    benchmark::DoNotOptimize(s.fx.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["pairs/s"] = rate(static_cast<double>(m.contact.pairs()));
+  st.counters["pairs"] = static_cast<double>(m.contact.pairs());
+}
+
+void BM_ContactsOneSided(benchmark::State& st) {
+  MainCase& m = main_case();
+  const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
+  State s = m.s;
+  Tally tally;
+  tally.reset(s.size());
+  for (auto _ : st) {
+    add_contact_forces(ctx, m.contact, m.contact_pairs, s, tally);
     benchmark::DoNotOptimize(s.fx.data());
     benchmark::ClobberMemory();
   }
@@ -194,8 +228,10 @@ void BM_BuildClusters(benchmark::State& st) {
 #define MAGBEADS_KERNEL(fn) BENCHMARK(fn)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond)
 MAGBEADS_KERNEL(BM_DipoleClustered);
 MAGBEADS_KERNEL(BM_DipoleFarClustered);
+MAGBEADS_KERNEL(BM_DipoleNearListed);
 MAGBEADS_KERNEL(BM_DipoleVerlet);
 MAGBEADS_KERNEL(BM_Contacts);
+MAGBEADS_KERNEL(BM_ContactsOneSided);
 MAGBEADS_KERNEL(BM_Walls);
 MAGBEADS_KERNEL(BM_BuildContactList);
 MAGBEADS_KERNEL(BM_BuildVerletList);

@@ -82,8 +82,8 @@ def main():
           "instead of 10 s, averages over the last 0.3 s instead of 2 s; Fig. 3 over 10 s, Fig. 4 in 45 mm x "
           "45 mm (N = 500) for 1 s, the idealized system for 0.5 s instead of 10 s. They show the qualitative "
           "effects; they are not the paper's runs, and where they differ from the paper that is the first "
-          "reason to suspect. The full runs (`tools/reproduce.sh`, ~13 min per 20-s run of 2291 beads on 2 "
-          "cores) were not made for this report.")
+          "reason to suspect. The full runs (`tools/reproduce.sh --jobs 2`, about an hour on 2 cores) are "
+          "reported in [reproduction.md](reproduction.md).")
         w("")
 
     # ------------------------------------------------------------------ statements
@@ -187,7 +187,8 @@ def main():
             ("fig4_B30G.png", "Fig. 4, B = 30 G"), ("fig4_B100G.png", "Fig. 4, B = 100 G"),
             ("fig4_B300G.png", "Fig. 4, B = 300 G")]
     for h, _ in heights:
-        imgs.append((f"fig5_h{h:.1f}.png", f"Fig. 5, h/a = {h:.1f} (whole cell, coloured by height)"))
+        where = "whole 20 mm cell" if a.reduced else "30 mm x 30 mm window at the centre of the 60 mm cell"
+        imgs.append((f"fig5_h{h:.1f}.png", f"Fig. 5, h/a = {h:.1f} ({where}, coloured by height)"))
     imgs += [("fig6.png", "Fig. 6"), ("fig7.png", "Fig. 7"), ("fig8.png", "Fig. 8"),
              ("fig9_domains.png", "Fig. 9: idealized system, coloured by herringbone domain"),
              ("fig10.png", "Fig. 10b")]
@@ -212,8 +213,9 @@ def main():
     w("")
     w("- Fig. 4: the paper does not state its three fields; we chose 30, 100 and 300 G and report the "
       "epsilon each reaches instead of matching the paper's values.")
-    w("- Fig. 5: the snapshots show the whole cell, not a 30 mm x 30 mm window (`magbeads render` has no "
-      "crop option yet; a view with `crop` in a scene would do it).")
+    if a.reduced:
+        w("- Fig. 5: the reduced cells are 20 mm wide, so the snapshots show the whole cell, not the paper's "
+          "30 mm x 30 mm window (the full runs render that window with `magbeads render --crop`).")
     w("- Fig. 6: above h/a = 1.95 our d_z, d_rho average over all three contacts of a triangle (the "
       "flat bottom-bottom one included), so the free-triangle values to compare with are 1/sqrt(3) = 0.577 "
       "and 2/3, not the top-bottom legs' sqrt(3)/2 and 1/2 that Fig. 6 draws.")

@@ -11,7 +11,7 @@
 # rendered top and side, so it is not simulated twice.
 #
 # --reduced runs scenes/ci/*.yaml (small cells, ~1 s of simulated time: minutes in all) and
-# writes docs/reproduction.md labelled as such; without it, the full scenes/fig*.yaml
+# writes docs/reproduction-reduced.md labelled as such; without it, the full scenes/fig*.yaml
 # (20 s runs of 2291 beads: ~14 min each on one core, about 75 min in all with --jobs 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,9 +30,11 @@ while [ $# -gt 0 ]; do
 done
 if [ $reduced = 1 ]; then
   sc=scenes/ci; out=${out:-runs/reproduction-reduced}; img=docs/img/reproduction-reduced
+  report=docs/reproduction-reduced.md
   heights="1.2 1.4 1.6 1.8 2.0"
 else
   sc=scenes; out=${out:-runs/reproduction}; img=docs/img/reproduction
+  report=docs/reproduction.md
   heights="1.2 1.3 1.4 1.5 1.6 1.7 1.8 1.9 2.0"
 fi
 case "$jobs" in ''|*[!0-9]*|0) echo "reproduce: --jobs wants a positive integer" >&2; exit 2 ;; esac
@@ -97,7 +99,7 @@ for h in $heights; do render fig5_h${h} top height "$out/fig5_8/h=${h}mm/snapsho
 render fig9_domains top domain "$out/fig9_10/annotated.xyz"
 
 $py tools/plot_figures.py -o "$img" "$out/fig3" "$out/fig5_8" "$out/fig9_10"
-args=(--runs "$out" --img "$img" -o docs/reproduction.md --command "tools/reproduce.sh $orig")
+args=(--runs "$out" --img "$img" -o "$report" --command "tools/reproduce.sh $orig")
 [ $reduced = 1 ] && args+=(--reduced)
 $py tools/make_report.py "${args[@]}"
-echo "reproduce: docs/reproduction.md written; runs in $out, figures in $img"
+echo "reproduce: $report written; runs in $out, figures in $img"
