@@ -29,7 +29,10 @@
 #include "sim/analysis.hpp"
 #include "sim/cluster.hpp"
 #include "sim/forces.hpp"
+#include "sim/near.hpp"
+#include "sim/neighbour.hpp"
 #include "sim/init.hpp"
+#include "sim/near.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
@@ -154,7 +157,7 @@ int forces(const std::vector<Setting>& settings) {
       Vec i_ref(n), i_cut(n), i_mts(n);
       for (int q = 0; q <= k; ++q) {
         const State& s = w.state();
-        Vec fr(n), fc(n), ff(n);
+        Vec fr(n), fc(n), ff(n), fn(n);
         all_pairs(s, uncut, box, fr);
         ClusterList cl;
         cl.cutoff = p.magnetic.cutoff + p.neighbour.skin;
@@ -175,13 +178,28 @@ int forces(const std::vector<Setting>& settings) {
           ff.x = tmp.ffx;
           ff.y = tmp.ffy;
           ff.z = tmp.ffz;
+          // The near part as the run computes it (its list kernel, at magnetic.precision).
+          NeighbourList nl;
+          nl.half = false;
+          nl.cutoff = split.r_out + p.neighbour.skin;
+          build_list(s, box, nl, 1);
+          State tn = s;
+          std::fill(tn.fx.begin(), tn.fx.end(), 0.0);
+          std::fill(tn.fy.begin(), tn.fy.end(), 0.0);
+          std::fill(tn.fz.begin(), tn.fz.end(), 0.0);
+          add_near_dipole_forces_listed(ctx, cut, split, nl, tn,
+                                        p.magnetic.precision == MagneticParams::Precision::single);
+          fn.x = tn.fx;
+          fn.y = tn.fy;
+          fn.z = tn.fz;
+        } else {
+          fn = fc;
         }
         const double wq = (q == 0 || q == k) ? 0.5 * dt : dt;  // trapezoid weights of the k steps
         add_scaled(i_ref, fr, wq);
         add_scaled(i_cut, fc, wq);
         // r-RESPA: near part every step, far part k dt / 2 at both ends of the block.
-        add_scaled(i_mts, fc, wq);
-        add_scaled(i_mts, ff, -wq);
+        add_scaled(i_mts, fn, wq);
         if (q == 0 || q == k) add_scaled(i_mts, ff, 0.5 * k * dt);
         if (q < k) {
           const StepStatus ss = w.step();

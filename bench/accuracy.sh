@@ -30,6 +30,7 @@ SETTINGS=(
   "k10_rs1.2|magnetic.far_every=10|magnetic.near_cutoff=1.2mm|magnetic.switch_width=0.2mm"
   "k10_rs2|magnetic.far_every=10|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
   "k20_rs2(default)|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
+  "k20_rs2_single|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.precision=single"
   "k10_rs1.5_rc12.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.cutoff=12.5mm"
   "k20_rs2_rc12.5|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.cutoff=12.5mm"
   "dt5e-6|magnetic.far_every=1|run.dt=5e-6s"

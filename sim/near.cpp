@@ -74,6 +74,83 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
   fy = _mm512_reduce_add_pd(ay);
   fz = _mm512_reduce_add_pd(az);
 }
+
+#if defined(__AVX512DQ__)
+// Single precision (magnetic.precision: single): sixteen neighbours per iteration.  The
+// separations are taken in double (positions span the cell, separations a few mm: a float
+// position would lose ~4e-9 m of each), then the force is evaluated and summed in float:
+// 1/r from vrsqrt14ps and one Newton step (~23 bits).
+template <bool Periodic>
+inline void near_bead_avx512_single(const double* x, const double* y, const double* z, const std::int32_t* idx,
+                                    int b, int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
+                                    const Box& box, double& fx, double& fy, double& fz) {
+  const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
+  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
+  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), th = _mm512_set1_ps(1.5f);
+  const __m512 five = _mm512_set1_ps(5.0f), two = _mm512_set1_ps(2.0f), three = _mm512_set1_ps(3.0f);
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 vrs2 = _mm512_set1_ps(static_cast<float>(rs2)), kk = _mm512_set1_ps(static_cast<float>(law.k));
+  const __m512 k3 = _mm512_set1_ps(static_cast<float>(law.k / 3.0));
+  const __m512 rin = _mm512_set1_ps(static_cast<float>(sp.r_in)), iw = _mm512_set1_ps(static_cast<float>(sp.inv_w));
+  const __m512 six = _mm512_set1_ps(6.0f), m15 = _mm512_set1_ps(-15.0f), ten = _mm512_set1_ps(10.0f);
+  const __m512 m30iw = _mm512_set1_ps(static_cast<float>(-30.0 * sp.inv_w));
+  // The separation along one axis of eight listed neighbours, in double, wrapped.
+  const auto sep = [](const double* c, __m512d ci, __mmask8 m, __m256i j, __m512d len, __m512d ilen) {
+    __m512d d = _mm512_sub_pd(_mm512_mask_i32gather_pd(ci, m, j, c, 8), ci);
+    if constexpr (Periodic) d = _mm512_fnmadd_pd(len, _mm512_roundscale_pd(_mm512_mul_pd(d, ilen), rn), d);
+    return d;
+  };
+  const auto join = [](__m512d lo, __m512d hi) {
+    return _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(lo)), _mm512_cvtpd_ps(hi), 1);
+  };
+  const __m512d dzero = _mm512_setzero_pd();
+  __m512 ax = zero, ay = zero, az = zero;
+  for (int k = b; k < e; k += 16) {
+    const __mmask16 lanes = static_cast<__mmask16>(e - k >= 16 ? 0xFFFF : (1u << (e - k)) - 1u);
+    const __m512i j = _mm512_maskz_loadu_epi32(lanes, idx + k);
+    const __mmask8 mlo = static_cast<__mmask8>(lanes & 0xFF), mhi = static_cast<__mmask8>(lanes >> 8);
+    const __m256i jlo = _mm512_castsi512_si256(j), jhi = _mm512_extracti32x8_epi32(j, 1);
+    const __m512d dxl = sep(x, xi, mlo, jlo, vlx, vilx), dyl = sep(y, yi, mlo, jlo, vly, vily);
+    const __m512d dzl = sep(z, zi, mlo, jlo, vlx, vilx);
+    __m512d dxh = dzero, dyh = dzero, dzh = dzero;
+    if (mhi) {
+      dxh = sep(x, xi, mhi, jhi, vlx, vilx);
+      dyh = sep(y, yi, mhi, jhi, vly, vily);
+      dzh = sep(z, zi, mhi, jhi, vlx, vilx);
+    }
+    // (dz is not wrapped: sep wraps it only on periodic sides, where |dz| < h << L leaves it as is.)
+    const __m512 dx = join(dxl, dxh), dy = join(dyl, dyh), dz = join(dzl, dzh);
+    __m512 r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
+    // Lanes past the list's end gathered bead i itself: r2 = 0, masked out with the far pairs.
+    const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
+    r2 = _mm512_mask_blend_ps(in, one, r2);
+    __m512 ir = _mm512_rsqrt14_ps(r2);
+    ir = _mm512_mul_ps(ir, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(ir, ir), th));
+    const __m512 ir2 = _mm512_mul_ps(ir, ir);
+    // Eq. 2, and the DipoleSplit near part, as in near_bead_avx512.
+    const __m512 sv = _mm512_mul_ps(kk, _mm512_mul_ps(_mm512_mul_ps(ir2, ir2), ir));
+    const __m512 dz2r2 = _mm512_mul_ps(_mm512_mul_ps(dz, dz), ir2);
+    const __m512 cv = _mm512_mul_ps(sv, _mm512_fnmadd_ps(five, dz2r2, one));
+    __m512 u = _mm512_mul_ps(_mm512_sub_ps(_mm512_mul_ps(r2, ir), rin), iw);
+    u = _mm512_min_ps(_mm512_max_ps(u, zero), one);
+    const __m512 u2 = _mm512_mul_ps(u, u), v = _mm512_sub_ps(one, u);
+    const __m512 g = _mm512_mul_ps(_mm512_mul_ps(u2, u), _mm512_fmadd_ps(_mm512_fmadd_ps(six, u, m15), u, ten));
+    const __m512 ds = _mm512_mul_ps(m30iw, _mm512_mul_ps(u2, _mm512_mul_ps(v, v)));
+    const __m512 uu = _mm512_mul_ps(k3, _mm512_mul_ps(_mm512_fnmadd_ps(three, dz2r2, one), _mm512_mul_ps(ir2, ir)));
+    const __m512 gg = _mm512_sub_ps(one, g);  // S
+    const __m512 hh = _mm512_mul_ps(_mm512_mul_ps(uu, ds), _mm512_sub_ps(zero, ir));
+    const __m512 cf = _mm512_fmadd_ps(gg, cv, hh);
+    ax = _mm512_mask3_fnmadd_ps(cf, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_ps(cf, dy, ay, in);
+    az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(_mm512_mul_ps(two, gg), sv, cf), dz, az, in);
+  }
+  fx = static_cast<double>(_mm512_reduce_add_ps(ax));
+  fy = static_cast<double>(_mm512_reduce_add_ps(ay));
+  fz = static_cast<double>(_mm512_reduce_add_ps(az));
+}
+#endif
 #endif
 
 // The same, one neighbour at a time (split_dipole_force, forces.hpp).
@@ -102,7 +179,45 @@ inline void near_bead_portable(const double* x, const double* y, const double* z
   }
 }
 
+// Single precision, one neighbour at a time: the separation in double, the rest in float.
 template <bool Periodic>
+inline void near_bead_portable_single(const double* x, const double* y, const double* z, const std::int32_t* idx,
+                                      int b, int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
+                                      const Box& box, double& fx, double& fy, double& fz) {
+  const double xi = x[i], yi = y[i], zi = z[i];
+  const double ilx = 1.0 / box.lx, ily = 1.0 / box.ly;
+  const float k = static_cast<float>(law.k), rin = static_cast<float>(sp.r_in), iw = static_cast<float>(sp.inv_w);
+  float ax = 0.0f, ay = 0.0f, az = 0.0f;
+  for (int q = b; q < e; ++q) {
+    const int j = idx[q];
+    double ddx = x[j] - xi, ddy = y[j] - yi;
+    if constexpr (Periodic) {
+      ddx -= box.lx * std::nearbyint(ddx * ilx);
+      ddy -= box.ly * std::nearbyint(ddy * ily);
+    }
+    const float dx = static_cast<float>(ddx), dy = static_cast<float>(ddy), dz = static_cast<float>(z[j] - zi);
+    const float r2 = dx * dx + dy * dy + dz * dz;
+    if (!(r2 < static_cast<float>(rs2)) || r2 <= 0.0f) continue;
+    // split_dipole_force<false> (forces.hpp) in float.
+    const float inv_r2 = 1.0f / r2, inv_r = std::sqrt(inv_r2);
+    const float sv = k * inv_r2 * inv_r2 * inv_r;
+    const float c = sv * (1.0f - 5.0f * dz * dz * inv_r2);
+    const float uu = k / 3.0f * (1.0f - 3.0f * dz * dz * inv_r2) * inv_r2 * inv_r;
+    float u = (r2 * inv_r - rin) * iw;
+    u = u < 0.0f ? 0.0f : (u > 1.0f ? 1.0f : u);
+    const float S = 1.0f - u * u * u * (10.0f + u * (6.0f * u - 15.0f));
+    const float dS = -30.0f * u * u * (1.0f - u) * (1.0f - u) * iw;
+    const float h = -uu * dS * inv_r;
+    ax -= (S * c + h) * dx;
+    ay -= (S * c + h) * dy;
+    az -= (S * c + h) * dz + 2.0f * S * sv * dz;
+  }
+  fx = ax;
+  fy = ay;
+  fz = az;
+}
+
+template <bool Periodic, bool Single>
 void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const NeighbourList& L,
                  State& s) {
   const int n = static_cast<int>(s.size());
@@ -116,11 +231,19 @@ void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSpli
 #pragma omp parallel for schedule(static) num_threads(ctx.threads)
   for (int i = 0; i < n; ++i) {
     double fx, fy, fz;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-    near_bead_avx512<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+    if constexpr (Single) {
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+      near_bead_avx512_single<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
 #else
-    near_bead_portable<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+      near_bead_portable_single<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
 #endif
+    } else {
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+      near_bead_avx512<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+#else
+      near_bead_portable<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+#endif
+    }
     s.fx[i] += fx;
     s.fy[i] += fy;
     s.fz[i] += fz;
@@ -130,11 +253,11 @@ void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSpli
 }  // namespace
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                   const NeighbourList& full, State& s) {
+                                   const NeighbourList& full, State& s, bool single) {
   if (ctx.box.periodic)
-    near_listed<true>(ctx, law, split, full, s);
+    single ? near_listed<true, true>(ctx, law, split, full, s) : near_listed<true, false>(ctx, law, split, full, s);
   else
-    near_listed<false>(ctx, law, split, full, s);
+    single ? near_listed<false, true>(ctx, law, split, full, s) : near_listed<false, false>(ctx, law, split, full, s);
 }
 
 }  // namespace magbeads::sim

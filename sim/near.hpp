@@ -22,7 +22,9 @@ namespace magbeads::sim {
 /// Adds the near part (DipoleSplit: S(r) times Eq. 2 plus the switch's gradient term) of the
 /// dipole forces of every pair within min(r_s, r_c) to s.fx, s.fy, s.fz, from a FULL Verlet list
 /// whose range reaches r_s + skin; on ctx.threads threads, bit-identical for every thread count.
+/// single: separations in double, forces evaluated and summed in single precision
+/// (magnetic.precision: single).
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                   const NeighbourList& full, State& s);
+                                   const NeighbourList& full, State& s, bool single = false);
 
 }  // namespace magbeads::sim

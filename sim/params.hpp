@@ -105,6 +105,12 @@ struct MagneticParams {
   double near_cutoff = 2.0e-3;
   /// w [m]: width of the switching region below near_cutoff (used when far_every != 1).
   double switch_width = 0.8e-3;
+  /// Arithmetic of the near part's pair forces (used when far_every != 1; issue 6, not in the
+  /// paper): double (the default, and the paper's), or single, where each pair's separation is
+  /// taken in double and the force evaluated and summed in single precision, 16 pairs per
+  /// AVX-512 instruction instead of 8 (relative force error ~1e-6, docs/accuracy.md).
+  enum class Precision { double_, single };
+  Precision precision = Precision::double_;
 };
 
 /// Time stepping (Sec. II A: constant-step leapfrog).

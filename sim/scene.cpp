@@ -242,6 +242,7 @@ const std::vector<Key<Params>>& params_table() {
       {"magnetic.far_every", Dim::none, within(0, 100000, false, false), MB_REF(magnetic.far_every)},
       {"magnetic.near_cutoff", Dim::length, ge(0), MB_REF(magnetic.near_cutoff)},
       {"magnetic.switch_width", Dim::length, gt(0), MB_REF(magnetic.switch_width)},
+      {"magnetic.precision", Dim::none, any(), MB_CHOICE(magnetic.precision, "double", "single")},
       {"run.dt", Dim::time, gt(0), MB_REF(run.dt)},
       {"run.duration", Dim::time, gt(0), MB_REF(run.duration)},
       {"run.gravity", Dim::accel, ge(0), MB_REF(run.gravity)},

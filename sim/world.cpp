@@ -100,7 +100,7 @@ void World::evaluate_forces() {
   const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
   if (far_every_ > 1 && b_now != 0.0)
     add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                  near_, s_);
+                                  near_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
   if (d_.magnetic_on && far_every_ == 1) {
     const double b = p_.field.at(s_.t);
     if (b != 0.0) {

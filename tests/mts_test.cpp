@@ -5,6 +5,7 @@
 // thread count).  Energy conservation of the scheme is in energy_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -128,6 +129,17 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
   add_near_dipole_forces_listed(ctx1, law, kSplit, nl, nc2);
   EXPECT_EQ(nc.fx, nc2.fx);
   EXPECT_EQ(nc.fz, nc2.fz);
+  // Single precision (magnetic.precision: single): within 1e-5 of the largest near force, and
+  // not the double result (it really runs in float).
+  State ns = s;
+  add_near_dipole_forces_listed(ctx, law, kSplit, nl, ns, true);
+  double dmax = 0.0, nmax = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    dmax = std::max({dmax, std::abs(ns.fx[i] - nc.fx[i]), std::abs(ns.fy[i] - nc.fy[i]), std::abs(ns.fz[i] - nc.fz[i])});
+    nmax = std::max({nmax, std::abs(nc.fx[i] - s.fx[i]), std::abs(nc.fy[i] - s.fy[i]), std::abs(nc.fz[i] - s.fz[i])});
+  }
+  EXPECT_LT(dmax, 1e-5 * nmax);
+  EXPECT_GT(dmax, 1e-12 * nmax);
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR(nc.fx[i] - s.fx[i], c1.fx[i] - c0.fx[i], 1e-11 * fmax) << "bead " << i;
     EXPECT_NEAR(nc.fy[i] - s.fy[i], c1.fy[i] - c0.fy[i], 1e-11 * fmax) << "bead " << i;
