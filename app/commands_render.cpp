@@ -40,6 +40,7 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
     else if (k == "width") sets.push_back("output.views[0].width=" + v);
     else if (k == "height") sets.push_back("output.views[0].height=" + v);
     else if (k == "crop") sets.push_back("output.views[0].crop=" + v);
+    else if (k == "slab") sets.push_back("output.views[0].slab=" + v);
     else if (k == "gl") sets.push_back("output.gl=" + v);
     else {
       err << "magbeads render: unknown option --" << k << "\n";

@@ -206,7 +206,7 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
 // quarter [0, 6 mm]^2 of the 12 mm cell, drawn at the same size, shows its beads twice as wide,
 // so it is a different picture with foreground where that quarter has beads; a crop that is not
 // four lengths is refused and writes nothing.
-TEST(Cli, RenderCropsAWindowAndRefusesABadOne) {
+TEST(Cli, RenderCropsAWindowSlabsASideViewAndRefusesABadCrop) {
   const fs::path d = fresh_dir("render_crop");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
   const std::string xyz = (d / "snapshots" / "final.xyz").string();
@@ -224,6 +224,15 @@ TEST(Cli, RenderCropsAWindowAndRefusesABadOne) {
   const magbeads::render::ImageDiff diff = magbeads::render::compare_images(whole, crop, bg);
   EXPECT_GT(diff.coverage_b, 0.05) << "the window has beads";
   EXPECT_GT(diff.mse, 100.0) << "the window is not the whole cell";
+  // --slab keeps a side view's beads within a band along the viewing axis: a 1 mm band of the
+  // 12 mm cell shows fewer beads than the whole depth.
+  ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "side.png").string() + size + " --view side", &log), 0) << log;
+  ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "slab.png").string() + size +
+                   " --view side --slab '[5.5 mm, 6.5 mm]'", &log), 0) << log;
+  const magbeads::render::ImageDiff sd = magbeads::render::compare_images(
+      magbeads::render::read_png((d / "side.png").string()), magbeads::render::read_png((d / "slab.png").string()), bg);
+  EXPECT_GT(sd.coverage_b, 0.0) << "the band has beads";
+  EXPECT_LT(sd.coverage_b, 0.8 * sd.coverage_a) << "the band hides the beads outside it";
   EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "bad.png").string() + " --crop '[0 mm, 6 mm]'", &log), 2);
   EXPECT_NE(log.find("crop"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(d / "bad.png"));

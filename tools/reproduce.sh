@@ -3,8 +3,10 @@
 # plots (tools/plot_figures.py) and writes docs/reproduction.md (tools/make_report.py) with
 # every number taken from the runs' outputs and the wall time of each run.
 #
-#   tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J]
+#   tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J] [--keep]
 #
+# --keep reuses every run of OUT that finished (its summary.json says status ok), with the wall
+# time it took, and runs only the others: a reproduction that was stopped goes on.
 # --jobs J runs J simulations at once (each with --threads N, default 1 when J > 1): on a
 # 2-core machine two 1-thread runs side by side do more steps per second in all than one
 # 2-thread run. Fig. 1 is the h = 1.8 mm run of Figs. 5-8 (scenes/fig1.yaml is that scene),
@@ -16,7 +18,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 orig="$*"
-reduced=0; bin=build/release/magbeads; out=""; threads=(); jobs=1
+reduced=0; bin=build/release/magbeads; out=""; threads=(); jobs=1; keep=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --reduced) reduced=1 ;;
@@ -24,7 +26,8 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift ;;
     --threads) threads=(--threads "$2"); shift ;;
     --jobs) jobs="$2"; shift ;;
-    *) echo "usage: tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J]" >&2; exit 2 ;;
+    --keep) keep=1 ;;
+    *) echo "usage: tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J] [--keep]" >&2; exit 2 ;;
   esac
   shift
 done
@@ -49,6 +52,14 @@ times="$out/walltimes.tsv"
 # a failure into failed.txt (so that runs in the background report it too).
 run() {
   local name=$1 scene=$2; shift 2
+  if [ $keep = 1 ] && [ -s "$out/$name/summary.json" ]; then
+    local wall
+    if wall=$($py -c 'import json, sys; s = json.load(open(sys.argv[1])); assert s["status"] == "ok"; print(s["performance"]["wall_time_s"])' "$out/$name/summary.json" 2> /dev/null); then
+      printf '%s\t%.3f\t%s %s (reused)\n' "$name" "$wall" "$scene" "$*" >> "$times"
+      echo "reproduce: $name reused (${wall%.*} s)"
+      return 0
+    fi
+  fi
   local t0; t0=$(date +%s%N)
   mkdir -p "$(dirname "$out/$name")"
   if ! "$bin" run "$scene" -o "$out/$name" --force "${threads[@]}" "$@" > "$out/$name.log" 2>&1; then
@@ -87,16 +98,31 @@ if [ -s "$out/failed.txt" ]; then
   echo "reproduce: failed runs: $(tr '\n' ' ' < "$out/failed.txt")" >&2; exit 1
 fi
 
-# The pictures. Fig. 1(b): the h = 1.8 mm run, top and side. Fig. 5: 30 mm x 30 mm windows at
-# the centre of the cell, as the paper's panels (the reduced runs' cells are 20 mm: whole cell).
+# The pictures, in the paper's windows where the full cells are larger: Fig. 1(b), the
+# h = 1.8 mm run, top view and a side view of a 30 mm stretch through a 4 mm slab; Fig. 4,
+# 35 mm x 35 mm of the 90 mm cell; Fig. 5, 30 mm x 30 mm of the 60 mm cell; Fig. 9, 25 mm x 25 mm
+# of the idealized cell (32.6 mm x 32.3 mm).  The reduced runs' cells are shown whole.
 rm -rf "$out/fig1"; ln -s fig5_8/h=1.8mm "$out/fig1"
-render fig1_top top height "$out/fig1/snapshots/final.xyz"
-render fig1_side side height "$out/fig1/snapshots/final.xyz"
-for b in 30 100 300; do render fig4_B${b}G top fixed "$out/fig4/B=${b}G/snapshots/final.xyz"; done
-crop=(); [ $reduced = 0 ] && crop=(--crop "[15 mm, 15 mm, 45 mm, 45 mm]")
-for h in $heights; do render fig5_h${h} top height "$out/fig5_8/h=${h}mm/snapshots/final.xyz" "${crop[@]}"; done
+c30="[15 mm, 15 mm, 45 mm, 45 mm]"
+if [ $reduced = 0 ]; then
+  render fig1_top top height "$out/fig1/snapshots/final.xyz" --crop "$c30"
+  render fig1_side side height "$out/fig1/snapshots/final.xyz" --crop "$c30" --slab "[28 mm, 32 mm]" --width 1600 --height 240
+  for b in 30 100 300; do
+    render fig4_B${b}G top fixed "$out/fig4/B=${b}G/snapshots/final.xyz" --crop "[27.5 mm, 27.5 mm, 62.5 mm, 62.5 mm]"
+  done
+  for h in $heights; do render fig5_h${h} top height "$out/fig5_8/h=${h}mm/snapshots/final.xyz" --crop "$c30"; done
+else
+  render fig1_top top height "$out/fig1/snapshots/final.xyz"
+  render fig1_side side height "$out/fig1/snapshots/final.xyz"
+  for b in 30 100 300; do render fig4_B${b}G top fixed "$out/fig4/B=${b}G/snapshots/final.xyz"; done
+  for h in $heights; do render fig5_h${h} top height "$out/fig5_8/h=${h}mm/snapshots/final.xyz"; done
+fi
 "$bin" analyze "$out/fig9_10/snapshots/final.xyz" -o "$out/fig9_10/annotated.xyz" > "$out/fig9_10/analyze.json"
-render fig9_domains top domain "$out/fig9_10/annotated.xyz"
+if [ $reduced = 0 ]; then
+  render fig9_domains top domain "$out/fig9_10/annotated.xyz" --crop "[3.8 mm, 3.65 mm, 28.8 mm, 28.65 mm]"
+else
+  render fig9_domains top domain "$out/fig9_10/annotated.xyz"
+fi
 
 $py tools/plot_figures.py -o "$img" "$out/fig3" "$out/fig5_8" "$out/fig9_10"
 args=(--runs "$out" --img "$img" -o "$report" --command "tools/reproduce.sh $orig")
