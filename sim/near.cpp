@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
@@ -217,40 +218,96 @@ inline void near_bead_portable_single(const double* x, const double* y, const do
   fz = az;
 }
 
+// The pass over rows a = 0..n-1 of a list over positions x, y, z; row a's force goes to bead
+// bead[a] of s (bead = nullptr: a itself).
 template <bool Periodic, bool Single>
-void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const NeighbourList& L,
-                 State& s) {
-  const int n = static_cast<int>(s.size());
-  const double* __restrict x = s.x.data();
-  const double* __restrict y = s.y.data();
-  const double* __restrict z = s.z.data();
+void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const double* x, const double* y,
+               const double* z, const NeighbourList& L, const std::int32_t* bead, State& s) {
+  const int n = static_cast<int>(L.offset.size()) - 1;
   const std::int32_t* __restrict idx = L.index.data();
   const std::int32_t* __restrict off = L.offset.data();
   // The near part vanishes beyond r_s (S = 0 there, and S' = 0 from r_s on).
   const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
 #pragma omp parallel for schedule(static) num_threads(ctx.threads)
-  for (int i = 0; i < n; ++i) {
+  for (int a = 0; a < n; ++a) {
     double fx, fy, fz;
     if constexpr (Single) {
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
-      near_bead_avx512_single<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+      near_bead_avx512_single<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #else
-      near_bead_portable_single<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+      near_bead_portable_single<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #endif
     } else {
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-      near_bead_avx512<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+      near_bead_avx512<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #else
-      near_bead_portable<Periodic>(x, y, z, idx, off[i], off[i + 1], i, law, sp, rs2, ctx.box, fx, fy, fz);
+      near_bead_portable<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #endif
     }
+    const int i = bead ? bead[a] : a;
     s.fx[i] += fx;
     s.fy[i] += fy;
     s.fz[i] += fz;
   }
 }
 
+template <bool Periodic, bool Single>
+void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const NeighbourList& L,
+                 State& s) {
+  near_rows<Periodic, Single>(ctx, law, sp, s.x.data(), s.y.data(), s.z.data(), L, nullptr, s);
+}
+
+template <bool Periodic, bool Single>
+void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, NearLayout& L, State& s) {
+  const int n = static_cast<int>(L.bead.size());
+  const std::int32_t* __restrict bead = L.bead.data();
+  double* __restrict xs = L.xs.data();
+  double* __restrict ys = L.ys.data();
+  double* __restrict zs = L.zs.data();
+#pragma omp parallel for schedule(static) num_threads(ctx.threads)
+  for (int a = 0; a < n; ++a) {
+    xs[a] = s.x[bead[a]];
+    ys[a] = s.y[bead[a]];
+    zs[a] = s.z[bead[a]];
+  }
+  near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, bead, s);
+}
+
 }  // namespace
+
+void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t>& order, NearLayout& out) {
+  const int n = static_cast<int>(full.offset.size()) - 1;
+  std::vector<std::int32_t> slot(n, -1);
+  out.bead.assign(n, -1);
+  int a = 0;
+  for (const std::int32_t i : order)
+    if (i >= 0 && a < n && slot[i] < 0) {
+      slot[i] = a;
+      out.bead[a++] = i;
+    }
+  if (a != n) throw std::invalid_argument("build_near_layout: order is not a permutation of the list's beads");
+  out.list.cutoff = full.cutoff;
+  out.list.half = full.half;
+  out.list.offset.assign(n + 1, 0);
+  out.list.index.resize(full.index.size());
+  for (int b = 0; b < n; ++b) {
+    const int i = out.bead[b];
+    out.list.offset[b + 1] = out.list.offset[b] + (full.offset[i + 1] - full.offset[i]);
+    std::int32_t* dst = out.list.index.data() + out.list.offset[b];
+    for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) *dst++ = slot[full.index[k]];
+  }
+  out.xs.assign(n, 0.0);
+  out.ys.assign(n, 0.0);
+  out.zs.assign(n, 0.0);
+}
+
+void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                   NearLayout& layout, State& s, bool single) {
+  if (ctx.box.periodic)
+    single ? near_laid_out<true, true>(ctx, law, split, layout, s) : near_laid_out<true, false>(ctx, law, split, layout, s);
+  else
+    single ? near_laid_out<false, true>(ctx, law, split, layout, s) : near_laid_out<false, false>(ctx, law, split, layout, s);
+}
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
                                    const NeighbourList& full, State& s, bool single) {

@@ -17,6 +17,9 @@
 #include "sim/neighbour.hpp"
 #include "sim/state.hpp"
 
+#include <cstdint>
+#include <vector>
+
 namespace magbeads::sim {
 
 /// Adds the near part (DipoleSplit: S(r) times Eq. 2 plus the switch's gradient term) of the
@@ -26,5 +29,23 @@ namespace magbeads::sim {
 /// (magnetic.precision: single).
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
                                    const NeighbourList& full, State& s, bool single = false);
+
+/// A near list laid out in a spatial order of the beads (the dipole clusters' Morton order):
+/// the kernel gathers each neighbour's coordinates from a copy of the positions in that order,
+/// so neighbours sit close in memory whatever the State's order (at 10^5 beads in random order
+/// the gathers from the State's arrays miss the caches: 1.5 times the cost per bead-step).
+struct NearLayout {
+  std::vector<std::int32_t> bead;  ///< slot -> bead index
+  NeighbourList list;              ///< the full list in slots: row a holds the slots of bead[a]'s neighbours
+  std::vector<double> xs, ys, zs;  ///< per-step scratch: positions in slot order [m]
+};
+/// Lays out `full` (bead indices) in `order` (slot -> bead; entries < 0 and repeats skipped, as
+/// ClusterList::order pads its last cluster), keeping each row's order; std::invalid_argument
+/// unless order holds every bead.
+void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t>& order, NearLayout& out);
+/// The same forces as the overload above from the laid-out list (summed in the same order, the
+/// same bits).
+void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                   NearLayout& layout, State& s, bool single = false);
 
 }  // namespace magbeads::sim

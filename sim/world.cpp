@@ -82,6 +82,8 @@ void World::build_lists(const State& at) {
   index_contact_pairs(contact_, contact_pairs_);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
+  // The near list in the clusters' Morton order (the near part runs only with a field).
+  if (far_every_ > 1 && d_.magnetic_on) build_near_layout(near_, magnetic_.order, near_layout_);
 }
 
 void World::evaluate_forces() {
@@ -100,7 +102,7 @@ void World::evaluate_forces() {
   const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
   if (far_every_ > 1 && b_now != 0.0)
     add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                  near_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
+                                  near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
   if (d_.magnetic_on && far_every_ == 1) {
     const double b = p_.field.at(s_.t);
     if (b != 0.0) {

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "sim/cluster.hpp"
+#include "sim/near.hpp"
 #include "sim/forces.hpp"
 #include "sim/neighbour.hpp"
 #include "sim/params.hpp"
@@ -118,6 +119,7 @@ class World {
   ContactPairs contact_pairs_;  // its one-sided pass's index and scratch
   ClusterList magnetic_;    // cluster pairs at r_c + skin (only when the field is ever on)
   NeighbourList near_;      // full list at r_s + skin for the near dipole part (far_every > 1)
+  NearLayout near_layout_;  // near_ in the dipole clusters' Morton order, as the near kernel reads it
   int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
   DipoleSplit split_;         // the near/far split when far_every_ > 1
   ForceStats stats_;

@@ -129,6 +129,16 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
   add_near_dipole_forces_listed(ctx1, law, kSplit, nl, nc2);
   EXPECT_EQ(nc.fx, nc2.fx);
   EXPECT_EQ(nc.fz, nc2.fz);
+  // Laid out in the clusters' Morton order (what World runs): the same bits.
+  NearLayout lay;
+  build_near_layout(nl, cl.order, lay);
+  State nlay = s;
+  add_near_dipole_forces_listed(ctx, law, kSplit, lay, nlay);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_TRUE(test::same_bits(nlay.fx[i], nc.fx[i]) && test::same_bits(nlay.fy[i], nc.fy[i]) &&
+                test::same_bits(nlay.fz[i], nc.fz[i])) << "bead " << i;
+  }
+  EXPECT_THROW(build_near_layout(nl, std::vector<std::int32_t>(3, 0), lay), std::invalid_argument);
   // Single precision (magnetic.precision: single): within 1e-5 of the largest near force, and
   // not the double result (it really runs in float).
   State ns = s;
