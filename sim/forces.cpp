@@ -257,6 +257,7 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp) {
   const int n = static_cast<int>(full.offset.size()) - 1;
   cp.mirror.assign(full.index.size(), -1);
   cp.rec.resize(full.index.size());
+  cp.touch.assign(full.index.size(), 0);
   for (int i = 0; i < n; ++i)
     for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
       const int j = full.index[k];
@@ -283,6 +284,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   const double lx = ctx.box.lx, ly = ctx.box.ly;
   const bool periodic = ctx.box.periodic;
   ContactPairs::Record* __restrict rec = cp.rec.data();
+  std::uint8_t* __restrict touch = cp.touch.data();
   const std::int32_t* __restrict mirror = cp.mirror.data();
 #pragma omp parallel num_threads(ctx.threads)
   {
@@ -299,9 +301,9 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
           dy -= ly * std::nearbyint(dy * (1.0 / ly));
         }
         const double r2 = dx * dx + dy * dy + dz * dz;
+        touch[k] = r2 < ev.a2;
+        if (!touch[k]) continue;
         ContactPairs::Record& r = rec[k];
-        r.touch = r2 < ev.a2;
-        if (!r.touch) continue;
         const PairForce f = ev.pair(i, j, dx, dy, dz, r2, r.delta);
         r.fx = f.fx; r.fy = f.fy; r.fz = f.fz;
         r.tx = f.tx; r.ty = f.ty; r.tz = f.tz;
@@ -315,8 +317,9 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
       ContactEval::Local loc{};
       for (int k = off[i]; k < off[i + 1]; ++k) {
         const bool own = idx[k] > i;
-        const ContactPairs::Record& r = rec[own ? k : mirror[k]];
-        if (!r.touch) continue;
+        const int e = own ? k : mirror[k];
+        if (!touch[e]) continue;
+        const ContactPairs::Record& r = rec[e];
         if (own) {
           fx += r.fx; fy += r.fy; fz += r.fz;
         } else {

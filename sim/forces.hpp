@@ -213,10 +213,11 @@ struct ContactPairs {
     double fx = 0.0, fy = 0.0, fz = 0.0;  ///< force on the lower-numbered bead [N]
     double tx = 0.0, ty = 0.0, tz = 0.0;  ///< torque on either bead (the same on both) [N m]
     double delta = 0.0;                   ///< overlap |r| - a < 0 [m]
-    bool touch = false;                   ///< the pair is in contact this step
   };
   std::vector<std::int32_t> mirror;  ///< entry (i, j), j < i -> the entry (j, i) in j's row; -1 otherwise
-  std::vector<Record> rec;           ///< per entry with j > i; scratch of each pass
+  std::vector<std::uint8_t> touch;   ///< per entry with j > i: the pair is in contact this step (scratch)
+  std::vector<Record> rec;           ///< per entry with j > i and touch: its record (scratch); kept apart
+                                     ///< from `touch` so that the pass reads only the contacts' records
 };
 /// Indexes a full, symmetric list for the one-sided pass (after every list build).
 void index_contact_pairs(const NeighbourList& full, ContactPairs& cp);
