@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
 // 3 numerical failure (outputs up to the failure kept), 4 interrupted.
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -44,10 +45,11 @@ const char* kUsage =
     "      --slab keeps a side view's beads between LO and HI along its viewing axis\n"
     "  panel SPEC.yaml\n"
     "      lay out several snapshots or views into one labelled PNG\n"
-    "  analyze SNAPSHOT.xyz [-o annotated.xyz]\n"
+    "  analyze SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T]\n"
     "      first-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and\n"
     "      herringbone domains (Figs. 9-10) of a snapshot, as JSON on stdout; -o writes the\n"
-    "      snapshot with per-bead chain and domain fields for `render --color domain|chain`\n"
+    "      snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
+    "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol\n"
     "\n"
     "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
 
@@ -179,6 +181,21 @@ int cmd_analyze(const Args& a) {
     std::cerr << "magbeads analyze: no snapshot given\n";
     return sim::exit_bad_input;
   }
+  // --contact-tol T: first neighbours are pairs with |r_ij| < a (1 + T) (default 0.02, as a
+  // scene's analysis.contact_tol); T = 0 counts only beads that overlap.
+  double tol = sim::default_contact_tol;
+  for (const auto& [k, v] : a.options) {
+    if (k != "contact-tol") {
+      std::cerr << "magbeads analyze: unknown option --" << k << "\n";
+      return sim::exit_bad_input;
+    }
+    char* end = nullptr;
+    tol = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(tol >= 0.0 && tol < 1.0)) {
+      std::cerr << "magbeads analyze: --contact-tol wants a number in [0, 1), got '" << v << "'\n";
+      return sim::exit_bad_input;
+    }
+  }
   sim::Snapshot s;
   try {
     s = sim::read_xyz(a.input);
@@ -186,7 +203,7 @@ int cmd_analyze(const Args& a) {
     std::cerr << "magbeads analyze: " << e.what() << "\n";
     return sim::exit_bad_input;
   }
-  const sim::Structure st = sim::annotate(s);
+  const sim::Structure st = sim::annotate(s, tol);
   const double a_m = s.diameter;
   int in_domain = 0;
   for (const int d : st.domain) in_domain += d >= 0;
@@ -194,6 +211,7 @@ int cmd_analyze(const Args& a) {
   std::cout << "{\n"
             << "  \"snapshot\": \"" << a.input << "\",\n"
             << "  \"beads\": " << s.size() << ",\n"
+            << "  \"contact_tol\": " << tol << ",\n"
             << "  \"time_s\": " << s.time << ",\n"
             << "  \"contact_pairs\": " << st.neighbours.pairs.size() << ",\n"
             << "  \"d_z_over_a\": " << st.distances.dz / a_m << ",\n"

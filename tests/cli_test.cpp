@@ -159,6 +159,20 @@ TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   EXPECT_NE(xyz.find("chain:"), std::string::npos);
   EXPECT_NE(xyz.find("domain:"), std::string::npos);
   EXPECT_EQ(sh(kBin + " analyze " + (d / "nothing.xyz").string()), 2);
+  // --contact-tol: a looser tolerance finds at least as many first-neighbour pairs; a bad one is refused.
+  const auto pairs = [](const std::string& json) {
+    const std::size_t k = json.find("\"contact_pairs\": ");
+    return k == std::string::npos ? -1 : std::stoi(json.substr(k + 17));
+  };
+  const std::string snap = (d / "snapshots" / "final.xyz").string();
+  std::string strict, loose;
+  ASSERT_EQ(sh(kBin + " analyze " + snap + " --contact-tol 0", &strict), 0) << strict;
+  ASSERT_EQ(sh(kBin + " analyze " + snap + " --contact-tol 0.5", &loose), 0) << loose;
+  EXPECT_NE(strict.find("\"contact_tol\": 0,"), std::string::npos) << strict;
+  EXPECT_GE(pairs(strict), 0);
+  EXPECT_GT(pairs(loose), pairs(strict)) << "half a diameter of tolerance finds more neighbours";
+  EXPECT_EQ(sh(kBin + " analyze " + snap + " --contact-tol 1.5", &log), 2);
+  EXPECT_NE(log.find("--contact-tol"), std::string::npos) << log;
 }
 
 TEST(Cli, InterruptFinishesTheStepFinalisesOutputsAndExitsFour) {
