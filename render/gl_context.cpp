@@ -1,10 +1,8 @@
 #include "render/gl_context.hpp"
 
-#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <string>
-#include <thread>
 #include <iostream>
 
 namespace magbeads::render {
@@ -29,14 +27,15 @@ namespace {
 // llvmpipe (Mesa's software rasteriser, what OSMesa and headless EGL give here)
 // splits a frame into tiles and shades them on LP_NUM_THREADS threads, one per core
 // by default.  Tiles hold very different numbers of beads, so with one thread per
-// core some cores idle at the end of every frame; twice as many threads as cores
-// balance the load and drew the 1920 x 1080 benchmark frame in ~17 ms instead of
-// ~20 ms on 2 cores (docs/benchmarks.md).  A user's own LP_NUM_THREADS is kept.
-// Mesa reads the variable when the first context is made, so set it before that.
+// core some cores idle at the end of every frame; more threads than cores balance
+// the load: on 2 cores the 1920 x 1080 benchmark frame took ~20 ms with 2 threads,
+// ~17 ms with 4 and, after the square impostors, 14.0 ms with 4 against 12.2 ms with
+// 16 (docs/benchmarks.md).  So: llvmpipe's maximum, 16, on every machine.  A user's
+// own LP_NUM_THREADS is kept.  Mesa reads the variable when the first context is
+// made, so set it before that.
 void tune_llvmpipe() {
   if (std::getenv("LP_NUM_THREADS")) return;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::string n = std::to_string(std::min(16u, 2 * cores));  // llvmpipe's maximum is 16
+  const std::string n = std::to_string(16);  // llvmpipe's maximum (LP_MAX_THREADS in Mesa 22)
   ::setenv("LP_NUM_THREADS", n.c_str(), 0);
 }
 }  // namespace
