@@ -18,6 +18,22 @@ THRESHOLD = XI_OVER_A + 1 + math.sqrt(3) / 2  # h/a above which upright triangle
 MESH = math.sqrt(math.sqrt(3) * math.pi / (2 * 0.5))  # Eq. 10 at phi = 0.5
 
 
+def lid_fraction(s):
+    """Fraction of the final snapshot's beads in the upper half of the gap (centre above the
+    midplane between the sandpaper's top and the lid): 1/2 for chains that alternate floor and
+    lid, 1/4 for stars of one lid bead on three floor beads, 1/3 for upright triangles."""
+    path = os.path.join(s["_dir"], "snapshots", "final.xyz")
+    if not os.path.exists(path):
+        return None
+    with open(path) as fh:
+        n = int(fh.readline())
+        fh.readline()
+        z = [float(fh.readline().split()[3]) for _ in range(n)]
+    prm = s["parameters"]
+    mid = 0.5 * (prm["sandpaper_thickness_m"] + prm["h_m"])
+    return sum(1 for v in z if v > mid) / max(n, 1)
+
+
 def load(d):
     p = os.path.join(d, "summary.json")
     if not os.path.exists(p):
@@ -41,6 +57,7 @@ def main():
     ap.add_argument("-o", "--out", required=True)
     ap.add_argument("--reduced", action="store_true")
     ap.add_argument("--command", default="tools/reproduce.sh")
+    ap.add_argument("--note", default="", help="a sentence on how the runs were made (machine load), under the wall times")
     a = ap.parse_args()
     R = a.runs
     rel = os.path.relpath(a.img, os.path.dirname(os.path.abspath(a.out)))
@@ -162,21 +179,24 @@ def main():
     if heights:
         w("## Figs. 5-8 per height")
         w("")
-        w("| h/a | d_z/a (spread) | Eq. 9a | d_rho/a (spread) | Eq. 9b | N_c (spread) | triangles | g first peak rho/a | top-bead peak rho/a |")
-        w("|---|---|---|---|---|---|---|---|---|")
+        w("| h/a | d_z/a (spread) | Eq. 9a | d_rho/a (spread) | Eq. 9b | N_c (spread) | triangles | beads at the lid | g first peak rho/a | top-bead peak rho/a |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
         for h, s in heights:
             st = s["analysis"]["structure"]
             g = s["analysis"].get("g_rho", {})
             w(f"| {h:.2f} | {f(st['dz_over_a'])} ({f(st['dz_spread_over_a'])}) | {f(st['eq9_dz_over_a'])} | "
               f"{f(st['drho_over_a'])} ({f(st['drho_spread_over_a'])}) | {f(st['eq9_drho_over_a'])} | "
               f"{f(st['N_c'], 2)} ({f(st['N_c_spread'], 2)}) | {f(st['triangles'], 1)} | "
+              f"{f(lid_fraction(s), 2)} | "
               f"{f(g.get('first_peak_over_a'), 2)} | {f(g.get('top_first_peak_over_a'), 2)} |")
         w("")
         w("d_z and d_rho are means over first-neighbour pairs (|r_ij| < 1.02 a, every contact, the flat "
           "bottom-bottom contact of a triangle included) averaged over the samples of the window; the "
           "spread is the standard deviation over pairs (Fig. 6 error bars). N_c is the number-average "
           "size of the contact graph's connected components, isolated beads included; its spread is "
-          "over chains.")
+          "over chains. \"Beads at the lid\" is the fraction of the final snapshot's beads above the "
+          "gap's midplane: 1/2 for chains alternating floor and lid, 1/4 for stars of one lid bead on "
+          "three floor beads, 1/3 for upright triangles (meaningful from h/a ~ 1.5, where beads buckle).")
         w("")
 
     # ------------------------------------------------------------------ figures
@@ -207,6 +227,9 @@ def main():
     for name, t, how in walls:
         w(f"| {name} | {t:.1f} | `{how.strip()}` |")
     w("")
+    if a.note:
+        w(a.note)
+        w("")
 
     # ------------------------------------------------------------------ differences
     w("## Where ours differs, and why")
@@ -224,6 +247,42 @@ def main():
         w(f"- Wedge opening: `opening_deg` is the angle between b and b' oriented to point at each other "
           f"(Fig. 10a); the interior angle of the V that the paper calls the wedge is its supplement, "
           f"180 - {om:.1f} = {180 - om:.1f} deg, to compare with the paper's ~75 deg.")
+    # Morphology of the buckled phase: chains put half the beads at the lid, stars a quarter.
+    buckled = [(h, lid_fraction(s)) for h, s in heights if 1.55 <= h < 1.95]
+    buckled = [(h, q) for h, q in buckled if q is not None]
+    if buckled and not a.reduced:
+        qs = ", ".join(f"{h:.1f}: {q:.2f}" for h, q in buckled)
+        low = [h for h, q in buckled if q < 0.35]
+        stars = [h for h, q in buckled if q < 0.28]
+        short = [h for h in low if h not in stars]
+        if low:
+            forms = []
+            if short:
+                forms.append("short zigzag chains with extra floor beads at h/a = " + ", ".join(f"{h:.1f}" for h in short))
+            if stars:
+                forms.append("compact stars of one lid bead on three floor beads at h/a = " + ", ".join(f"{h:.1f}" for h in stars))
+            w(f"- Fig. 5, the buckled phase: the fraction of beads at the lid is {qs} (h/a: fraction). "
+              f"Chains that alternate floor and lid, the paper's labyrinths, would put half the beads at the "
+              f"lid; our ramp leaves a quarter to a third there: {'; '.join(forms)} (see the snapshots). So N_c "
+              "counts clusters of 4-5 beads where the paper counts chains of about 5, and Fig. 1's h = 1.8 mm "
+              "shows stars, not a labyrinth. A sudden quench to 300 G of the same case gives the "
+              "labyrinth of buckled chains instead (docs/benchmarks.md, \"What the main case looks like\"). "
+              "We suspect the clusters form and freeze at the ramp's intermediate fields, where gravity "
+              "(m g is the contact dipole force at about 100 G) still keeps most beads on the floor, and that "
+              "the paper's beads stayed mobile longer; this was not tested further (a slower or faster ramp, "
+              "or a weaker drive, would tell).")
+    if heights and not a.reduced:
+        h_top, s_top = heights[-1]
+        st = s_top["analysis"]["structure"]
+        n_top = s_top["parameters"]["N"]
+        if st.get("triangles") and h_top >= 1.95:
+            frac = 3.0 * st["triangles"] / n_top
+            ideal_nc = ideal["analysis"]["structure"]["N_c"] if ideal and "structure" in ideal.get("analysis", {}) else None
+            w(f"- Fig. 7 at h/a = {h_top:.2f}: N_c = {st['N_c']:.2f}, not 3, because {st['triangles']:.0f} upright "
+              f"triangles per sample hold {100 * frac:.0f}% of the {n_top} beads and the others are mostly single "
+              "or paired, and N_c is the number average over all components, singles included. The paper's 3 "
+              "needs every bead in a triangle"
+              + (f": the idealized system, which starts that way, gives N_c = {ideal_nc:.2f}." if ideal_nc else "."))
     if a.reduced:
         w("- All the structural numbers come from reduced runs: ~1 s of simulated time after a 0.5-s ramp "
           "(the paper: 10 s ramp plus 10 s) in a 20 mm cell with side walls. Chains have no time to grow "

@@ -127,5 +127,7 @@ fi
 $py tools/plot_figures.py -o "$img" "$out/fig3" "$out/fig5_8" "$out/fig9_10"
 args=(--runs "$out" --img "$img" -o "$report" --command "tools/reproduce.sh $orig")
 [ $reduced = 1 ] && args+=(--reduced)
+# REPRODUCE_NOTE: a sentence for the report on how the runs were made (for example machine load).
+[ -n "${REPRODUCE_NOTE:-}" ] && args+=(--note "$REPRODUCE_NOTE")
 $py tools/make_report.py "${args[@]}"
 echo "reproduce: $report written; runs in $out, figures in $img"
