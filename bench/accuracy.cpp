@@ -15,6 +15,8 @@
 // impulse over one k-step block, along the run's own trajectory,
 //   exact:  dt (F_0/2 + F_1 + ... + F_{k-1} + F_k/2)          (all pairs, every step)
 //   r-RESPA: dt (N_0/2 + N_1 + ... + N_k/2) + (k dt/2)(G_0 + G_k)   (near N, far G, cut at r_c)
+// and with the near part as an impulse every m steps too (magnetic.near_every = m, m | k),
+//   (m dt/2)(N_0 + 2 N_m + 2 N_2m + ... + N_k) + (k dt/2)(G_0 + G_k)
 // and the error is rms_i |I_i - I_i^exact| / rms_i |I_i^exact| over beads and blocks, split
 // into the truncation part (cut against uncut, both every step) and the splitting part.
 // For k = 1 this is the instantaneous force error of the cutoff.
@@ -138,11 +140,12 @@ int forces(const std::vector<Setting>& settings) {
     settled.step = 0;
     settled.t = 0.0;  // 0.2 s is 60 drive periods: the cell phase is that of t = 0
   }
-  std::printf("setting,cutoff_m,far_every,near_cutoff_m,switch_width_m,blocks,err_total,err_truncation,err_split\n");
+  std::printf("setting,cutoff_m,far_every,near_cutoff_m,switch_width_m,blocks,err_total,err_truncation,err_split,near_every\n");
   for (const Setting& st : settings) {
     const Params p = load(kMainCase, st.sets);
     const Derived d = derive(p);
     const int k = p.magnetic.far_every;
+    const int m = d.near_every;  // near part every step (1) or as an impulse every m steps
     const double dt = p.run.dt;
     const Box box{p.cell.lx, p.cell.ly, p.cell.periodic};
     const DipoleLaw cut = DipoleLaw::make(0.03, d.moment_per_tesla, p.magnetic.cutoff);
@@ -151,7 +154,7 @@ int forces(const std::vector<Setting>& settings) {
     ForceContext ctx{&p, &d, box, 1};
     World w(p, settled);
     Sums total, trunc, splitting;
-    const int blocks = std::max(2, 60 / k);  // about 60 steps of trajectory per setting
+    const int blocks = std::max(2, 240 / k);  // about 240 steps of trajectory per setting
     const std::size_t n = settled.size();
     for (int b = 0; b < blocks; ++b) {
       Vec i_ref(n), i_cut(n), i_mts(n);
@@ -198,8 +201,10 @@ int forces(const std::vector<Setting>& settings) {
         const double wq = (q == 0 || q == k) ? 0.5 * dt : dt;  // trapezoid weights of the k steps
         add_scaled(i_ref, fr, wq);
         add_scaled(i_cut, fc, wq);
-        // r-RESPA: near part every step, far part k dt / 2 at both ends of the block.
-        add_scaled(i_mts, fn, wq);
+        // r-RESPA: near part every step (or m dt / 2 at both ends of each m-step near block),
+        // far part k dt / 2 at both ends of the block.
+        if (m == 1) add_scaled(i_mts, fn, wq);
+        else if (q % m == 0) add_scaled(i_mts, fn, (q == 0 || q == k ? 0.5 : 1.0) * m * dt);
         if (q == 0 || q == k) add_scaled(i_mts, ff, 0.5 * k * dt);
         if (q < k) {
           const StepStatus ss = w.step();
@@ -211,8 +216,8 @@ int forces(const std::vector<Setting>& settings) {
       splitting.add(i_mts, i_cut);
       splitting.ref2 = total.ref2;
     }
-    std::printf("%s,%g,%d,%g,%g,%d,%.4e,%.4e,%.4e\n", st.name.c_str(), p.magnetic.cutoff, k, p.magnetic.near_cutoff,
-                p.magnetic.switch_width, blocks, total.rel(), trunc.rel(), k > 1 ? splitting.rel() : 0.0);
+    std::printf("%s,%g,%d,%g,%g,%d,%.4e,%.4e,%.4e,%d\n", st.name.c_str(), p.magnetic.cutoff, k, p.magnetic.near_cutoff,
+                p.magnetic.switch_width, blocks, total.rel(), trunc.rel(), k > 1 ? splitting.rel() : 0.0, m);
     std::fflush(stdout);
   }
   return 0;

@@ -9,7 +9,8 @@
 # Settings: the paper's (direct sum within r_c = 10 a, every step, dt = 1e-5 s) and one knob
 # changed at a time, plus the combinations the defaults are chosen from; every setting names
 # its knobs explicitly, so the table does not change meaning when the defaults do (the
-# default, magnetic.far_every auto = 20 with r_s = 2 mm, w = 0.8 mm, is "k20_rs2(default)").
+# default, magnetic.far_every auto = 20 with r_s = 2 mm, w = 0.8 mm and magnetic.near_every
+# auto = 4, is "k20_rs2_m4(default)"; near_every = 1 is the near part every step).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build/release}
@@ -22,17 +23,22 @@ SETTINGS=(
   "rc7.5|magnetic.far_every=1|magnetic.cutoff=7.5mm"
   "rc12.5|magnetic.far_every=1|magnetic.cutoff=12.5mm"
   "rc15|magnetic.far_every=1|magnetic.cutoff=15mm"
-  "k2_rs1.5|magnetic.far_every=2|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
-  "k5_rs1.5|magnetic.far_every=5|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
-  "k10_rs1.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
-  "k20_rs1.5|magnetic.far_every=20|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
-  "k50_rs1.5|magnetic.far_every=50|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm"
-  "k10_rs1.2|magnetic.far_every=10|magnetic.near_cutoff=1.2mm|magnetic.switch_width=0.2mm"
-  "k10_rs2|magnetic.far_every=10|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
-  "k20_rs2(default)|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm"
-  "k20_rs2_single|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.precision=single"
-  "k10_rs1.5_rc12.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.cutoff=12.5mm"
-  "k20_rs2_rc12.5|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.cutoff=12.5mm"
+  "k2_rs1.5|magnetic.far_every=2|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.near_every=1"
+  "k5_rs1.5|magnetic.far_every=5|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.near_every=1"
+  "k10_rs1.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.near_every=1"
+  "k20_rs1.5|magnetic.far_every=20|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.near_every=1"
+  "k50_rs1.5|magnetic.far_every=50|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.near_every=1"
+  "k10_rs1.2|magnetic.far_every=10|magnetic.near_cutoff=1.2mm|magnetic.switch_width=0.2mm|magnetic.near_every=1"
+  "k10_rs2|magnetic.far_every=10|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=1"
+  "k20_rs2|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=1"
+  "k20_rs2_single|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.precision=single|magnetic.near_every=1"
+  "k10_rs1.5_rc12.5|magnetic.far_every=10|magnetic.near_cutoff=1.5mm|magnetic.switch_width=0.3mm|magnetic.cutoff=12.5mm|magnetic.near_every=1"
+  "k20_rs2_rc12.5|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.cutoff=12.5mm|magnetic.near_every=1"
+  "k20_rs2_m2|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=2"
+  "k20_rs2_m4(default)|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=4"
+  "k20_rs2_m5|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=5"
+  "k20_rs2_m10|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=10"
+  "k20_rs2_m4_single|magnetic.far_every=20|magnetic.near_cutoff=2mm|magnetic.switch_width=0.8mm|magnetic.near_every=4|magnetic.precision=single"
   "dt5e-6|magnetic.far_every=1|run.dt=5e-6s"
   "dt2e-5|magnetic.far_every=1|run.dt=2e-5s"
 )

@@ -9,7 +9,11 @@ namespace magbeads::sim {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'B', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: far-field forces ffx, ffy, ffz (multiple time stepping), filming cursor
+// 2: far-field forces ffx, ffy, ffz (multiple time stepping), filming cursor;
+// 3: near-field forces nfx, nfy, nfz (magnetic.near_every).  Version 2 is still read: its
+// state has no near forces, and a World made from it evaluates them where it starts.
+constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kOldestVersion = 2;
 
 struct Writer {
   std::string out;
@@ -51,10 +55,12 @@ struct Reader {
 };
 
 template <class F>
-void for_each_array(State& s, F f) {
+void for_each_array(State& s, std::uint32_t version, F f) {
   for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.tx,
                   &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y, &s.ffx, &s.ffy, &s.ffz})
     f(*v);
+  if (version >= 3)
+    for (auto* v : {&s.nfx, &s.nfy, &s.nfz}) f(*v);
 }
 
 }  // namespace
@@ -64,7 +70,7 @@ std::string encode_checkpoint(const State& s, const RunCursor& c) {
   w.out.append(kMagic, sizeof kMagic);
   w.put(kVersion);
   w.put(static_cast<std::uint64_t>(s.size()));
-  for_each_array(const_cast<State&>(s), [&](const std::vector<double>& v) { w.put_vec(v); });
+  for_each_array(const_cast<State&>(s), kVersion, [&](const std::vector<double>& v) { w.put_vec(v); });
   w.put_vec(s.floor_contact);
   w.put(static_cast<std::uint8_t>(s.has_reference));
   w.put(s.t);
@@ -93,12 +99,12 @@ void decode_checkpoint(const std::string& bytes, const std::string& name, State&
   const std::string body = bytes.substr(0, bytes.size() - 4);
   Reader r{body, name, sizeof kMagic};
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion)
+  if (version < kOldestVersion || version > kVersion)
     throw CheckpointError(name + ": checkpoint format version " + std::to_string(version) + ", this magbeads reads " +
-                          std::to_string(kVersion));
+                          std::to_string(kOldestVersion) + " to " + std::to_string(kVersion));
   const auto n = r.get<std::uint64_t>();
   State t;
-  for_each_array(t, [&](std::vector<double>& v) { r.get_vec(v, n); });
+  for_each_array(t, version, [&](std::vector<double>& v) { r.get_vec(v, n); });
   r.get_vec(t.floor_contact, n);
   t.has_reference = r.get<std::uint8_t>() != 0;
   t.t = r.get<double>();

@@ -218,11 +218,12 @@ inline void near_bead_portable_single(const double* x, const double* y, const do
   fz = az;
 }
 
-// The pass over rows a = 0..n-1 of a list over positions x, y, z; row a's force goes to bead
-// bead[a] of s (bead = nullptr: a itself).
+// The pass over rows a = 0..n-1 of a list over positions x, y, z; row a's force is added to
+// bead bead[a] of the arrays ox, oy, oz (bead = nullptr: a itself).
 template <bool Periodic, bool Single>
 void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const double* x, const double* y,
-               const double* z, const NeighbourList& L, const std::int32_t* bead, State& s) {
+               const double* z, const NeighbourList& L, const std::int32_t* bead, double* ox, double* oy,
+               double* oz) {
   const int n = static_cast<int>(L.offset.size()) - 1;
   const std::int32_t* __restrict idx = L.index.data();
   const std::int32_t* __restrict off = L.offset.data();
@@ -245,20 +246,22 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
 #endif
     }
     const int i = bead ? bead[a] : a;
-    s.fx[i] += fx;
-    s.fy[i] += fy;
-    s.fz[i] += fz;
+    ox[i] += fx;
+    oy[i] += fy;
+    oz[i] += fz;
   }
 }
 
 template <bool Periodic, bool Single>
 void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const NeighbourList& L,
                  State& s) {
-  near_rows<Periodic, Single>(ctx, law, sp, s.x.data(), s.y.data(), s.z.data(), L, nullptr, s);
+  near_rows<Periodic, Single>(ctx, law, sp, s.x.data(), s.y.data(), s.z.data(), L, nullptr, s.fx.data(), s.fy.data(),
+                              s.fz.data());
 }
 
 template <bool Periodic, bool Single>
-void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, NearLayout& L, State& s) {
+void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, NearLayout& L, State& s,
+                   double* ox, double* oy, double* oz) {
   const int n = static_cast<int>(L.bead.size());
   const std::int32_t* __restrict bead = L.bead.data();
   double* __restrict xs = L.xs.data();
@@ -270,7 +273,7 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
     ys[a] = s.y[bead[a]];
     zs[a] = s.z[bead[a]];
   }
-  near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, bead, s);
+  near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, bead, ox, oy, oz);
 }
 
 }  // namespace
@@ -302,11 +305,18 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
 }
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                   NearLayout& layout, State& s, bool single) {
+                                   NearLayout& layout, State& s, bool single, double* ox, double* oy, double* oz) {
   if (ctx.box.periodic)
-    single ? near_laid_out<true, true>(ctx, law, split, layout, s) : near_laid_out<true, false>(ctx, law, split, layout, s);
+    single ? near_laid_out<true, true>(ctx, law, split, layout, s, ox, oy, oz)
+           : near_laid_out<true, false>(ctx, law, split, layout, s, ox, oy, oz);
   else
-    single ? near_laid_out<false, true>(ctx, law, split, layout, s) : near_laid_out<false, false>(ctx, law, split, layout, s);
+    single ? near_laid_out<false, true>(ctx, law, split, layout, s, ox, oy, oz)
+           : near_laid_out<false, false>(ctx, law, split, layout, s, ox, oy, oz);
+}
+
+void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                   NearLayout& layout, State& s, bool single) {
+  add_near_dipole_forces_listed(ctx, law, split, layout, s, single, s.fx.data(), s.fy.data(), s.fz.data());
 }
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,

@@ -47,5 +47,9 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
 /// same bits).
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
                                    NearLayout& layout, State& s, bool single = false);
+/// The same, adding the forces [N] to the arrays ox, oy, oz (indexed by bead) instead of s.f*
+/// (the near part's own arrays when it is applied as an impulse, magnetic.near_every > 1).
+void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                   NearLayout& layout, State& s, bool single, double* ox, double* oy, double* oz);
 
 }  // namespace magbeads::sim

@@ -91,6 +91,21 @@ Derived derive(const Params& p) {
     const double kmax = 2.0 * d.contact_time_bead / 3.0 / p.run.dt;
     d.far_every = std::isfinite(kmax) ? static_cast<int>(std::clamp(std::floor(kmax), 1.0, 20.0)) : 1;
   }
+  // magnetic.near_every = 0 (auto): 4, or the largest divisor of far_every below it (a
+  // near block inside a far block); 1 without the split.  An explicit value is taken as it is
+  // (the scene check refuses one that does not divide far_every).
+  if (d.far_every <= 1) {
+    d.near_every = 1;
+  } else if (p.magnetic.near_every > 0) {
+    d.near_every = p.magnetic.near_every;
+  } else {
+    d.near_every = 1;
+    for (int m = std::min(4, d.far_every); m > 1; --m)
+      if (d.far_every % m == 0) {
+        d.near_every = m;
+        break;
+      }
+  }
   return d;
 }
 

@@ -111,6 +111,14 @@ struct MagneticParams {
   /// AVX-512 instruction instead of 8 (relative force error ~1e-6, docs/accuracy.md).
   enum class Precision { double_, single };
   Precision precision = Precision::double_;
+  /// A third level of multiple time stepping (issue 6; not in the paper): the near part too is
+  /// applied as an impulse, every `near_every` = m steps (m divides far_every; used when
+  /// far_every != 1), while contacts, walls and gravity act every step.  The near dipole force
+  /// is soft against the contacts (its stiffness 8K/a^5 at 300 G is ~0.4 N/m against
+  /// k_n = 200 N/m), so the contacts stay the only fast motion.  1 = near part every step;
+  /// 0 = auto (the default): 4, or the largest divisor of far_every below it.  Chosen from
+  /// docs/accuracy.md, where its splitting error is measured as the far part's is.
+  int near_every = 0;
 };
 
 /// Time stepping (Sec. II A: constant-step leapfrog).
@@ -239,6 +247,7 @@ struct Derived {
   double b_max = 0;           ///< largest |B| of the schedule [T]
   bool magnetic_on = false;   ///< false when B = 0 throughout: the dipole kernel never runs.
   int far_every = 1;          ///< k of the far-field impulse split, magnetic.far_every resolved (0 = auto); 1 without a field
+  int near_every = 1;         ///< m of the near-part impulse, magnetic.near_every resolved (0 = auto); divides far_every; 1 without the split
 };
 
 /// Damping gamma_n [kg/s] that gives restitution e to a linear spring k [N/m]

@@ -126,12 +126,14 @@ Snapshot take_snapshot(const World& w, bool with_forces) {
   }
   if (with_forces) {
     snap.force.resize(n);
-    // With multiple time stepping f* holds the near forces and ff* the far part of the last
-    // block start: the sum is the total force the integrator works with.
-    const bool split = s.ffx.size() == n;
+    // With multiple time stepping f* holds the forces of every step, ff* the far part and nf*
+    // the near part (when applied as an impulse) of their last evaluations: the sum is the
+    // total force the integrator works with.
+    const bool far = s.ffx.size() == n, near = s.nfx.size() == n;
     for (std::size_t i = 0; i < n; ++i)
-      snap.force[i] = {s.fx[i] + (split ? s.ffx[i] : 0.0), s.fy[i] + (split ? s.ffy[i] : 0.0),
-                       s.fz[i] + (split ? s.ffz[i] : 0.0)};
+      snap.force[i] = {s.fx[i] + (far ? s.ffx[i] : 0.0) + (near ? s.nfx[i] : 0.0),
+                       s.fy[i] + (far ? s.ffy[i] : 0.0) + (near ? s.nfy[i] : 0.0),
+                       s.fz[i] + (far ? s.ffz[i] : 0.0) + (near ? s.nfz[i] : 0.0)};
   }
   return snap;
 }

@@ -31,6 +31,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <numeric>
 #include <sstream>
 #include <string_view>
 #include <tuple>
@@ -240,6 +241,7 @@ const std::vector<Key<Params>>& params_table() {
       {"magnetic.chi", Dim::none, any(), MB_REF(magnetic.chi)},
       {"magnetic.cutoff", Dim::length, ge(0), MB_REF(magnetic.cutoff)},
       {"magnetic.far_every", Dim::none, within(0, 100000, false, false), MB_REF(magnetic.far_every)},
+      {"magnetic.near_every", Dim::none, within(0, 100000, false, false), MB_REF(magnetic.near_every)},
       {"magnetic.near_cutoff", Dim::length, ge(0), MB_REF(magnetic.near_cutoff)},
       {"magnetic.switch_width", Dim::length, gt(0), MB_REF(magnetic.switch_width)},
       {"magnetic.precision", Dim::none, any(), MB_CHOICE(magnetic.precision, "double", "single")},
@@ -1524,6 +1526,20 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
     if (std::isfinite(p.magnetic.cutoff) && !(rs <= p.magnetic.cutoff))
       add("magnetic.near_cutoff", show(rs, Dim::length) + " is beyond magnetic.cutoff = " + show(p.magnetic.cutoff, Dim::length) +
                                       "; the near part must lie within the cutoff");
+  }
+
+  // The near part's impulse (magnetic.near_every = m > 1) needs the split, and its blocks must
+  // tile the far part's: m divides far_every.
+  if (p.magnetic.near_every > 1) {
+    const Derived dd = derive(p);
+    if (dd.magnetic_on && dd.far_every == 1)
+      add("magnetic.near_every", std::to_string(p.magnetic.near_every) +
+                                     " needs the near/far split, which magnetic.far_every = 1 turns off; use"
+                                     " magnetic.near_every: 1, or magnetic.far_every > 1");
+    else if (dd.magnetic_on && dd.far_every % p.magnetic.near_every != 0)
+      add("magnetic.near_every", std::to_string(p.magnetic.near_every) + " does not divide magnetic.far_every = " +
+                                     std::to_string(dd.far_every) + "; near blocks must tile the far block (try " +
+                                     std::to_string(std::gcd(dd.far_every, p.magnetic.near_every)) + ")");
   }
 
   // Time step and overlap: the stability margins (sim/stability.hpp), unless --allow-unstable.

@@ -40,6 +40,9 @@ struct State {
   /// Far-field dipole force of the last far evaluation [N] (Eq. 2 beyond the near split), used
   /// only with multiple time stepping (magnetic.far_every > 1); then f* above excludes it.
   std::vector<double> ffx, ffy, ffz;
+  /// Near-field dipole force of the last near evaluation [N] (Eq. 2 within the near split), used
+  /// only with magnetic.near_every > 1; then f* above excludes it too.
+  std::vector<double> nfx, nfy, nfz;
 
   /// Per-contact state of the sandpaper floor (Eq. 6): 1 while bead i touches it.
   std::vector<std::uint8_t> floor_contact;

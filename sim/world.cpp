@@ -34,10 +34,19 @@ World::World(const Params& p, State s)
   const double skin = p_.neighbour.skin;
   far_every_ = d_.far_every;
   if (far_every_ > 1) split_ = DipoleSplit::make(p_.magnetic.near_cutoff, p_.magnetic.switch_width);
+  near_every_ = d_.near_every;
   if (s_.ffx.size() != s_.size()) {
     s_.ffx.assign(s_.size(), 0.0);
     s_.ffy.assign(s_.size(), 0.0);
     s_.ffz.assign(s_.size(), 0.0);
+  }
+  // A state without near forces (one of a version-2 checkpoint, made before near_every
+  // existed, or handed in by a test) gets them evaluated where it stands, below.
+  const bool near_missing = s_.nfx.size() != s_.size();
+  if (near_missing) {
+    s_.nfx.assign(s_.size(), 0.0);
+    s_.nfy.assign(s_.size(), 0.0);
+    s_.nfz.assign(s_.size(), 0.0);
   }
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
@@ -54,6 +63,7 @@ World::World(const Params& p, State s)
     at.z = s_.z;
     build_lists(at);
     ++rebuilds_;
+    if (near_missing) evaluate_near();
   } else {
     refresh();
   }
@@ -62,6 +72,7 @@ World::World(const Params& p, State s)
 void World::refresh() {
   rebuild();
   evaluate_forces();
+  evaluate_near();
   evaluate_far();
 }
 
@@ -100,7 +111,7 @@ void World::evaluate_forces() {
   add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
   reduce_tallies(pair_tally_, wall_tally_, stats_);
   const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
-  if (far_every_ > 1 && b_now != 0.0)
+  if (far_every_ > 1 && near_every_ == 1 && b_now != 0.0)
     add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
                                   near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
   if (d_.magnetic_on && far_every_ == 1) {
@@ -126,23 +137,42 @@ void World::evaluate_far() {
   ++dipole_calls_;
 }
 
-void World::far_kick() {
-  // Half of the far impulse of a k-step block: v += F_far (k dt / 2) / m (r-RESPA).
+void World::evaluate_near() {
+  if (near_every_ == 1) return;
   const std::size_t n = s_.size();
-  const double hk = 0.5 * far_every_ * p_.run.dt / d_.mass;
+  std::fill_n(s_.nfx.begin(), n, 0.0);
+  std::fill_n(s_.nfy.begin(), n, 0.0);
+  std::fill_n(s_.nfz.begin(), n, 0.0);
+  const double b = p_.field.at(s_.t);
+  if (b == 0.0) return;
+  add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single,
+                                s_.nfx.data(), s_.nfy.data(), s_.nfz.data());
+}
+
+void World::impulse_kick(int every, const std::vector<double>& gx, const std::vector<double>& gy,
+                         const std::vector<double>& gz) {
+  // Half of the impulse of a block of `every` steps: v += G (every dt / 2) / m (r-RESPA).
+  const std::size_t n = s_.size();
+  const double hk = 0.5 * every * p_.run.dt / d_.mass;
   double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
-  const double* __restrict fx = s_.ffx.data(); const double* __restrict fy = s_.ffy.data(); const double* __restrict fz = s_.ffz.data();
+  const double* __restrict fx = gx.data(); const double* __restrict fy = gy.data(); const double* __restrict fz = gz.data();
 #pragma omp parallel for simd schedule(static) num_threads(ctx_.threads)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += hk * fx[i]; vy[i] += hk * fy[i]; vz[i] += hk * fz[i];
   }
 }
 
+void World::far_kick() { impulse_kick(far_every_, s_.ffx, s_.ffy, s_.ffz); }
+void World::near_kick() { impulse_kick(near_every_, s_.nfx, s_.nfy, s_.nfz); }
+
 StepStatus World::step() {
   const std::size_t n = s_.size();
   const double dt = p_.run.dt;
-  // 0. Opening far impulse of a k-step block (multiple time stepping only).
+  // 0. Opening impulses of a far block of k steps and of a near block of m steps
+  // (multiple time stepping only; m divides k).
   if (far_every_ > 1 && s_.step % far_every_ == 0) far_kick();
+  if (near_every_ > 1 && s_.step % near_every_ == 0) near_kick();
   const double hm = 0.5 * dt / d_.mass, hi = 0.5 * dt / d_.inertia;
   double* __restrict x = s_.x.data(); double* __restrict y = s_.y.data(); double* __restrict z = s_.z.data();
   double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
@@ -175,12 +205,21 @@ StepStatus World::step() {
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
     poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
   }
-  // 6. Closing far impulse at the end of a block, with the far forces at the new positions.
+  // 6. Closing impulses at the end of a near block and of a far block, with the near and
+  // far forces at the new positions.
+  bool kicked = false;
+  if (near_every_ > 1 && s_.step % near_every_ == 0) {
+    evaluate_near();
+    near_kick();
+    kicked = true;
+  }
   if (far_every_ > 1 && s_.step % far_every_ == 0) {
     evaluate_far();
     far_kick();
-    for (std::size_t i = 0; i < n; ++i) poison += (vx[i] + vy[i] + vz[i]) * 0.0;
+    kicked = true;
   }
+  if (kicked)
+    for (std::size_t i = 0; i < n; ++i) poison += (vx[i] + vy[i] + vz[i]) * 0.0;
   return check(poison == 0.0);
 }
 

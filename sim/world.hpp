@@ -13,6 +13,9 @@
 // (DipoleSplit) and the far part enters as an impulse (r-RESPA): at the start of
 // every k-step block v += F_far k dt / 2m, then k steps as above with the near
 // forces only, then F_far at the new positions and again v += F_far k dt / 2m.
+// With magnetic.near_every = m > 1 the near part too enters as an impulse, the same
+// way every m steps inside the far block (m divides k): three levels, with contacts,
+// walls and gravity the only forces applied every step.
 // Between steps at a block boundary the velocities are the synchronised ones.
 // Velocity-dependent forces (dashpots, friction) see the mid-step velocity, so
 // their full-step impulse F dt acts between two consecutive evaluations; this
@@ -108,7 +111,11 @@ class World {
   void build_lists(const State& at);
   void evaluate_forces();
   void evaluate_far();
+  void evaluate_near();
+  void impulse_kick(int every, const std::vector<double>& gx, const std::vector<double>& gy,
+                    const std::vector<double>& gz);
   void far_kick();
+  void near_kick();
   StepStatus check(bool finite) const;
 
   Params p_;
@@ -121,6 +128,7 @@ class World {
   NeighbourList near_;      // full list at r_s + skin for the near dipole part (far_every > 1)
   NearLayout near_layout_;  // near_ in the dipole clusters' Morton order, as the near kernel reads it
   int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
+  int near_every_ = 1;        // m of the near part's impulse; 1 = near part every step
   DipoleSplit split_;         // the near/far split when far_every_ > 1
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass

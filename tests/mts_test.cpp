@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "sim/cluster.hpp"
 #include "sim/near.hpp"
@@ -188,8 +190,56 @@ TEST(MultipleTimeStepping, RestartInTheMiddleOfABlockIsBitIdentical) {
   EXPECT_EQ(state_hash(a.state()), state_hash(b.state()));
 }
 
+// The same with the near part as an impulse too (near_every = 4 inside far blocks of 8),
+// restarted in the middle of both blocks; and a State without near forces (as a version-2
+// checkpoint gives) at a near-block boundary continues bit for bit: they are evaluated there.
+TEST(MultipleTimeStepping, NearImpulseRestartsBitIdentically) {
+  Params p = mts_params();
+  p.magnetic.far_every = 8;
+  p.magnetic.near_every = 4;
+  ASSERT_EQ(derive(p).near_every, 4);
+  World a(p, make_initial_state(p));
+  ASSERT_TRUE(a.advance(1003).ok());  // 1003 = 125 * 8 + 3: mid-block for both levels
+  World b(p, a.state());
+  ASSERT_TRUE(a.advance(5).ok());  // 1008: a boundary of both
+  ASSERT_TRUE(b.advance(5).ok());
+  EXPECT_EQ(state_hash(a.state()), state_hash(b.state()));
+  State old = a.state();
+  old.nfx.clear();
+  old.nfy.clear();
+  old.nfz.clear();
+  World c(p, old);
+  EXPECT_EQ(state_hash(c.state()), state_hash(a.state()));
+  ASSERT_TRUE(a.advance(1500).ok());
+  ASSERT_TRUE(b.advance(1500).ok());
+  ASSERT_TRUE(c.advance(1500).ok());
+  EXPECT_EQ(state_hash(a.state()), state_hash(b.state()));
+  EXPECT_EQ(state_hash(a.state()), state_hash(c.state()));
+  // The near forces do travel separately: f* excludes them.
+  double nmax = 0.0;
+  for (std::size_t i = 0; i < a.state().size(); ++i) nmax = std::max(nmax, std::abs(a.state().nfz[i]));
+  EXPECT_GT(nmax, 0.0);
+}
+
+// magnetic.near_every = 0 (auto): 4, or the largest divisor of far_every below it; 1 without
+// the split or the field.
+TEST(MultipleTimeStepping, NearEveryAutoDividesTheFarBlock) {
+  Params p = mts_params();
+  const std::vector<std::pair<int, int>> cases{{20, 4}, {10, 2}, {12, 4}, {9, 3}, {7, 1}, {1, 1}};
+  for (const auto& [k, m] : cases) {
+    p.magnetic.far_every = k;
+    EXPECT_EQ(derive(p).near_every, m) << "far_every " << k;
+  }
+  p.magnetic.far_every = 20;
+  p.magnetic.near_every = 5;
+  EXPECT_EQ(derive(p).near_every, 5);
+  p.field.points = {{0.0, 0.0}};
+  EXPECT_EQ(derive(p).near_every, 1);
+}
+
 TEST(MultipleTimeStepping, ThreadCountDoesNotChangeTheBits) {
   Params p = mts_params();
+  p.magnetic.far_every = 8;  // near part every 4 steps (auto)
   World one(p, make_initial_state(p));
   p.run.threads = 2;
   World two(p, make_initial_state(p));
@@ -203,7 +253,7 @@ TEST(MultipleTimeStepping, ThreadCountDoesNotChangeTheBits) {
 // follow the every-step trajectory with an error that shrinks as (k dt)^2, so halving k
 // divides it by about four.  A first-order mistake (a far kick of k dt instead of k dt / 2,
 // or a missing opening half) gives a ratio near two and a far larger error.
-double three_bead_error(int far_every) {
+double three_bead_error(int far_every, int near_every = 1) {
   Params p = test::isolated_params();
   p.field.points = {{0.0, 0.03}};
   p.cell.h = 20e-3;
@@ -212,6 +262,7 @@ double three_bead_error(int far_every) {
   const std::vector<test::Bead> beads{{30e-3, 30e-3, z}, {31.35e-3, 30e-3, z}, {30.5e-3, 32.3e-3, z + 0.3e-3}};
   World ref = test::make_world(p, beads);
   p.magnetic.far_every = far_every;
+  p.magnetic.near_every = near_every;
   World mts = test::make_world(p, beads);
   const int steps = 2000;  // 20 ms: the beads move apart by about a
   EXPECT_TRUE(ref.advance(steps).ok());
@@ -233,6 +284,20 @@ TEST(MultipleTimeStepping, SecondOrderInTheBlockLength) {
   EXPECT_LT(e20, 2e-3 * 1e-3);  // k = 10: below a/500 (1e-6 a when no pair sits in the switching region)
   EXPECT_GT(e20 / e10, 3.0);
   EXPECT_LT(e20 / e10, 5.5);
+}
+
+// The near part as an impulse too (near_every = far_every = k: every dipole force enters
+// every k steps) is second order as well, and does reach the trajectory: its error differs
+// from that of the near part every step at the same k (here it is smaller: without a split
+// the switch S(r), whose derivative is steep across [r_s - w, r_s], never enters).
+TEST(MultipleTimeStepping, NearImpulseIsSecondOrderToo) {
+  const double e20 = three_bead_error(10, 10), e10 = three_bead_error(5, 5), near_every_step = three_bead_error(10, 1);
+  std::printf("position error after 20 ms, all dipole forces every k steps: k = 10: %.3e a, k = 5: %.3e a, ratio %.2f;"
+              " near part every step, k = 10: %.3e a\n", e20 / 1e-3, e10 / 1e-3, e20 / e10, near_every_step / 1e-3);
+  EXPECT_LT(e20, 1e-2 * 1e-3);
+  EXPECT_GT(e20 / e10, 3.0);
+  EXPECT_LT(e20 / e10, 5.5);
+  EXPECT_GT(std::abs(e20 - near_every_step), 0.05 * near_every_step);
 }
 
 }  // namespace

@@ -541,6 +541,7 @@ const Bad kBad[] = {
     {"inf.yaml", "run.duration", "not a finite number", 3},
     {"huge_n.yaml", "init.n", "out of range", 3},
     {"deeply_nested.yaml", "", "YAML syntax error", 2},
+    {"near_every_not_divisor.yaml", "magnetic.near_every", "does not divide magnetic.far_every = 20", 4},
 };
 
 class BadScene : public ::testing::TestWithParam<Bad> {};
