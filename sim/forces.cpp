@@ -198,20 +198,125 @@ struct ContactEval {
   }
 };
 
-// One bead-wall contact (Eq. 3-5): normal n points from the wall into the bead,
-// delta < 0 is the overlap, vrel the bead's velocity relative to the wall.
-inline void wall_contact(const ContactLaw& law, const Vec3& n, double delta, const Vec3& vrel,
-                         const Vec3& omega, double radius, Vec3& force, Vec3& torque) {
+// A bead's velocity relative to the walls (they move with the cell) and its spin.
+struct Kinematics {
+  double vx, vy, vz;  // [m/s]
+  double wx, wy, wz;  // [rad/s]
+};
+
+// What a bead's wall contacts add up to: force, torque and tallies.
+struct WallSum {
+  double fx = 0.0, fy = 0.0, fz = 0.0;  // [N]
+  double tx = 0.0, ty = 0.0, tz = 0.0;  // [N m]
+  double overlap = 0.0, spring = 0.0;   // largest |delta| [m], sum of k_n delta^2 / 2 [J]
+  int contacts = 0;
+};
+
+// One bead-wall contact (Eq. 3-5), added to w if `on`: normal n points from the wall into the
+// bead, delta < 0 is the overlap.  Branch-free, so that the wall pass vectorises; a contact
+// that is not on adds zeros.
+inline void wall_contact(const ContactLaw& law, bool on, double nx, double ny, double nz, double delta,
+                         const Kinematics& k, double radius, double kn, WallSum& w) {
   // Eq. 4 along the contact normal; d(delta)/dt is the approach rate along n.
-  const double fn = law.normal(delta, vrel.dot(n));
+  const double vn = k.vx * nx + k.vy * ny + k.vz * nz;
+  const double fn_on = law.normal(delta, vn);
+  const double fn = on ? fn_on : 0.0;
   // Slip of the contact point at -R n: u = v_rel + omega x (-R n), minus its normal part.
-  const Vec3 lever = -radius * n;
-  Vec3 u = vrel + omega.cross(lever);
-  u -= u.dot(n) * n;
-  Vec3 ft;
-  law.tangential(u.x(), u.y(), u.z(), std::abs(fn), ft.x(), ft.y(), ft.z());
-  force += fn * n + ft;
-  torque += lever.cross(ft);
+  const double lx = -radius * nx, ly = -radius * ny, lz = -radius * nz;
+  double ux = k.vx + (k.wy * lz - k.wz * ly);
+  double uy = k.vy + (k.wz * lx - k.wx * lz);
+  double uz = k.vz + (k.wx * ly - k.wy * lx);
+  const double un = ux * nx + uy * ny + uz * nz;
+  ux -= un * nx;
+  uy -= un * ny;
+  uz -= un * nz;
+  double ftx, fty, ftz;
+  law.tangential(ux, uy, uz, std::abs(fn), ftx, fty, ftz);
+  w.fx += fn * nx + ftx;
+  w.fy += fn * ny + fty;
+  w.fz += fn * nz + ftz;
+  // Torque (-R n) x F_t.
+  w.tx += ly * ftz - lz * fty;
+  w.ty += lz * ftx - lx * ftz;
+  w.tz += lx * fty - ly * ftx;
+  w.overlap = std::max(w.overlap, on ? -delta : 0.0);
+  w.spring += on ? 0.5 * kn * delta * delta : 0.0;
+  w.contacts += on ? 1 : 0;
+}
+
+// The wall pass of add_wall_forces for one bead at a time: the walls' planes and laws at
+// time t, and the arrays it reads and writes.
+struct WallPass {
+  ContactLaw floor, lid, side;
+  double z_floor, z_lid;  // contact planes of the sandpaper and the lid [m]
+  double vw;              // vertical velocity of floor, lid and sides (they move with the cell) [m/s]
+  double lx, ly;          // side walls at x = 0, lx and y = 0, ly [m]
+  bool sides;             // side walls (not periodic)
+  double radius, kn, weight;
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *nx, *ny, *nz;
+  const std::uint8_t* on_floor;
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+  double *overlap, *spring;
+  int* contacts;
+
+  Kinematics kinematics(int i) const { return {vx[i], vy[i], vz[i] - vw, wx[i], wy[i], wz[i]}; }
+
+  // Gravity, the sandpaper floor and the lid, branch-free: most beads touch one of the two,
+  // in no pattern a branch predictor could follow.
+  inline void floor_and_lid(int i) const {
+    const Kinematics k = kinematics(i);
+    WallSum w;
+    w.fz = -weight;  // gravity along -z (Sec. II A)
+    // The overlap with the sandpaper is measured from the flat plane; the force acts along the
+    // tilted normal, which redirects part of the vertical speed sideways.
+    wall_contact(floor, on_floor[i] != 0, nx[i], ny[i], nz[i], (z[i] - z_floor) - radius, k, radius, kn, w);
+    // Smooth lid: normal -e_z.
+    const double dl = (z_lid - z[i]) - radius;
+    wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
+    fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
+    tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    overlap[i] = w.overlap;
+    spring[i] = w.spring;
+    contacts[i] = w.contacts;
+  }
+
+  // Smooth side walls at x = 0, Lx and y = 0, Ly, moving vertically with the cell, added after
+  // floor_and_lid; most beads touch none, which one comparison tells.
+  inline void side_walls(int i) const {
+    const double dxl = x[i] - radius, dxh = (lx - x[i]) - radius;
+    const double dyl = y[i] - radius, dyh = (ly - y[i]) - radius;
+    if (!(std::min(std::min(dxl, dxh), std::min(dyl, dyh)) < 0.0)) return;
+    const Kinematics k = kinematics(i);
+    WallSum w;
+    if (dxl < 0.0) wall_contact(side, true, 1.0, 0.0, 0.0, dxl, k, radius, kn, w);
+    if (dxh < 0.0) wall_contact(side, true, -1.0, 0.0, 0.0, dxh, k, radius, kn, w);
+    if (dyl < 0.0) wall_contact(side, true, 0.0, 1.0, 0.0, dyl, k, radius, kn, w);
+    if (dyh < 0.0) wall_contact(side, true, 0.0, -1.0, 0.0, dyh, k, radius, kn, w);
+    fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
+    tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    overlap[i] = std::max(overlap[i], w.overlap);
+    spring[i] += w.spring;
+    contacts[i] += w.contacts;
+  }
+};
+
+WallPass wall_pass(const ForceContext& ctx, double t, State& s, Tally& walls) {
+  const Params& p = *ctx.p;
+  const Derived& d = *ctx.d;
+  const double dt = p.run.dt, kt = p.contact.k_t, mu = p.contact.mu, kn = p.contact.k_n;
+  const CellMotion cm = cell_motion(p.cell, d, t);
+  // The sandpaper's contact plane sits xi above the cell bottom (Sec. II B); the lid at h.
+  return WallPass{ContactLaw::make(kn, d.gamma_floor, mu, kt, dt, d.mt_wall),
+                  ContactLaw::make(kn, d.gamma_lid, mu, kt, dt, d.mt_wall),
+                  ContactLaw::make(kn, d.gamma_side, mu, kt, dt, d.mt_wall),
+                  cm.z + p.cell.sandpaper_thickness, cm.z + p.cell.h, cm.v,
+                  p.cell.lx, p.cell.ly, !p.cell.periodic,
+                  d.radius, kn, d.mass * p.run.gravity,
+                  s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
+                  s.wx.data(), s.wy.data(), s.wz.data(), s.floor_nx.data(), s.floor_ny.data(), s.floor_nz.data(),
+                  s.floor_contact.data(),
+                  s.fx.data(), s.fy.data(), s.fz.data(), s.tx.data(), s.ty.data(), s.tz.data(),
+                  walls.overlap.data(), walls.spring.data(), walls.contacts.data()};
 }
 
 }  // namespace
@@ -343,71 +448,37 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
 
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) {
   const Params& p = *ctx.p;
-  const Derived& d = *ctx.d;
-  const double R = d.radius, m = d.mass;
-  const double dt = p.run.dt, kt = p.contact.k_t, mu = p.contact.mu, kn = p.contact.k_n;
-  const ContactLaw floor = ContactLaw::make(kn, d.gamma_floor, mu, kt, dt, d.mt_wall);
-  const ContactLaw lid = ContactLaw::make(kn, d.gamma_lid, mu, kt, dt, d.mt_wall);
-  const ContactLaw side = ContactLaw::make(kn, d.gamma_side, mu, kt, dt, d.mt_wall);
-  const CellMotion cm = cell_motion(p.cell, d, t);
-  // The sandpaper's contact plane sits xi above the cell bottom (Sec. II B); the lid at h.
-  const double z_floor = cm.z + p.cell.sandpaper_thickness;
-  const double z_lid = cm.z + p.cell.h;
-  const Vec3 vwall(0.0, 0.0, cm.v);  // floor, lid and sides all move with the cell
-  const bool sides = !p.cell.periodic;
-  const double lx = p.cell.lx, ly = p.cell.ly;
-  const double weight = m * p.run.gravity;
+  const WallPass pass = wall_pass(ctx, t, s, walls);
   const int n = static_cast<int>(s.size());
-
-  // Sandpaper floor (Eq. 6): the normal of a new contact is drawn once on the
-  // cap of half-angle alpha and kept until the bead leaves the floor.  Serial,
-  // in bead order, so the random stream does not depend on threads.
-  for (int i = 0; i < n; ++i) {
-    if ((s.z[i] - z_floor) - R < 0.0) {
-      if (!s.floor_contact[i]) {
+#pragma omp parallel num_threads(ctx.threads)
+  {
+    // Each thread's own copy: the compiler then knows that no store of the pass changes it.
+    const WallPass wp = pass;
+    const double* const z = wp.z;
+    std::uint8_t* const on_floor = s.floor_contact.data();
+    // Sandpaper floor (Eq. 6): the normal of a new contact is drawn once on the cap of
+    // half-angle alpha and kept until the bead leaves the floor.  Which beads touch is found
+    // in parallel (a new contact is marked 2); the draws are made serially in bead order, so
+    // the random stream does not depend on the thread count.
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const bool touching = (z[i] - wp.z_floor) - wp.radius < 0.0;
+      on_floor[i] = touching ? (on_floor[i] ? 1 : 2) : 0;
+    }
+#pragma omp single
+    for (int i = 0; i < n; ++i)
+      if (on_floor[i] == 2) {
         sample_cap(s.rng, p.contact.floor_tilt_max, s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]);
-        s.floor_contact[i] = 1;
+        on_floor[i] = 1;
       }
-    } else {
-      s.floor_contact[i] = 0;
-    }
-  }
-
-#pragma omp parallel for schedule(static) num_threads(ctx.threads)
-  for (int i = 0; i < n; ++i) {
-    Vec3 f(0.0, 0.0, -weight);  // gravity along -z (Sec. II A)
-    Vec3 tq(0.0, 0.0, 0.0);
-    const Vec3 vrel = Vec3(s.vx[i], s.vy[i], s.vz[i]) - vwall;
-    const Vec3 w(s.wx[i], s.wy[i], s.wz[i]);
-    double over = 0.0, spring = 0.0;
-    int nc = 0;
-    auto touch = [&](const ContactLaw& law, const Vec3& nrm, double delta) {
-      wall_contact(law, nrm, delta, vrel, w, R, f, tq);
-      over = std::max(over, -delta);
-      spring += 0.5 * kn * delta * delta;
-      ++nc;
-    };
-    // The overlap with the sandpaper is measured from the flat plane; the force
-    // acts along the tilted normal, which redirects part of the vertical speed sideways.
-    if (s.floor_contact[i])
-      touch(floor, Vec3(s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]), (s.z[i] - z_floor) - R);
-    // Smooth lid: normal -e_z.
-    const double dl = (z_lid - s.z[i]) - R;
-    if (dl < 0.0) touch(lid, Vec3(0, 0, -1), dl);
-    // Smooth side walls at x = 0, Lx and y = 0, Ly, moving vertically with the cell.
-    if (sides) {
-      const double dxl = s.x[i] - R, dxh = (lx - s.x[i]) - R;
-      const double dyl = s.y[i] - R, dyh = (ly - s.y[i]) - R;
-      if (dxl < 0.0) touch(side, Vec3(1, 0, 0), dxl);
-      if (dxh < 0.0) touch(side, Vec3(-1, 0, 0), dxh);
-      if (dyl < 0.0) touch(side, Vec3(0, 1, 0), dyl);
-      if (dyh < 0.0) touch(side, Vec3(0, -1, 0), dyh);
-    }
-    s.fx[i] += f.x(); s.fy[i] += f.y(); s.fz[i] += f.z();
-    s.tx[i] += tq.x(); s.ty[i] += tq.y(); s.tz[i] += tq.z();
-    walls.overlap[i] = over;
-    walls.spring[i] = spring;
-    walls.contacts[i] = nc;
+    // Gravity, floor and lid of every bead, vectorised (`simd`: bead i reads and writes only
+    // its own entries, which the compiler cannot prove through the pass's pointers).
+#pragma omp for simd schedule(static)
+    for (int i = 0; i < n; ++i) wp.floor_and_lid(i);
+    // Side walls, for the few beads within R of one.
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i)
+      if (wp.sides) wp.side_walls(i);
   }
 }
 

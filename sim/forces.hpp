@@ -9,8 +9,9 @@
 // DipoleLaw in the cluster-pair layout of cluster.hpp, which is faster.  Each pair is evaluated from both sides; the laws are written
 // so that swapping i and j negates every input exactly, hence F_ji = -F_ij to
 // the last bit and momentum is conserved exactly.  Walls (sandpaper floor, lid,
-// sides) are a per-bead pass; sandpaper normals are drawn from State::rng in
-// bead order in a short serial pre-pass.
+// sides) are a per-bead pass, vectorised and branch-free for floor and lid; the
+// floor contacts are found in parallel, and the new ones draw their sandpaper
+// normals from State::rng serially, in bead order.
 #pragma once
 
 #include <cmath>
@@ -135,18 +136,15 @@ struct ContactLaw {
   /// relative to the other, given |F_n| (Eq. 5, implicit, Coulomb-bounded).
   void tangential(double ux, double uy, double uz, double fn_abs, double& ftx, double& fty,
                   double& ftz) const {
-    double sx = -kt_eff * ux, sy = -kt_eff * uy, sz = -kt_eff * uz;
+    const double sx = -kt_eff * ux, sy = -kt_eff * uy, sz = -kt_eff * uz;
     const double mag2 = sx * sx + sy * sy + sz * sz;
     const double cap = mu * fn_abs;
-    if (mag2 > cap * cap) {
-      const double scale = cap / std::sqrt(mag2);
-      sx *= scale;
-      sy *= scale;
-      sz *= scale;
-    }
-    ftx = sx;
-    fty = sy;
-    ftz = sz;
+    // Branch-free (a select, not a jump), so that the loops around it vectorise; the
+    // uncapped force is multiplied by exactly 1.
+    const double scale = mag2 > cap * cap ? cap / std::sqrt(mag2) : 1.0;
+    ftx = sx * scale;
+    fty = sy * scale;
+    ftz = sz * scale;
   }
 };
 
@@ -231,7 +229,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
 void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
                                         const DipoleSplit& split, State& s, Tally& tally);
 /// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts
-/// and ends floor contacts (drawing new tilted normals) first, serially.
+/// and ends floor contacts first; new ones draw their tilted normals serially, in bead order.
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls);
 /// Sums the tallies into st (bead-bead contacts counted once, from `pairs`, wall contacts from `walls`).
 void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st);
