@@ -1,4 +1,5 @@
 #include "sim/cluster.hpp"
+#include "sim/parallel.hpp"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -312,8 +313,7 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   constexpr int W = ClusterList::width;
   const int nslots = static_cast<int>(L.order.size());
   const int nc = L.clusters();
-#pragma omp parallel num_threads(ctx.threads)
-  {
+  team(ctx.threads, [&] {
   // Positions into cluster order; padding slots repeat their cluster's first
   // bead (their lanes are computed and discarded).
 #pragma omp for schedule(static)
@@ -341,7 +341,7 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
       oz[i] += fz[l];
     }
   }
-  }  // omp parallel
+  });
 }
 
 }  // namespace

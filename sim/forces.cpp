@@ -1,4 +1,5 @@
 #include "sim/forces.hpp"
+#include "sim/parallel.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -391,8 +392,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   ContactPairs::Record* __restrict rec = cp.rec.data();
   std::uint8_t* __restrict touch = cp.touch.data();
   const std::int32_t* __restrict mirror = cp.mirror.data();
-#pragma omp parallel num_threads(ctx.threads)
-  {
+  team(ctx.threads, [&] {
     // 1. Each contact once, from its lower-numbered bead: the force and torque on that bead.
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i)
@@ -437,7 +437,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
       s.tx[i] += tx; s.ty[i] += ty; s.tz[i] += tz;
       ev.finish(i, loc);
     }
-  }
+  });
 }
 
 void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
@@ -450,8 +450,7 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
   const Params& p = *ctx.p;
   const WallPass pass = wall_pass(ctx, t, s, walls);
   const int n = static_cast<int>(s.size());
-#pragma omp parallel num_threads(ctx.threads)
-  {
+  team(ctx.threads, [&] {
     // Each thread's own copy: the compiler then knows that no store of the pass changes it.
     const WallPass wp = pass;
     const double* const z = wp.z;
@@ -475,11 +474,12 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     // its own entries, which the compiler cannot prove through the pass's pointers).
 #pragma omp for simd schedule(static)
     for (int i = 0; i < n; ++i) wp.floor_and_lid(i);
-    // Side walls, for the few beads within R of one.
-#pragma omp for schedule(static)
+    // Side walls, for the few beads within R of one.  No barrier after it: the caller
+    // meets one before it reads forces or tallies (World::step's contact pass has two).
+#pragma omp for schedule(static) nowait
     for (int i = 0; i < n; ++i)
       if (wp.sides) wp.side_walls(i);
-  }
+  });
 }
 
 void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st) {

@@ -230,6 +230,8 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
                                         const DipoleSplit& split, State& s, Tally& tally);
 /// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts
 /// and ends floor contacts first; new ones draw their tilted normals serially, in bead order.
+/// Called inside a parallel region (sim/parallel.hpp) it ends without a barrier: the caller
+/// meets one before it reads the forces or the tallies.
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls);
 /// Sums the tallies into st (bead-bead contacts counted once, from `pairs`, wall contacts from `walls`).
 void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st);

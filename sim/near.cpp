@@ -1,4 +1,5 @@
 #include "sim/near.hpp"
+#include "sim/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -229,7 +230,8 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   const std::int32_t* __restrict off = L.offset.data();
   // The near part vanishes beyond r_s (S = 0 there, and S' = 0 from r_s on).
   const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
-#pragma omp parallel for schedule(static) num_threads(ctx.threads)
+  team(ctx.threads, [&] {
+#pragma omp for schedule(static)
   for (int a = 0; a < n; ++a) {
     double fx, fy, fz;
     if constexpr (Single) {
@@ -250,6 +252,7 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
     oy[i] += fy;
     oz[i] += fz;
   }
+  });
 }
 
 template <bool Periodic, bool Single>
@@ -267,13 +270,16 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
   double* __restrict xs = L.xs.data();
   double* __restrict ys = L.ys.data();
   double* __restrict zs = L.zs.data();
-#pragma omp parallel for schedule(static) num_threads(ctx.threads)
-  for (int a = 0; a < n; ++a) {
-    xs[a] = s.x[bead[a]];
-    ys[a] = s.y[bead[a]];
-    zs[a] = s.z[bead[a]];
-  }
-  near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, bead, ox, oy, oz);
+  team(ctx.threads, [&] {
+    // (the loop's closing barrier: every copy is in place before any row reads it)
+#pragma omp for schedule(static)
+    for (int a = 0; a < n; ++a) {
+      xs[a] = s.x[bead[a]];
+      ys[a] = s.y[bead[a]];
+      zs[a] = s.z[bead[a]];
+    }
+    near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, bead, ox, oy, oz);
+  });
 }
 
 }  // namespace

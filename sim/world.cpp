@@ -1,6 +1,7 @@
 #include "sim/world.hpp"
 
 #include "sim/near.hpp"
+#include "sim/parallel.hpp"
 #include "sim/stability.hpp"
 
 #include <cmath>
@@ -48,6 +49,8 @@ World::World(const Params& p, State s)
     s_.nfy.assign(s_.size(), 0.0);
     s_.nfz.assign(s_.size(), 0.0);
   }
+  pair_tally_.reset(s_.size());
+  wall_tally_.reset(s_.size());
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
   near_.half = false;
@@ -97,130 +100,143 @@ void World::build_lists(const State& at) {
   if (far_every_ > 1 && d_.magnetic_on) build_near_layout(near_, magnetic_.order, near_layout_);
 }
 
+// The force passes below are written for a team (sim/parallel.hpp): called from inside
+// step()'s parallel region every thread runs them and their loops share the work; called
+// from outside (refresh(), the constructor) they open a region of their own.
+
 void World::evaluate_forces() {
-  const std::size_t n = s_.size();
-  std::fill_n(s_.fx.begin(), n, 0.0);
-  std::fill_n(s_.fy.begin(), n, 0.0);
-  std::fill_n(s_.fz.begin(), n, 0.0);
-  std::fill_n(s_.tx.begin(), n, 0.0);
-  std::fill_n(s_.ty.begin(), n, 0.0);
-  std::fill_n(s_.tz.begin(), n, 0.0);
-  pair_tally_.reset(n);
-  wall_tally_.reset(n);
-  add_wall_forces(ctx_, s_.t, s_, wall_tally_);
-  add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
-  reduce_tallies(pair_tally_, wall_tally_, stats_);
-  const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
-  if (far_every_ > 1 && near_every_ == 1 && b_now != 0.0)
-    add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                  near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
-  if (d_.magnetic_on && far_every_ == 1) {
-    const double b = p_.field.at(s_.t);
-    if (b != 0.0) {
-      add_dipole_forces_clustered(
-          ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), magnetic_, s_);
+  team(ctx_.threads, [&] {
+    const int n = static_cast<int>(s_.size());
+    double* __restrict fx = s_.fx.data(); double* __restrict fy = s_.fy.data(); double* __restrict fz = s_.fz.data();
+    double* __restrict tx = s_.tx.data(); double* __restrict ty = s_.ty.data(); double* __restrict tz = s_.tz.data();
+    // (no barrier: the wall pass finds its floor contacts, and meets one, before it adds
+    // forces; the tallies, sized once, are overwritten for every bead by the two passes)
+#pragma omp for simd schedule(static) nowait
+    for (int i = 0; i < n; ++i) {
+      fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
+      tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
+    }
+    add_wall_forces(ctx_, s_.t, s_, wall_tally_);
+    add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
+    // One thread sums the tallies (in bead order, so the statistics do not depend on the
+    // thread count) while the others go on; they are read only after the region.
+#pragma omp single nowait
+    reduce_tallies(pair_tally_, wall_tally_, stats_);
+    const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
+    if (far_every_ > 1 && near_every_ == 1 && b_now != 0.0)
+      add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                    near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
+    if (d_.magnetic_on && far_every_ == 1 && b_now != 0.0) {
+      add_dipole_forces_clustered(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), magnetic_,
+                                  s_);
+#pragma omp master
       ++dipole_calls_;
     }
-  }
+  });
 }
 
 void World::evaluate_far() {
   if (far_every_ == 1) return;
-  const std::size_t n = s_.size();
-  std::fill_n(s_.ffx.begin(), n, 0.0);
-  std::fill_n(s_.ffy.begin(), n, 0.0);
-  std::fill_n(s_.ffz.begin(), n, 0.0);
-  const double b = p_.field.at(s_.t);
-  if (b == 0.0) return;
-  add_far_dipole_forces_clustered(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                  magnetic_, s_);
-  ++dipole_calls_;
+  team(ctx_.threads, [&] {
+    const int n = static_cast<int>(s_.size());
+    const double b = p_.field.at(s_.t);
+    double* __restrict gx = s_.ffx.data(); double* __restrict gy = s_.ffy.data(); double* __restrict gz = s_.ffz.data();
+#pragma omp for simd schedule(static)
+    for (int i = 0; i < n; ++i) {
+      gx[i] = 0.0; gy[i] = 0.0; gz[i] = 0.0;
+    }
+    if (b == 0.0) return;
+    add_far_dipole_forces_clustered(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                    magnetic_, s_);
+#pragma omp master
+    ++dipole_calls_;
+  });
 }
 
 void World::evaluate_near() {
   if (near_every_ == 1) return;
-  const std::size_t n = s_.size();
-  std::fill_n(s_.nfx.begin(), n, 0.0);
-  std::fill_n(s_.nfy.begin(), n, 0.0);
-  std::fill_n(s_.nfz.begin(), n, 0.0);
-  const double b = p_.field.at(s_.t);
-  if (b == 0.0) return;
-  add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single,
-                                s_.nfx.data(), s_.nfy.data(), s_.nfz.data());
+  team(ctx_.threads, [&] {
+    const int n = static_cast<int>(s_.size());
+    const double b = p_.field.at(s_.t);
+    double* __restrict gx = s_.nfx.data(); double* __restrict gy = s_.nfy.data(); double* __restrict gz = s_.nfz.data();
+#pragma omp for simd schedule(static)
+    for (int i = 0; i < n; ++i) {
+      gx[i] = 0.0; gy[i] = 0.0; gz[i] = 0.0;
+    }
+    if (b == 0.0) return;
+    add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
+                                  near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single,
+                                  gx, gy, gz);
+  });
 }
-
-void World::impulse_kick(int every, const std::vector<double>& gx, const std::vector<double>& gy,
-                         const std::vector<double>& gz) {
-  // Half of the impulse of a block of `every` steps: v += G (every dt / 2) / m (r-RESPA).
-  const std::size_t n = s_.size();
-  const double hk = 0.5 * every * p_.run.dt / d_.mass;
-  double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
-  const double* __restrict fx = gx.data(); const double* __restrict fy = gy.data(); const double* __restrict fz = gz.data();
-#pragma omp parallel for simd schedule(static) num_threads(ctx_.threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += hk * fx[i]; vy[i] += hk * fy[i]; vz[i] += hk * fz[i];
-  }
-}
-
-void World::far_kick() { impulse_kick(far_every_, s_.ffx, s_.ffy, s_.ffz); }
-void World::near_kick() { impulse_kick(near_every_, s_.nfx, s_.nfy, s_.nfz); }
 
 StepStatus World::step() {
-  const std::size_t n = s_.size();
+  const int n = static_cast<int>(s_.size());
   const double dt = p_.run.dt;
-  // 0. Opening impulses of a far block of k steps and of a near block of m steps
-  // (multiple time stepping only; m divides k).
-  if (far_every_ > 1 && s_.step % far_every_ == 0) far_kick();
-  if (near_every_ > 1 && s_.step % near_every_ == 0) near_kick();
   const double hm = 0.5 * dt / d_.mass, hi = 0.5 * dt / d_.inertia;
+  // Multiple time stepping (m divides k): a far block of k steps and a near block of m steps
+  // open with half their impulse, v += G (k dt / 2) / m, and close with the other half from
+  // the forces at the block's end (r-RESPA).  The coefficients are 0 away from block edges.
+  const bool far_open = far_every_ > 1 && s_.step % far_every_ == 0;
+  const bool near_open = near_every_ > 1 && s_.step % near_every_ == 0;
+  const bool far_close = far_every_ > 1 && (s_.step + 1) % far_every_ == 0;
+  const bool near_close = near_every_ > 1 && (s_.step + 1) % near_every_ == 0;
+  const double cf_open = far_open ? 0.5 * far_every_ * dt / d_.mass : 0.0;
+  const double cn_open = near_open ? 0.5 * near_every_ * dt / d_.mass : 0.0;
+  const double cf_close = far_close ? 0.5 * far_every_ * dt / d_.mass : 0.0;
+  const double cn_close = near_close ? 0.5 * near_every_ * dt / d_.mass : 0.0;
   double* __restrict x = s_.x.data(); double* __restrict y = s_.y.data(); double* __restrict z = s_.z.data();
   double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
   double* __restrict wx = s_.wx.data(); double* __restrict wy = s_.wy.data(); double* __restrict wz = s_.wz.data();
   const double* __restrict fx = s_.fx.data(); const double* __restrict fy = s_.fy.data(); const double* __restrict fz = s_.fz.data();
   const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
+  const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
+  const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
+  const double* __restrict rx = s_.ref_x.data(); const double* __restrict ry = s_.ref_y.data();
+  const double lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
 
-  // 1-2. Half kick with the last forces, then drift with the mid-step velocity.
-#pragma omp parallel for simd schedule(static) num_threads(ctx_.threads)
-  for (std::size_t i = 0; i < n; ++i) {
+  // 0-2. Opening impulses, half kick with the last forces, drift with the mid-step
+  // velocity; and 3. whether a bead left its skin: the Verlet lists stay valid while every
+  // bead is within skin/2 (horizontally) of its position at the last build.
+  int moved = 0;
+#pragma omp parallel for simd schedule(static) reduction(| : moved) num_threads(ctx_.threads)
+  for (int i = 0; i < n; ++i) {
+    vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
+    vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
     vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
     x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+    const double dx = x[i] - rx[i], dy = y[i] - ry[i];
+    moved |= dx * dx + dy * dy > lim2;
   }
   ++s_.step;
   s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
+  if (moved) rebuild();
 
-  // 3. Verlet lists stay valid while every bead is within skin/2 of its reference.
-  if (needs_rebuild(s_, p_.neighbour.skin)) rebuild();
-
-  // 4. Forces at the new positions and time.
-  evaluate_forces();
-
-  // 5. Second half kick.  Non-finite values are caught on the way: x * 0 is 0 for
-  // finite x and NaN for NaN or Inf, so `poison` stays 0 exactly while all is finite.
-  double poison = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(+ : poison) num_threads(ctx_.threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-    poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+  // 4-6. In one parallel region: the forces at the new positions and time, the near and far
+  // parts at a block's end, then the closing kick (half kick, and the blocks' closing
+  // impulses).  Non-finite values are caught on the way: x * 0 is 0 for finite x and NaN for
+  // NaN or Inf, so `poison` stays 0 exactly while all is finite; and the largest kinetic
+  // energy of a bead (times 2) comes out for the blow-up check.
+  double poison = 0.0, ke2 = 0.0;
+  const double m = d_.mass, inertia = d_.inertia;
+#pragma omp parallel num_threads(ctx_.threads)
+  {
+    evaluate_forces();
+    if (near_close) evaluate_near();
+    if (far_close) evaluate_far();
+#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
+    for (int i = 0; i < n; ++i) {
+      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+      vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
+      vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
+      poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+      ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                              inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+    }
   }
-  // 6. Closing impulses at the end of a near block and of a far block, with the near and
-  // far forces at the new positions.
-  bool kicked = false;
-  if (near_every_ > 1 && s_.step % near_every_ == 0) {
-    evaluate_near();
-    near_kick();
-    kicked = true;
-  }
-  if (far_every_ > 1 && s_.step % far_every_ == 0) {
-    evaluate_far();
-    far_kick();
-    kicked = true;
-  }
-  if (kicked)
-    for (std::size_t i = 0; i < n; ++i) poison += (vx[i] + vy[i] + vz[i]) * 0.0;
-  return check(poison == 0.0);
+  return check(poison == 0.0, 0.5 * ke2);
 }
 
 StepStatus World::advance(std::int64_t nsteps) {
@@ -231,7 +247,7 @@ StepStatus World::advance(std::int64_t nsteps) {
   return {};
 }
 
-StepStatus World::check(bool finite) const {
+StepStatus World::check(bool finite, double ke_max) const {
   const std::size_t n = s_.size();
   StepStatus st;
   st.t = s_.t;
@@ -264,18 +280,18 @@ StepStatus World::check(bool finite) const {
   }
   // Energy blow-up: no bead can hold 100 times the largest energy the drive, gravity and
   // the field could give it (kinetic_energy_bound(), sim/stability.hpp).
-  double ke_max = 0.0;
-  std::size_t worst = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ke = d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]) +
-                      d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i]);
-    if (ke > ke_max) {
-      ke_max = ke;
-      worst = i;
-    }
-  }
-  ke_max *= 0.5;
   if (ke_bound_ > 0.0 && ke_max > ke_bound_) {
+    // Which bead: the step's closing kick found only the largest energy.
+    std::size_t worst = 0;
+    double most = -1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ke = d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]) +
+                        d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i]);
+      if (ke > most) {
+        most = ke;
+        worst = i;
+      }
+    }
     const Margins mg = stability_margins(p_);
     std::ostringstream m;
     m << "bead " << worst << " has kinetic energy " << ke_max << " J at t = " << s_.t << " s (step " << s_.step

@@ -112,11 +112,7 @@ class World {
   void evaluate_forces();
   void evaluate_far();
   void evaluate_near();
-  void impulse_kick(int every, const std::vector<double>& gx, const std::vector<double>& gy,
-                    const std::vector<double>& gz);
-  void far_kick();
-  void near_kick();
-  StepStatus check(bool finite) const;
+  StepStatus check(bool finite, double ke_max) const;
 
   Params p_;
   Derived d_;

@@ -1,0 +1,36 @@
+// Design note: one parallel region per step phase.
+//
+// On this project's machines a parallel region costs ~3 us to open and close (measured
+// 3.4 us for a 2,291-bead loop that takes 1.0 us serially, 2 threads), a barrier inside one
+// ~1.2 us.  World::step() therefore opens a region per phase and the kernels it calls share
+// that region's team: each kernel writes its loops as orphaned `#pragma omp for` inside
+// team(), which opens a region of its own only when called from outside one (tests,
+// benchmarks, the rebuild).  The iteration split of `omp for schedule(static)` is the same
+// either way, so results stay bit-identical for every thread count.
+#pragma once
+
+#ifdef MAGBEADS_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace magbeads::sim {
+
+/// Runs body() on a team of `threads` threads: the enclosing parallel region's team when
+/// the caller is inside an active one (every thread of that team must then call it, and not
+/// from inside `omp single`), else a new region.  body's `omp for` loops share the work.
+template <class F>
+inline void team(int threads, F&& body) {
+#ifdef MAGBEADS_HAVE_OPENMP
+  if (omp_in_parallel()) {
+    body();
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  body();
+#else
+  (void)threads;
+  body();
+#endif
+}
+
+}  // namespace magbeads::sim
