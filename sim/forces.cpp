@@ -358,12 +358,14 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Stat
   run_pair_loop(ctx, full, contact_eval(ctx, s, tally), s);
 }
 
-void index_contact_pairs(const NeighbourList& full, ContactPairs& cp) {
+void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads) {
   if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
   const int n = static_cast<int>(full.offset.size()) - 1;
   cp.mirror.assign(full.index.size(), -1);
   cp.rec.resize(full.index.size());
   cp.touch.assign(full.index.size(), 0);
+  int asymmetric = 0;
+#pragma omp parallel for schedule(static) reduction(| : asymmetric) num_threads(threads)
   for (int i = 0; i < n; ++i)
     for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
       const int j = full.index[k];
@@ -374,13 +376,19 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp) {
           cp.mirror[k] = q;
           break;
         }
-      if (cp.mirror[k] < 0) throw std::logic_error("index_contact_pairs: the list is not symmetric");
+      asymmetric |= cp.mirror[k] < 0;
     }
+  if (asymmetric) throw std::logic_error("index_contact_pairs: the list is not symmetric");
 }
 
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
                         Tally& tally) {
-  const ContactEval ev = contact_eval(ctx, s, tally);
+  const ContactEval ev0 = contact_eval(ctx, s, tally);
+  team(ctx.threads, [&] {
+  // Each thread's own copies of the pass's constants and pointers: locals that the byte
+  // stores into `touch` cannot alias, so they stay in registers (captured references were
+  // reloaded after every such store: the pass ran at half speed).
+  const ContactEval ev = ev0;
   const int n = static_cast<int>(s.size());
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
@@ -392,7 +400,8 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   ContactPairs::Record* __restrict rec = cp.rec.data();
   std::uint8_t* __restrict touch = cp.touch.data();
   const std::int32_t* __restrict mirror = cp.mirror.data();
-  team(ctx.threads, [&] {
+  double* __restrict fxs = s.fx.data(); double* __restrict fys = s.fy.data(); double* __restrict fzs = s.fz.data();
+  double* __restrict txs = s.tx.data(); double* __restrict tys = s.ty.data(); double* __restrict tzs = s.tz.data();
     // 1. Each contact once, from its lower-numbered bead: the force and torque on that bead.
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i)
@@ -433,8 +442,8 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
         tx += r.tx; ty += r.ty; tz += r.tz;
         ev.count(r.delta, loc);
       }
-      s.fx[i] += fx; s.fy[i] += fy; s.fz[i] += fz;
-      s.tx[i] += tx; s.ty[i] += ty; s.tz[i] += tz;
+      fxs[i] += fx; fys[i] += fy; fzs[i] += fz;
+      txs[i] += tx; tys[i] += ty; tzs[i] += tz;
       ev.finish(i, loc);
     }
   });

@@ -218,7 +218,7 @@ struct ContactPairs {
                                      ///< from `touch` so that the pass reads only the contacts' records
 };
 /// Indexes a full, symmetric list for the one-sided pass (after every list build).
-void index_contact_pairs(const NeighbourList& full, ContactPairs& cp);
+void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads = 1);
 /// The same forces, torques and tallies as add_contact_forces, bit for bit, evaluating each
 /// contact once (from its lower-numbered bead) and handing it to the other bead negated.
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,

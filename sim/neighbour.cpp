@@ -13,8 +13,10 @@ struct Grid {
   double cx = 1.0, cy = 1.0;         // bin size [m]
   std::vector<std::int32_t> start;   // nx*ny + 1 bin starts into order
   std::vector<std::int32_t> order;   // bead indices sorted by bin, increasing within a bin
-  // Neighbour bins of bin b: stencil[stencil_start[b] .. stencil_start[b + 1]), unique, sorted.
-  std::vector<std::int32_t> stencil_start, stencil;
+  // Neighbour bins of bin b: stencil[stencil_start[b] .. stencil_start[b + 1]), unique, sorted
+  // (NeighbourList::Stencil's arrays).
+  const std::int32_t* stencil_start = nullptr;
+  const std::int32_t* stencil = nullptr;
 
   int bin_of(double x, double y, bool periodic) const {
     int ix = static_cast<int>(std::floor(x / cx));
@@ -30,7 +32,7 @@ struct Grid {
   }
 };
 
-Grid make_grid(const State& s, const Box& box, double cutoff) {
+Grid make_grid(const State& s, const Box& box, double cutoff, NeighbourList::Stencil& cache) {
   Grid g;
   // Bins of at least cutoff/2 on a side, searched two bins around: a tighter
   // fit to the search circle than cutoff-sized bins with a 3 x 3 stencil.
@@ -58,9 +60,17 @@ Grid make_grid(const State& s, const Box& box, double cutoff) {
   for (std::size_t i = 0; i < n; ++i) g.order[fill[bin[i]]++] = static_cast<std::int32_t>(i);
 
   // Neighbour bins within `reach`, wrapped on periodic sides, de-duplicated
-  // (a small periodic box wraps the stencil onto itself).  One flat array.
-  g.stencil_start.assign(nb + 1, 0);
-  g.stencil.reserve(static_cast<std::size_t>(nb) * (2 * reach + 1) * (2 * reach + 1));
+  // (a small periodic box wraps the stencil onto itself).  One flat array, made once for
+  // these bins.
+  g.stencil_start = cache.start.data();
+  g.stencil = cache.bins.data();
+  if (cache.nx == g.nx && cache.ny == g.ny && cache.periodic == box.periodic && !cache.start.empty()) return g;
+  cache.nx = g.nx;
+  cache.ny = g.ny;
+  cache.periodic = box.periodic;
+  cache.start.assign(nb + 1, 0);
+  cache.bins.clear();
+  cache.bins.reserve(static_cast<std::size_t>(nb) * (2 * reach + 1) * (2 * reach + 1));
   std::vector<std::int32_t> st;
   for (int iy = 0; iy < g.ny; ++iy)
     for (int ix = 0; ix < g.nx; ++ix) {
@@ -78,9 +88,11 @@ Grid make_grid(const State& s, const Box& box, double cutoff) {
         }
       std::sort(st.begin(), st.end());
       st.erase(std::unique(st.begin(), st.end()), st.end());
-      g.stencil.insert(g.stencil.end(), st.begin(), st.end());
-      g.stencil_start[iy * g.nx + ix + 1] = static_cast<std::int32_t>(g.stencil.size());
+      cache.bins.insert(cache.bins.end(), st.begin(), st.end());
+      cache.start[iy * g.nx + ix + 1] = static_cast<std::int32_t>(cache.bins.size());
     }
+  g.stencil_start = cache.start.data();
+  g.stencil = cache.bins.data();
   return g;
 }
 
@@ -89,7 +101,7 @@ Grid make_grid(const State& s, const Box& box, double cutoff) {
 void build_list(const State& s, const Box& box, NeighbourList& list, int threads) {
   const int n = static_cast<int>(s.size());
   const double cut2 = list.cutoff * list.cutoff;
-  const Grid g = make_grid(s, box, list.cutoff);
+  const Grid g = make_grid(s, box, list.cutoff, list.stencil);
   const bool half = list.half;
   // Visits the neighbours of i in a fixed order (stencil bins increasing, beads
   // increasing within a bin), so counting and filling see the same sequence.

@@ -93,7 +93,7 @@ void World::build_lists(const State& at) {
     filter_list(at, ctx_.box, near_, contact_, ctx_.threads);
   else
     build_list(at, ctx_.box, contact_, ctx_.threads);
-  index_contact_pairs(contact_, contact_pairs_);
+  index_contact_pairs(contact_, contact_pairs_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
   // The near list in the clusters' Morton order (the near part runs only with a field).
