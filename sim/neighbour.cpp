@@ -1,6 +1,10 @@
 #include "sim/neighbour.hpp"
 
 #include <algorithm>
+
+#ifdef MAGBEADS_HAVE_OPENMP
+#include <omp.h>
+#endif
 #include <stdexcept>
 
 namespace magbeads::sim {
@@ -13,6 +17,7 @@ struct Grid {
   double cx = 1.0, cy = 1.0;         // bin size [m]
   std::vector<std::int32_t> start;   // nx*ny + 1 bin starts into order
   std::vector<std::int32_t> order;   // bead indices sorted by bin, increasing within a bin
+  std::vector<double> xs, ys;        // their positions in that order [m] (read bin by bin)
   // Neighbour bins of bin b: stencil[stencil_start[b] .. stencil_start[b + 1]), unique, sorted
   // (NeighbourList::Stencil's arrays).
   const std::int32_t* stencil_start = nullptr;
@@ -58,6 +63,12 @@ Grid make_grid(const State& s, const Box& box, double cutoff, NeighbourList::Ste
   g.order.resize(n);
   std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) g.order[fill[bin[i]]++] = static_cast<std::int32_t>(i);
+  g.xs.resize(n);
+  g.ys.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    g.xs[k] = s.x[g.order[k]];
+    g.ys[k] = s.y[g.order[k]];
+  }
 
   // Neighbour bins within `reach`, wrapped on periodic sides, de-duplicated
   // (a small periodic box wraps the stencil onto itself).  One flat array, made once for
@@ -104,32 +115,46 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
   const Grid g = make_grid(s, box, list.cutoff, list.stencil);
   const bool half = list.half;
   // Visits the neighbours of i in a fixed order (stencil bins increasing, beads
-  // increasing within a bin), so counting and filling see the same sequence.
+  // increasing within a bin).
   auto visit = [&](int i, auto&& emit) {
-    const int bi = g.bin_of(s.x[i], s.y[i], box.periodic);
+    const double xi = s.x[i], yi = s.y[i];
+    const int bi = g.bin_of(xi, yi, box.periodic);
     for (int q = g.stencil_start[bi]; q < g.stencil_start[bi + 1]; ++q)
       for (int bj = g.stencil[q], k = g.start[bj]; k < g.start[bj + 1]; ++k) {
         const std::int32_t j = g.order[k];
         if (half ? j <= i : j == i) continue;
-        double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+        double dx = g.xs[k] - xi, dy = g.ys[k] - yi;
         displacement(box, dx, dy);
         if (dx * dx + dy * dy < cut2) emit(j);
       }
   };
-  // Two passes, each parallel over beads: count, prefix sum, fill.
+  // One visit per bead: each thread fills its own buffer for a contiguous range of rows,
+  // then the buffers are joined in row order (the same list for every thread count; two
+  // visits, to count and then to fill, cost 45% more).
   list.offset.assign(n + 1, 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    int c = 0;
-    visit(i, [&c](std::int32_t) { ++c; });
-    list.offset[i + 1] = c;
-  }
-  for (int i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
-  list.index.resize(list.offset[n]);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    std::int32_t* out = list.index.data() + list.offset[i];
-    visit(i, [&out](std::int32_t j) { *out++ = j; });
+#pragma omp parallel num_threads(threads)
+  {
+#ifdef MAGBEADS_HAVE_OPENMP
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#else
+    const int nt = 1, t = 0;
+#endif
+    const int lo = static_cast<int>(static_cast<long long>(n) * t / nt);
+    const int hi = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
+    std::vector<std::int32_t> buf;
+    buf.reserve(n > 0 ? (list.index.size() / static_cast<std::size_t>(n) + 4) * static_cast<std::size_t>(hi - lo) : 0);
+    for (int i = lo; i < hi; ++i) {
+      const std::size_t before = buf.size();
+      visit(i, [&buf](std::int32_t j) { buf.push_back(j); });
+      list.offset[i + 1] = static_cast<std::int32_t>(buf.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
+      list.index.resize(list.offset[n]);
+    }
+    std::copy(buf.begin(), buf.end(), list.index.begin() + list.offset[lo]);
   }
 }
 

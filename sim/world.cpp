@@ -199,15 +199,26 @@ StepStatus World::step() {
   // velocity; and 3. whether a bead left its skin: the Verlet lists stay valid while every
   // bead is within skin/2 (horizontally) of its position at the last build.
   int moved = 0;
+  if (far_open || near_open) {
 #pragma omp parallel for simd schedule(static) reduction(| : moved) num_threads(ctx_.threads)
-  for (int i = 0; i < n; ++i) {
-    vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
-    vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
-    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-    x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
-    const double dx = x[i] - rx[i], dy = y[i] - ry[i];
-    moved |= dx * dx + dy * dy > lim2;
+    for (int i = 0; i < n; ++i) {
+      vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
+      vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
+      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+      x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+      const double dx = x[i] - rx[i], dy = y[i] - ry[i];
+      moved |= dx * dx + dy * dy > lim2;
+    }
+  } else {  // the same without the impulse arrays (3 steps in 4 with the defaults)
+#pragma omp parallel for simd schedule(static) reduction(| : moved) num_threads(ctx_.threads)
+    for (int i = 0; i < n; ++i) {
+      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+      x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+      const double dx = x[i] - rx[i], dy = y[i] - ry[i];
+      moved |= dx * dx + dy * dy > lim2;
+    }
   }
   ++s_.step;
   s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
@@ -225,15 +236,26 @@ StepStatus World::step() {
     evaluate_forces();
     if (near_close) evaluate_near();
     if (far_close) evaluate_far();
+    if (near_close || far_close) {
 #pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
-    for (int i = 0; i < n; ++i) {
-      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-      vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
-      vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
-      poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-      ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                              inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+      for (int i = 0; i < n; ++i) {
+        vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+        wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+        vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
+        vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
+        poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+        ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                                inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+      }
+    } else {
+#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
+      for (int i = 0; i < n; ++i) {
+        vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+        wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+        poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+        ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                                inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+      }
     }
   }
   return check(poison == 0.0, 0.5 * ke2);
