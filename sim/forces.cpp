@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace magbeads::sim {
@@ -468,26 +469,41 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     // half-angle alpha and kept until the bead leaves the floor.  Which beads touch is found
     // in parallel (a new contact is marked 2); the draws are made serially in bead order, so
     // the random stream does not depend on the thread count.
-#pragma omp for schedule(static)
+    // The same loop marks the few beads within R of a side wall.
+    std::uint8_t* const at_side = walls.at_side.data();
+    const double* const x = wp.x;
+    const double* const y = wp.y;
+#pragma omp for simd schedule(static)
     for (int i = 0; i < n; ++i) {
       const bool touching = (z[i] - wp.z_floor) - wp.radius < 0.0;
       on_floor[i] = touching ? (on_floor[i] ? 1 : 2) : 0;
+      const double dmin = std::min(std::min(x[i], wp.lx - x[i]), std::min(y[i], wp.ly - y[i])) - wp.radius;
+      at_side[i] = wp.sides && dmin < 0.0;
     }
+    // (memchr: the scans of 2,291 flags cost ~5 us as plain loops, one thread waiting)
 #pragma omp single
-    for (int i = 0; i < n; ++i)
-      if (on_floor[i] == 2) {
-        sample_cap(s.rng, p.contact.floor_tilt_max, s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]);
-        on_floor[i] = 1;
-      }
+    for (std::uint8_t* q = on_floor; (q = static_cast<std::uint8_t*>(std::memchr(q, 2, on_floor + n - q))); ++q) {
+      const int i = static_cast<int>(q - on_floor);
+      sample_cap(s.rng, p.contact.floor_tilt_max, s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]);
+      *q = 1;
+    }
     // Gravity, floor and lid of every bead, vectorised (`simd`: bead i reads and writes only
     // its own entries, which the compiler cannot prove through the pass's pointers).
 #pragma omp for simd schedule(static)
     for (int i = 0; i < n; ++i) wp.floor_and_lid(i);
     // Side walls, for the few beads within R of one.  No barrier after it: the caller
     // meets one before it reads forces or tallies (World::step's contact pass has two).
-#pragma omp for schedule(static) nowait
-    for (int i = 0; i < n; ++i)
-      if (wp.sides) wp.side_walls(i);
+    // Each thread takes the marked beads of its own share of the range (no omp construct:
+    // memchr finds them).
+#ifdef MAGBEADS_HAVE_OPENMP
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#else
+    const int nt = 1, t = 0;
+#endif
+    std::uint8_t* const lo = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * t / nt);
+    std::uint8_t* const hi = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * (t + 1) / nt);
+    for (std::uint8_t* q = lo; q < hi && (q = static_cast<std::uint8_t*>(std::memchr(q, 1, hi - q))); ++q)
+      wp.side_walls(static_cast<int>(q - at_side));
   });
 }
 

@@ -183,10 +183,12 @@ struct Tally {
   std::vector<double> overlap;   ///< largest overlap |delta| of bead i [m]
   std::vector<double> spring;    ///< spring energy k delta^2/2 of bead i's contacts [J]
   std::vector<int> contacts;     ///< contacts of bead i
+  std::vector<std::uint8_t> at_side;  ///< the wall pass's scratch: bead i within R of a side wall
   void reset(std::size_t n) {
     overlap.assign(n, 0.0);
     spring.assign(n, 0.0);
     contacts.assign(n, 0);
+    at_side.assign(n, 0);
   }
 };
 
