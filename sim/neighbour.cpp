@@ -18,7 +18,8 @@ struct Grid {
   std::vector<std::int32_t> start;   // nx*ny + 1 bin starts into order
   std::vector<std::int32_t> order;   // bead indices sorted by bin, increasing within a bin
   std::vector<double> xs, ys;        // their positions in that order [m] (read bin by bin)
-  // Neighbour bins of bin b: stencil[stencil_start[b] .. stencil_start[b + 1]), unique, sorted
+  // Neighbour bins of bin b, unique and sorted, as runs r = stencil_start[b] ..
+  // stencil_start[b + 1] - 1 of consecutive bins [stencil[2r], stencil[2r + 1])
   // (NeighbourList::Stencil's arrays).
   const std::int32_t* stencil_start = nullptr;
   const std::int32_t* stencil = nullptr;
@@ -99,8 +100,17 @@ Grid make_grid(const State& s, const Box& box, double cutoff, NeighbourList::Ste
         }
       std::sort(st.begin(), st.end());
       st.erase(std::unique(st.begin(), st.end()), st.end());
-      cache.bins.insert(cache.bins.end(), st.begin(), st.end());
-      cache.start[iy * g.nx + ix + 1] = static_cast<std::int32_t>(cache.bins.size());
+      // As runs of consecutive bins [lo, hi): their beads lie contiguous in `order`, so a
+      // run is one range of candidates (5 ranges instead of 25 bins, most of them holding
+      // zero or one bead), visited in the same order.
+      for (std::size_t a = 0; a < st.size();) {
+        std::size_t b = a + 1;
+        while (b < st.size() && st[b] == st[b - 1] + 1) ++b;
+        cache.bins.push_back(st[a]);
+        cache.bins.push_back(st[b - 1] + 1);
+        a = b;
+      }
+      cache.start[iy * g.nx + ix + 1] = static_cast<std::int32_t>(cache.bins.size() / 2);
     }
   g.stencil_start = cache.start.data();
   g.stencil = cache.bins.data();
@@ -114,19 +124,28 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
   const double cut2 = list.cutoff * list.cutoff;
   const Grid g = make_grid(s, box, list.cutoff, list.stencil);
   const bool half = list.half;
-  // Visits the neighbours of i in a fixed order (stencil bins increasing, beads
-  // increasing within a bin).
-  auto visit = [&](int i, auto&& emit) {
+  // Appends the neighbours of i to buf in a fixed order (stencil bins increasing, beads
+  // increasing within a bin).  Branch-free: every candidate is written and the end moves on
+  // only for a neighbour (about half the candidates, in no order a branch predictor follows).
+  auto visit = [&](int i, std::vector<std::int32_t>& buf) {
     const double xi = s.x[i], yi = s.y[i];
     const int bi = g.bin_of(xi, yi, box.periodic);
+    std::size_t most = 0;
     for (int q = g.stencil_start[bi]; q < g.stencil_start[bi + 1]; ++q)
-      for (int bj = g.stencil[q], k = g.start[bj]; k < g.start[bj + 1]; ++k) {
+      most += static_cast<std::size_t>(g.start[g.stencil[2 * q + 1]] - g.start[g.stencil[2 * q]]);
+    const std::size_t at = buf.size();
+    buf.resize(at + most);
+    std::int32_t* const out = buf.data() + at;
+    std::size_t c = 0;
+    for (int q = g.stencil_start[bi]; q < g.stencil_start[bi + 1]; ++q)
+      for (int k = g.start[g.stencil[2 * q]], e = g.start[g.stencil[2 * q + 1]]; k < e; ++k) {
         const std::int32_t j = g.order[k];
-        if (half ? j <= i : j == i) continue;
         double dx = g.xs[k] - xi, dy = g.ys[k] - yi;
         displacement(box, dx, dy);
-        if (dx * dx + dy * dy < cut2) emit(j);
+        out[c] = j;
+        c += static_cast<std::size_t>((dx * dx + dy * dy < cut2) & (half ? j > i : j != i));
       }
+    buf.resize(at + c);
   };
   // One visit per bead: each thread fills its own buffer for a contiguous range of rows,
   // then the buffers are joined in row order (the same list for every thread count; two
@@ -145,7 +164,7 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
     buf.reserve(n > 0 ? (list.index.size() / static_cast<std::size_t>(n) + 4) * static_cast<std::size_t>(hi - lo) : 0);
     for (int i = lo; i < hi; ++i) {
       const std::size_t before = buf.size();
-      visit(i, [&buf](std::int32_t j) { buf.push_back(j); });
+      visit(i, buf);
       list.offset[i + 1] = static_cast<std::int32_t>(buf.size() - before);
     }
 #pragma omp barrier

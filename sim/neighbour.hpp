@@ -53,7 +53,7 @@ struct NeighbourList {
   struct Stencil {
     int nx = 0, ny = 0;
     bool periodic = false;
-    std::vector<std::int32_t> start, bins;
+    std::vector<std::int32_t> start, bins;  ///< per bin, its runs of neighbour bins as [lo, hi) pairs
   } stencil;
 
   /// Number of stored pairs (directed pairs for a full list).
