@@ -176,6 +176,11 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
   list.xs.assign(list.order.size(), 0.0);
   list.ys.assign(list.order.size(), 0.0);
   list.zs.assign(list.order.size(), 0.0);
+  list.fxs.assign(list.order.size(), 0.0);
+  list.fys.assign(list.order.size(), 0.0);
+  list.fzs.assign(list.order.size(), 0.0);
+  list.slot.assign(n, -1);
+  for (int k = 0; k < n; ++k) list.slot[list.order[k]] = k;
 }
 
 namespace {
@@ -334,12 +339,20 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
     cluster_portable<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #endif
     for (int l = 0; l < W; ++l) {
-      const int i = L.order[c * W + l];
-      if (i < 0) break;
-      ox[i] += fx[l];
-      oy[i] += fy[l];
-      oz[i] += fz[l];
+      L.fxs[c * W + l] = fx[l];
+      L.fys[c * W + l] = fy[l];
+      L.fzs[c * W + l] = fz[l];
     }
+  }
+  // To the beads in bead order (the loop's closing barrier above: every cluster is done): the
+  // same single addition per bead as a scatter from the clusters, the same bits.
+  const int n = static_cast<int>(L.slot.size());
+#pragma omp for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const int k = L.slot[i];
+    ox[i] += L.fxs[k];
+    oy[i] += L.fys[k];
+    oz[i] += L.fzs[k];
   }
   });
 }

@@ -35,6 +35,10 @@ struct ClusterList {
   std::vector<std::int32_t> offset;       ///< i-cluster -> start in jslot (size clusters + 1)
   std::vector<std::int32_t> jslot;        ///< slots of the j-beads within reach of the i-cluster's box, increasing
   std::vector<double> xs, ys, zs;         ///< per-step scratch: positions in slot order [m]
+  std::vector<std::int32_t> slot;         ///< bead index -> slot
+  /// Per-step scratch: the i-clusters' forces in slot order [N], handed to the beads in bead
+  /// order (each thread then writes only its own beads' cache lines).
+  std::vector<double> fxs, fys, fzs;
 
   /// Number of clusters.
   int clusters() const { return static_cast<int>(order.size()) / width; }

@@ -270,6 +270,10 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
   double* __restrict xs = L.xs.data();
   double* __restrict ys = L.ys.data();
   double* __restrict zs = L.zs.data();
+  double* __restrict lfx = L.fx.data();
+  double* __restrict lfy = L.fy.data();
+  double* __restrict lfz = L.fz.data();
+  const std::int32_t* __restrict slot = L.slot.data();
   team(ctx.threads, [&] {
     // (the loop's closing barrier: every copy is in place before any row reads it)
 #pragma omp for schedule(static)
@@ -277,8 +281,20 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
       xs[a] = s.x[bead[a]];
       ys[a] = s.y[bead[a]];
       zs[a] = s.z[bead[a]];
+      lfx[a] = 0.0;
+      lfy[a] = 0.0;
+      lfz[a] = 0.0;
     }
-    near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, bead, ox, oy, oz);
+    // Row a's force into slot a (the same static split as above: each thread's own slots),
+    // then to the beads in bead order: the same single addition per bead as a scatter from
+    // the rows, the same bits.
+    near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      ox[i] += lfx[slot[i]];
+      oy[i] += lfy[slot[i]];
+      oz[i] += lfz[slot[i]];
+    }
   });
 }
 
@@ -295,6 +311,7 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
       out.bead[a++] = i;
     }
   if (a != n) throw std::invalid_argument("build_near_layout: order is not a permutation of the list's beads");
+  out.slot = slot;
   out.list.cutoff = full.cutoff;
   out.list.half = full.half;
   out.list.offset.assign(n + 1, 0);
@@ -308,6 +325,9 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
   out.xs.assign(n, 0.0);
   out.ys.assign(n, 0.0);
   out.zs.assign(n, 0.0);
+  out.fx.assign(n, 0.0);
+  out.fy.assign(n, 0.0);
+  out.fz.assign(n, 0.0);
 }
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,

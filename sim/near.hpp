@@ -36,8 +36,12 @@ void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law
 /// the gathers from the State's arrays miss the caches: 1.5 times the cost per bead-step).
 struct NearLayout {
   std::vector<std::int32_t> bead;  ///< slot -> bead index
+  std::vector<std::int32_t> slot;  ///< bead index -> slot
   NeighbourList list;              ///< the full list in slots: row a holds the slots of bead[a]'s neighbours
   std::vector<double> xs, ys, zs;  ///< per-step scratch: positions in slot order [m]
+  /// Per-step scratch: the rows' forces in slot order [N], handed to the beads in bead order
+  /// (each thread writes only its own beads' cache lines: no false sharing between threads).
+  std::vector<double> fx, fy, fz;
 };
 /// Lays out `full` (bead indices) in `order` (slot -> bead; entries < 0 and repeats skipped, as
 /// ClusterList::order pads its last cluster), keeping each row's order; std::invalid_argument
