@@ -1,11 +1,11 @@
 #include "sim/neighbour.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #ifdef MAGBEADS_HAVE_OPENMP
 #include <omp.h>
 #endif
-#include <stdexcept>
 
 namespace magbeads::sim {
 
@@ -148,8 +148,8 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
     buf.resize(at + c);
   };
   // One visit per bead: each thread fills its own buffer for a contiguous range of rows,
-  // then the buffers are joined in row order (the same list for every thread count; two
-  // visits, to count and then to fill, cost 45% more).
+  // then the buffers are joined in row order (the same list for every thread count; it
+  // visited twice, to count and then to fill).
   list.offset.assign(n + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
