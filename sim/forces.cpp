@@ -496,12 +496,12 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     // Each thread takes the marked beads of its own share of the range (no omp construct:
     // memchr finds them).
 #ifdef MAGBEADS_HAVE_OPENMP
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
 #else
-    const int nt = 1, t = 0;
+    const int nt = 1, tid = 0;
 #endif
-    std::uint8_t* const lo = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * t / nt);
-    std::uint8_t* const hi = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * (t + 1) / nt);
+    std::uint8_t* const lo = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * tid / nt);
+    std::uint8_t* const hi = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * (tid + 1) / nt);
     for (std::uint8_t* q = lo; q < hi && (q = static_cast<std::uint8_t*>(std::memchr(q, 1, hi - q))); ++q)
       wp.side_walls(static_cast<int>(q - at_side));
   });
