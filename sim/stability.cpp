@@ -132,7 +132,8 @@ Margins stability_margins(const Params& p) {
   // contact (period 2 t_c): r-RESPA's nonlinear resonances set in near a third of a period
   // (Ma, Izaguirre & Skeel, SIAM J. Sci. Comput. 24, 1951 (2003)).  Measured (bench/accuracy.sh,
   // docs/accuracy.md): k = 20 at dt = 1e-5 s (0.2 ms blocks) conserves energy as well as k = 1;
-  // k = 50 (0.5 ms) heats a conservative system by half its kinetic energy in 0.1 s.
+  // k = 50 (0.5 ms) heats a conservative system by half its kinetic energy in 0.1 s.  The near
+  // part's impulse blocks (magnetic.near_every = m) divide the far block, so this bounds them too.
   if (d.far_every > 1 && d.magnetic_on && std::isfinite(d.contact_time_bead) && dt > 0) {
     Margin b;
     b.name = "far_block";
