@@ -135,17 +135,29 @@ void World::evaluate_forces() {
   });
 }
 
-void World::evaluate_far() {
-  if (far_every_ == 1) return;
-  team(ctx_.threads, [&] {
-    const int n = static_cast<int>(s_.size());
-    const double b = p_.field.at(s_.t);
-    double* __restrict gx = s_.ffx.data(); double* __restrict gy = s_.ffy.data(); double* __restrict gz = s_.ffz.data();
+namespace {
+// The forces of one part of the impulse split (the near or the far part) at one time, into its
+// own arrays: zeroed, then, with a field, add() adds the part's kernel.  For a team, like the
+// passes above.
+template <class Add>
+void part_forces(int threads, std::vector<double>& gx, std::vector<double>& gy, std::vector<double>& gz,
+                 bool field, Add&& add) {
+  team(threads, [&] {
+    const int n = static_cast<int>(gx.size());
+    double* __restrict ox = gx.data(); double* __restrict oy = gy.data(); double* __restrict oz = gz.data();
 #pragma omp for simd schedule(static)
     for (int i = 0; i < n; ++i) {
-      gx[i] = 0.0; gy[i] = 0.0; gz[i] = 0.0;
+      ox[i] = 0.0; oy[i] = 0.0; oz[i] = 0.0;
     }
-    if (b == 0.0) return;
+    if (field) add();
+  });
+}
+}  // namespace
+
+void World::evaluate_far() {
+  if (far_every_ == 1) return;
+  const double b = p_.field.at(s_.t);
+  part_forces(ctx_.threads, s_.ffx, s_.ffy, s_.ffz, b != 0.0, [&] {
     add_far_dipole_forces_clustered(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
                                     magnetic_, s_);
 #pragma omp master
@@ -155,18 +167,11 @@ void World::evaluate_far() {
 
 void World::evaluate_near() {
   if (near_every_ == 1) return;
-  team(ctx_.threads, [&] {
-    const int n = static_cast<int>(s_.size());
-    const double b = p_.field.at(s_.t);
-    double* __restrict gx = s_.nfx.data(); double* __restrict gy = s_.nfy.data(); double* __restrict gz = s_.nfz.data();
-#pragma omp for simd schedule(static)
-    for (int i = 0; i < n; ++i) {
-      gx[i] = 0.0; gy[i] = 0.0; gz[i] = 0.0;
-    }
-    if (b == 0.0) return;
+  const double b = p_.field.at(s_.t);
+  part_forces(ctx_.threads, s_.nfx, s_.nfy, s_.nfz, b != 0.0, [&] {
     add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
                                   near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single,
-                                  gx, gy, gz);
+                                  s_.nfx.data(), s_.nfy.data(), s_.nfz.data());
   });
 }
 
