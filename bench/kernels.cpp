@@ -224,6 +224,55 @@ void BM_BuildClusters(benchmark::State& st) {
   st.counters["pairs"] = static_cast<double>(list.evaluated_pairs());
 }
 
+// What a parallel region costs (sim/parallel.hpp's design note): 1000 half kicks over the main
+// case's beads per iteration, each its own `parallel for` (a region per loop, as the step had),
+// or all orphaned `omp for` loops inside one region (a barrier per loop, as the step's phases
+// have now), or serial.  The time per iteration divided by 1000 is the time per loop.
+constexpr int kLoops = 1000;
+void BM_KickRegionPerLoop(benchmark::State& st) {
+  const int threads = static_cast<int>(st.range(0));
+  std::vector<double> v(main_case().s.size(), 1.0), f(v.size(), 2.0);
+  double* vp = v.data();
+  const double* fp = f.data();
+  const int n = static_cast<int>(v.size());
+  for (auto _ : st) {
+    for (int k = 0; k < kLoops; ++k) {
+#pragma omp parallel for simd schedule(static) num_threads(threads)
+      for (int i = 0; i < n; ++i) vp[i] += 1e-9 * fp[i];
+    }
+    benchmark::ClobberMemory();
+  }
+  (void)threads;
+}
+void BM_KickBarrierPerLoop(benchmark::State& st) {
+  const int threads = static_cast<int>(st.range(0));
+  std::vector<double> v(main_case().s.size(), 1.0), f(v.size(), 2.0);
+  double* vp = v.data();
+  const double* fp = f.data();
+  const int n = static_cast<int>(v.size());
+  for (auto _ : st) {
+#pragma omp parallel num_threads(threads)
+    for (int k = 0; k < kLoops; ++k) {
+#pragma omp for simd schedule(static)
+      for (int i = 0; i < n; ++i) vp[i] += 1e-9 * fp[i];
+    }
+    benchmark::ClobberMemory();
+  }
+  (void)threads;
+}
+void BM_KickSerial(benchmark::State& st) {
+  std::vector<double> v(main_case().s.size(), 1.0), f(v.size(), 2.0);
+  double* vp = v.data();
+  const double* fp = f.data();
+  const int n = static_cast<int>(v.size());
+  for (auto _ : st) {
+    for (int k = 0; k < kLoops; ++k) {
+      for (int i = 0; i < n; ++i) vp[i] += 1e-9 * fp[i];
+      benchmark::ClobberMemory();  // one loop after the other, as in the parallel versions
+    }
+  }
+}
+
 // Real time: the OpenMP threads' work is invisible to the main thread's CPU clock.
 #define MAGBEADS_KERNEL(fn) BENCHMARK(fn)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond)
 MAGBEADS_KERNEL(BM_DipoleClustered);
@@ -236,6 +285,9 @@ MAGBEADS_KERNEL(BM_Walls);
 MAGBEADS_KERNEL(BM_BuildContactList);
 MAGBEADS_KERNEL(BM_BuildVerletList);
 MAGBEADS_KERNEL(BM_BuildClusters);
+MAGBEADS_KERNEL(BM_KickRegionPerLoop);
+MAGBEADS_KERNEL(BM_KickBarrierPerLoop);
+BENCHMARK(BM_KickSerial)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,8 +1,9 @@
 // Design note: one parallel region per step phase.
 //
-// On this project's machines a parallel region costs ~3 us to open and close (measured
-// 3.4 us for a 2,291-bead loop that takes 1.0 us serially, 2 threads), a barrier inside one
-// ~1.2 us.  World::step() therefore opens a region per phase and the kernels it calls share
+// On this project's machines a half kick over the main case's 2,291 beads takes 3.6 us on 2
+// threads as its own `parallel for`, 1.8 us as an `omp for` inside a region opened once, and
+// 0.16 us serially (`kernel_bench --benchmark_filter=Kick`, per 1000 loops): a region costs
+// about as much again as the barrier that ends a loop.  World::step() therefore opens a region per phase and the kernels it calls share
 // that region's team: each kernel writes its loops as orphaned `#pragma omp for` inside
 // team(), which opens a region of its own only when called from outside one (tests,
 // benchmarks, the rebuild).  The iteration split of `omp for schedule(static)` is the same
