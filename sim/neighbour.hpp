@@ -48,8 +48,8 @@ struct NeighbourList {
   std::vector<std::int32_t> offset;  ///< N + 1 row starts
   std::vector<std::int32_t> index;   ///< neighbour bead indices
   /// build_list's scratch, kept between builds: the cell grid's bin stencil, which depends only
-  /// on the box and the cutoff (made again when they change).  Making it was ~0.9 ms of a
-  /// 1.5 ms build of the main case's near list; a list is rebuilt every ~60-130 steps.
+  /// on the box and the cutoff (made again when they change), kept as runs of consecutive bins
+  /// (kernel_bench BM_BuildContactList measures the build).
   struct Stencil {
     int nx = 0, ny = 0;
     bool periodic = false;
