@@ -37,6 +37,7 @@
 #include "sim/near.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
+#include "sim/tail.hpp"
 #include "sim/world.hpp"
 
 using namespace magbeads::sim;
@@ -144,7 +145,7 @@ int forces(const std::vector<Setting>& settings) {
   for (const Setting& st : settings) {
     const Params p = load(kMainCase, st.sets);
     const Derived d = derive(p);
-    const int k = p.magnetic.far_every;
+    const int k = d.far_every;  // the derived k (0 = auto in the scene)
     const int m = d.near_every;  // near part every step (1) or as an impulse every m steps
     const double dt = p.run.dt;
     const Box box{p.cell.lx, p.cell.ly, p.cell.periodic};
@@ -152,6 +153,9 @@ int forces(const std::vector<Setting>& settings) {
     const DipoleLaw uncut = DipoleLaw::make(0.03, d.moment_per_tesla, INFINITY);
     const DipoleSplit split = DipoleSplit::make(p.magnetic.near_cutoff, p.magnetic.switch_width);
     ForceContext ctx{&p, &d, box, 1};
+    const DipoleTail tail = p.magnetic.tail == MagneticParams::Tail::mean_field
+                                ? DipoleTail::make(box, p.magnetic.cutoff, settled.size())
+                                : DipoleTail{};
     World w(p, settled);
     Sums total, trunc, splitting;
     const int blocks = std::max(2, 240 / k);  // about 240 steps of trajectory per setting
@@ -170,6 +174,8 @@ int forces(const std::vector<Setting>& settings) {
         std::fill(tmp.fy.begin(), tmp.fy.end(), 0.0);
         std::fill(tmp.fz.begin(), tmp.fz.end(), 0.0);
         add_dipole_forces_clustered(ctx, cut, cl, tmp);
+        // The run's cut sum includes the mean-field tail beyond r_c when magnetic.tail has it.
+        if (tail.on) add_dipole_tail(ctx, cut, tail, s, tmp.fx.data(), tmp.fy.data(), tmp.fz.data());
         fc.x = tmp.fx;
         fc.y = tmp.fy;
         fc.z = tmp.fz;
@@ -178,6 +184,7 @@ int forces(const std::vector<Setting>& settings) {
           tmp.ffy.assign(n, 0.0);
           tmp.ffz.assign(n, 0.0);
           add_far_dipole_forces_clustered(ctx, cut, split, cl, tmp);
+          if (tail.on) add_dipole_tail(ctx, cut, tail, s, tmp.ffx.data(), tmp.ffy.data(), tmp.ffz.data());
           ff.x = tmp.ffx;
           ff.y = tmp.ffy;
           ff.z = tmp.ffz;

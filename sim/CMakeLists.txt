@@ -9,6 +9,7 @@ add_library(magbeads_sim
   init.cpp
   neighbour.cpp
   cluster.cpp
+  tail.cpp
   near.cpp
   forces.cpp
   world.cpp

@@ -91,7 +91,18 @@ struct FieldParams {
 /// Induced dipoles (Eq. 1-2).
 struct MagneticParams {
   double chi = 2.98;       ///< chi_m [1], volume susceptibility of AISI 52100 steel (Sec. II).
-  double cutoff = 10e-3;   ///< r_c [m], pairs farther apart than r_c feel no dipole force (Sec. II A).
+  /// r_c [m]: pairs farther apart than r_c feel no pair force (Sec. II A), only the tail below.
+  /// The paper's is 10 mm (10 a).  Default 6 mm (issue 6): with the mean-field tail its force
+  /// error against the uncut sum is 2.6e-3, below the paper's 10 a without a tail (4.3e-3),
+  /// and the far pair sum costs a third (docs/accuracy.md).
+  double cutoff = 6e-3;
+  /// What the beads beyond r_c do (issue 6; not in the paper): none, the paper's truncation, or
+  /// mean_field (the default): they act as a uniform layer of N / (Lx Ly) beads per area at the
+  /// beads' mean height (sim/tail.hpp), which pushes beads near a side wall towards it and beads
+  /// away from the mean height further from it.  Evaluated with the far part (every far_every
+  /// steps).  The paper's numerics: magnetic.cutoff: 10 mm, magnetic.tail: none.
+  enum class Tail { none, mean_field };
+  Tail tail = Tail::mean_field;
   /// Multiple time stepping (issue 6; not in the paper): the dipole sum is split into a near part,
   /// evaluated every step with the contacts, and a far part evaluated every `far_every` steps and
   /// applied as an impulse (r-RESPA, kick-drift-kick).  1 = the paper's direct sum every step;

@@ -245,6 +245,7 @@ const std::vector<Key<Params>>& params_table() {
       {"magnetic.near_cutoff", Dim::length, ge(0), MB_REF(magnetic.near_cutoff)},
       {"magnetic.switch_width", Dim::length, gt(0), MB_REF(magnetic.switch_width)},
       {"magnetic.precision", Dim::none, any(), MB_CHOICE(magnetic.precision, "double", "single")},
+      {"magnetic.tail", Dim::none, any(), MB_CHOICE(magnetic.tail, "none", "mean_field")},
       {"run.dt", Dim::time, gt(0), MB_REF(run.dt)},
       {"run.duration", Dim::time, gt(0), MB_REF(run.duration)},
       {"run.gravity", Dim::accel, ge(0), MB_REF(run.gravity)},
@@ -1516,6 +1517,14 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
                               ") does not come after point " + std::to_string(i - 1) + " (t = " + show(pts[i - 1].t, Dim::time) + ")");
     }
   }
+
+  // The mean-field tail (sim/tail.hpp) treats the beads beyond r_c as a uniform layer: that
+  // needs r_c of a bead diameter at least (at r_c -> 0 its integrals diverge).
+  if (p.magnetic.tail == MagneticParams::Tail::mean_field && p.field.max_abs() > 0 && !(p.magnetic.cutoff >= a))
+    add("magnetic.cutoff", show(p.magnetic.cutoff, Dim::length) + " is below one bead diameter (" +
+                               show(a, Dim::length) + "), where magnetic.tail: mean_field (the default) is no " +
+                               "approximation; use a cutoff of at least " + show(a, Dim::length) +
+                               ", or magnetic.tail: none");
 
   // Multiple time stepping: the switching region [r_s - w, r_s] lies within (0, r_c].
   if (p.magnetic.far_every != 1 && std::isfinite(p.magnetic.near_cutoff) && std::isfinite(p.magnetic.switch_width)) {

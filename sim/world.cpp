@@ -3,6 +3,7 @@
 #include "sim/near.hpp"
 #include "sim/parallel.hpp"
 #include "sim/stability.hpp"
+#include "sim/tail.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -36,6 +37,8 @@ World::World(const Params& p, State s)
   far_every_ = d_.far_every;
   if (far_every_ > 1) split_ = DipoleSplit::make(p_.magnetic.near_cutoff, p_.magnetic.switch_width);
   near_every_ = d_.near_every;
+  if (d_.magnetic_on && p_.magnetic.tail == MagneticParams::Tail::mean_field)
+    tail_ = DipoleTail::make(ctx_.box, p_.magnetic.cutoff, s_.size());
   if (s_.ffx.size() != s_.size()) {
     s_.ffx.assign(s_.size(), 0.0);
     s_.ffy.assign(s_.size(), 0.0);
@@ -127,8 +130,9 @@ void World::evaluate_forces() {
       add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
                                     near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
     if (d_.magnetic_on && far_every_ == 1 && b_now != 0.0) {
-      add_dipole_forces_clustered(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), magnetic_,
-                                  s_);
+      const DipoleLaw law = DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff);
+      add_dipole_forces_clustered(ctx_, law, magnetic_, s_);
+      if (tail_.on) add_dipole_tail(ctx_, law, tail_, s_, s_.fx.data(), s_.fy.data(), s_.fz.data());
 #pragma omp master
       ++dipole_calls_;
     }
@@ -158,8 +162,9 @@ void World::evaluate_far() {
   if (far_every_ == 1) return;
   const double b = p_.field.at(s_.t);
   part_forces(ctx_.threads, s_.ffx, s_.ffy, s_.ffz, b != 0.0, [&] {
-    add_far_dipole_forces_clustered(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
-                                    magnetic_, s_);
+    const DipoleLaw law = DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff);
+    add_far_dipole_forces_clustered(ctx_, law, split_, magnetic_, s_);
+    if (tail_.on) add_dipole_tail(ctx_, law, tail_, s_, s_.ffx.data(), s_.ffy.data(), s_.ffz.data());
 #pragma omp master
     ++dipole_calls_;
   });
@@ -344,8 +349,9 @@ Energies World::energies() const {
   e.spring = stats_.spring_energy;
   if (d_.magnetic_on) {
     const double b = p_.field.at(s_.t);
-    e.magnetic = dipole_energy_clustered(
-        ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), magnetic_, s_);
+    const DipoleLaw law = DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff);
+    e.magnetic = dipole_energy_clustered(ctx_, law, magnetic_, s_);
+    if (tail_.on) e.magnetic += dipole_tail_energy(law, tail_, s_);
   }
   return e;
 }

@@ -15,7 +15,8 @@
 // forces only, then F_far at the new positions and again v += F_far k dt / 2m.
 // With magnetic.near_every = m > 1 the near part too enters as an impulse, the same
 // way every m steps inside the far block (m divides k): three levels, with contacts,
-// walls and gravity the only forces applied every step.
+// walls and gravity the only forces applied every step.  The mean-field tail beyond r_c
+// (magnetic.tail, sim/tail.hpp) belongs to the far part (to the dipole sum when k = 1).
 // Between steps at a block boundary the velocities are the synchronised ones.
 // Velocity-dependent forces (dashpots, friction) see the mid-step velocity, so
 // their full-step impulse F dt acts between two consecutive evaluations; this
@@ -31,6 +32,7 @@
 #include "sim/neighbour.hpp"
 #include "sim/params.hpp"
 #include "sim/state.hpp"
+#include "sim/tail.hpp"
 
 namespace magbeads::sim {
 
@@ -56,7 +58,7 @@ struct Energies {
   double translational = 0.0;  ///< sum m v^2 / 2
   double rotational = 0.0;     ///< sum I omega^2 / 2
   double spring = 0.0;         ///< sum k_n delta^2 / 2 over contacts (bead-bead and wall)
-  double magnetic = 0.0;       ///< dipolar pair energy within r_c
+  double magnetic = 0.0;       ///< dipolar pair energy within r_c, plus the mean-field tail beyond it (magnetic.tail)
   double gravity = 0.0;        ///< sum m g z
   double total() const { return translational + rotational + spring + magnetic + gravity; }
 };
@@ -126,6 +128,7 @@ class World {
   int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
   int near_every_ = 1;        // m of the near part's impulse; 1 = near part every step
   DipoleSplit split_;         // the near/far split when far_every_ > 1
+  DipoleTail tail_;           // the mean-field tail beyond r_c (magnetic.tail), with the far part
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::int64_t rebuilds_ = 0;

@@ -33,6 +33,7 @@ endif()
 
 # Physics suite: closed forms (unit), hashes (regression), longer physics checks (validation).
 magbeads_test(dipole_test unit dipole_test.cpp)
+magbeads_test(tail_test unit tail_test.cpp)
 magbeads_test(contact_test unit contact_test.cpp)
 magbeads_test(wall_test unit wall_test.cpp)
 magbeads_test(neighbour_test unit neighbour_test.cpp)

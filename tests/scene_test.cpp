@@ -542,6 +542,7 @@ const Bad kBad[] = {
     {"huge_n.yaml", "init.n", "out of range", 3},
     {"deeply_nested.yaml", "", "YAML syntax error", 2},
     {"near_every_not_divisor.yaml", "magnetic.near_every", "does not divide magnetic.far_every = 20", 4},
+    {"tail_cutoff_below_a.yaml", "magnetic.cutoff", "is below one bead diameter", 3},
 };
 
 class BadScene : public ::testing::TestWithParam<Bad> {};

@@ -38,6 +38,10 @@ inline Params isolated_params() {
   p.cell.h = 10e-3;
   p.run.threads = 1;
   p.magnetic.far_every = 1;  // the paper's direct sum every step; tests of the split (mts_test) set theirs
+  // The paper's truncated pair sum (r_c = 10 a, nothing beyond): closed forms and LAMMPS
+  // checks are of the pair law; the mean-field tail has its own tests (tail_test).
+  p.magnetic.cutoff = 10e-3;
+  p.magnetic.tail = MagneticParams::Tail::none;
   return p;
 }
 

@@ -2,3 +2,4 @@
 cell: {lx: 15 mm, ly: 15 mm, periodic: true}
 init: {n: 50}
 field: {b: 300 G}
+magnetic: {cutoff: 10 mm}
