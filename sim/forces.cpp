@@ -147,6 +147,40 @@ struct BothEval {
 };
 
 // Eq. 3-5 as a pair-loop evaluator, from bead i's side of the contact.
+// One bead-bead contact (Eq. 3-5) in plain scalars, so that the one-sided pass evaluates it
+// eight contacts per instruction (its loop gathers the beads' velocities); separation
+// (dx, dy, dz) = r_j - r_i with r2 = |r|^2 < a^2, relative velocity v_j - v_i, spin sum
+// omega_i + omega_j.  Out: the force and torque on i, the overlap delta = |r| - a < 0.
+inline void contact_pair(const ContactLaw& law, double a, double radius, double dx, double dy, double dz,
+                         double r2, double vx, double vy, double vz, double sx, double sy, double sz,
+                         double& fx, double& fy, double& fz, double& tx, double& ty, double& tz,
+                         double& delta) {
+  // Eq. 3-4: overlap delta = |r| - a < 0, unit normal n from i to j.
+  const double r = std::sqrt(r2);
+  delta = r - a;
+  const double nx = dx / r, ny = dy / r, nz = dz / r;
+  const double fn = law.normal(delta, vx * nx + vy * ny + vz * nz);
+  // Slip of j's contact point (at -R n from j) relative to i's (at +R n from i):
+  // u = v_j - v_i - R (omega_i + omega_j) x n, tangential part (Eq. 5).
+  double ux = vx - radius * (sy * nz - sz * ny);
+  double uy = vy - radius * (sz * nx - sx * nz);
+  double uz = vz - radius * (sx * ny - sy * nx);
+  const double un = ux * nx + uy * ny + uz * nz;
+  ux -= un * nx;
+  uy -= un * ny;
+  uz -= un * nz;
+  double ftx, fty, ftz;
+  law.tangential(ux, uy, uz, std::abs(fn), ftx, fty, ftz);
+  // Force on j is fn n + F_t; on i the opposite.  Torque on i: (R n) x (-F_t).
+  const double lx = radius * nx, ly = radius * ny, lz = radius * nz;
+  fx = -(fn * nx + ftx);
+  fy = -(fn * ny + fty);
+  fz = -(fn * nz + ftz);
+  tx = ly * -ftz - lz * -fty;
+  ty = lz * -ftx - lx * -ftz;
+  tz = lx * -fty - ly * -ftx;
+}
+
 struct ContactEval {
   struct Local {
     double overlap = 0.0, spring = 0.0;
@@ -170,23 +204,11 @@ struct ContactEval {
   // bit for bit (every operation below is exact under the sign change of r and of v_j - v_i),
   // which the one-sided contact pass relies on.
   inline PairForce pair(int i, int j, double dx, double dy, double dz, double r2, double& delta) const {
-    // Eq. 3-4: overlap delta = |r| - a < 0, unit normal n from i to j.
-    const double r = std::sqrt(r2);
-    delta = r - a;
-    const Vec3 nn(dx / r, dy / r, dz / r);
-    const Vec3 vij(s->vx[j] - s->vx[i], s->vy[j] - s->vy[i], s->vz[j] - s->vz[i]);
-    const Vec3 wsum(s->wx[i] + s->wx[j], s->wy[i] + s->wy[j], s->wz[i] + s->wz[j]);
-    const double fn = law.normal(delta, vij.dot(nn));
-    // Slip of j's contact point (at -R n from j) relative to i's (at +R n from i):
-    // u = v_j - v_i - R (omega_i + omega_j) x n, tangential part (Eq. 5).
-    Vec3 u = vij - radius * wsum.cross(nn);
-    u -= u.dot(nn) * nn;
-    Vec3 ft;
-    law.tangential(u.x(), u.y(), u.z(), std::abs(fn), ft.x(), ft.y(), ft.z());
-    // Force on j is fn n + F_t; on i the opposite.  Torque on i: (R n) x (-F_t).
-    const Vec3 tq = (radius * nn).cross(-ft);
-    return {-(fn * nn.x() + ft.x()), -(fn * nn.y() + ft.y()), -(fn * nn.z() + ft.z()),
-            tq.x(), tq.y(), tq.z()};
+    PairForce f;
+    contact_pair(law, a, radius, dx, dy, dz, r2, s->vx[j] - s->vx[i], s->vy[j] - s->vy[i], s->vz[j] - s->vz[i],
+                 s->wx[i] + s->wx[j], s->wy[i] + s->wy[j], s->wz[i] + s->wz[j], f.fx, f.fy, f.fz, f.tx, f.ty,
+                 f.tz, delta);
+    return f;
   }
   inline void count(double delta, Local& loc) const {
     ++loc.contacts;
@@ -363,7 +385,10 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
   if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
   const int n = static_cast<int>(full.offset.size()) - 1;
   cp.mirror.assign(full.index.size(), -1);
-  cp.rec.resize(full.index.size());
+  const std::size_t m = full.index.size();
+  cp.slot.assign(m, 0);
+  for (auto* v : {&cp.ci, &cp.cj}) v->assign(m, 0);
+  for (auto* v : {&cp.fx, &cp.fy, &cp.fz, &cp.tx, &cp.ty, &cp.tz, &cp.delta}) v->assign(m, 0.0);
   cp.touch.assign(full.index.size(), 0);
   int asymmetric = 0;
 #pragma omp parallel for schedule(static) reduction(| : asymmetric) num_threads(threads)
@@ -398,14 +423,25 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   const std::int32_t* __restrict off = full.offset.data();
   const double lx = ctx.box.lx, ly = ctx.box.ly;
   const bool periodic = ctx.box.periodic;
-  ContactPairs::Record* __restrict rec = cp.rec.data();
   std::uint8_t* __restrict touch = cp.touch.data();
+  std::int32_t* __restrict slot = cp.slot.data();
   const std::int32_t* __restrict mirror = cp.mirror.data();
+  std::int32_t* __restrict ci = cp.ci.data();
+  std::int32_t* __restrict cj = cp.cj.data();
+  double* __restrict cfx = cp.fx.data(); double* __restrict cfy = cp.fy.data(); double* __restrict cfz = cp.fz.data();
+  double* __restrict ctqx = cp.tx.data(); double* __restrict ctqy = cp.ty.data(); double* __restrict ctqz = cp.tz.data();
+  double* __restrict cdl = cp.delta.data();
+  const double* __restrict vx = s.vx.data(); const double* __restrict vy = s.vy.data(); const double* __restrict vz = s.vz.data();
+  const double* __restrict wx = s.wx.data(); const double* __restrict wy = s.wy.data(); const double* __restrict wz = s.wz.data();
   double* __restrict fxs = s.fx.data(); double* __restrict fys = s.fy.data(); double* __restrict fzs = s.fz.data();
   double* __restrict txs = s.tx.data(); double* __restrict tys = s.ty.data(); double* __restrict tzs = s.tz.data();
-    // 1. Each contact once, from its lower-numbered bead: the force and torque on that bead.
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i)
+    // 1. Each contact once, from its lower-numbered bead: which pairs touch.  This thread's
+    // contacts go to the places from its first row's first entry on (schedule(static) gives
+    // each thread one contiguous block of rows, so the places are its own).
+    int first = -1, count = 0;
+#pragma omp for schedule(static) nowait
+    for (int i = 0; i < n; ++i) {
+      if (first < 0) first = off[i];
       for (int k = off[i]; k < off[i + 1]; ++k) {
         const int j = idx[k];
         if (j < i) continue;
@@ -416,16 +452,38 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
           dy -= ly * std::nearbyint(dy * (1.0 / ly));
         }
         const double r2 = dx * dx + dy * dy + dz * dz;
-        touch[k] = r2 < ev.a2;
-        if (!touch[k]) continue;
-        ContactPairs::Record& r = rec[k];
-        const PairForce f = ev.pair(i, j, dx, dy, dz, r2, r.delta);
-        r.fx = f.fx; r.fy = f.fy; r.fz = f.fz;
-        r.tx = f.tx; r.ty = f.ty; r.tz = f.tz;
+        const bool t = r2 < ev.a2;
+        touch[k] = t;
+        if (!t) continue;
+        const int c = first + count++;
+        slot[k] = c;
+        ci[c] = i;
+        cj[c] = j;
       }
-    // 2. Each bead sums its contacts in its row's order: its own records, and the mirrored
-    // records of its lower-numbered partners with the force negated (Newton's third law) and
-    // the same torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
+    }
+    // 1b. The contact law of this thread's contacts, eight per instruction: the separation
+    // again (the same operations, the same bits), the beads' velocities gathered.
+    if (count > 0) {
+      const int c0 = first, c1 = first + count;
+#pragma omp simd
+      for (int c = c0; c < c1; ++c) {
+        const int i = ci[c], j = cj[c];
+        double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double dz = z[j] - z[i];
+        if (periodic) {
+          dx -= lx * std::nearbyint(dx * (1.0 / lx));
+          dy -= ly * std::nearbyint(dy * (1.0 / ly));
+        }
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        contact_pair(ev.law, ev.a, ev.radius, dx, dy, dz, r2, vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i],
+                     wx[i] + wx[j], wy[i] + wy[j], wz[i] + wz[j], cfx[c], cfy[c], cfz[c], ctqx[c], ctqy[c], ctqz[c],
+                     cdl[c]);
+      }
+    }
+#pragma omp barrier
+    // 2. Each bead sums its contacts in its row's order: its own, and the mirrored ones of
+    // its lower-numbered partners with the force negated (Newton's third law) and the same
+    // torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
@@ -434,14 +492,14 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
         const bool own = idx[k] > i;
         const int e = own ? k : mirror[k];
         if (!touch[e]) continue;
-        const ContactPairs::Record& r = rec[e];
+        const int c = slot[e];
         if (own) {
-          fx += r.fx; fy += r.fy; fz += r.fz;
+          fx += cfx[c]; fy += cfy[c]; fz += cfz[c];
         } else {
-          fx += -r.fx; fy += -r.fy; fz += -r.fz;
+          fx += -cfx[c]; fy += -cfy[c]; fz += -cfz[c];
         }
-        tx += r.tx; ty += r.ty; tz += r.tz;
-        ev.count(r.delta, loc);
+        tx += ctqx[c]; ty += ctqy[c]; tz += ctqz[c];
+        ev.count(cdl[c], loc);
       }
       fxs[i] += fx; fys[i] += fy; fzs[i] += fz;
       txs[i] += tx; tys[i] += ty; tzs[i] += tz;

@@ -209,15 +209,15 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Stat
 /// bead i's row holding j > i, the contact's force and torque on i; for j < i, where j's row
 /// holds i (`mirror`).  Indexed once per list build (index_contact_pairs).
 struct ContactPairs {
-  struct Record {
-    double fx = 0.0, fy = 0.0, fz = 0.0;  ///< force on the lower-numbered bead [N]
-    double tx = 0.0, ty = 0.0, tz = 0.0;  ///< torque on either bead (the same on both) [N m]
-    double delta = 0.0;                   ///< overlap |r| - a < 0 [m]
-  };
   std::vector<std::int32_t> mirror;  ///< entry (i, j), j < i -> the entry (j, i) in j's row; -1 otherwise
   std::vector<std::uint8_t> touch;   ///< per entry with j > i: the pair is in contact this step (scratch)
-  std::vector<Record> rec;           ///< per entry with j > i and touch: its record (scratch); kept apart
-                                     ///< from `touch` so that the pass reads only the contacts' records
+  std::vector<std::int32_t> slot;    ///< per entry with j > i and touch: its contact's place below (scratch)
+  /// Per-step scratch, one place per list entry (each thread fills the places of its own rows'
+  /// entries from the first, so that its contacts lie contiguous): the contacts (i, j), i < j,
+  /// then their force on i [N], torque on either bead (the same on both) [N m], overlap
+  /// |r| - a < 0 [m].  Kept apart from `touch` so that the sums read only the contacts.
+  std::vector<std::int32_t> ci, cj;
+  std::vector<double> fx, fy, fz, tx, ty, tz, delta;
 };
 /// Indexes a full, symmetric list for the one-sided pass (after every list build).
 void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads = 1);
