@@ -258,6 +258,7 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
   const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w), three = _mm512_set1_pd(3.0);
   const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
   const __m512d k3 = _mm512_set1_pd(law.k / 3.0), m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
+  const __m512d rout2 = _mm512_set1_pd(sp.r_out * sp.r_out);
   __m512d ax = zero, ay = zero, az = zero;
   for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
     {
@@ -281,7 +282,17 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
       const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
       const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
       const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
-      if constexpr (P != Part::full) {
+      // The whole force; for the far part also beyond r_s, where u = 1 makes 1 - S = 1 and
+      // S' = 0 exactly (the switch would give the same bits): most j-beads of a far list are
+      // beyond r_s from all eight i-lanes and skip the switch (kernel_bench
+      // BM_DipoleFarClustered/threads:1: 499 -> 285 us, the full kernel 250).
+      bool plain = true;
+      if constexpr (P != Part::full) plain = _mm512_mask_cmp_pd_mask(in, r2, rout2, _CMP_LT_OQ) == 0;
+      if (plain) {
+        ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
+        ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
+        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
+      } else {
         // DipoleSplit far part: (1 - S) F + U S'(r) r/|r|, with u = clamp((r - r_in)/w, 0, 1),
         // 1 - S = u^3 (10 - 15u + 6u^2), S' = -30 u^2 (1 - u)^2 / w, U = (K/3)(1 - 3 dz^2/r^2)/r^3.
         __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
@@ -296,10 +307,6 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
         ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
         ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
         az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
-      } else {
-        ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
-        ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
-        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
       }
     }
   }
