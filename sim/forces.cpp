@@ -278,7 +278,6 @@ struct WallPass {
   bool sides;             // side walls (not periodic)
   double radius, kn, weight;
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *nx, *ny, *nz;
-  const std::uint8_t* on_floor;
   double *fx, *fy, *fz, *tx, *ty, *tz;
   double *overlap, *spring;
   int* contacts;
@@ -293,7 +292,11 @@ struct WallPass {
     w.fz = -weight;  // gravity along -z (Sec. II A)
     // The overlap with the sandpaper is measured from the flat plane; the force acts along the
     // tilted normal, which redirects part of the vertical speed sideways.
-    wall_contact(floor, on_floor[i] != 0, nx[i], ny[i], nz[i], (z[i] - z_floor) - radius, k, radius, kn, w);
+    // (in contact exactly when the bead's floor_contact flag is set, which the detection loop
+    // did from the same comparison; taken from z, so that the loop reads only doubles: with the byte flag GCC
+    // vectorised it 64 beads wide, eight registers per double, spilled to the stack)
+    const double df = (z[i] - z_floor) - radius;
+    wall_contact(floor, df < 0.0, nx[i], ny[i], nz[i], df, k, radius, kn, w);
     // Smooth lid: normal -e_z.
     const double dl = (z_lid - z[i]) - radius;
     wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
@@ -338,7 +341,6 @@ WallPass wall_pass(const ForceContext& ctx, double t, State& s, Tally& walls) {
                   d.radius, kn, d.mass * p.run.gravity,
                   s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
                   s.wx.data(), s.wy.data(), s.wz.data(), s.floor_nx.data(), s.floor_ny.data(), s.floor_nz.data(),
-                  s.floor_contact.data(),
                   s.fx.data(), s.fy.data(), s.fz.data(), s.tx.data(), s.ty.data(), s.tz.data(),
                   walls.overlap.data(), walls.spring.data(), walls.contacts.data()};
 }
