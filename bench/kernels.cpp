@@ -44,6 +44,7 @@ struct MainCase {
   NeighbourList near;      // full, r_s + skin (the run's near dipole part)
   NeighbourList verlet;    // full, r_c + skin (reference dipole sum)
   ClusterList clusters;    // r_c + skin (the run's dipole sum)
+  NearLayout near_layout;  // `near` in the clusters' Morton order, as the run lays it out
   DipoleLaw law;
   DipoleSplit split;
 
@@ -74,6 +75,7 @@ struct MainCase {
     split = DipoleSplit::make(p.magnetic.near_cutoff, p.magnetic.switch_width);
     near.cutoff = split.r_out + p.neighbour.skin;
     build_list(s, box, near, 1);
+    build_near_layout(near, clusters.order, near_layout);
   }
   ForceContext ctx(int threads) const { return {&p, &d, Box{p.cell.lx, p.cell.ly, p.cell.periodic}, threads}; }
 };
@@ -118,7 +120,7 @@ void BM_DipoleNearListed(benchmark::State& st) {
   const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
   State s = m.s;
   for (auto _ : st) {
-    add_near_dipole_forces_listed(ctx, m.law, m.split, m.near, s);
+    add_near_dipole_forces_listed(ctx, m.law, m.split, m.near_layout, s);  // the run's overload
     benchmark::DoNotOptimize(s.fx.data());
     benchmark::ClobberMemory();
   }

@@ -77,6 +77,65 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
   fz = _mm512_reduce_add_pd(az);
 }
 
+// Eight rows at once (NearLayout::ell): lane l holds row a0 + l and walks its neighbours one
+// column per iteration; the same arithmetic per pair as near_bead_avx512, summed per lane in
+// the row's order, with no horizontal sums.  Writes the eight rows' forces to fx, fy, fz.
+template <bool Periodic>
+inline void near_block_avx512(const double* x, const double* y, const double* z, const std::int32_t* ell,
+                              int width, int a0, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
+                              const Box& box, double* fx, double* fy, double* fz) {
+  const __m512d xi = _mm512_loadu_pd(x + a0), yi = _mm512_loadu_pd(y + a0), zi = _mm512_loadu_pd(z + a0);
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), th = _mm512_set1_pd(1.5);
+  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0), three = _mm512_set1_pd(3.0);
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d vrs2 = _mm512_set1_pd(rs2), kk = _mm512_set1_pd(law.k), k3 = _mm512_set1_pd(law.k / 3.0);
+  const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w);
+  const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
+  const __m512d m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
+  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
+  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  __m512d ax = zero, ay = zero, az = zero;
+  for (int k = 0; k < width; ++k) {
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ell + 8 * k));
+    __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(j, x, 8), xi);
+    __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(j, y, 8), yi);
+    const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(j, z, 8), zi);
+    if constexpr (Periodic) {
+      dx = _mm512_fnmadd_pd(vlx, _mm512_roundscale_pd(_mm512_mul_pd(dx, vilx), rn), dx);
+      dy = _mm512_fnmadd_pd(vly, _mm512_roundscale_pd(_mm512_mul_pd(dy, vily), rn), dy);
+    }
+    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    // Padding entries are the row itself: r2 = 0, masked out with the far pairs.
+    const __mmask8 in = _mm512_cmp_pd_mask(r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
+    r2 = _mm512_mask_blend_pd(in, one, r2);
+    __m512d ir = _mm512_rsqrt14_pd(r2);
+    const __m512d hr2 = _mm512_mul_pd(half, r2);
+    ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
+    ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
+    const __m512d ir2 = _mm512_mul_pd(ir, ir);
+    // Eq. 2 and the DipoleSplit near part, as near_bead_avx512.
+    const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
+    const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
+    const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
+    __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
+    u = _mm512_min_pd(_mm512_max_pd(u, zero), one);
+    const __m512d u2 = _mm512_mul_pd(u, u), v = _mm512_sub_pd(one, u);
+    const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
+    const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
+    const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
+    const __m512d gg = _mm512_sub_pd(one, g);  // S
+    const __m512d hh = _mm512_mul_pd(_mm512_mul_pd(uu, ds), _mm512_sub_pd(zero, ir));
+    const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
+    ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
+    az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
+  }
+  _mm512_storeu_pd(fx, ax);
+  _mm512_storeu_pd(fy, ay);
+  _mm512_storeu_pd(fz, az);
+}
+
 #if defined(__AVX512DQ__)
 // Single precision (magnetic.precision: single): sixteen neighbours per iteration.  The
 // separations are taken in double (positions span the cell, separations a few mm: a float
@@ -255,12 +314,6 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   });
 }
 
-template <bool Periodic, bool Single>
-void near_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const NeighbourList& L,
-                 State& s) {
-  near_rows<Periodic, Single>(ctx, law, sp, s.x.data(), s.y.data(), s.z.data(), L, nullptr, s.fx.data(), s.fy.data(),
-                              s.fz.data());
-}
 
 template <bool Periodic, bool Single>
 void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, NearLayout& L, State& s,
@@ -288,7 +341,21 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
     // Row a's force into slot a (the same static split as above: each thread's own slots),
     // then to the beads in bead order: the same single addition per bead as a scatter from
     // the rows, the same bits.
-    near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    if constexpr (!Single) {
+      // Eight rows per register (NearLayout::ell); the loop's closing barrier: every block is
+      // done before the hand-over below.
+      const int nb = static_cast<int>(L.ell_off.size()) - 1;
+      const std::int32_t* __restrict ell = L.ell.data();
+      const std::int32_t* __restrict eoff = L.ell_off.data();
+      const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
+#pragma omp for schedule(static)
+      for (int b = 0; b < nb; ++b)
+        near_block_avx512<Periodic>(xs, ys, zs, ell + eoff[b], (eoff[b + 1] - eoff[b]) / 8, 8 * b, law, sp, rs2,
+                                    ctx.box, lfx + 8 * b, lfy + 8 * b, lfz + 8 * b);
+    } else
+#endif
+      near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       ox[i] += lfx[slot[i]];
@@ -322,12 +389,33 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
     std::int32_t* dst = out.list.index.data() + out.list.offset[b];
     for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) *dst++ = slot[full.index[k]];
   }
-  out.xs.assign(n, 0.0);
-  out.ys.assign(n, 0.0);
-  out.zs.assign(n, 0.0);
-  out.fx.assign(n, 0.0);
-  out.fy.assign(n, 0.0);
-  out.fz.assign(n, 0.0);
+  // Blocks of eight rows, column-major, padded with each row's own slot (and the last block's
+  // missing rows with their own slots too, which hold no bead: their lanes are discarded).
+  const int nb = (n + 7) / 8;
+  out.ell_off.assign(nb + 1, 0);
+  for (int b = 0; b < nb; ++b) {
+    int width = 0;
+    for (int l = 0; l < 8 && 8 * b + l < n; ++l)
+      width = std::max(width, out.list.offset[8 * b + l + 1] - out.list.offset[8 * b + l]);
+    out.ell_off[b + 1] = out.ell_off[b] + 8 * width;
+  }
+  out.ell.resize(out.ell_off[nb]);
+  for (int b = 0; b < nb; ++b) {
+    const int width = (out.ell_off[b + 1] - out.ell_off[b]) / 8;
+    for (int l = 0; l < 8; ++l) {
+      const int row = 8 * b + l;
+      const int len = row < n ? out.list.offset[row + 1] - out.list.offset[row] : 0;
+      for (int k = 0; k < width; ++k)
+        out.ell[out.ell_off[b] + 8 * k + l] = k < len ? out.list.index[out.list.offset[row] + k] : row;
+    }
+  }
+  const std::size_t padded = static_cast<std::size_t>(nb) * 8;
+  out.xs.assign(padded, 0.0);
+  out.ys.assign(padded, 0.0);
+  out.zs.assign(padded, 0.0);
+  out.fx.assign(padded, 0.0);
+  out.fy.assign(padded, 0.0);
+  out.fz.assign(padded, 0.0);
 }
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
@@ -347,10 +435,13 @@ void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
                                    const NeighbourList& full, State& s, bool single) {
-  if (ctx.box.periodic)
-    single ? near_listed<true, true>(ctx, law, split, full, s) : near_listed<true, false>(ctx, law, split, full, s);
-  else
-    single ? near_listed<false, true>(ctx, law, split, full, s) : near_listed<false, false>(ctx, law, split, full, s);
+  // The bead order laid out (a layout per call: this overload is the reference and the
+  // accuracy study's, not the run's), so that both overloads run the same kernel.
+  std::vector<std::int32_t> order(s.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int32_t>(i);
+  NearLayout layout;
+  build_near_layout(full, order, layout);
+  add_near_dipole_forces_listed(ctx, law, split, layout, s, single);
 }
 
 }  // namespace magbeads::sim

@@ -38,9 +38,14 @@ struct NearLayout {
   std::vector<std::int32_t> bead;  ///< slot -> bead index
   std::vector<std::int32_t> slot;  ///< bead index -> slot
   NeighbourList list;              ///< the full list in slots: row a holds the slots of bead[a]'s neighbours
-  std::vector<double> xs, ys, zs;  ///< per-step scratch: positions in slot order [m]
-  /// Per-step scratch: the rows' forces in slot order [N], handed to the beads in bead order
-  /// (each thread writes only its own beads' cache lines: no false sharing between threads).
+  /// The list again in blocks of eight consecutive rows, for the kernel that holds eight rows
+  /// in one register (no horizontal sums): block b's k-th column is entries ell[ell_off[b] +
+  /// 8 k + l], l = 0..7, the k-th neighbour of row 8 b + l, or that row's own slot where its
+  /// row is shorter than the block's longest (a pair at distance 0, masked out).
+  std::vector<std::int32_t> ell, ell_off;
+  std::vector<double> xs, ys, zs;  ///< per-step scratch: positions in slot order [m] (padded to 8)
+  /// Per-step scratch: the rows' forces in slot order [N] (padded to 8), handed to the beads in
+  /// bead order (each thread writes only its own beads' cache lines: no false sharing).
   std::vector<double> fx, fy, fz;
 };
 /// Lays out `full` (bead indices) in `order` (slot -> bead; entries < 0 and repeats skipped, as
