@@ -22,7 +22,10 @@ namespace magbeads::sim {
 template <class F>
 inline void team(int threads, F&& body) {
 #ifdef MAGBEADS_HAVE_OPENMP
-  if (omp_in_parallel()) {
+  // One thread: no region at all.  A region of one thread still ends each worksharing loop
+  // with a barrier, and libgomp's barrier makes a futex call every time (1.05 us each on this
+  // project's VMs, against 0.22 us for a whole loop over the main case outside any region).
+  if (threads <= 1 || omp_in_parallel()) {
     body();
     return;
   }

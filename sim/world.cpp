@@ -180,10 +180,18 @@ void World::evaluate_near() {
   });
 }
 
+// The step's coefficients: the half kicks, the impulses that open and close the near and
+// far blocks (0 away from block edges), and the skin check.
+struct World::StepPlan {
+  double dt, hm, hi;                            // dt [s], dt / 2m [s/kg], dt / 2I [s/(kg m^2)]
+  double cf_open, cn_open, cf_close, cn_close;  // k dt / 2m, m dt / 2m at block edges [s/kg]
+  bool open, close;                             // a near or far block opens / closes this step
+  bool near_close, far_close;
+  double lim2;                                  // (skin / 2)^2 [m^2]
+};
+
 StepStatus World::step() {
-  const int n = static_cast<int>(s_.size());
   const double dt = p_.run.dt;
-  const double hm = 0.5 * dt / d_.mass, hi = 0.5 * dt / d_.inertia;
   // Multiple time stepping (m divides k): a far block of k steps and a near block of m steps
   // open with half their impulse, v += G (k dt / 2) / m, and close with the other half from
   // the forces at the block's end (r-RESPA).  The coefficients are 0 away from block edges.
@@ -191,10 +199,38 @@ StepStatus World::step() {
   const bool near_open = near_every_ > 1 && s_.step % near_every_ == 0;
   const bool far_close = far_every_ > 1 && (s_.step + 1) % far_every_ == 0;
   const bool near_close = near_every_ > 1 && (s_.step + 1) % near_every_ == 0;
-  const double cf_open = far_open ? 0.5 * far_every_ * dt / d_.mass : 0.0;
-  const double cn_open = near_open ? 0.5 * near_every_ * dt / d_.mass : 0.0;
-  const double cf_close = far_close ? 0.5 * far_every_ * dt / d_.mass : 0.0;
-  const double cn_close = near_close ? 0.5 * near_every_ * dt / d_.mass : 0.0;
+  StepPlan plan{};
+  plan.dt = dt;
+  plan.hm = 0.5 * dt / d_.mass;
+  plan.hi = 0.5 * dt / d_.inertia;
+  plan.cf_open = far_open ? 0.5 * far_every_ * dt / d_.mass : 0.0;
+  plan.cn_open = near_open ? 0.5 * near_every_ * dt / d_.mass : 0.0;
+  plan.cf_close = far_close ? 0.5 * far_every_ * dt / d_.mass : 0.0;
+  plan.cn_close = near_close ? 0.5 * near_every_ * dt / d_.mass : 0.0;
+  plan.open = far_open || near_open;
+  plan.close = far_close || near_close;
+  plan.near_close = near_close;
+  plan.far_close = far_close;
+  plan.lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
+
+  // 0-3. Opening impulses, half kick, drift, skin check (one parallel region; none on one
+  // thread: a region's barriers cost a futex call each even then, ~1 us on this project's VMs,
+  // while a worksharing loop outside any region runs as a plain loop).
+  int moved = 0;
+  team(ctx_.threads, [&] { kick_and_drift(plan, moved); });
+  ++s_.step;
+  s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
+  if (moved) rebuild();
+  // 4-6. In one parallel region: the forces at the new positions and time, the near and far
+  // parts at a block's end, then the closing kick.
+  double poison = 0.0, ke2 = 0.0;
+  team(ctx_.threads, [&] { forces_and_closing_kick(plan, poison, ke2); });
+  return check(poison == 0.0, 0.5 * ke2);
+}
+
+void World::kick_and_drift(const StepPlan& k, int& moved) {
+  const int n = static_cast<int>(s_.size());
+  const double dt = k.dt, hm = k.hm, hi = k.hi, cf_open = k.cf_open, cn_open = k.cn_open, lim2 = k.lim2;
   double* __restrict x = s_.x.data(); double* __restrict y = s_.y.data(); double* __restrict z = s_.z.data();
   double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
   double* __restrict wx = s_.wx.data(); double* __restrict wy = s_.wy.data(); double* __restrict wz = s_.wz.data();
@@ -203,14 +239,11 @@ StepStatus World::step() {
   const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
   const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
   const double* __restrict rx = s_.ref_x.data(); const double* __restrict ry = s_.ref_y.data();
-  const double lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
-
-  // 0-2. Opening impulses, half kick with the last forces, drift with the mid-step
-  // velocity; and 3. whether a bead left its skin: the Verlet lists stay valid while every
-  // bead is within skin/2 (horizontally) of its position at the last build.
-  int moved = 0;
-  if (far_open || near_open) {
-#pragma omp parallel for simd schedule(static) reduction(| : moved) num_threads(ctx_.threads)
+  // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
+  // whether a bead left its skin: the Verlet lists stay valid while every bead is within
+  // skin/2 (horizontally) of its position at the last build.
+  if (k.open) {
+#pragma omp for simd schedule(static) reduction(| : moved)
     for (int i = 0; i < n; ++i) {
       vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
       vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
@@ -221,7 +254,7 @@ StepStatus World::step() {
       moved |= dx * dx + dy * dy > lim2;
     }
   } else {  // the same without the impulse arrays (3 steps in 4 with the defaults)
-#pragma omp parallel for simd schedule(static) reduction(| : moved) num_threads(ctx_.threads)
+#pragma omp for simd schedule(static) reduction(| : moved)
     for (int i = 0; i < n; ++i) {
       vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
       wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
@@ -230,45 +263,47 @@ StepStatus World::step() {
       moved |= dx * dx + dy * dy > lim2;
     }
   }
-  ++s_.step;
-  s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
-  if (moved) rebuild();
+}
 
-  // 4-6. In one parallel region: the forces at the new positions and time, the near and far
-  // parts at a block's end, then the closing kick (half kick, and the blocks' closing
-  // impulses).  Non-finite values are caught on the way: x * 0 is 0 for finite x and NaN for
-  // NaN or Inf, so `poison` stays 0 exactly while all is finite; and the largest kinetic
-  // energy of a bead (times 2) comes out for the blow-up check.
-  double poison = 0.0, ke2 = 0.0;
+void World::forces_and_closing_kick(const StepPlan& k, double& poison, double& ke2) {
+  evaluate_forces();
+  if (k.near_close) evaluate_near();
+  if (k.far_close) evaluate_far();
+  const int n = static_cast<int>(s_.size());
+  const double hm = k.hm, hi = k.hi, cf_close = k.cf_close, cn_close = k.cn_close;
   const double m = d_.mass, inertia = d_.inertia;
-#pragma omp parallel num_threads(ctx_.threads)
-  {
-    evaluate_forces();
-    if (near_close) evaluate_near();
-    if (far_close) evaluate_far();
-    if (near_close || far_close) {
+  const double* __restrict x = s_.x.data(); const double* __restrict y = s_.y.data(); const double* __restrict z = s_.z.data();
+  double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
+  double* __restrict wx = s_.wx.data(); double* __restrict wy = s_.wy.data(); double* __restrict wz = s_.wz.data();
+  const double* __restrict fx = s_.fx.data(); const double* __restrict fy = s_.fy.data(); const double* __restrict fz = s_.fz.data();
+  const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
+  const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
+  const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
+  // The closing kick (half kick, and the blocks' closing impulses).  Non-finite values are
+  // caught on the way: x * 0 is 0 for finite x and NaN for NaN or Inf, so `poison` stays 0
+  // exactly while all is finite; and the largest kinetic energy of a bead (times 2) comes out
+  // for the blow-up check.
+  if (k.close) {
 #pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
-      for (int i = 0; i < n; ++i) {
-        vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-        wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-        vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
-        vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
-        poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-        ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                                inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
-      }
-    } else {
+    for (int i = 0; i < n; ++i) {
+      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+      vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
+      vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
+      poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+      ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                              inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+    }
+  } else {
 #pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
-      for (int i = 0; i < n; ++i) {
-        vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-        wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-        poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-        ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                                inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
-      }
+    for (int i = 0; i < n; ++i) {
+      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+      poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+      ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                              inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
     }
   }
-  return check(poison == 0.0, 0.5 * ke2);
 }
 
 StepStatus World::advance(std::int64_t nsteps) {

@@ -114,6 +114,10 @@ class World {
   void evaluate_forces();
   void evaluate_far();
   void evaluate_near();
+  struct StepPlan;
+  // The two phases of step(), each run by a team (sim/parallel.hpp).
+  void kick_and_drift(const StepPlan& k, int& moved);
+  void forces_and_closing_kick(const StepPlan& k, double& poison, double& ke2);
   StepStatus check(bool finite, double ke_max) const;
 
   Params p_;
