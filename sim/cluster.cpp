@@ -328,16 +328,17 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   team(ctx.threads, [&] {
   // Positions into cluster order; padding slots repeat their cluster's first
   // bead (their lanes are computed and discarded).
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int k = 0; k < nslots; ++k) {
     const int i = L.order[k] >= 0 ? L.order[k] : L.order[(k / W) * W];
     L.xs[k] = s.x[i];
     L.ys[k] = s.y[i];
     L.zs[k] = s.z[i];
   }
+  team_sync();
   // Dynamic schedule: clusters near the walls have shorter lists.  Which thread
   // takes a cluster does not change any bead's summation order.
-#pragma omp for schedule(dynamic, 4)
+#pragma omp for schedule(dynamic, 4) nowait
   for (int c = 0; c < nc; ++c) {
     alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)
@@ -351,16 +352,18 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
       L.fzs[c * W + l] = fz[l];
     }
   }
-  // To the beads in bead order (the loop's closing barrier above: every cluster is done): the
+  team_sync();
+  // To the beads in bead order (the team_sync above: every cluster is done): the
   // same single addition per bead as a scatter from the clusters, the same bits.
   const int n = static_cast<int>(L.slot.size());
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int i = 0; i < n; ++i) {
     const int k = L.slot[i];
     ox[i] += L.fxs[k];
     oy[i] += L.fys[k];
     oz[i] += L.fzs[k];
   }
+  team_sync();
   });
 }
 

@@ -482,11 +482,11 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
                      cdl[c]);
       }
     }
-#pragma omp barrier
+    team_sync();
     // 2. Each bead sums its contacts in its row's order: its own, and the mirrored ones of
     // its lower-numbered partners with the force negated (Newton's third law) and the same
     // torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (int i = 0; i < n; ++i) {
       double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
       ContactEval::Local loc{};
@@ -507,6 +507,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
       txs[i] += tx; tys[i] += ty; tzs[i] += tz;
       ev.finish(i, loc);
     }
+    team_sync();
   });
 }
 
@@ -533,25 +534,28 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     std::uint8_t* const at_side = walls.at_side.data();
     const double* const x = wp.x;
     const double* const y = wp.y;
-#pragma omp for simd schedule(static)
+#pragma omp for simd schedule(static) nowait
     for (int i = 0; i < n; ++i) {
       const bool touching = (z[i] - wp.z_floor) - wp.radius < 0.0;
       on_floor[i] = touching ? (on_floor[i] ? 1 : 2) : 0;
       const double dmin = std::min(std::min(x[i], wp.lx - x[i]), std::min(y[i], wp.ly - y[i])) - wp.radius;
       at_side[i] = wp.sides && dmin < 0.0;
     }
+    team_sync();
     // (memchr: with plain loops over the flags kernel_bench BM_Walls/threads:1 took 30.9 us, now
     // 22.6, the marking of side-wall beads above included)
-#pragma omp single
+#pragma omp single nowait
     for (std::uint8_t* q = on_floor; (q = static_cast<std::uint8_t*>(std::memchr(q, 2, on_floor + n - q))); ++q) {
       const int i = static_cast<int>(q - on_floor);
       sample_cap(s.rng, p.contact.floor_tilt_max, s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]);
       *q = 1;
     }
+    team_sync();
     // Gravity, floor and lid of every bead, vectorised (`simd`: bead i reads and writes only
     // its own entries, which the compiler cannot prove through the pass's pointers).
-#pragma omp for simd schedule(static)
+#pragma omp for simd schedule(static) nowait
     for (int i = 0; i < n; ++i) wp.floor_and_lid(i);
+    team_sync();
     // Side walls, for the few beads within R of one.  No barrier after it: the caller
     // meets one before it reads forces or tallies (World::step's contact pass has two).
     // Each thread takes the marked beads of its own share of the range (no omp construct:

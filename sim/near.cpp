@@ -290,7 +290,7 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   // The near part vanishes beyond r_s (S = 0 there, and S' = 0 from r_s on).
   const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
   team(ctx.threads, [&] {
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int a = 0; a < n; ++a) {
     double fx, fy, fz;
     if constexpr (Single) {
@@ -311,6 +311,7 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
     oy[i] += fy;
     oz[i] += fz;
   }
+  team_sync();
   });
 }
 
@@ -328,8 +329,8 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
   double* __restrict lfz = L.fz.data();
   const std::int32_t* __restrict slot = L.slot.data();
   team(ctx.threads, [&] {
-    // (the loop's closing barrier: every copy is in place before any row reads it)
-#pragma omp for schedule(static)
+    // (the team_sync after the loop: every copy is in place before any row reads it)
+#pragma omp for schedule(static) nowait
     for (int a = 0; a < n; ++a) {
       xs[a] = s.x[bead[a]];
       ys[a] = s.y[bead[a]];
@@ -338,30 +339,33 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
       lfy[a] = 0.0;
       lfz[a] = 0.0;
     }
+    team_sync();
     // Row a's force into slot a (the same static split as above: each thread's own slots),
     // then to the beads in bead order: the same single addition per bead as a scatter from
     // the rows, the same bits.
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     if constexpr (!Single) {
-      // Eight rows per register (NearLayout::ell); the loop's closing barrier: every block is
+      // Eight rows per register (NearLayout::ell); the team_sync after it: every block is
       // done before the hand-over below.
       const int nb = static_cast<int>(L.ell_off.size()) - 1;
       const std::int32_t* __restrict ell = L.ell.data();
       const std::int32_t* __restrict eoff = L.ell_off.data();
       const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (int b = 0; b < nb; ++b)
         near_block_avx512<Periodic>(xs, ys, zs, ell + eoff[b], (eoff[b + 1] - eoff[b]) / 8, 8 * b, law, sp, rs2,
                                     ctx.box, lfx + 8 * b, lfy + 8 * b, lfz + 8 * b);
+      team_sync();
     } else
 #endif
       near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (int i = 0; i < n; ++i) {
       ox[i] += lfx[slot[i]];
       oy[i] += lfy[slot[i]];
       oz[i] += lfz[slot[i]];
     }
+    team_sync();
   });
 }
 

@@ -8,13 +8,64 @@
 // team(), which opens a region of its own only when called from outside one (tests,
 // benchmarks, the rebuild).  The iteration split of `omp for schedule(static)` is the same
 // either way, so results stay bit-identical for every thread count.
+//
+// The kernels' loops end with `nowait` and a team_sync() instead of OpenMP's implicit barrier:
+// libgomp's barrier makes a futex call every time (strace: one per barrier, even in a team of
+// one thread), 1.05 us on one thread and 1.5 us on two on this project's VMs, against 0.45 us
+// for the spinning barrier below (a cache line's round trip between the cores).
 #pragma once
+
+#include <atomic>
+#include <thread>
 
 #ifdef MAGBEADS_HAVE_OPENMP
 #include <omp.h>
 #endif
 
 namespace magbeads::sim {
+
+namespace detail {
+/// A sense-counting barrier that spins (then yields, so that an oversubscribed machine still
+/// makes progress): arrivals count up, the last resets the count and bumps the generation
+/// that the others wait on.  acq_rel on the count and release/acquire on the generation make
+/// every write before the barrier visible after it.
+struct SpinBarrier {
+  alignas(64) std::atomic<int> arrived{0};
+  alignas(64) std::atomic<unsigned> generation{0};
+  std::atomic<int> threads{1};
+  void wait() {
+    const unsigned g = generation.load(std::memory_order_acquire);
+    if (arrived.fetch_add(1, std::memory_order_acq_rel) == threads.load(std::memory_order_relaxed) - 1) {
+      arrived.store(0, std::memory_order_relaxed);
+      generation.store(g + 1, std::memory_order_release);
+      return;
+    }
+    for (int spin = 0; generation.load(std::memory_order_acquire) == g; ++spin) {
+      if (spin < 20000) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+};
+/// The barrier of the team this thread runs in (set by team()); null outside one.
+inline thread_local SpinBarrier* current_barrier = nullptr;
+}  // namespace detail
+
+/// A barrier for the team running a team() body: every thread of the team must call it, the
+/// same number of times.  Outside a team (one thread) it does nothing.
+inline void team_sync() {
+#ifdef MAGBEADS_HAVE_OPENMP
+  if (detail::current_barrier) {
+    detail::current_barrier->wait();
+  } else if (omp_in_parallel()) {
+#pragma omp barrier
+  }
+#endif
+}
 
 /// Runs body() on a team of `threads` threads: the enclosing parallel region's team when
 /// the caller is inside an active one (every thread of that team must then call it, and not
@@ -29,8 +80,15 @@ inline void team(int threads, F&& body) {
     body();
     return;
   }
+  detail::SpinBarrier bar;
 #pragma omp parallel num_threads(threads)
-  body();
+  {
+    bar.threads.store(omp_get_num_threads(), std::memory_order_relaxed);  // the team's own size
+    detail::SpinBarrier* const outer = detail::current_barrier;
+    detail::current_barrier = &bar;
+    body();
+    detail::current_barrier = outer;
+  }
 #else
   (void)threads;
   body();

@@ -161,7 +161,7 @@ void add_dipole_tail(const ForceContext& ctx, const DipoleLaw& law, const Dipole
     for (int i = 0; i < n; ++i) sum += s.z[i];
     const double z_mean = n > 0 ? sum / n : 0.0;
     const double kn = law.k * tail.density;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (int i = 0; i < n; ++i) {
       const TailIntegrals v = tail.at(s.x[i], s.y[i]);
       // Eq. 2 summed over a uniform layer beyond r_c (the note in tail.hpp).
@@ -169,6 +169,7 @@ void add_dipole_tail(const ForceContext& ctx, const DipoleLaw& law, const Dipole
       gy[i] += kn * v.ay;
       gz[i] += 3.0 * kn * v.m * (s.z[i] - z_mean);
     }
+    team_sync();
   });
 }
 

@@ -149,10 +149,11 @@ void part_forces(int threads, std::vector<double>& gx, std::vector<double>& gy, 
   team(threads, [&] {
     const int n = static_cast<int>(gx.size());
     double* __restrict ox = gx.data(); double* __restrict oy = gy.data(); double* __restrict oz = gz.data();
-#pragma omp for simd schedule(static)
+#pragma omp for simd schedule(static) nowait
     for (int i = 0; i < n; ++i) {
       ox[i] = 0.0; oy[i] = 0.0; oz[i] = 0.0;
     }
+    team_sync();
     if (field) add();
   });
 }
@@ -239,11 +240,13 @@ void World::kick_and_drift(const StepPlan& k, int& moved) {
   const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
   const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
   const double* __restrict rx = s_.ref_x.data(); const double* __restrict ry = s_.ref_y.data();
+  // (The loops below end without a barrier: step() runs this as the whole body of a team, and
+  // the region's end completes the reduction; with one thread there is neither.)
   // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
   // whether a bead left its skin: the Verlet lists stay valid while every bead is within
   // skin/2 (horizontally) of its position at the last build.
   if (k.open) {
-#pragma omp for simd schedule(static) reduction(| : moved)
+#pragma omp for simd schedule(static) reduction(| : moved) nowait
     for (int i = 0; i < n; ++i) {
       vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
       vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
@@ -254,7 +257,7 @@ void World::kick_and_drift(const StepPlan& k, int& moved) {
       moved |= dx * dx + dy * dy > lim2;
     }
   } else {  // the same without the impulse arrays (3 steps in 4 with the defaults)
-#pragma omp for simd schedule(static) reduction(| : moved)
+#pragma omp for simd schedule(static) reduction(| : moved) nowait
     for (int i = 0; i < n; ++i) {
       vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
       wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
@@ -279,12 +282,13 @@ void World::forces_and_closing_kick(const StepPlan& k, double& poison, double& k
   const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
   const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
   const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
+  // (Without a barrier at its end, as kick_and_drift: the body of the step's second team.)
   // The closing kick (half kick, and the blocks' closing impulses).  Non-finite values are
   // caught on the way: x * 0 is 0 for finite x and NaN for NaN or Inf, so `poison` stays 0
   // exactly while all is finite; and the largest kinetic energy of a bead (times 2) comes out
   // for the blow-up check.
   if (k.close) {
-#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
+#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2) nowait
     for (int i = 0; i < n; ++i) {
       vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
       wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
@@ -295,7 +299,7 @@ void World::forces_and_closing_kick(const StepPlan& k, double& poison, double& k
                               inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
     }
   } else {
-#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2)
+#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2) nowait
     for (int i = 0; i < n; ++i) {
       vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
       wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
