@@ -28,7 +28,7 @@ std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
 
 // Smallest distance along one axis between intervals [a0, a1] and [b0, b1],
 // over the periodic images when period > 0.
-double gap(double a0, double a1, double b0, double b1, double period) {
+inline double gap(double a0, double a1, double b0, double b1, double period) {
   auto g = [](double p0, double p1, double q0, double q1) {
     return std::max(0.0, std::max(q0 - p1, p0 - q1));
   };
@@ -125,6 +125,12 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
   // The search box is widened by a hair beyond the range, so that a periodic image
   // whose cell index rounds the other way at a cell edge is still found.
   const double reach = cut * (1.0 + 1e-6);
+  std::vector<double> sx(list.order.size(), 0.0), sy(list.order.size(), 0.0);
+  for (std::size_t k = 0; k < list.order.size(); ++k)
+    if (list.order[k] >= 0) {
+      sx[k] = s.x[list.order[k]];
+      sy[k] = s.y[list.order[k]];
+    }
   const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
   // Visits the listed j-slots of cluster c and sorts them: the row does not depend on
   // which thread visits it.
@@ -146,13 +152,14 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
     });
     // The cells are met in grid order: put the clusters, and so their slots, in increasing order.
     std::sort(near.begin(), near.end());
-    // Keep the j-beads of each cluster d that come within reach of c's box.
+    // Keep the j-beads of each cluster d that come within reach of c's box (their
+    // coordinates copied in slot order, sx/sy: the clusters' beads lie together in memory).
     for (const int d : near)
       for (int m = 0; m < W; ++m) {
-        const int k = d * W + m, j = list.order[k];
-        if (j < 0) break;
-        const double b1 = gap(x0[c], x1[c], s.x[j], s.x[j], px);
-        const double b2 = gap(y0[c], y1[c], s.y[j], s.y[j], py);
+        const int k = d * W + m;
+        if (list.order[k] < 0) break;
+        const double b1 = gap(x0[c], x1[c], sx[k], sx[k], px);
+        const double b2 = gap(y0[c], y1[c], sy[k], sy[k], py);
         if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
       }
   };
