@@ -214,18 +214,26 @@ StepStatus World::step() {
   plan.far_close = far_close;
   plan.lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
 
-  // 0-3. Opening impulses, half kick, drift, skin check (one parallel region; none on one
-  // thread: a region's barriers cost a futex call each even then, ~1 us on this project's VMs,
-  // while a worksharing loop outside any region runs as a plain loop).
-  int moved = 0;
-  team(ctx_.threads, [&] { kick_and_drift(plan, moved); });
+  // The step's time first: the drift does not read it, the forces do.
   ++s_.step;
   s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
-  if (moved) rebuild();
-  // 4-6. In one parallel region: the forces at the new positions and time, the near and far
-  // parts at a block's end, then the closing kick.
+  // 0-3. Opening impulses, half kick, drift, skin check; then, unless a bead left its skin,
+  // 4-6 in the same parallel region: the forces at the new positions and time, the near and
+  // far parts at a block's end, the closing kick.  After a move the lists are rebuilt between
+  // two regions.  (One region a step, not two: on two threads the kick's own region cost
+  // 12 us a step against 4 on one, its fork and join.  None on one thread: a region's barriers
+  // cost a futex call each even then, while a loop outside any region runs as a plain loop.)
+  int moved = 0;
   double poison = 0.0, ke2 = 0.0;
-  team(ctx_.threads, [&] { forces_and_closing_kick(plan, poison, ke2); });
+  team(ctx_.threads, [&] {
+    kick_and_drift(plan, moved);
+    team_sync();  // every thread's part of `moved` is in
+    if (!moved) forces_and_closing_kick(plan, poison, ke2);
+  });
+  if (moved) {
+    rebuild();
+    team(ctx_.threads, [&] { forces_and_closing_kick(plan, poison, ke2); });
+  }
   return check(poison == 0.0, 0.5 * ke2);
 }
 
@@ -240,8 +248,7 @@ void World::kick_and_drift(const StepPlan& k, int& moved) {
   const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
   const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
   const double* __restrict rx = s_.ref_x.data(); const double* __restrict ry = s_.ref_y.data();
-  // (The loops below end without a barrier: step() runs this as the whole body of a team, and
-  // the region's end completes the reduction; with one thread there is neither.)
+  // (The loops below end without a barrier: step() meets one before it reads `moved`.)
   // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
   // whether a bead left its skin: the Verlet lists stay valid while every bead is within
   // skin/2 (horizontally) of its position at the last build.
