@@ -387,10 +387,12 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
   if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
   const int n = static_cast<int>(full.offset.size()) - 1;
   cp.mirror.assign(full.index.size(), -1);
+  // Scratch sized, not cleared (every place is written in a step before it is read): clearing
+  // nine arrays of list size cost more than the rest of the index.
   const std::size_t m = full.index.size();
-  cp.slot.assign(m, 0);
-  for (auto* v : {&cp.ci, &cp.cj}) v->assign(m, 0);
-  for (auto* v : {&cp.fx, &cp.fy, &cp.fz, &cp.tx, &cp.ty, &cp.tz, &cp.delta}) v->assign(m, 0.0);
+  cp.slot.resize(m);
+  for (auto* v : {&cp.ci, &cp.cj}) v->resize(m);
+  for (auto* v : {&cp.fx, &cp.fy, &cp.fz, &cp.tx, &cp.ty, &cp.tz, &cp.delta}) v->resize(m);
   cp.touch.assign(full.index.size(), 0);
   int asymmetric = 0;
 #pragma omp parallel for schedule(static) reduction(| : asymmetric) num_threads(threads)

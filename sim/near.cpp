@@ -371,7 +371,8 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
 
 }  // namespace
 
-void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t>& order, NearLayout& out) {
+void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t>& order, NearLayout& out,
+                       int threads) {
   const int n = static_cast<int>(full.offset.size()) - 1;
   std::vector<std::int32_t> slot(n, -1);
   out.bead.assign(n, -1);
@@ -390,6 +391,10 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
   for (int b = 0; b < n; ++b) {
     const int i = out.bead[b];
     out.list.offset[b + 1] = out.list.offset[b] + (full.offset[i + 1] - full.offset[i]);
+  }
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (int b = 0; b < n; ++b) {
+    const int i = out.bead[b];
     std::int32_t* dst = out.list.index.data() + out.list.offset[b];
     for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) *dst++ = slot[full.index[k]];
   }
@@ -404,6 +409,7 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
     out.ell_off[b + 1] = out.ell_off[b] + 8 * width;
   }
   out.ell.resize(out.ell_off[nb]);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (int b = 0; b < nb; ++b) {
     const int width = (out.ell_off[b + 1] - out.ell_off[b]) / 8;
     for (int l = 0; l < 8; ++l) {

@@ -50,8 +50,9 @@ struct NearLayout {
 };
 /// Lays out `full` (bead indices) in `order` (slot -> bead; entries < 0 and repeats skipped, as
 /// ClusterList::order pads its last cluster), keeping each row's order; std::invalid_argument
-/// unless order holds every bead.
-void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t>& order, NearLayout& out);
+/// unless order holds every bead.  On `threads` threads (the same layout for every count).
+void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t>& order, NearLayout& out,
+                       int threads = 1);
 /// The same forces as the overload above from the laid-out list (summed in the same order, the
 /// same bits).
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,

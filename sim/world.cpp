@@ -100,7 +100,7 @@ void World::build_lists(const State& at) {
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
   // The near list in the clusters' Morton order (the near part runs only with a field).
-  if (far_every_ > 1 && d_.magnetic_on) build_near_layout(near_, magnetic_.order, near_layout_);
+  if (far_every_ > 1 && d_.magnetic_on) build_near_layout(near_, magnetic_.order, near_layout_, ctx_.threads);
 }
 
 // The force passes below are written for a team (sim/parallel.hpp): called from inside
