@@ -386,29 +386,39 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Stat
 void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads) {
   if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
   const int n = static_cast<int>(full.offset.size()) - 1;
-  cp.mirror.assign(full.index.size(), -1);
-  // Scratch sized, not cleared (every place is written in a step before it is read): clearing
-  // nine arrays of list size cost more than the rest of the index.
   const std::size_t m = full.index.size();
-  cp.slot.resize(m);
-  for (auto* v : {&cp.ci, &cp.cj}) v->resize(m);
-  for (auto* v : {&cp.fx, &cp.fy, &cp.fz, &cp.tx, &cp.ty, &cp.tz, &cp.delta}) v->resize(m);
-  cp.touch.assign(full.index.size(), 0);
+  // The half entries in row order (serial: their numbering is a running count).
+  cp.half.assign(m, -1);
+  cp.hi.clear();
+  cp.hj.clear();
+  for (int i = 0; i < n; ++i)
+    for (int k = full.offset[i]; k < full.offset[i + 1]; ++k)
+      if (full.index[k] > i) {
+        cp.half[k] = static_cast<std::int32_t>(cp.hi.size());
+        cp.hi.push_back(i);
+        cp.hj.push_back(full.index[k]);
+      }
   int asymmetric = 0;
-#pragma omp parallel for schedule(static) reduction(| : asymmetric) num_threads(threads)
+#pragma omp parallel for schedule(static) reduction(| : asymmetric) num_threads(threads) if (threads > 1)
   for (int i = 0; i < n; ++i)
     for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
       const int j = full.index[k];
       if (j > i) continue;
-      // Entry k is (i, j) with j < i: find (j, i) in j's row.
+      // Entry k is (i, j) with j < i: its pair is the entry (j, i) of j's row.
       for (int q = full.offset[j]; q < full.offset[j + 1]; ++q)
         if (full.index[q] == i) {
-          cp.mirror[k] = q;
+          cp.half[k] = cp.half[q];
           break;
         }
-      asymmetric |= cp.mirror[k] < 0;
+      asymmetric |= cp.half[k] < 0;
     }
   if (asymmetric) throw std::logic_error("index_contact_pairs: the list is not symmetric");
+  // Scratch sized, not cleared: every place is written in a step before it is read.
+  const std::size_t h = cp.hi.size();
+  cp.touch.resize(h);
+  cp.slot.resize(h);
+  for (auto* v : {&cp.ci, &cp.cj}) v->resize(h);
+  for (auto* v : {&cp.fx, &cp.fy, &cp.fz, &cp.tx, &cp.ty, &cp.tz, &cp.delta}) v->resize(h);
 }
 
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
@@ -429,7 +439,9 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   const bool periodic = ctx.box.periodic;
   std::uint8_t* __restrict touch = cp.touch.data();
   std::int32_t* __restrict slot = cp.slot.data();
-  const std::int32_t* __restrict mirror = cp.mirror.data();
+  const std::int32_t* __restrict half = cp.half.data();
+  const std::int32_t* __restrict hi = cp.hi.data();
+  const std::int32_t* __restrict hj = cp.hj.data();
   std::int32_t* __restrict ci = cp.ci.data();
   std::int32_t* __restrict cj = cp.cj.data();
   double* __restrict cfx = cp.fx.data(); double* __restrict cfy = cp.fy.data(); double* __restrict cfz = cp.fz.data();
@@ -439,36 +451,35 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   const double* __restrict wx = s.wx.data(); const double* __restrict wy = s.wy.data(); const double* __restrict wz = s.wz.data();
   double* __restrict fxs = s.fx.data(); double* __restrict fys = s.fy.data(); double* __restrict fzs = s.fz.data();
   double* __restrict txs = s.tx.data(); double* __restrict tys = s.ty.data(); double* __restrict tzs = s.tz.data();
-    // 1. Each contact once, from its lower-numbered bead: which pairs touch.  This thread's
-    // contacts go to the places from its first row's first entry on (schedule(static) gives
-    // each thread one contiguous block of rows, so the places are its own).
-    int first = -1, count = 0;
-#pragma omp for schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
-      if (first < 0) first = off[i];
-      for (int k = off[i]; k < off[i + 1]; ++k) {
-        const int j = idx[k];
-        if (j < i) continue;
-        double dx = x[j] - x[i], dy = y[j] - y[i];
-        const double dz = z[j] - z[i];
-        if (periodic) {
-          dx -= lx * std::nearbyint(dx * (1.0 / lx));
-          dy -= ly * std::nearbyint(dy * (1.0 / ly));
-        }
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const bool t = r2 < ev.a2;
-        touch[k] = t;
-        if (!t) continue;
-        const int c = first + count++;
-        slot[k] = c;
-        ci[c] = i;
-        cj[c] = j;
+    // 1. Each pair once (its half entry): which touch, eight pairs per instruction.  Each
+    // thread takes a contiguous share of the half entries and puts its contacts at the
+    // places from its share's first on (its own places).
+    const int h = static_cast<int>(cp.hi.size());
+    const int e0 = static_cast<int>(static_cast<long long>(h) * team_rank() / team_size());
+    const int e1 = static_cast<int>(static_cast<long long>(h) * (team_rank() + 1) / team_size());
+#pragma omp simd
+    for (int e = e0; e < e1; ++e) {
+      const int i = hi[e], j = hj[e];
+      double dx = x[j] - x[i], dy = y[j] - y[i];
+      const double dz = z[j] - z[i];
+      if (periodic) {
+        dx -= lx * std::nearbyint(dx * (1.0 / lx));
+        dy -= ly * std::nearbyint(dy * (1.0 / ly));
       }
+      touch[e] = dx * dx + dy * dy + dz * dz < ev.a2;
+    }
+    int count = 0;
+    for (int e = e0; e < e1; ++e) {  // branch-free: every entry written, only contacts kept
+      const int c = e0 + count;
+      slot[e] = c;
+      ci[c] = hi[e];
+      cj[c] = hj[e];
+      count += touch[e];
     }
     // 1b. The contact law of this thread's contacts, eight per instruction: the separation
     // again (the same operations, the same bits), the beads' velocities gathered.
-    if (count > 0) {
-      const int c0 = first, c1 = first + count;
+    {
+      const int c0 = e0, c1 = e0 + count;
 #pragma omp simd
       for (int c = c0; c < c1; ++c) {
         const int i = ci[c], j = cj[c];
@@ -494,7 +505,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
       ContactEval::Local loc{};
       for (int k = off[i]; k < off[i + 1]; ++k) {
         const bool own = idx[k] > i;
-        const int e = own ? k : mirror[k];
+        const int e = half[k];
         if (!touch[e]) continue;
         const int c = slot[e];
         if (own) {

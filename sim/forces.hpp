@@ -205,16 +205,17 @@ double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const Neighb
 /// plain reference of the one-sided pass below.
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally);
 
-/// What the one-sided contact pass keeps per entry of a full contact list: for entry k of
-/// bead i's row holding j > i, the contact's force and torque on i; for j < i, where j's row
-/// holds i (`mirror`).  Indexed once per list build (index_contact_pairs).
+/// What the one-sided contact pass keeps for a full contact list: its pairs (i, j), i < j, once
+/// each ("half" entries, in the order of i's row), and for every entry of the full list the
+/// half entry of its pair.  Indexed once per list build (index_contact_pairs).
 struct ContactPairs {
-  std::vector<std::int32_t> mirror;  ///< entry (i, j), j < i -> the entry (j, i) in j's row; -1 otherwise
-  std::vector<std::uint8_t> touch;   ///< per entry with j > i: the pair is in contact this step (scratch)
-  std::vector<std::int32_t> slot;    ///< per entry with j > i and touch: its contact's place below (scratch)
-  /// Per-step scratch, one place per list entry (each thread fills the places of its own rows'
-  /// entries from the first, so that its contacts lie contiguous): the contacts (i, j), i < j,
-  /// then their force on i [N], torque on either bead (the same on both) [N m], overlap
+  std::vector<std::int32_t> hi, hj;  ///< half entry -> its beads i < j
+  std::vector<std::int32_t> half;    ///< full-list entry -> the half entry of its pair
+  std::vector<std::uint8_t> touch;   ///< per half entry: the pair is in contact this step (scratch)
+  std::vector<std::int32_t> slot;    ///< per half entry in contact: its contact's place below (scratch)
+  /// Per-step scratch, one place per half entry (each thread fills the places of its own share
+  /// of the half entries from its first, so that its contacts lie contiguous): the contacts
+  /// (i, j), then their force on i [N], torque on either bead (the same on both) [N m], overlap
   /// |r| - a < 0 [m].  Kept apart from `touch` so that the sums read only the contacts.
   std::vector<std::int32_t> ci, cj;
   std::vector<double> fx, fy, fz, tx, ty, tz, delta;

@@ -67,6 +67,22 @@ inline void team_sync() {
 #endif
 }
 
+/// This thread's number in its team, and the team's size (0 and 1 outside a region).
+inline int team_rank() {
+#ifdef MAGBEADS_HAVE_OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+inline int team_size() {
+#ifdef MAGBEADS_HAVE_OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 /// Runs body() on a team of `threads` threads: the enclosing parallel region's team when
 /// the caller is inside an active one (every thread of that team must then call it, and not
 /// from inside `omp single`), else a new region.  body's `omp for` loops share the work.
