@@ -183,7 +183,9 @@ int forces(const std::vector<Setting>& settings) {
           tmp.ffx.assign(n, 0.0);
           tmp.ffy.assign(n, 0.0);
           tmp.ffz.assign(n, 0.0);
-          add_far_dipole_forces_clustered(ctx, cut, split, cl, tmp);
+          // The far part as the run computes it (at magnetic.far_precision).
+          add_far_dipole_forces_clustered(ctx, cut, split, cl, tmp,
+                                          p.magnetic.far_precision == MagneticParams::Precision::single);
           if (tail.on) add_dipole_tail(ctx, cut, tail, s, tmp.ffx.data(), tmp.ffy.data(), tmp.ffz.data());
           ff.x = tmp.ffx;
           ff.y = tmp.ffy;

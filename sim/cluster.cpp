@@ -323,8 +323,88 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
 }
 #endif
 
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+// The far part in single precision (magnetic.far_precision: single): sixteen lanes, the
+// cluster's eight i-beads against two j-beads at once (lanes 0-7 the first, 8-15 the second).
+// Separations are taken in double (positions span the cell), then the force is evaluated and
+// summed in float: 1/r from vrsqrt14ps and one Newton step (~23 bits).  The two halves are
+// added and widened to double at the end.
+template <bool Periodic>
+void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp,
+                               const Box& box, double* fx, double* fy, double* fz) {
+  constexpr int W = ClusterList::width;
+  const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
+  const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
+  const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
+  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
+  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), th = _mm512_set1_ps(1.5f);
+  const __m512 five = _mm512_set1_ps(5.0f), two = _mm512_set1_ps(2.0f), three = _mm512_set1_ps(3.0f);
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 rc2 = _mm512_set1_ps(static_cast<float>(law.rc2)), kk = _mm512_set1_ps(static_cast<float>(law.k));
+  const __m512 k3 = _mm512_set1_ps(static_cast<float>(law.k / 3.0));
+  const __m512 rin = _mm512_set1_ps(static_cast<float>(sp.r_in)), iw = _mm512_set1_ps(static_cast<float>(sp.inv_w));
+  const __m512 six = _mm512_set1_ps(6.0f), m15 = _mm512_set1_ps(-15.0f), ten = _mm512_set1_ps(10.0f);
+  const __m512 m30iw = _mm512_set1_ps(static_cast<float>(-30.0 * sp.inv_w));
+  const __m512 rout2 = _mm512_set1_ps(static_cast<float>(sp.r_out * sp.r_out));
+  const auto sep = [&](double cj, __m512d ci, __m512d len, __m512d ilen) {
+    __m512d d = _mm512_sub_pd(_mm512_set1_pd(cj), ci);
+    if constexpr (Periodic) d = _mm512_fnmadd_pd(len, _mm512_roundscale_pd(_mm512_mul_pd(d, ilen), rn), d);
+    return d;
+  };
+  const auto join = [](__m512d lo, __m512d hi) {
+    return _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(lo)), _mm512_cvtpd_ps(hi), 1);
+  };
+  __m512 ax = zero, ay = zero, az = zero;
+  const int q0 = L.offset[c], q1 = L.offset[c + 1];
+  for (int q = q0; q < q1; q += 2) {
+    const int ka = L.jslot[q], kb = L.jslot[q + 1 < q1 ? q + 1 : q];
+    const __mmask16 lanes = q + 1 < q1 ? 0xFFFF : 0x00FF;
+    const __m512 dx = join(sep(L.xs[ka], xi, vlx, vilx), sep(L.xs[kb], xi, vlx, vilx));
+    const __m512 dy = join(sep(L.ys[ka], yi, vly, vily), sep(L.ys[kb], yi, vly, vily));
+    const __m512 dz = join(sep(L.zs[ka], zi, vlx, vilx), sep(L.zs[kb], zi, vlx, vilx));
+    __m512 r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
+    const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, rc2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
+    r2 = _mm512_mask_blend_ps(in, one, r2);
+    __m512 ir = _mm512_rsqrt14_ps(r2);
+    ir = _mm512_mul_ps(ir, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(ir, ir), th));
+    const __m512 ir2 = _mm512_mul_ps(ir, ir);
+    // Eq. 2, as cluster_avx512.
+    const __m512 sv = _mm512_mul_ps(kk, _mm512_mul_ps(_mm512_mul_ps(ir2, ir2), ir));
+    const __m512 dz2r2 = _mm512_mul_ps(_mm512_mul_ps(dz, dz), ir2);
+    const __m512 cv = _mm512_mul_ps(sv, _mm512_fnmadd_ps(five, dz2r2, one));
+    if (_mm512_mask_cmp_ps_mask(in, r2, rout2, _CMP_LT_OQ) == 0) {
+      ax = _mm512_mask3_fnmadd_ps(cv, dx, ax, in);
+      ay = _mm512_mask3_fnmadd_ps(cv, dy, ay, in);
+      az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(two, sv, cv), dz, az, in);
+    } else {
+      // The DipoleSplit far part, as cluster_avx512.
+      __m512 u = _mm512_mul_ps(_mm512_sub_ps(_mm512_mul_ps(r2, ir), rin), iw);
+      u = _mm512_min_ps(_mm512_max_ps(u, zero), one);
+      const __m512 u2 = _mm512_mul_ps(u, u), v = _mm512_sub_ps(one, u);
+      const __m512 g = _mm512_mul_ps(_mm512_mul_ps(u2, u), _mm512_fmadd_ps(_mm512_fmadd_ps(six, u, m15), u, ten));
+      const __m512 ds = _mm512_mul_ps(m30iw, _mm512_mul_ps(u2, _mm512_mul_ps(v, v)));
+      const __m512 uu = _mm512_mul_ps(k3, _mm512_mul_ps(_mm512_fnmadd_ps(three, dz2r2, one), _mm512_mul_ps(ir2, ir)));
+      const __m512 hh = _mm512_mul_ps(_mm512_mul_ps(uu, ds), ir);
+      const __m512 cf = _mm512_fmadd_ps(g, cv, hh);
+      ax = _mm512_mask3_fnmadd_ps(cf, dx, ax, in);
+      ay = _mm512_mask3_fnmadd_ps(cf, dy, ay, in);
+      az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(_mm512_mul_ps(two, g), sv, cf), dz, az, in);
+    }
+  }
+  const auto fold = [](__m512 a) {
+    return _mm512_cvtps_pd(_mm256_add_ps(_mm512_castps512_ps256(a), _mm512_extractf32x8_ps(a, 1)));
+  };
+  _mm512_storeu_pd(fx, fold(ax));
+  _mm512_storeu_pd(fy, fold(ay));
+  _mm512_storeu_pd(fz, fold(az));
+}
+#endif
+
 template <bool Periodic, Part P>
-void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, ClusterList& L, State& s) {
+void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, ClusterList& L, State& s,
+               bool single = false) {
   constexpr bool Far = P == Part::far;
   double* __restrict ox = Far ? s.ffx.data() : s.fx.data();
   double* __restrict oy = Far ? s.ffy.data() : s.fy.data();
@@ -349,7 +429,12 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   for (int c = 0; c < nc; ++c) {
     alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)
-    cluster_avx512<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
+#if defined(__AVX512DQ__)
+    if (P == Part::far && single)
+      cluster_far_avx512_single<Periodic>(L, c, law, sp, ctx.box, fx, fy, fz);
+    else
+#endif
+      cluster_avx512<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #else
     cluster_portable<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #endif
@@ -386,11 +471,11 @@ void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, 
 }
 
 void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                     ClusterList& list, State& s) {
+                                     ClusterList& list, State& s, bool single) {
   if (ctx.box.periodic)
-    clustered<true, Part::far>(ctx, law, split, list, s);
+    clustered<true, Part::far>(ctx, law, split, list, s, single);
   else
-    clustered<false, Part::far>(ctx, law, split, list, s);
+    clustered<false, Part::far>(ctx, law, split, list, s, single);
 }
 
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,

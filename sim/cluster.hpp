@@ -56,9 +56,11 @@ void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, 
                                  State& s);
 
 /// Adds the far part (DipoleSplit) of the dipole forces of every pair within law's cutoff to
-/// s.ffx, s.ffy, s.ffz; as add_dipole_forces_clustered otherwise.
+/// s.ffx, s.ffy, s.ffz; as add_dipole_forces_clustered otherwise.  single: separations in
+/// double, forces evaluated and summed in float, sixteen pairs per instruction
+/// (magnetic.far_precision: single; the portable build ignores it).
 void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                     ClusterList& list, State& s);
+                                     ClusterList& list, State& s, bool single = false);
 
 /// Dipolar pair energy [J] of every pair within law's cutoff (each pair once), serial.
 double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& list,

@@ -122,6 +122,12 @@ struct MagneticParams {
   /// AVX-512 instruction instead of 8 (relative force error ~1e-6, docs/accuracy.md).
   enum class Precision { double_, single };
   Precision precision = Precision::double_;
+  /// Arithmetic of the far part's pair forces (used when far_every != 1; issue 6, not in the
+  /// paper): double, or single (the default), separations in double and the force evaluated and
+  /// summed in float, sixteen pairs per AVX-512 instruction: the force error against the uncut
+  /// sum is unchanged to four digits (the float rounding, ~1e-6 of the far part, is far below
+  /// the truncation and splitting errors) and the run 6-8% faster (docs/accuracy.md).
+  Precision far_precision = Precision::single;
   /// A third level of multiple time stepping (issue 6; not in the paper): the near part too is
   /// applied as an impulse, every `near_every` = m steps (m divides far_every; used when
   /// far_every != 1), while contacts, walls and gravity act every step.  The near dipole force

@@ -246,6 +246,7 @@ const std::vector<Key<Params>>& params_table() {
       {"magnetic.switch_width", Dim::length, gt(0), MB_REF(magnetic.switch_width)},
       {"magnetic.precision", Dim::none, any(), MB_CHOICE(magnetic.precision, "double", "single")},
       {"magnetic.tail", Dim::none, any(), MB_CHOICE(magnetic.tail, "none", "mean_field")},
+      {"magnetic.far_precision", Dim::none, any(), MB_CHOICE(magnetic.far_precision, "double", "single")},
       {"run.dt", Dim::time, gt(0), MB_REF(run.dt)},
       {"run.duration", Dim::time, gt(0), MB_REF(run.duration)},
       {"run.gravity", Dim::accel, ge(0), MB_REF(run.gravity)},

@@ -164,7 +164,8 @@ void World::evaluate_far() {
   const double b = p_.field.at(s_.t);
   part_forces(ctx_.threads, s_.ffx, s_.ffy, s_.ffz, b != 0.0, [&] {
     const DipoleLaw law = DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff);
-    add_far_dipole_forces_clustered(ctx_, law, split_, magnetic_, s_);
+    add_far_dipole_forces_clustered(ctx_, law, split_, magnetic_, s_,
+                                    p_.magnetic.far_precision == MagneticParams::Precision::single);
     if (tail_.on) add_dipole_tail(ctx_, law, tail_, s_, s_.ffx.data(), s_.ffy.data(), s_.ffz.data());
 #pragma omp master
     ++dipole_calls_;

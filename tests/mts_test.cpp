@@ -157,6 +157,24 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
     EXPECT_NEAR(nc.fy[i] - s.fy[i], c1.fy[i] - c0.fy[i], 1e-11 * fmax) << "bead " << i;
     EXPECT_NEAR(nc.fz[i] - s.fz[i], c1.fz[i] - c0.fz[i], 1e-11 * fmax) << "bead " << i;
   }
+  // The far part in single precision (magnetic.far_precision: single): within 1e-5 of the
+  // largest far force, the same bits on 1 and 2 threads, and (where the AVX-512 kernel exists)
+  // not the double result.
+  State fs = s, fs1 = s;
+  add_far_dipole_forces_clustered(ctx, law, kSplit, cl, fs, true);
+  add_far_dipole_forces_clustered(ctx1, law, kSplit, cl, fs1, true);
+  EXPECT_EQ(fs.ffx, fs1.ffx);
+  EXPECT_EQ(fs.ffz, fs1.ffz);
+  double fdmax = 0.0, ffmax = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    fdmax = std::max({fdmax, std::abs(fs.ffx[i] - far.ffx[i]), std::abs(fs.ffy[i] - far.ffy[i]),
+                      std::abs(fs.ffz[i] - far.ffz[i])});
+    ffmax = std::max({ffmax, std::abs(far.ffx[i]), std::abs(far.ffy[i]), std::abs(far.ffz[i])});
+  }
+  EXPECT_LT(fdmax, 1e-5 * ffmax);
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+  EXPECT_GT(fdmax, 1e-12 * ffmax);
+#endif
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR(c1.fx[i] - c0.fx[i] + far.ffx[i], full.fx[i], 1e-11 * fmax) << "bead " << i;
     EXPECT_NEAR(c1.fy[i] - c0.fy[i] + far.ffy[i], full.fy[i], 1e-11 * fmax) << "bead " << i;
