@@ -24,6 +24,7 @@
 #include "sim/forces.hpp"
 #include "sim/init.hpp"
 #include "sim/near.hpp"
+#include "sim/parallel.hpp"
 #include "sim/neighbour.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
@@ -262,6 +263,25 @@ void BM_KickBarrierPerLoop(benchmark::State& st) {
   }
   (void)threads;
 }
+// The same loop ending with the kernels' spinning barrier (team_sync, sim/parallel.hpp)
+// instead of libgomp's, inside a team().
+void BM_KickTeamSyncPerLoop(benchmark::State& st) {
+  const int threads = static_cast<int>(st.range(0));
+  std::vector<double> v(main_case().s.size(), 1.0), f(v.size(), 2.0);
+  double* vp = v.data();
+  const double* fp = f.data();
+  const int n = static_cast<int>(v.size());
+  for (auto _ : st) {
+    team(threads, [&] {
+      for (int k = 0; k < kLoops; ++k) {
+#pragma omp for simd schedule(static) nowait
+        for (int i = 0; i < n; ++i) vp[i] += 1e-9 * fp[i];
+        team_sync();
+      }
+    });
+    benchmark::ClobberMemory();
+  }
+}
 void BM_KickSerial(benchmark::State& st) {
   std::vector<double> v(main_case().s.size(), 1.0), f(v.size(), 2.0);
   double* vp = v.data();
@@ -289,6 +309,7 @@ MAGBEADS_KERNEL(BM_BuildVerletList);
 MAGBEADS_KERNEL(BM_BuildClusters);
 MAGBEADS_KERNEL(BM_KickRegionPerLoop);
 MAGBEADS_KERNEL(BM_KickBarrierPerLoop);
+MAGBEADS_KERNEL(BM_KickTeamSyncPerLoop);
 BENCHMARK(BM_KickSerial)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -10,9 +10,11 @@
 // either way, so results stay bit-identical for every thread count.
 //
 // The kernels' loops end with `nowait` and a team_sync() instead of OpenMP's implicit barrier:
-// libgomp's barrier makes a futex call every time (strace: one per barrier, even in a team of
-// one thread), 1.05 us on one thread and 1.5 us on two on this project's VMs, against 0.45 us
-// for the spinning barrier below (a cache line's round trip between the cores).
+// libgomp's barrier makes a futex call every time (`strace -c`: one per barrier, even in a team
+// of one thread).  On this project's VMs 1000 half kicks over the main case, each ending with a
+// barrier, take 1.72 ms on two threads with libgomp's and 0.67 ms with team_sync (1.75 and 0.24
+// on one thread, 0.23 serially): `kernel_bench --benchmark_filter=Kick`, BM_KickBarrierPerLoop
+// against BM_KickTeamSyncPerLoop and BM_KickSerial.
 #pragma once
 
 #include <atomic>

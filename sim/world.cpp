@@ -221,14 +221,17 @@ StepStatus World::step() {
   // 0-3. Opening impulses, half kick, drift, skin check; then, unless a bead left its skin,
   // 4-6 in the same parallel region: the forces at the new positions and time, the near and
   // far parts at a block's end, the closing kick.  After a move the lists are rebuilt between
-  // two regions.  (One region a step, not two: on two threads the kick's own region cost
-  // 12 us a step against 4 on one, its fork and join.  None on one thread: a region's barriers
+  // two regions.  (One region a step, not two: a region's fork and join cost about two loops'
+  // barriers, `kernel_bench --benchmark_filter=Kick`.  None on one thread: a region's barriers
   // cost a futex call each even then, while a loop outside any region runs as a plain loop.)
   int moved = 0;
   double poison = 0.0, ke2 = 0.0;
   team(ctx_.threads, [&] {
     kick_and_drift(plan, moved);
-    team_sync();  // every thread's part of `moved` is in
+    // Every thread's part of `moved` is in after it: GCC combines a worksharing reduction into
+    // the shared variable as each thread leaves the loop, even with nowait, so team_sync's
+    // release/acquire publishes it (the thread-count tests would see a missed rebuild).
+    team_sync();
     if (!moved) forces_and_closing_kick(plan, poison, ke2);
   });
   if (moved) {
