@@ -146,7 +146,6 @@ struct BothEval {
   }
 };
 
-// Eq. 3-5 as a pair-loop evaluator, from bead i's side of the contact.
 // One bead-bead contact (Eq. 3-5) in plain scalars, so that the one-sided pass evaluates it
 // eight contacts per instruction (its loop gathers the beads' velocities); separation
 // (dx, dy, dz) = r_j - r_i with r2 = |r|^2 < a^2, relative velocity v_j - v_i, spin sum
@@ -181,6 +180,7 @@ inline void contact_pair(const ContactLaw& law, double a, double radius, double 
   tz = lx * -fty - ly * -ftx;
 }
 
+// Eq. 3-5 as a pair-loop evaluator, from bead i's side of the contact.
 struct ContactEval {
   struct Local {
     double overlap = 0.0, spring = 0.0;
