@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   World w(p, make_initial_state(p));
   StepStatus st = w.advance(settle);
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
-  const auto r0 = w.rebuilds();
+  const auto r0 = w.rebuilds(), f0 = w.far_rebuilds();
   // CPU time of the process as well: with one thread on a shared machine, steps per CPU
   // second is the cost that other jobs do not change much (wall time they do).
   auto cpu_now = [] {
@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
   const double cpu = cpu_now() - c0;
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
   std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near list pairs %zu)  "
-              "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f\n",
+              "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f  far-list rebuilds %lld\n",
               w.threads(), timed, sec, timed / sec, w.magnetic_clusters().evaluated_pairs(),
               w.near_list().pairs(),
-              static_cast<long long>(w.rebuilds() - r0), w.stats().contacts, cpu, timed / cpu);
+              static_cast<long long>(w.rebuilds() - r0), w.stats().contacts, cpu, timed / cpu,
+              static_cast<long long>(w.far_rebuilds() - f0));
   return 0;
 }

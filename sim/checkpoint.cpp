@@ -10,9 +10,12 @@ namespace {
 
 constexpr char kMagic[8] = {'M', 'B', 'C', 'K', 'P', 'T', '\0', '\0'};
 // 2: far-field forces ffx, ffy, ffz (multiple time stepping), filming cursor;
-// 3: near-field forces nfx, nfy, nfz (magnetic.near_every).  Version 2 is still read: its
-// state has no near forces, and a World made from it evaluates them where it starts.
-constexpr std::uint32_t kVersion = 3;
+// 3: near-field forces nfx, nfy, nfz (magnetic.near_every);
+// 4: the far cluster list's reference positions far_ref_x, far_ref_y (neighbour.far_skin;
+// empty, or one per bead).  Versions 2 and 3 are still read: a state without near forces gets
+// them evaluated where a World made from it starts, one without far references builds the far
+// list from ref_x, ref_y.
+constexpr std::uint32_t kVersion = 4;
 constexpr std::uint32_t kOldestVersion = 2;
 
 struct Writer {
@@ -71,6 +74,8 @@ std::string encode_checkpoint(const State& s, const RunCursor& c) {
   w.put(kVersion);
   w.put(static_cast<std::uint64_t>(s.size()));
   for_each_array(const_cast<State&>(s), kVersion, [&](const std::vector<double>& v) { w.put_vec(v); });
+  w.put_vec(s.far_ref_x);
+  w.put_vec(s.far_ref_y);
   w.put_vec(s.floor_contact);
   w.put(static_cast<std::uint8_t>(s.has_reference));
   w.put(s.t);
@@ -105,6 +110,12 @@ void decode_checkpoint(const std::string& bytes, const std::string& name, State&
   const auto n = r.get<std::uint64_t>();
   State t;
   for_each_array(t, version, [&](std::vector<double>& v) { r.get_vec(v, n); });
+  if (version >= 4) {
+    r.get_vec(t.far_ref_x, UINT64_MAX);
+    r.get_vec(t.far_ref_y, t.far_ref_x.size());
+    if (!t.far_ref_x.empty() && t.far_ref_x.size() != n)
+      throw CheckpointError(name + ": inconsistent array size in checkpoint");
+  }
   r.get_vec(t.floor_contact, n);
   t.has_reference = r.get<std::uint8_t>() != 0;
   t.t = r.get<double>();

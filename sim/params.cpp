@@ -106,6 +106,14 @@ Derived derive(const Params& p) {
         break;
       }
   }
+  d.far_skin = p.neighbour.skin;
+  if (d.far_every > 1) {
+    d.far_skin = p.neighbour.far_skin;
+    if (p.cell.periodic) {
+      const double fit = 0.98 * 0.5 * std::min(p.cell.lx, p.cell.ly) - std::max(p.magnetic.cutoff, a);
+      d.far_skin = std::max(std::min(d.far_skin, fit), p.neighbour.skin);
+    }
+  }
   return d;
 }
 

@@ -150,6 +150,15 @@ struct RunParams {
 /// Neighbour search: cell lists and Verlet lists with a skin.
 struct NeighbourParams {
   double skin = 0.5e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2 sideways (0.5 mm, as the LAMMPS peer).
+  /// Skin of the far dipole part's cluster list [m] (issue 6; not in the paper), used when
+  /// magnetic.far_every > 1: that list (r_c + far_skin) is checked only before a far
+  /// evaluation (every far_every steps) and rebuilt when a bead has moved more than far_skin/2
+  /// sideways since its last build, independently of the contact and near lists.  A larger
+  /// skin lists more cluster pairs (a far evaluation costs more) and rebuilds the most costly
+  /// list less often; 2 mm from docs/benchmarks.md.  With far_every = 1 the dipole list uses
+  /// `skin` and is rebuilt with the others; on periodic sides it is shortened to fit half the
+  /// cell (Derived::far_skin).
+  double far_skin = 2e-3;
 };
 
 /// How the first State is made.
@@ -265,6 +274,10 @@ struct Derived {
   bool magnetic_on = false;   ///< false when B = 0 throughout: the dipole kernel never runs.
   int far_every = 1;          ///< k of the far-field impulse split, magnetic.far_every resolved (0 = auto); 1 without a field
   int near_every = 1;         ///< m of the near-part impulse, magnetic.near_every resolved (0 = auto); divides far_every; 1 without the split
+  /// Skin of the dipole cluster list [m]: neighbour.far_skin with the near/far split (far_every > 1),
+  /// on periodic sides no more than keeps r_c + far_skin within 98% of half the smaller side
+  /// (and never below neighbour.skin); neighbour.skin without the split.
+  double far_skin = 0.0;
 };
 
 /// Damping gamma_n [kg/s] that gives restitution e to a linear spring k [N/m]

@@ -400,7 +400,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                      {"chi", p.magnetic.chi},      {"cutoff_m", p.magnetic.cutoff},
                      {"B_max_T", d.b_max},         {"dt_s", dt},
                      {"duration_s", p.run.duration}, {"seed", p.run.seed},
-                     {"skin_m", p.neighbour.skin}};
+                     {"skin_m", p.neighbour.skin}, {"far_skin_m", p.neighbour.far_skin}};
   j["derived"] = {{"mass_kg", d.mass},
                   {"inertia_kg_m2", d.inertia},
                   {"amplitude_m", d.amplitude},
@@ -411,7 +411,8 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                   {"contact_time_bead_s", d.contact_time_bead},
                   {"contact_time_wall_s", d.contact_time_wall},
                   {"dipole_moment_at_B_max_A_m2", d.moment_per_tesla * d.b_max},
-                  {"steps_per_contact", d.contact_time_bead / dt}};
+                  {"steps_per_contact", d.contact_time_bead / dt},
+                  {"dipole_list_skin_m", d.far_skin}};
   j["stability"] = nlohmann::json::object();
   for (const auto& m : margins.items)
     j["stability"][m.name] = {{"tau", m.tau}, {"steps", m.steps}, {"need", m.need}, {"ok", m.ok()}};
@@ -424,6 +425,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                       {"steps_per_s", wall > 0 ? (w.state().step - first_step) / wall : 0.0},
                       {"threads", w.threads()},
                       {"neighbour_rebuilds", w.rebuilds()},
+                      {"dipole_list_rebuilds", w.far_rebuilds()},
                       {"dipole_kernel_calls", w.dipole_calls()}};
   j["final"] = rows.empty() ? nlohmann::json() : observables_json(rows.back());
   j["last_2s"] = {{"E_k_J", avg.e_k}, {"E_m_J", avg.e_m}, {"epsilon", avg.epsilon()},

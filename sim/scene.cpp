@@ -253,6 +253,7 @@ const std::vector<Key<Params>>& params_table() {
       {"run.seed", Dim::none, any(), MB_REF(run.seed)},
       {"run.threads", Dim::none, ge(0), MB_REF(run.threads)},
       {"neighbour.skin", Dim::length, ge(0), MB_REF(neighbour.skin)},
+      {"neighbour.far_skin", Dim::length, ge(0), MB_REF(neighbour.far_skin)},
       {"init.kind", Dim::none, any(), MB_CHOICE(init.kind, "random", "lattice", "file", "idealized")},
       {"init.n", Dim::none, ge(1), MB_REF(init.n)},
       {"init.file", Dim::none, any(), MB_REF(init.file), {}, Flag::path},
@@ -1496,14 +1497,16 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   }
 
   // Periodic sides: the minimum image is unique only while every list range fits in
-  // half the box (the dipole cutoff plus the Verlet skin, Sec. V's idealized system).
-  if (p.cell.periodic && std::isfinite(p.magnetic.cutoff) && std::isfinite(p.neighbour.skin)) {
-    const double reach = std::max(p.magnetic.cutoff, a) + p.neighbour.skin;
+  // half the box (the dipole cutoff plus the dipole list's skin, Sec. V's idealized system).
+  if (p.cell.periodic && std::isfinite(p.magnetic.cutoff) && std::isfinite(p.neighbour.skin) &&
+      std::isfinite(p.neighbour.far_skin)) {
+    // (derive() shortens neighbour.far_skin to fit, down to neighbour.skin)
+    const double reach = std::max(p.magnetic.cutoff, a) + derive(p).far_skin;
     const double half = 0.5 * std::min(p.cell.lx, p.cell.ly);
     if (p.field.max_abs() > 0 && !(reach < half))
       add("cell.periodic", "with periodic sides r_c + skin = " + show(reach, Dim::length) +
-                                 " must be below half the smaller side, " + show(half, Dim::length) +
-                                 "; use a smaller magnetic.cutoff or a larger cell");
+                               " must be below half the smaller side, " + show(half, Dim::length) +
+                               "; use a smaller magnetic.cutoff or a larger cell");
   }
 
   // Field schedule.

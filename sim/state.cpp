@@ -39,7 +39,7 @@ double Rng::normal() {
 
 void State::resize(std::size_t n) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &ffx, &ffy, &ffz, &nfx, &nfy, &nfz,
-                  &floor_nx, &floor_ny, &ref_x, &ref_y})
+                  &floor_nx, &floor_ny, &ref_x, &ref_y, &far_ref_x, &far_ref_y})
     v->assign(n, 0.0);
   floor_nz.assign(n, 1.0);
   floor_contact.assign(n, 0);
@@ -56,7 +56,7 @@ std::uint64_t state_hash(const State& s) {
   };
   for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
                         &s.fz, &s.tx, &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz,
-                        &s.ref_x, &s.ref_y, &s.ffx, &s.ffy, &s.ffz, &s.nfx, &s.nfy, &s.nfz})
+                        &s.ref_x, &s.ref_y, &s.far_ref_x, &s.far_ref_y, &s.ffx, &s.ffy, &s.ffz, &s.nfx, &s.nfy, &s.nfz})
     mix(v->data(), v->size() * sizeof(double));
   mix(s.floor_contact.data(), s.floor_contact.size());
   mix(&s.t, sizeof s.t);

@@ -51,6 +51,9 @@ struct State {
 
   /// Neighbour-list reference positions [m] (horizontal positions at the last rebuild).
   std::vector<double> ref_x, ref_y;
+  /// The far dipole part's cluster-list reference positions [m] (horizontal positions at its
+  /// last build; neighbour.far_skin).  Empty: the list is built from ref_x, ref_y.
+  std::vector<double> far_ref_x, far_ref_y;
   /// True once ref_x/ref_y hold a list build's positions: a World made from this
   /// state rebuilds its lists from them, so a restart continues bit for bit.
   bool has_reference = false;

@@ -58,17 +58,29 @@ World::World(const Params& p, State s)
   contact_.cutoff = p_.bead.diameter + skin;
   near_.half = false;
   near_.cutoff = split_.r_out + skin;
-  magnetic_.cutoff = p_.magnetic.cutoff + skin;
+  far_own_skin_ = far_every_ > 1 && d_.magnetic_on;
+  magnetic_.cutoff = p_.magnetic.cutoff + (far_own_skin_ ? d_.far_skin : skin);
   if (s_.has_reference && s_.ref_x.size() == s_.size()) {
-    // Rebuild the lists exactly as they were: from the last build's positions.  The
-    // state's forces are kept, not re-evaluated: they were computed with the mid-step
-    // velocities, which the state no longer holds.  stats() stays empty until the next step.
+    // Rebuild the lists exactly as they were: from the last builds' positions (the far list's
+    // own, where it has them).  The state's forces are kept, not re-evaluated: they were
+    // computed with the mid-step velocities, which the state no longer holds.  stats() stays
+    // empty until the next step.
     State at;
+    at.z = s_.z;
+    if (far_own_skin_) {
+      if (s_.far_ref_x.size() != s_.size()) {
+        s_.far_ref_x = s_.ref_x;
+        s_.far_ref_y = s_.ref_y;
+      }
+      at.x = s_.far_ref_x;
+      at.y = s_.far_ref_y;
+      build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
+    }
     at.x = s_.ref_x;
     at.y = s_.ref_y;
-    at.z = s_.z;
-    build_lists(at);
+    build_lists(at, !far_own_skin_);
     ++rebuilds_;
+    ++far_rebuilds_;
     if (near_missing) evaluate_near();
   } else {
     refresh();
@@ -82,13 +94,37 @@ void World::refresh() {
   evaluate_far();
 }
 
-void World::rebuild() {
+void World::rebuild(bool far) {
   set_reference(s_, ctx_.box);
-  build_lists(s_);
+  if (far && far_own_skin_) {
+    s_.far_ref_x = s_.ref_x;
+    s_.far_ref_y = s_.ref_y;
+    build_clusters(s_, ctx_.box, magnetic_, ctx_.threads);
+  }
+  build_lists(s_, far && !far_own_skin_);
   ++rebuilds_;
+  far_rebuilds_ += far;
 }
 
-void World::build_lists(const State& at) {
+bool World::far_list_stale() const {
+  if (!far_own_skin_) return false;
+  const double lim2 = 0.25 * d_.far_skin * d_.far_skin;
+  const double lx = ctx_.box.lx, ly = ctx_.box.ly;
+  bool stale = false;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    double dx = s_.x[i] - s_.far_ref_x[i], dy = s_.y[i] - s_.far_ref_y[i];
+    if (ctx_.box.periodic) {
+      dx -= lx * std::nearbyint(dx / lx);
+      dy -= ly * std::nearbyint(dy / ly);
+    }
+    stale |= dx * dx + dy * dy > lim2;
+  }
+  return stale;
+}
+
+// The contact and near lists, and (`far`) the far dipole part's cluster list; then the near
+// list in the clusters' current order.
+void World::build_lists(const State& at, bool far) {
   // With multiple time stepping the contact list (a + skin) is the near list (r_s + skin)
   // filtered: one grid search for both.
   if (far_every_ > 1) build_list(at, ctx_.box, near_, ctx_.threads);
@@ -98,7 +134,7 @@ void World::build_lists(const State& at) {
     build_list(at, ctx_.box, contact_, ctx_.threads);
   index_contact_pairs(contact_, contact_pairs_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
-  if (d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
+  if (far && d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);
   // The near list in the clusters' Morton order (the near part runs only with a field).
   if (far_every_ > 1 && d_.magnetic_on) build_near_layout(near_, magnetic_.order, near_layout_, ctx_.threads);
 }
@@ -189,7 +225,9 @@ struct World::StepPlan {
   double cf_open, cn_open, cf_close, cn_close;  // k dt / 2m, m dt / 2m at block edges [s/kg]
   bool open, close;                             // a near or far block opens / closes this step
   bool near_close, far_close;
+  bool far_check;                               // check the far list's skin (before a far evaluation)
   double lim2;                                  // (skin / 2)^2 [m^2]
+  double lim2_far;                              // (far_skin / 2)^2 [m^2]
 };
 
 StepStatus World::step() {
@@ -214,6 +252,8 @@ StepStatus World::step() {
   plan.near_close = near_close;
   plan.far_close = far_close;
   plan.lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
+  plan.far_check = far_close && far_own_skin_;
+  plan.lim2_far = 0.25 * d_.far_skin * d_.far_skin;
 
   // The step's time first: the drift does not read it, the forces do.
   ++s_.step;
@@ -221,7 +261,8 @@ StepStatus World::step() {
   // 0-3. Opening impulses, half kick, drift, skin check; then, unless a bead left its skin,
   // 4-6 in the same parallel region: the forces at the new positions and time, the near and
   // far parts at a block's end, the closing kick.  After a move the lists are rebuilt between
-  // two regions.  (One region a step, not two: a region's fork and join cost about two loops'
+  // two regions: the contact and near lists, and the far list too when a bead has left its
+  // own skin (checked only before a far evaluation, the one time the far list is read).  (One region a step, not two: a region's fork and join cost about two loops'
   // barriers, `kernel_bench --benchmark_filter=Kick`.  None on one thread: a region's barriers
   // cost a futex call each even then, while a loop outside any region runs as a plain loop.)
   int moved = 0;
@@ -235,48 +276,78 @@ StepStatus World::step() {
     if (!moved) forces_and_closing_kick(plan, poison, ke2);
   });
   if (moved) {
-    rebuild();
+    rebuild((moved & 2) != 0);
     team(ctx_.threads, [&] { forces_and_closing_kick(plan, poison, ke2); });
   }
   return check(poison == 0.0, 0.5 * ke2);
 }
 
-void World::kick_and_drift(const StepPlan& k, int& moved) {
-  const int n = static_cast<int>(s_.size());
-  const double dt = k.dt, hm = k.hm, hi = k.hi, cf_open = k.cf_open, cn_open = k.cn_open, lim2 = k.lim2;
-  double* __restrict x = s_.x.data(); double* __restrict y = s_.y.data(); double* __restrict z = s_.z.data();
-  double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
-  double* __restrict wx = s_.wx.data(); double* __restrict wy = s_.wy.data(); double* __restrict wz = s_.wz.data();
-  const double* __restrict fx = s_.fx.data(); const double* __restrict fy = s_.fy.data(); const double* __restrict fz = s_.fz.data();
-  const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
-  const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
-  const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
-  const double* __restrict rx = s_.ref_x.data(); const double* __restrict ry = s_.ref_y.data();
-  // (The loops below end without a barrier: step() meets one before it reads `moved`.)
-  // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
-  // whether a bead left its skin: the Verlet lists stay valid while every bead is within
-  // skin/2 (horizontally) of its position at the last build.
-  if (k.open) {
+namespace {
+// One loop of kick_and_drift: opening impulses (Open), half kick, drift, and the skin checks
+// (Far: the far list's too); bit 1 of `moved` for the skin, bit 2 for the far skin.
+struct DriftArrays {
+  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  const double *fx, *fy, *fz, *tx, *ty, *tz, *gfx, *gfy, *gfz, *gnx, *gny, *gnz, *rx, *ry, *frx, *fry;
+};
+template <bool Open, bool Far>
+void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, double cf_open, double cn_open,
+                double lim2, double lim2_far, const Box& box, int& moved) {
+  double* __restrict x = a.x; double* __restrict y = a.y; double* __restrict z = a.z;
+  double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
+  double* __restrict wx = a.wx; double* __restrict wy = a.wy; double* __restrict wz = a.wz;
+  const double* __restrict fx = a.fx; const double* __restrict fy = a.fy; const double* __restrict fz = a.fz;
+  const double* __restrict tx = a.tx; const double* __restrict ty = a.ty; const double* __restrict tz = a.tz;
+  const double* __restrict gfx = a.gfx; const double* __restrict gfy = a.gfy; const double* __restrict gfz = a.gfz;
+  const double* __restrict gnx = a.gnx; const double* __restrict gny = a.gny; const double* __restrict gnz = a.gnz;
+  const double* __restrict rx = a.rx; const double* __restrict ry = a.ry;
+  const double* __restrict frx = a.frx; const double* __restrict fry = a.fry;
+  const double lx = box.lx, ly = box.ly;
+  const bool periodic = box.periodic;
 #pragma omp for simd schedule(static) reduction(| : moved) nowait
-    for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i) {
+    if constexpr (Open) {
       vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
       vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
-      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-      x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
-      const double dx = x[i] - rx[i], dy = y[i] - ry[i];
-      moved |= dx * dx + dy * dy > lim2;
     }
-  } else {  // the same without the impulse arrays (3 steps in 4 with the defaults)
-#pragma omp for simd schedule(static) reduction(| : moved) nowait
-    for (int i = 0; i < n; ++i) {
-      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-      x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
-      const double dx = x[i] - rx[i], dy = y[i] - ry[i];
-      moved |= dx * dx + dy * dy > lim2;
+    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+    x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+    const double dx = x[i] - rx[i], dy = y[i] - ry[i];
+    moved |= dx * dx + dy * dy > lim2;
+    if constexpr (Far) {
+      // (minimum image: the near lists' rebuilds wrap positions into the box)
+      double ex = x[i] - frx[i], ey = y[i] - fry[i];
+      if (periodic) {
+        ex -= lx * std::nearbyint(ex * (1.0 / lx));
+        ey -= ly * std::nearbyint(ey * (1.0 / ly));
+      }
+      moved |= (ex * ex + ey * ey > lim2_far) << 1;
     }
   }
+}
+}  // namespace
+
+void World::kick_and_drift(const StepPlan& k, int& moved) {
+  const int n = static_cast<int>(s_.size());
+  const DriftArrays a{s_.x.data(),  s_.y.data(),  s_.z.data(),  s_.vx.data(), s_.vy.data(), s_.vz.data(),
+                      s_.wx.data(), s_.wy.data(), s_.wz.data(), s_.fx.data(), s_.fy.data(), s_.fz.data(),
+                      s_.tx.data(), s_.ty.data(), s_.tz.data(), s_.ffx.data(), s_.ffy.data(), s_.ffz.data(),
+                      s_.nfx.data(), s_.nfy.data(), s_.nfz.data(), s_.ref_x.data(), s_.ref_y.data(),
+                      s_.far_ref_x.data(), s_.far_ref_y.data()};
+  // (The loops end without a barrier: step() meets one before it reads `moved`.)
+  // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
+  // whether a bead left its skin: the Verlet lists stay valid while every bead is within
+  // skin/2 (horizontally) of its position at the last build, the far list within far_skin/2.
+  // The impulse arrays are read only at a block's opening (3 steps in 4 with the defaults
+  // go without), the far skin only before a far evaluation.
+  if (k.open && k.far_check)
+    drift_loop<true, true>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+  else if (k.open)
+    drift_loop<true, false>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+  else if (k.far_check)
+    drift_loop<false, true>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+  else
+    drift_loop<false, false>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
 }
 
 void World::forces_and_closing_kick(const StepPlan& k, double& poison, double& ke2) {
@@ -400,7 +471,16 @@ Energies World::energies() const {
   if (d_.magnetic_on) {
     const double b = p_.field.at(s_.t);
     const DipoleLaw law = DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff);
-    e.magnetic = dipole_energy_clustered(ctx_, law, magnetic_, s_);
+    // The far list with its own skin is kept valid only for the far evaluations: between
+    // them a bead may have left it, and the energy then takes a list built where it stands.
+    if (far_list_stale()) {
+      ClusterList here;
+      here.cutoff = p_.magnetic.cutoff;
+      build_clusters(s_, ctx_.box, here, ctx_.threads);
+      e.magnetic = dipole_energy_clustered(ctx_, law, here, s_);
+    } else {
+      e.magnetic = dipole_energy_clustered(ctx_, law, magnetic_, s_);
+    }
     if (tail_.on) e.magnetic += dipole_tail_energy(law, tail_, s_);
   }
   return e;

@@ -98,24 +98,32 @@ class World {
   int threads() const { return ctx_.threads; }
   /// Neighbour-list rebuilds so far.
   std::int64_t rebuilds() const { return rebuilds_; }
+  /// Of them, rebuilds of the far dipole part's cluster list too (all of them unless it has
+  /// its own skin, neighbour.far_skin with magnetic.far_every > 1).
+  std::int64_t far_rebuilds() const { return far_rebuilds_; }
   /// Times the dipole kernel ran (0 for a scene with B = 0 throughout).
   std::int64_t dipole_calls() const { return dipole_calls_; }
   /// Verlet list of contact range (a + skin), full.
   const NeighbourList& contact_list() const { return contact_; }
-  /// Cluster-pair layout of the dipole sum (r_c + skin); empty when the field is never on.
+  /// Cluster-pair layout of the dipole sum (r_c + skin, or r_c + far_skin with the near/far
+  /// split: then valid only at far evaluations); empty when the field is never on.
   const ClusterList& magnetic_clusters() const { return magnetic_; }
   /// Verlet list of the near dipole part (r_s + skin), full; empty unless magnetic.far_every > 1.
   const NeighbourList& near_list() const { return near_; }
   const Box& box() const { return ctx_.box; }
 
  private:
-  void rebuild();
-  void build_lists(const State& at);
+  // Every list (`far`), or the contact and near lists only (the far one has its own skin).
+  void rebuild(bool far = true);
+  void build_lists(const State& at, bool far);
+  // Whether a bead has moved more than far_skin/2 since the far list's build.
+  bool far_list_stale() const;
   void evaluate_forces();
   void evaluate_far();
   void evaluate_near();
   struct StepPlan;
   // The two phases of step(), each run by a team (sim/parallel.hpp).
+  // `moved`: bit 1 a bead left its skin (contact and near lists), bit 2 its far skin.
   void kick_and_drift(const StepPlan& k, int& moved);
   void forces_and_closing_kick(const StepPlan& k, double& poison, double& ke2);
   StepStatus check(bool finite, double ke_max) const;
@@ -130,12 +138,14 @@ class World {
   NeighbourList near_;      // full list at r_s + skin for the near dipole part (far_every > 1)
   NearLayout near_layout_;  // near_ in the dipole clusters' Morton order, as the near kernel reads it
   int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
+  bool far_own_skin_ = false; // the far list has its own skin (far_every_ > 1 and a field)
   int near_every_ = 1;        // m of the near part's impulse; 1 = near part every step
   DipoleSplit split_;         // the near/far split when far_every_ > 1
   DipoleTail tail_;           // the mean-field tail beyond r_c (magnetic.tail), with the far part
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::int64_t rebuilds_ = 0;
+  std::int64_t far_rebuilds_ = 0;
   std::int64_t dipole_calls_ = 0;
   double ke_bound_ = 0.0;  // [J] per bead, kinetic_energy_bound(p_): beyond it the step has blown up
 };

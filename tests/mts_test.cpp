@@ -2,7 +2,8 @@
 // split of Eq. 2 into a near and a far part (DipoleSplit), the far kernel of the
 // cluster layout and the near pass that shares the contact list, and the World's
 // impulse scheme (restart bit for bit in the middle of a block, same bits for every
-// thread count).  Energy conservation of the scheme is in energy_test.cpp.
+// thread count), and the far list's own skin (neighbour.far_skin).  Energy conservation of
+// the scheme is in energy_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/checkpoint.hpp"
 #include "sim/cluster.hpp"
 #include "sim/near.hpp"
 #include "sim/forces.hpp"
@@ -316,6 +318,141 @@ TEST(MultipleTimeStepping, NearImpulseIsSecondOrderToo) {
   EXPECT_GT(e20 / e10, 3.0);
   EXPECT_LT(e20 / e10, 5.5);
   EXPECT_GT(std::abs(e20 - near_every_step), 0.05 * near_every_step);
+}
+
+
+// The far list's own skin (neighbour.far_skin, 1.2 mm here): a hot pack (beads crossing half
+// the far skin in a few hundred steps), far part every 8 steps in double, no tail.
+Params far_skin_params() {
+  Params p = mts_params();
+  p.magnetic.far_every = 8;
+  p.magnetic.far_precision = MagneticParams::Precision::double_;
+  p.magnetic.tail = MagneticParams::Tail::none;
+  p.neighbour.far_skin = 1.2e-3;
+  return p;
+}
+
+State hot_state(const Params& p) {
+  State s = make_initial_state(p);
+  std::mt19937 gen(11);
+  std::normal_distribution<double> v(0.0, 0.15);  // [m/s]: 0.6 mm in ~400 steps
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.vx[i] = v(gen);
+    s.vy[i] = v(gen);
+  }
+  return s;
+}
+
+// The far forces of the run, from the list with its own skin, are those of a list built where
+// the beads stand, at every far evaluation; the far list is rebuilt, and less often than the
+// contact and near lists.
+TEST(FarSkin, FarForcesAreAFreshListsAtEveryFarEvaluation) {
+  const Params p = far_skin_params();
+  ASSERT_EQ(derive(p).far_skin, 1.2e-3);
+  World w(p, hot_state(p));
+  const Derived d = derive(p);
+  const DipoleSplit split = DipoleSplit::make(p.magnetic.near_cutoff, p.magnetic.switch_width);
+  const std::int64_t r0 = w.rebuilds(), f0 = w.far_rebuilds();
+  double worst = 0.0;
+  int checked = 0;
+  for (int block = 0; block < 150; ++block) {
+    const StepStatus st = w.advance(8);  // to a far evaluation (the step count a multiple of 8)
+    ASSERT_TRUE(st.ok()) << st.message;
+    const State& s = w.state();
+    ClusterList fresh;
+    fresh.cutoff = p.magnetic.cutoff;
+    build_clusters(s, w.box(), fresh);
+    State f = s;
+    std::fill(f.ffx.begin(), f.ffx.end(), 0.0);
+    std::fill(f.ffy.begin(), f.ffy.end(), 0.0);
+    std::fill(f.ffz.begin(), f.ffz.end(), 0.0);
+    const DipoleLaw law = DipoleLaw::make(p.field.at(s.t), d.moment_per_tesla, p.magnetic.cutoff);
+    add_far_dipole_forces_clustered(ForceContext{&p, &d, w.box(), 1}, law, split, fresh, f);
+    double fmax = 0.0, dmax = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      fmax = std::max({fmax, std::abs(f.ffx[i]), std::abs(f.ffy[i]), std::abs(f.ffz[i])});
+      dmax = std::max({dmax, std::abs(s.ffx[i] - f.ffx[i]), std::abs(s.ffy[i] - f.ffy[i]),
+                       std::abs(s.ffz[i] - f.ffz[i])});
+    }
+    if (fmax > 0.0) {
+      worst = std::max(worst, dmax / fmax);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_LT(worst, 1e-12) << "a far pair within r_c was missing from the list";
+  const std::int64_t far = w.far_rebuilds() - f0, all = w.rebuilds() - r0;
+  EXPECT_GE(far, 2) << "the far skin was never crossed: the test does not test the check";
+  EXPECT_LT(2 * far, all) << "the far list should be rebuilt far less often than the others";
+}
+
+// The same run with the far list rebuilt with the others (far_skin = skin) gives the same
+// far forces to rounding, and a restart (a World from the State, and from its checkpoint) made
+// where the far list is older than the others continues bit for bit.
+TEST(FarSkin, RestartWithAnOlderFarListIsBitIdentical) {
+  const Params p = far_skin_params();
+  World a(p, hot_state(p));
+  bool older = false;
+  for (int k = 0; k < 400 && !older; ++k) {
+    ASSERT_TRUE(a.advance(3).ok());
+    older = a.state().far_ref_x != a.state().ref_x;
+  }
+  ASSERT_TRUE(older) << "never found the far list older than the near lists";
+  World b(p, a.state());
+  State from_file;
+  RunCursor cursor;
+  decode_checkpoint(encode_checkpoint(a.state(), RunCursor{}), "test.ckpt", from_file, cursor);
+  World c(p, from_file);
+  ASSERT_TRUE(a.advance(1200).ok());
+  ASSERT_TRUE(b.advance(1200).ok());
+  ASSERT_TRUE(c.advance(1200).ok());
+  EXPECT_EQ(state_hash(a.state()), state_hash(b.state()));
+  EXPECT_EQ(state_hash(a.state()), state_hash(c.state()));
+}
+
+// energies() between far evaluations, when a bead has left the far skin, takes a list built
+// where the beads stand: the dipolar energy of every pair within r_c.  (In a run the far list
+// is rebuilt at the next far evaluation; here beads are moved by hand, 4 mm, without refresh.)
+TEST(FarSkin, EnergyWithABeadOutsideTheFarSkinCountsEveryPair) {
+  const Params p = far_skin_params();
+  World w(p, hot_state(p));
+  ASSERT_TRUE(w.advance(1601).ok());  // B > 0, mid-block
+  const Derived d = derive(p);
+  auto fresh_energy = [&] {
+    const State& s = w.state();
+    ClusterList fresh;
+    fresh.cutoff = p.magnetic.cutoff;
+    build_clusters(s, w.box(), fresh);
+    const DipoleLaw law = DipoleLaw::make(p.field.at(s.t), d.moment_per_tesla, p.magnetic.cutoff);
+    return dipole_energy_clustered(ForceContext{&p, &d, w.box(), 1}, law, fresh, s);
+  };
+  const double before = fresh_energy();
+  ASSERT_NE(before, 0.0);
+  EXPECT_NEAR(w.energies().magnetic, before, 1e-12 * std::abs(before));
+  State& s = w.mutable_state();
+  for (std::size_t i = 0; i < s.size(); i += 10) {  // a tenth of the beads 4 mm along x, in the cell
+    s.x[i] += s.x[i] < 0.5 * p.cell.lx ? 4e-3 : -4e-3;
+  }
+  const double after = fresh_energy();
+  EXPECT_GT(std::abs(after - before), 1e-3 * std::abs(before)) << "the moves should change the energy";
+  EXPECT_NEAR(w.energies().magnetic, after, 1e-12 * std::abs(after));
+}
+
+// On periodic sides the far skin is shortened so that r_c + skin fits half the cell, never
+// below neighbour.skin; without the split it is neighbour.skin.
+TEST(FarSkin, PeriodicCellShortensTheFarSkin) {
+  Params p = far_skin_params();
+  p.cell.periodic = true;
+  p.cell.lx = p.cell.ly = 14e-3;
+  p.magnetic.cutoff = 6e-3;
+  const double fs = derive(p).far_skin;
+  EXPECT_LT(p.magnetic.cutoff + fs, 0.5 * p.cell.lx);
+  EXPECT_GE(fs, p.neighbour.skin);
+  EXPECT_LT(fs, p.neighbour.far_skin);
+  p.cell.lx = p.cell.ly = 40e-3;
+  EXPECT_EQ(derive(p).far_skin, p.neighbour.far_skin);
+  p.magnetic.far_every = 1;
+  EXPECT_EQ(derive(p).far_skin, p.neighbour.skin);
 }
 
 }  // namespace

@@ -191,7 +191,7 @@ cell: {lx: 6 cm, ly: 60mm, h: 1800 um, sandpaper_thickness: 85 µm, frequency: 0
 contact: {k_n: 200 N/m, k_t: 1e6 N s/m, floor_tilt_max: 44 mrad}
 magnetic: {cutoff: 1 cm}
 run: {dt: 10 us, duration: 1 min, gravity: 9.81 m/s^2}
-neighbour: {skin: 0.3 mm}
+neighbour: {skin: 0.3 mm, far_skin: 2.5 mm}
 init: {speed: 10 mm/s}
 output: {observables_interval: 10 ms, snapshot_interval: 0.5 s}
 )",
@@ -212,6 +212,7 @@ output: {observables_interval: 10 ms, snapshot_interval: 0.5 s}
   EXPECT_EQ(p.run.duration, 60.0);
   EXPECT_EQ(p.run.gravity, 9.81);
   EXPECT_EQ(p.neighbour.skin, 0.3e-3);
+  EXPECT_EQ(p.neighbour.far_skin, 2.5e-3);
   EXPECT_EQ(p.init.speed, 0.01);
   EXPECT_EQ(p.output.observables_interval, 0.01);
   EXPECT_EQ(p.output.snapshot_interval, 0.5);
@@ -396,6 +397,7 @@ TEST(Scene, ValidateNamesTheKeys) {
   p.contact.k_t = -1;
   p.contact.e_floor = 0.0;
   p.neighbour.skin = -1e-4;
+  p.neighbour.far_skin = -1e-3;
   p.magnetic.cutoff = -1;
   p.contact.floor_tilt_max = constants::pi / 2;
   p.output.observables_interval = -1;
@@ -417,6 +419,7 @@ TEST(Scene, ValidateNamesTheKeys) {
   EXPECT_TRUE(has(d, "contact.k_t", "must be >= 0"));
   EXPECT_TRUE(has(d, "contact.e_floor", "must be in (0, 1]"));
   EXPECT_TRUE(has(d, "neighbour.skin", "must be >= 0"));
+  EXPECT_TRUE(has(d, "neighbour.far_skin", "must be >= 0"));
   EXPECT_TRUE(has(d, "magnetic.cutoff", "must be >= 0"));
   EXPECT_TRUE(has(d, "contact.floor_tilt_max", "must be in [0, 1.571)"));
   EXPECT_TRUE(has(d, "output.observables_interval", "must be >= 0"));
