@@ -585,25 +585,54 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
   });
 }
 
-void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st) {
+void reduce_tally_parts(const Tally& pairs, const Tally& walls, std::vector<TallyPart>& parts) {
+  const int n = static_cast<int>(pairs.overlap.size());
+  const int nb = static_cast<int>(parts.size());
+  // (Each block read by one thread; the blocks of a thread's share are mostly its own beads',
+  // whose tallies it has just written: a serial sum over all beads read the other thread's
+  // half of six arrays every step, 9% of a step on two threads.)
+#pragma omp for schedule(static) nowait
+  for (int b = 0; b < nb; ++b) {
+    TallyPart q{0.0, 0.0, 0.0, -1, 0, 0};
+    const int i1 = std::min(n, (b + 1) * TallyPart::beads);
+    for (int i = b * TallyPart::beads; i < i1; ++i) {
+      q.pc += pairs.contacts[i];
+      q.pspring += pairs.spring[i];
+      q.wc += walls.contacts[i];
+      q.wspring += walls.spring[i];
+      const double o = std::max(pairs.overlap[i], walls.overlap[i]);
+      if (o > q.max_overlap) {
+        q.max_overlap = o;
+        q.max_bead = i;
+      }
+    }
+    parts[b] = q;
+  }
+}
+
+void combine_tally_parts(const std::vector<TallyPart>& parts, ForceStats& st) {
   st = ForceStats{};
   int pc = 0;
   double pspring = 0.0;
-  const std::size_t n = pairs.overlap.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    pc += pairs.contacts[i];
-    pspring += pairs.spring[i];
-    st.wall_contacts += walls.contacts[i];
-    st.spring_energy += walls.spring[i];
-    const double o = std::max(pairs.overlap[i], walls.overlap[i]);
-    if (o > st.max_overlap) {
-      st.max_overlap = o;
-      st.max_overlap_bead = static_cast<int>(i);
+  for (const TallyPart& q : parts) {
+    pc += q.pc;
+    pspring += q.pspring;
+    st.wall_contacts += q.wc;
+    st.spring_energy += q.wspring;
+    if (q.max_overlap > st.max_overlap) {
+      st.max_overlap = q.max_overlap;
+      st.max_overlap_bead = q.max_bead;
     }
   }
   // Every bead-bead contact was seen from both beads.
   st.contacts = pc / 2;
   st.spring_energy += 0.5 * pspring;
+}
+
+void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st) {
+  std::vector<TallyPart> parts((pairs.overlap.size() + TallyPart::beads - 1) / TallyPart::beads);
+  reduce_tally_parts(pairs, walls, parts);
+  combine_tally_parts(parts, st);
 }
 
 }  // namespace magbeads::sim

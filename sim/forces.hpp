@@ -236,7 +236,24 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
 /// Called inside a parallel region (sim/parallel.hpp) it ends without a barrier: the caller
 /// meets one before it reads the forces or the tallies.
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls);
-/// Sums the tallies into st (bead-bead contacts counted once, from `pairs`, wall contacts from `walls`).
+/// One block of TallyPart::beads consecutive beads' part of the ForceStats, each summed in bead
+/// order (one cache line per block, so that the threads' blocks share none).
+struct alignas(64) TallyPart {
+  static constexpr int beads = 64;
+  double max_overlap;  ///< [m]
+  double pspring;      ///< the pair tallies' spring energy, each contact twice [J]
+  double wspring;      ///< the wall tallies' [J]
+  int max_bead;        ///< the block's first bead with max_overlap (-1: none)
+  int pc, wc;          ///< pair tallies' contacts (each twice), wall contacts
+};
+/// The blocks' parts of the tallies, for a team (sim/parallel.hpp): each thread sums the
+/// blocks of its share of the beads (no barrier at its end).  parts is sized by the caller to
+/// ceil(n / TallyPart::beads).  The result does not depend on the thread count.
+void reduce_tally_parts(const Tally& pairs, const Tally& walls, std::vector<TallyPart>& parts);
+/// The parts summed into st in block order (bead-bead contacts counted once, from `pairs`,
+/// wall contacts from `walls`).
+void combine_tally_parts(const std::vector<TallyPart>& parts, ForceStats& st);
+/// Both, serially: the tallies summed into st.
 void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st);
 
 }  // namespace magbeads::sim

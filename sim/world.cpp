@@ -54,6 +54,7 @@ World::World(const Params& p, State s)
   }
   pair_tally_.reset(s_.size());
   wall_tally_.reset(s_.size());
+  tally_parts_.resize((s_.size() + TallyPart::beads - 1) / TallyPart::beads);
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
   near_.half = false;
@@ -90,6 +91,7 @@ World::World(const Params& p, State s)
 void World::refresh() {
   rebuild();
   evaluate_forces();
+  combine_tally_parts(tally_parts_, stats_);
   evaluate_near();
   evaluate_far();
 }
@@ -157,10 +159,10 @@ void World::evaluate_forces() {
     }
     add_wall_forces(ctx_, s_.t, s_, wall_tally_);
     add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
-    // One thread sums the tallies (in bead order, so the statistics do not depend on the
-    // thread count) while the others go on; they are read only after the region.
-#pragma omp single nowait
-    reduce_tallies(pair_tally_, wall_tally_, stats_);
+    // Each thread sums the tallies of its share's blocks of beads, in bead order, and goes on;
+    // the blocks are combined in block order after the region (so the statistics do not
+    // depend on the thread count), by the caller: combine_tally_parts(tally_parts_, stats_).
+    reduce_tally_parts(pair_tally_, wall_tally_, tally_parts_);
     const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
     if (far_every_ > 1 && near_every_ == 1 && b_now != 0.0)
       add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
@@ -279,6 +281,7 @@ StepStatus World::step() {
     rebuild((moved & 2) != 0);
     team(ctx_.threads, [&] { forces_and_closing_kick(plan, poison, ke2); });
   }
+  combine_tally_parts(tally_parts_, stats_);
   return check(poison == 0.0, 0.5 * ke2);
 }
 

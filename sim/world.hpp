@@ -144,6 +144,7 @@ class World {
   DipoleTail tail_;           // the mean-field tail beyond r_c (magnetic.tail), with the far part
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
+  std::vector<TallyPart> tally_parts_;  // their sums per block of beads, combined into stats_
   std::int64_t rebuilds_ = 0;
   std::int64_t far_rebuilds_ = 0;
   std::int64_t dipole_calls_ = 0;
