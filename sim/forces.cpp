@@ -539,6 +539,9 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     const WallPass wp = pass;
     const double* const z = wp.z;
     std::uint8_t* const on_floor = s.floor_contact.data();
+    // Every loop below takes this thread's own share of the beads (team_share), the same
+    // share in each, so that the pass needs one barrier only.
+    const Share mine = team_share(n);
     // Sandpaper floor (Eq. 6): the normal of a new contact is drawn once on the cap of
     // half-angle alpha and kept until the bead leaves the floor.  Which beads touch is found
     // in parallel (a new contact is marked 2); the draws are made serially in bead order, so
@@ -547,40 +550,43 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     std::uint8_t* const at_side = walls.at_side.data();
     const double* const x = wp.x;
     const double* const y = wp.y;
-#pragma omp for simd schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) {
       const bool touching = (z[i] - wp.z_floor) - wp.radius < 0.0;
       on_floor[i] = touching ? (on_floor[i] ? 1 : 2) : 0;
       const double dmin = std::min(std::min(x[i], wp.lx - x[i]), std::min(y[i], wp.ly - y[i])) - wp.radius;
       at_side[i] = wp.sides && dmin < 0.0;
     }
+    // The draws: every thread runs the whole serial stream, in bead order, on its own copy of
+    // the generator (taken before the barrier, after which the first thread stores the
+    // advanced one), and keeps the normals of its own beads.  The draws are few (~1% of the
+    // beads a step); so no thread waits for another's draws and the pass has no second and
+    // third barrier.  (memchr: with plain loops over the flags kernel_bench BM_Walls/threads:1
+    // took 30.9 us, 22.6 with it.)
+    Rng rng = s.rng;
     team_sync();
-    // (memchr: with plain loops over the flags kernel_bench BM_Walls/threads:1 took 30.9 us, now
-    // 22.6, the marking of side-wall beads above included)
-#pragma omp single nowait
     for (std::uint8_t* q = on_floor; (q = static_cast<std::uint8_t*>(std::memchr(q, 2, on_floor + n - q))); ++q) {
       const int i = static_cast<int>(q - on_floor);
-      sample_cap(s.rng, p.contact.floor_tilt_max, s.floor_nx[i], s.floor_ny[i], s.floor_nz[i]);
-      *q = 1;
+      double nx, ny, nz;
+      sample_cap(rng, p.contact.floor_tilt_max, nx, ny, nz);
+      if (i >= mine.begin && i < mine.end) {
+        s.floor_nx[i] = nx;
+        s.floor_ny[i] = ny;
+        s.floor_nz[i] = nz;
+      }
     }
-    team_sync();
-    // Gravity, floor and lid of every bead, vectorised (`simd`: bead i reads and writes only
-    // its own entries, which the compiler cannot prove through the pass's pointers).
-#pragma omp for simd schedule(static) nowait
-    for (int i = 0; i < n; ++i) wp.floor_and_lid(i);
-    team_sync();
-    // Side walls, for the few beads within R of one.  No barrier after it: the caller
-    // meets one before it reads forces or tallies (World::step's contact pass has two).
-    // Each thread takes the marked beads of its own share of the range (no omp construct:
-    // memchr finds them).
-#ifdef MAGBEADS_HAVE_OPENMP
-    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-#else
-    const int nt = 1, tid = 0;
-#endif
-    std::uint8_t* const lo = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * tid / nt);
-    std::uint8_t* const hi = at_side + static_cast<std::ptrdiff_t>(static_cast<long long>(n) * (tid + 1) / nt);
-    for (std::uint8_t* q = lo; q < hi && (q = static_cast<std::uint8_t*>(std::memchr(q, 1, hi - q))); ++q)
+    if (team_rank() == 0) s.rng = rng;
+    // (A new contact stays marked 2 until the next pass's first loop makes it 1: another
+    // thread may still be reading the marks.)
+    // Gravity, floor and lid of this thread's beads, vectorised (`simd`: bead i reads and
+    // writes only its own entries, which the compiler cannot prove through the pass's
+    // pointers).
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid(i);
+    // Side walls, for the few beads within R of one (memchr finds them).  No barrier after
+    // it: the caller meets one before it reads forces or tallies.
+    for (std::uint8_t* q = at_side + mine.begin;
+         q < at_side + mine.end && (q = static_cast<std::uint8_t*>(std::memchr(q, 1, at_side + mine.end - q))); ++q)
       wp.side_walls(static_cast<int>(q - at_side));
   });
 }

@@ -85,6 +85,18 @@ inline int team_size() {
 #endif
 }
 
+/// A thread's own contiguous share [begin, end) of n items: the team's threads take equal
+/// consecutive shares in rank order (the whole range outside a team).  Loops that must give
+/// each thread the same items (so that no barrier is needed between them) use it instead of
+/// `omp for`, whose split with `simd` is the compiler's to choose.
+struct Share {
+  int begin, end;
+};
+inline Share team_share(int n) {
+  const long long r = team_rank(), t = team_size();
+  return {static_cast<int>(n * r / t), static_cast<int>(n * (r + 1) / t)};
+}
+
 /// Runs body() on a team of `threads` threads: the enclosing parallel region's team when
 /// the caller is inside an active one (every thread of that team must then call it, and not
 /// from inside `omp single`), else a new region.  body's `omp for` loops share the work.

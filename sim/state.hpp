@@ -44,7 +44,8 @@ struct State {
   /// only with magnetic.near_every > 1; then f* above excludes it too.
   std::vector<double> nfx, nfy, nfz;
 
-  /// Per-contact state of the sandpaper floor (Eq. 6): 1 while bead i touches it.
+  /// Per-contact state of the sandpaper floor (Eq. 6): nonzero while bead i touches it (2 from
+  /// the step its contact starts until the next step's wall pass, 1 after).
   std::vector<std::uint8_t> floor_contact;
   /// Tilted contact normal of bead i's current floor contact, drawn when it starts.
   std::vector<double> floor_nx, floor_ny, floor_nz;
