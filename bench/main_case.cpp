@@ -62,10 +62,10 @@ int main(int argc, char** argv) {
   const double cpu = cpu_now() - c0;
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
   std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near list pairs %zu)  "
-              "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f  far-list rebuilds %lld\n",
+              "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f  far-list rebuilds %lld  first thread's share %.3f\n",
               w.threads(), timed, sec, timed / sec, w.magnetic_clusters().evaluated_pairs(),
               w.near_list().pairs(),
               static_cast<long long>(w.rebuilds() - r0), w.stats().contacts, cpu, timed / cpu,
-              static_cast<long long>(w.far_rebuilds() - f0));
+              static_cast<long long>(w.far_rebuilds() - f0), w.team_balance().bound(1));
   return 0;
 }

@@ -455,8 +455,8 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
     // thread takes a contiguous share of the half entries and puts its contacts at the
     // places from its share's first on (its own places).
     const int h = static_cast<int>(cp.hi.size());
-    const int e0 = static_cast<int>(static_cast<long long>(h) * team_rank() / team_size());
-    const int e1 = static_cast<int>(static_cast<long long>(h) * (team_rank() + 1) / team_size());
+    const Share pairs = team_share(h);
+    const int e0 = pairs.begin, e1 = pairs.end;
 #pragma omp simd
     for (int e = e0; e < e1; ++e) {
       const int i = hi[e], j = hj[e];
@@ -499,8 +499,8 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
     // 2. Each bead sums its contacts in its row's order: its own, and the mirrored ones of
     // its lower-numbered partners with the force negated (Newton's third law) and the same
     // torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
-#pragma omp for schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
+    const Share beads = team_share(n);
+    for (int i = beads.begin; i < beads.end; ++i) {
       double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
       ContactEval::Local loc{};
       for (int k = off[i]; k < off[i + 1]; ++k) {
@@ -597,8 +597,8 @@ void reduce_tally_parts(const Tally& pairs, const Tally& walls, std::vector<Tall
   // (Each block read by one thread; the blocks of a thread's share are mostly its own beads',
   // whose tallies it has just written: a serial sum over all beads read the other thread's
   // half of six arrays every step, 9% of a step on two threads.)
-#pragma omp for schedule(static) nowait
-  for (int b = 0; b < nb; ++b) {
+  const Share blocks = team_share(nb);
+  for (int b = blocks.begin; b < blocks.end; ++b) {
     TallyPart q{0.0, 0.0, 0.0, -1, 0, 0};
     const int i1 = std::min(n, (b + 1) * TallyPart::beads);
     for (int i = b * TallyPart::beads; i < i1; ++i) {

@@ -290,8 +290,8 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   // The near part vanishes beyond r_s (S = 0 there, and S' = 0 from r_s on).
   const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
   team(ctx.threads, [&] {
-#pragma omp for schedule(static) nowait
-  for (int a = 0; a < n; ++a) {
+  const Share rows = team_share(n);
+  for (int a = rows.begin; a < rows.end; ++a) {
     double fx, fy, fz;
     if constexpr (Single) {
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
@@ -330,8 +330,8 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
   const std::int32_t* __restrict slot = L.slot.data();
   team(ctx.threads, [&] {
     // (the team_sync after the loop: every copy is in place before any row reads it)
-#pragma omp for schedule(static) nowait
-    for (int a = 0; a < n; ++a) {
+    const Share slots = team_share(n);
+    for (int a = slots.begin; a < slots.end; ++a) {
       xs[a] = s.x[bead[a]];
       ys[a] = s.y[bead[a]];
       zs[a] = s.z[bead[a]];
@@ -340,7 +340,7 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
       lfz[a] = 0.0;
     }
     team_sync();
-    // Row a's force into slot a (the same static split as above: each thread's own slots),
+    // Row a's force into slot a,
     // then to the beads in bead order: the same single addition per bead as a scatter from
     // the rows, the same bits.
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -351,16 +351,16 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
       const std::int32_t* __restrict ell = L.ell.data();
       const std::int32_t* __restrict eoff = L.ell_off.data();
       const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
-#pragma omp for schedule(static) nowait
-      for (int b = 0; b < nb; ++b)
+      const Share blocks = team_share(nb);
+      for (int b = blocks.begin; b < blocks.end; ++b)
         near_block_avx512<Periodic>(xs, ys, zs, ell + eoff[b], (eoff[b + 1] - eoff[b]) / 8, 8 * b, law, sp, rs2,
                                     ctx.box, lfx + 8 * b, lfy + 8 * b, lfz + 8 * b);
       team_sync();
     } else
 #endif
       near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
-#pragma omp for schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
+    const Share beads = team_share(n);
+    for (int i = beads.begin; i < beads.end; ++i) {
       ox[i] += lfx[slot[i]];
       oy[i] += lfy[slot[i]];
       oz[i] += lfz[slot[i]];

@@ -55,6 +55,8 @@ World::World(const Params& p, State s)
   pair_tally_.reset(s_.size());
   wall_tally_.reset(s_.size());
   tally_parts_.resize((s_.size() + TallyPart::beads - 1) / TallyPart::beads);
+  step_parts_.assign(static_cast<std::size_t>(ctx_.threads), StepPart{0.0, 0.0});
+  balance_.reset(ctx_.threads);
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
   near_.half = false;
@@ -152,8 +154,9 @@ void World::evaluate_forces() {
     double* __restrict tx = s_.tx.data(); double* __restrict ty = s_.ty.data(); double* __restrict tz = s_.tz.data();
     // (no barrier: the wall pass finds its floor contacts, and meets one, before it adds
     // forces; the tallies, sized once, are overwritten for every bead by the two passes)
-#pragma omp for simd schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
+    const Share mine = team_share(n);
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) {
       fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
       tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
     }
@@ -187,8 +190,9 @@ void part_forces(int threads, std::vector<double>& gx, std::vector<double>& gy, 
   team(threads, [&] {
     const int n = static_cast<int>(gx.size());
     double* __restrict ox = gx.data(); double* __restrict oy = gy.data(); double* __restrict oz = gz.data();
-#pragma omp for simd schedule(static) nowait
-    for (int i = 0; i < n; ++i) {
+    const Share mine = team_share(n);
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) {
       ox[i] = 0.0; oy[i] = 0.0; oz[i] = 0.0;
     }
     team_sync();
@@ -267,19 +271,28 @@ StepStatus World::step() {
   // own skin (checked only before a far evaluation, the one time the far list is read).  (One region a step, not two: a region's fork and join cost about two loops'
   // barriers, `kernel_bench --benchmark_filter=Kick`.  None on one thread: a region's barriers
   // cost a futex call each even then, while a loop outside any region runs as a plain loop.)
+  // The loops split their work by team_share, balanced to the threads' speeds (balance_).
+  TeamBalance* const outer = detail::current_balance;
+  detail::current_balance = &balance_;
   int moved = 0;
-  double poison = 0.0, ke2 = 0.0;
+  for (StepPart& q : step_parts_) q = StepPart{0.0, 0.0};
   team(ctx_.threads, [&] {
     kick_and_drift(plan, moved);
-    // Every thread's part of `moved` is in after it: GCC combines a worksharing reduction into
-    // the shared variable as each thread leaves the loop, even with nowait, so team_sync's
-    // release/acquire publishes it (the thread-count tests would see a missed rebuild).
+    // Every thread's part of `moved` is in after it: each ORs its part in before the barrier,
+    // whose release/acquire publishes it (the thread-count tests would see a missed rebuild).
     team_sync();
-    if (!moved) forces_and_closing_kick(plan, poison, ke2);
+    if (!moved) forces_and_closing_kick(plan);
   });
   if (moved) {
     rebuild((moved & 2) != 0);
-    team(ctx_.threads, [&] { forces_and_closing_kick(plan, poison, ke2); });
+    team(ctx_.threads, [&] { forces_and_closing_kick(plan); });
+  }
+  detail::current_balance = outer;
+  if (s_.step % 16 == 0) balance_.update();
+  double poison = 0.0, ke2 = 0.0;
+  for (int r = 0; r < ctx_.threads; ++r) {
+    poison += step_parts_[r].poison;
+    ke2 = std::max(ke2, step_parts_[r].ke2);
   }
   combine_tally_parts(tally_parts_, stats_);
   return check(poison == 0.0, 0.5 * ke2);
@@ -306,8 +319,10 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
   const double* __restrict frx = a.frx; const double* __restrict fry = a.fry;
   const double lx = box.lx, ly = box.ly;
   const bool periodic = box.periodic;
-#pragma omp for simd schedule(static) reduction(| : moved) nowait
-  for (int i = 0; i < n; ++i) {
+  const Share mine = team_share(n);
+  int m = 0;
+#pragma omp simd reduction(| : m)
+  for (int i = mine.begin; i < mine.end; ++i) {
     if constexpr (Open) {
       vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
       vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
@@ -316,7 +331,7 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
     wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
     x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
     const double dx = x[i] - rx[i], dy = y[i] - ry[i];
-    moved |= dx * dx + dy * dy > lim2;
+    m |= dx * dx + dy * dy > lim2;
     if constexpr (Far) {
       // (minimum image: the near lists' rebuilds wrap positions into the box)
       double ex = x[i] - frx[i], ey = y[i] - fry[i];
@@ -324,9 +339,11 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
         ex -= lx * std::nearbyint(ex * (1.0 / lx));
         ey -= ly * std::nearbyint(ey * (1.0 / ly));
       }
-      moved |= (ex * ex + ey * ey > lim2_far) << 1;
+      m |= (ex * ex + ey * ey > lim2_far) << 1;
     }
   }
+  // (published to the team by the barrier that step() meets before it reads `moved`)
+  if (m) __atomic_fetch_or(&moved, m, __ATOMIC_RELAXED);
 }
 }  // namespace
 
@@ -353,7 +370,7 @@ void World::kick_and_drift(const StepPlan& k, int& moved) {
     drift_loop<false, false>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
 }
 
-void World::forces_and_closing_kick(const StepPlan& k, double& poison, double& ke2) {
+void World::forces_and_closing_kick(const StepPlan& k) {
   evaluate_forces();
   if (k.near_close) evaluate_near();
   if (k.far_close) evaluate_far();
@@ -372,27 +389,31 @@ void World::forces_and_closing_kick(const StepPlan& k, double& poison, double& k
   // caught on the way: x * 0 is 0 for finite x and NaN for NaN or Inf, so `poison` stays 0
   // exactly while all is finite; and the largest kinetic energy of a bead (times 2) comes out
   // for the blow-up check.
+  const Share mine = team_share(n);
+  double p = 0.0, e = 0.0;
   if (k.close) {
-#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2) nowait
-    for (int i = 0; i < n; ++i) {
+#pragma omp simd reduction(+ : p) reduction(max : e)
+    for (int i = mine.begin; i < mine.end; ++i) {
       vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
       wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
       vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
       vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
-      poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-      ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                              inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+      p += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+      e = std::max(e, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                          inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
     }
   } else {
-#pragma omp for simd schedule(static) reduction(+ : poison) reduction(max : ke2) nowait
-    for (int i = 0; i < n; ++i) {
+#pragma omp simd reduction(+ : p) reduction(max : e)
+    for (int i = mine.begin; i < mine.end; ++i) {
       vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
       wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-      poison += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-      ke2 = std::max(ke2, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                              inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+      p += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
+      e = std::max(e, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                          inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
     }
   }
+  // Each thread's part into its own slot (read after the region: no atomics, no barrier).
+  step_parts_[team_rank()] = {p, e};
 }
 
 StepStatus World::advance(std::int64_t nsteps) {

@@ -28,6 +28,7 @@
 
 #include "sim/cluster.hpp"
 #include "sim/near.hpp"
+#include "sim/parallel.hpp"
 #include "sim/forces.hpp"
 #include "sim/neighbour.hpp"
 #include "sim/params.hpp"
@@ -96,6 +97,9 @@ class World {
   Energies energies() const;
   /// Threads the pair loop uses.
   int threads() const { return ctx_.threads; }
+  /// How the step's loops split their work among the threads (adapted to their speeds); mutable
+  /// for tests and benchmarks, which may fix a split (results do not depend on it).
+  TeamBalance& team_balance() { return balance_; }
   /// Neighbour-list rebuilds so far.
   std::int64_t rebuilds() const { return rebuilds_; }
   /// Of them, rebuilds of the far dipole part's cluster list too (all of them unless it has
@@ -125,7 +129,7 @@ class World {
   // The two phases of step(), each run by a team (sim/parallel.hpp).
   // `moved`: bit 1 a bead left its skin (contact and near lists), bit 2 its far skin.
   void kick_and_drift(const StepPlan& k, int& moved);
-  void forces_and_closing_kick(const StepPlan& k, double& poison, double& ke2);
+  void forces_and_closing_kick(const StepPlan& k);
   StepStatus check(bool finite, double ke_max) const;
 
   Params p_;
@@ -145,6 +149,13 @@ class World {
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::vector<TallyPart> tally_parts_;  // their sums per block of beads, combined into stats_
+  // Each thread's part of the closing kick's checks: sum of (state * 0) (0 while all is finite)
+  // and the largest 2 x kinetic energy of a bead [J].
+  struct alignas(64) StepPart {
+    double poison, ke2;
+  };
+  std::vector<StepPart> step_parts_;
+  TeamBalance balance_;  // the step's share split among its threads (sim/parallel.hpp)
   std::int64_t rebuilds_ = 0;
   std::int64_t far_rebuilds_ = 0;
   std::int64_t dipole_calls_ = 0;

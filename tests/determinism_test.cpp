@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <type_traits>
+#include <vector>
 
 #include "sim/init.hpp"
 #include "tests/world_test_util.hpp"
@@ -53,6 +54,48 @@ TEST(Determinism, ThreadCountDoesNotChangeTheBits) {
   Params p1 = busy_params(1), p2 = busy_params(2);
   p1.cell.periodic = p2.cell.periodic = true;
   EXPECT_EQ(run_hash(p1, 400), run_hash(p2, 400));
+}
+
+// The step's loops split their work by the threads' measured speeds (TeamBalance): no split
+// changes a bit.  Fixed, lopsided splits on 2 and 3 threads give the 1-thread state.
+TEST(Determinism, WorkSplitDoesNotChangeTheBits) {
+  const std::uint64_t one = run_hash(busy_params(1), 600);
+  const std::vector<std::vector<double>> splits{{0.0, 0.15}, {0.0, 0.85}, {0.0, 0.1, 0.3}};
+  for (const auto& b : splits) {
+    const int threads = static_cast<int>(b.size());
+    const Params p = busy_params(threads);
+    World w(p, make_initial_state(p));
+    w.team_balance().fix(b.data(), threads);
+    ASSERT_TRUE(w.advance(600).ok());
+    EXPECT_EQ(w.team_balance().bound(1), b[1]) << "the split stays fixed";
+    EXPECT_EQ(state_hash(w.state()), one) << threads << " threads, first share " << b[1];
+  }
+}
+
+// The balance gives a thread that waits at the barriers more of the work: thread 1 waited half
+// of the time, so it runs twice as fast; the boundary moves halfway towards shares 1/3 : 2/3.
+// Each share stays at least a quarter of an equal one.
+TEST(TeamBalance, MovesWorkTowardsTheFasterThread) {
+  TeamBalance b;
+  b.reset(2);
+  EXPECT_EQ(b.bound(1), 0.5);
+  b.add_region(1000);
+  b.add_wait(1, 500);
+  b.update();
+  EXPECT_NEAR(b.bound(1), 0.5 * 0.5 + 0.5 / 3.0, 1e-12);
+  for (int k = 0; k < 50; ++k) {  // thread 1 always waits nearly all the time
+    b.add_region(1000);
+    b.add_wait(1, 990);
+    b.update();
+  }
+  EXPECT_NEAR(b.bound(1), 0.125, 1e-12);
+  EXPECT_LT(b.bound(1), 0.2);
+  b.add_region(1000);  // equal waits hold the split where it is
+  b.add_wait(0, 100);
+  b.add_wait(1, 100);
+  const double before = b.bound(1);
+  b.update();
+  EXPECT_NEAR(b.bound(1), before, 1e-12);
 }
 
 TEST(Determinism, DifferentSeedDifferentHash) {
