@@ -18,9 +18,13 @@ CellMotion cell_motion(const CellParams& c, const Derived& d, double t) {
 }
 
 void sample_cap(Rng& rng, double alpha, double& nx, double& ny, double& nz) {
+  sample_cap_width(rng, 1.0 - std::cos(alpha), nx, ny, nz);
+}
+
+void sample_cap_width(Rng& rng, double width, double& nx, double& ny, double& nz) {
   // Eq. 6: cos(alpha) <= n.e_z, |n| = 1.  Uniform on the cap means the area
   // element d(cos theta) d(phi) is uniform: cos theta ~ U[cos alpha, 1].
-  const double c = 1.0 - rng.uniform() * (1.0 - std::cos(alpha));
+  const double c = 1.0 - rng.uniform() * width;
   const double phi = 2.0 * constants::pi * rng.uniform();
   const double sn = std::sqrt(std::max(0.0, 1.0 - c * c));
   nx = sn * std::cos(phi);
@@ -564,11 +568,12 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     // third barrier.  (memchr: with plain loops over the flags kernel_bench BM_Walls/threads:1
     // took 30.9 us, 22.6 with it.)
     Rng rng = s.rng;
+    const double cap = 1.0 - std::cos(p.contact.floor_tilt_max);
     team_sync();
     for (std::uint8_t* q = on_floor; (q = static_cast<std::uint8_t*>(std::memchr(q, 2, on_floor + n - q))); ++q) {
       const int i = static_cast<int>(q - on_floor);
       double nx, ny, nz;
-      sample_cap(rng, p.contact.floor_tilt_max, nx, ny, nz);
+      sample_cap_width(rng, cap, nx, ny, nz);
       if (i >= mine.begin && i < mine.end) {
         s.floor_nx[i] = nx;
         s.floor_ny[i] = ny;

@@ -159,6 +159,8 @@ CellMotion cell_motion(const CellParams& c, const Derived& d, double t);
 /// Sandpaper normal (Eq. 6): uniform on the spherical cap of half-angle alpha
 /// around e_z, i.e. cos(theta) uniform in [cos alpha, 1], azimuth uniform.
 void sample_cap(Rng& rng, double alpha, double& nx, double& ny, double& nz);
+/// The same with width = 1 - cos(alpha) given (the wall pass computes it once, not per draw).
+void sample_cap_width(Rng& rng, double width, double& nx, double& ny, double& nz);
 
 /// What a force evaluation measured on the way.
 struct ForceStats {
