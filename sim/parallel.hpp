@@ -1,20 +1,23 @@
-// Design note: one parallel region per step phase.
+// Design note: one parallel region for many steps.
 //
 // On this project's machines a half kick over the main case's 2,291 beads takes 3.6 us on 2
 // threads as its own `parallel for`, 1.8 us as an `omp for` inside a region opened once, and
 // 0.16 us serially (`kernel_bench --benchmark_filter=Kick`, per 1000 loops): a region costs
-// about as much again as the barrier that ends a loop.  World::step() therefore opens a region per phase and the kernels it calls share
-// that region's team: each kernel writes its loops as orphaned `#pragma omp for` inside
-// team(), which opens a region of its own only when called from outside one (tests,
-// benchmarks, the rebuild).  The iteration split of `omp for schedule(static)` is the same
-// either way, so results stay bit-identical for every thread count.
+// about as much again as the barrier that ends a loop.  World::advance() therefore opens one
+// region for as many steps as run without a list rebuild, and the kernels it calls share that
+// region's team: each kernel writes its loops inside team(), which opens a region of its own
+// only when called from outside one (tests, benchmarks, the rebuild).  A loop takes its
+// thread's share of the items (team_share, balanced to the threads' speeds by a TeamBalance);
+// every item is computed the same way whichever thread takes it, so results stay
+// bit-identical for every thread count and every split.
 //
-// The kernels' loops end with `nowait` and a team_sync() instead of OpenMP's implicit barrier:
-// libgomp's barrier makes a futex call every time (`strace -c`: one per barrier, even in a team
-// of one thread).  On this project's VMs 1000 half kicks over the main case, each ending with a
-// barrier, take 1.72 ms on two threads with libgomp's and 0.67 ms with team_sync (1.75 and 0.24
-// on one thread, 0.23 serially): `kernel_bench --benchmark_filter=Kick`, BM_KickBarrierPerLoop
-// against BM_KickTeamSyncPerLoop and BM_KickSerial.
+// The kernels' loops end with a team_sync() where another thread reads their results, never
+// with OpenMP's barrier: libgomp's barrier makes a futex call every time (`strace -c`: one per
+// barrier, even in a team of one thread).  On this project's VMs 1000 half kicks over the
+// main case, each ending with a barrier, take 1.72 ms on two threads with libgomp's and 0.67 ms
+// with team_sync (1.75 and 0.24 on one thread, 0.23 serially): `kernel_bench
+// --benchmark_filter=Kick`, BM_KickBarrierPerLoop against BM_KickTeamSyncPerLoop and
+// BM_KickSerial.  One thread runs no region at all.
 #pragma once
 
 #include <algorithm>
@@ -48,7 +51,8 @@ class TeamBalance {
     clear();
   }
   /// Moves the boundaries halfway towards shares proportional to each thread's measured speed
-  /// (its share over its busy time) since the last update; call between the team's regions.
+  /// (its share over its busy time) since the last update; call while no thread of the team
+  /// is in a loop that uses team_share (between regions, or between two barriers).
   /// Each share stays at least a quarter of an equal one.
   void update() {
     if (fixed_ || threads_ < 2 || region_ <= 0) return;
@@ -92,6 +96,7 @@ class TeamBalance {
   void add_wait(int rank, std::int64_t t) {
     if (rank < threads_) slot_[rank].wait += t;
   }
+  /// Time the team spent in its regions [ticks] (the caller measures it: World::advance).
   void add_region(std::int64_t t) { region_ += t; }
 
  private:
@@ -218,7 +223,6 @@ inline void team(int threads, F&& body) {
   }
   detail::SpinBarrier bar;
   TeamBalance* const balance = detail::current_balance;
-  const std::int64_t t0 = balance ? TeamBalance::ticks() : 0;
 #pragma omp parallel num_threads(threads)
   {
     bar.threads.store(omp_get_num_threads(), std::memory_order_relaxed);  // the team's own size
@@ -230,7 +234,6 @@ inline void team(int threads, F&& body) {
     detail::current_barrier = outer;
     detail::current_balance = outer_balance;
   }
-  if (balance) balance->add_region(TeamBalance::ticks() - t0);
 #else
   (void)threads;
   body();

@@ -56,6 +56,7 @@ World::World(const Params& p, State s)
   wall_tally_.reset(s_.size());
   tally_parts_.resize((s_.size() + TallyPart::beads - 1) / TallyPart::beads);
   step_parts_.assign(static_cast<std::size_t>(ctx_.threads), StepPart{0.0, 0.0});
+  moved_parts_.assign(static_cast<std::size_t>(ctx_.threads), MovedPart{0});
   balance_.reset(ctx_.threads);
   contact_.half = false;
   contact_.cutoff = p_.bead.diameter + skin;
@@ -236,15 +237,15 @@ struct World::StepPlan {
   double lim2_far;                              // (far_skin / 2)^2 [m^2]
 };
 
-StepStatus World::step() {
+World::StepPlan World::plan_for(std::int64_t step) const {
   const double dt = p_.run.dt;
   // Multiple time stepping (m divides k): a far block of k steps and a near block of m steps
   // open with half their impulse, v += G (k dt / 2) / m, and close with the other half from
   // the forces at the block's end (r-RESPA).  The coefficients are 0 away from block edges.
-  const bool far_open = far_every_ > 1 && s_.step % far_every_ == 0;
-  const bool near_open = near_every_ > 1 && s_.step % near_every_ == 0;
-  const bool far_close = far_every_ > 1 && (s_.step + 1) % far_every_ == 0;
-  const bool near_close = near_every_ > 1 && (s_.step + 1) % near_every_ == 0;
+  const bool far_open = far_every_ > 1 && step % far_every_ == 0;
+  const bool near_open = near_every_ > 1 && step % near_every_ == 0;
+  const bool far_close = far_every_ > 1 && (step + 1) % far_every_ == 0;
+  const bool near_close = near_every_ > 1 && (step + 1) % near_every_ == 0;
   StepPlan plan{};
   plan.dt = dt;
   plan.hm = 0.5 * dt / d_.mass;
@@ -260,42 +261,129 @@ StepStatus World::step() {
   plan.lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
   plan.far_check = far_close && far_own_skin_;
   plan.lim2_far = 0.25 * d_.far_skin * d_.far_skin;
+  return plan;
+}
 
+StepStatus World::step() { return advance(1); }
+
+// One step on one thread (no parallel region at all: sim/parallel.hpp).
+StepStatus World::step_serial() {
+  const StepPlan plan = plan_for(s_.step);
   // The step's time first: the drift does not read it, the forces do.
   ++s_.step;
-  s_.t = static_cast<double>(s_.step) * dt;  // no accumulated rounding in t
-  // 0-3. Opening impulses, half kick, drift, skin check; then, unless a bead left its skin,
-  // 4-6 in the same parallel region: the forces at the new positions and time, the near and
-  // far parts at a block's end, the closing kick.  After a move the lists are rebuilt between
-  // two regions: the contact and near lists, and the far list too when a bead has left its
-  // own skin (checked only before a far evaluation, the one time the far list is read).  (One region a step, not two: a region's fork and join cost about two loops'
-  // barriers, `kernel_bench --benchmark_filter=Kick`.  None on one thread: a region's barriers
-  // cost a futex call each even then, while a loop outside any region runs as a plain loop.)
-  // The loops split their work by team_share, balanced to the threads' speeds (balance_).
+  s_.t = static_cast<double>(s_.step) * p_.run.dt;  // no accumulated rounding in t
+  // 0-3. Opening impulses, half kick, drift, skin check; 4-6 the forces at the new positions
+  // and time (after a rebuild of the lists when a bead left its skin: the contact and near
+  // lists, and the far list too when a bead has left its own skin, checked only before a far
+  // evaluation, the one time the far list is read), the near and far parts at a block's end,
+  // the closing kick.
+  int moved = 0;
+  kick_and_drift(plan, moved);
+  if (moved) rebuild((moved & 2) != 0);
+  forces_and_closing_kick(plan);
+  combine_tally_parts(tally_parts_, stats_);
+  return check(step_parts_[0].poison == 0.0, 0.5 * step_parts_[0].ke2);
+}
+
+// Steps on a team: one parallel region for as many steps as run without a list rebuild (its
+// serial parts and their own regions run between two), each step's phases separated by the
+// team's spinning barriers: no region's fork and join a step (each a futex call or two, and
+// the wake-up of the other thread, ~3 us on this project's VMs: kernel_bench's Kick
+// benchmarks).  The loops split their work by team_share, balanced to the threads' speeds
+// (balance_, updated every 16 steps).
+StepStatus World::advance_team(std::int64_t nsteps) {
   TeamBalance* const outer = detail::current_balance;
   detail::current_balance = &balance_;
-  int moved = 0;
-  for (StepPart& q : step_parts_) q = StepPart{0.0, 0.0};
-  team(ctx_.threads, [&] {
-    kick_and_drift(plan, moved);
-    // Every thread's part of `moved` is in after it: each ORs its part in before the barrier,
-    // whose release/acquire publishes it (the thread-count tests would see a missed rebuild).
-    team_sync();
-    if (!moved) forces_and_closing_kick(plan);
-  });
-  if (moved) {
-    rebuild((moved & 2) != 0);
-    team(ctx_.threads, [&] { forces_and_closing_kick(plan); });
+  const int nt = ctx_.threads;
+  std::int64_t done = 0;
+  bool pending = false;   // the step `done` has drifted and waits for its forces (after a rebuild)
+  StepPlan pending_plan{};
+  bool failed = false;
+  while (done < nsteps && !failed) {
+    const std::int64_t step0 = s_.step;
+    int rebuild_flags = 0;
+    std::int64_t done_after = done;
+    team(nt, [&] {
+      const int rank = team_rank();
+      std::int64_t k = done, step = step0;
+      bool resume = pending;
+      std::int64_t mark = TeamBalance::ticks();
+      for (;;) {
+        StepPlan plan;
+        if (resume) {  // the step's drift and rebuild are done; s_.step already counts it
+          plan = pending_plan;
+        } else {
+          plan = plan_for(step);
+          // The step's time first (one thread; the others read it after the barrier below).
+          if (rank == 0) {
+            s_.step = step + 1;
+            s_.t = static_cast<double>(s_.step) * p_.run.dt;  // no accumulated rounding in t
+          }
+          int moved = 0;
+          kick_and_drift(plan, moved);
+          moved_parts_[rank].moved = moved;
+          team_sync();
+          moved = 0;
+          for (int r = 0; r < nt; ++r) moved |= moved_parts_[r].moved;
+          if (moved) {  // every thread leaves; the lists are rebuilt between regions
+            if (rank == 0) {
+              rebuild_flags = moved;
+              pending_plan = plan;
+              done_after = k;
+            }
+            break;
+          }
+        }
+        forces_and_closing_kick(plan);
+        team_sync();
+        // Every thread reads the parts and takes the same decision; thread 0 keeps the
+        // statistics (only it writes them).
+        ForceStats st;
+        combine_tally_parts(tally_parts_, st);
+        double poison = 0.0, ke2 = 0.0;
+        for (int r = 0; r < nt; ++r) {
+          poison += step_parts_[r].poison;
+          ke2 = std::max(ke2, step_parts_[r].ke2);
+        }
+        const bool bad = !(poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
+                         (ke_bound_ > 0.0 && 0.5 * ke2 > ke_bound_);
+        if (rank == 0) stats_ = st;
+        ++k;
+        if (!resume) ++step;
+        resume = false;
+        if (bad || k == nsteps) {
+          if (rank == 0) {
+            failed = bad;
+            done_after = k;
+          }
+          break;
+        }
+        if (k % 16 == 0) {  // the shares move only while no thread is in a loop
+          if (rank == 0) {
+            const std::int64_t now = TeamBalance::ticks();
+            balance_.add_region(now - mark);
+            balance_.update();
+            mark = now;
+          }
+          team_sync();
+        }
+      }
+      if (rank == 0) balance_.add_region(TeamBalance::ticks() - mark);
+    });
+    done = done_after;
+    pending = rebuild_flags != 0;
+    if (pending) rebuild((rebuild_flags & 2) != 0);
   }
   detail::current_balance = outer;
-  if (s_.step % 16 == 0) balance_.update();
-  double poison = 0.0, ke2 = 0.0;
-  for (int r = 0; r < ctx_.threads; ++r) {
-    poison += step_parts_[r].poison;
-    ke2 = std::max(ke2, step_parts_[r].ke2);
+  if (failed) {
+    double poison = 0.0, ke2 = 0.0;
+    for (int r = 0; r < nt; ++r) {
+      poison += step_parts_[r].poison;
+      ke2 = std::max(ke2, step_parts_[r].ke2);
+    }
+    return check(poison == 0.0, 0.5 * ke2);
   }
-  combine_tally_parts(tally_parts_, stats_);
-  return check(poison == 0.0, 0.5 * ke2);
+  return {};
 }
 
 namespace {
@@ -417,8 +505,9 @@ void World::forces_and_closing_kick(const StepPlan& k) {
 }
 
 StepStatus World::advance(std::int64_t nsteps) {
+  if (ctx_.threads > 1) return advance_team(nsteps);
   for (std::int64_t k = 0; k < nsteps; ++k) {
-    StepStatus st = step();
+    StepStatus st = step_serial();
     if (!st.ok()) return st;
   }
   return {};

@@ -128,6 +128,9 @@ class World {
   struct StepPlan;
   // The two phases of step(), each run by a team (sim/parallel.hpp).
   // `moved`: bit 1 a bead left its skin (contact and near lists), bit 2 its far skin.
+  StepPlan plan_for(std::int64_t step) const;
+  StepStatus step_serial();
+  StepStatus advance_team(std::int64_t nsteps);
   void kick_and_drift(const StepPlan& k, int& moved);
   void forces_and_closing_kick(const StepPlan& k);
   StepStatus check(bool finite, double ke_max) const;
@@ -155,6 +158,10 @@ class World {
     double poison, ke2;
   };
   std::vector<StepPart> step_parts_;
+  struct alignas(64) MovedPart {
+    int moved;  // bits 1 and 2 of kick_and_drift's `moved`, this thread's beads
+  };
+  std::vector<MovedPart> moved_parts_;
   TeamBalance balance_;  // the step's share split among its threads (sim/parallel.hpp)
   std::int64_t rebuilds_ = 0;
   std::int64_t far_rebuilds_ = 0;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "sim/init.hpp"
 #include "sim/world.hpp"
@@ -51,6 +52,51 @@ TEST(World, OverlapBeyondTheBoundStopsTheRun) {
   const StepStatus st = w.step();
   EXPECT_EQ(st.error, StepError::overlap) << st.message;
   EXPECT_NE(st.message.find("contact.k_n"), std::string::npos) << st.message;
+}
+
+// advance() on a team (one parallel region for many steps) stops at the first failing step,
+// as on one thread: the same step, bead and message; and a healthy run ends with the same
+// statistics.
+TEST(World, TeamStopsAtTheFirstFailingStepAsOneThreadDoes) {
+  for (const bool overlap : {false, true}) {
+    std::vector<StepStatus> got;
+    std::vector<std::int64_t> steps;
+    for (const int threads : {1, 2}) {
+      Params p = small();
+      p.run.threads = threads;
+      if (overlap) p.output.max_overlap = 0.01;
+      World w(p, make_initial_state(p));
+      ASSERT_EQ(w.threads(), threads);
+      ASSERT_TRUE(w.advance(40).ok());
+      State& s = w.mutable_state();
+      if (overlap) {
+        s.x[1] = s.x[0] + 0.98e-3;
+        s.y[1] = s.y[0];
+        s.z[1] = s.z[0];
+        w.refresh();
+      } else {
+        s.vx[17] = std::numeric_limits<double>::quiet_NaN();
+      }
+      got.push_back(w.advance(100));
+      steps.push_back(w.state().step);
+    }
+    EXPECT_FALSE(got[0].ok());
+    EXPECT_EQ(got[1].error, got[0].error) << got[1].message;
+    EXPECT_EQ(got[1].bead, got[0].bead);
+    EXPECT_EQ(got[1].message, got[0].message);
+    EXPECT_EQ(steps[1], steps[0]);
+    EXPECT_EQ(steps[0], 41) << "the first step after the edit fails";
+  }
+  Params p1 = small(), p2 = small();
+  p1.run.threads = 1;
+  p2.run.threads = 2;
+  World a(p1, make_initial_state(p1)), b(p2, make_initial_state(p2));
+  ASSERT_TRUE(a.advance(300).ok());
+  ASSERT_TRUE(b.advance(300).ok());
+  EXPECT_EQ(b.state().step, 300);
+  EXPECT_EQ(b.stats().contacts, a.stats().contacts);
+  EXPECT_EQ(b.stats().max_overlap, a.stats().max_overlap);
+  EXPECT_EQ(b.stats().spring_energy, a.stats().spring_energy);
 }
 
 TEST(World, HealthyRunReportsOk) {
