@@ -391,19 +391,40 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
   if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
   const int n = static_cast<int>(full.offset.size()) - 1;
   const std::size_t m = full.index.size();
-  // The half entries in row order (serial: their numbering is a running count).
-  cp.half.assign(m, -1);
-  cp.hi.clear();
-  cp.hj.clear();
-  for (int i = 0; i < n; ++i)
-    for (int k = full.offset[i]; k < full.offset[i + 1]; ++k)
-      if (full.index[k] > i) {
-        cp.half[k] = static_cast<std::int32_t>(cp.hi.size());
-        cp.hi.push_back(i);
-        cp.hj.push_back(full.index[k]);
-      }
+  // The half entries in row order: each row's count, their running sum (serial, one addition
+  // per bead), then each row numbers its own in parallel (the serial numbering of every entry
+  // took ~100 us of each rebuild).
+  std::vector<std::int32_t> start(static_cast<std::size_t>(n) + 1, 0);
+  const std::int32_t* __restrict idx = full.index.data();
+  const std::int32_t* __restrict off = full.offset.data();
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (int i = 0; i < n; ++i) {
+    int c = 0;
+    for (int k = off[i]; k < off[i + 1]; ++k) c += idx[k] > i;
+    start[i + 1] = c;
+  }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  cp.half.resize(m);
+  cp.hi.resize(static_cast<std::size_t>(start[n]));
+  cp.hj.resize(static_cast<std::size_t>(start[n]));
   int asymmetric = 0;
-#pragma omp parallel for schedule(static) reduction(| : asymmetric) num_threads(threads) if (threads > 1)
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+#pragma omp for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    std::int32_t e = start[i];
+    for (int k = off[i]; k < off[i + 1]; ++k)
+      if (idx[k] > i) {
+        cp.half[k] = e;
+        cp.hi[e] = i;
+        cp.hj[e] = idx[k];
+        ++e;
+      } else {
+        cp.half[k] = -1;  // found below
+      }
+  }
+  // (the loop's barrier: every row's own entries are numbered before they are looked up)
+#pragma omp for schedule(static) reduction(| : asymmetric)
   for (int i = 0; i < n; ++i)
     for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
       const int j = full.index[k];
@@ -416,6 +437,7 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
         }
       asymmetric |= cp.half[k] < 0;
     }
+  }
   if (asymmetric) throw std::logic_error("index_contact_pairs: the list is not symmetric");
   // Scratch sized, not cleared: every place is written in a step before it is read.
   const std::size_t h = cp.hi.size();
