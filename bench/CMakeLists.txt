@@ -11,5 +11,9 @@ add_executable(kernel_bench kernels.cpp)
 target_link_libraries(kernel_bench PRIVATE magbeads_sim magbeads_flags benchmark::benchmark)
 
 # Cost per bead-step from N = 2,000 to 100,000 at phi = 0.5 (bench/scaling.sh runs the sweep).
+add_executable(core_latency core_latency.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(core_latency PRIVATE magbeads_flags Threads::Threads)
+
 add_executable(scaling_bench scaling.cpp)
 target_link_libraries(scaling_bench PRIVATE magbeads_sim magbeads_flags)

@@ -21,6 +21,10 @@ median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a
 lammps_rate() {  # steps/s from LAMMPS's "Loop time of T on P procs for S steps"
   awk '/^Loop time of/ {print $9/$4}' log.lammps | tail -1
 }
+# The two-way rates follow the host's placement of the two vCPUs (docs/benchmarks.md): the
+# core-to-core round trip before and after says which placement the run had.
+latency() { [ -x "$BUILD/bench/core_latency" ] && "$BUILD/bench/core_latency" | sed "s/^/$1: /" || true; }
+latency before
 declare -A rate
 for np in 1 2; do
   for r in $(seq "$RUNS"); do
@@ -39,4 +43,5 @@ printf '%-28s %12.1f\n' "LAMMPS 1 rank" "${rate[lmp1]}" "LAMMPS 2 MPI ranks" "${
   "magbeads 1 thread" "${rate[mb1]}" "magbeads 2 threads" "${rate[mb2]}"
 awk -v a="${rate[mb2]}" -v b="${rate[lmp2]}" 'BEGIN {printf "ratio magbeads 2 threads / LAMMPS 2 ranks: %.2f\n", a/b}'
 awk -v a="${rate[mb1]}" -v b="${rate[lmp1]}" 'BEGIN {printf "ratio magbeads 1 thread / LAMMPS 1 rank:   %.2f\n", a/b}'
+latency after
 rm -rf "$work"
