@@ -344,8 +344,31 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   g_stop = false;
   StepStatus status;
   int code = exit_ok;
-  for (std::int64_t k = w.state().step + 1; k <= nsteps; ++k) {
-    status = w.step();
+  // The steps run in stretches up to the next step at which anything is due (an observables
+  // row, an analysis sample, a snapshot, a movie frame, a step checkpoint; at most 100 steps, so
+  // that a stop signal, the wall-clock checkpoint and the progress line are seen within a
+  // millisecond of simulated time): World::advance() runs a stretch in one parallel region.
+  // Every output is written at the step it was before, when each step was taken alone.
+  auto next_event = [&](std::int64_t k) {
+    std::int64_t next = std::min<std::int64_t>(nsteps, k + 100);
+    auto upto = [&](std::int64_t every) {
+      if (every > 0) next = std::min(next, (k / every + 1) * every);
+    };
+    upto(obs_every);
+    upto(snap_every);
+    upto(ckpt_every);
+    if (analysis.enabled()) next = std::min(next, analysis.next_due(k));
+    if (hooks.frame && hooks.next_frame_time) {
+      // film() takes a frame after the first step k with next_frame_time() <= k dt + dt / 2;
+      // the floor below is never after it (one step early at worst: film() then waits).
+      const double v = std::floor((hooks.next_frame_time() - 0.5 * dt) / dt);
+      if (v < static_cast<double>(next)) next = std::max(k + 1, static_cast<std::int64_t>(v));
+    }
+    return std::max(next, k + 1);
+  };
+  for (std::int64_t k = w.state().step; k < nsteps;) {
+    status = w.advance(next_event(k) - k);
+    k = w.state().step;
     if (!status.ok()) {
       code = exit_numerical;
       break;

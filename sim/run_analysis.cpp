@@ -132,6 +132,15 @@ PairCorrelation RunAnalysis::average_or_empty(const std::vector<PairCorrelation>
   return gs.empty() ? PairCorrelation{} : average(gs);
 }
 
+std::int64_t RunAnalysis::next_due(std::int64_t step) const {
+  const std::int64_t from = std::max(step + 1, first_step_);
+  auto next = [&](std::int64_t every) { return (from + every - 1) / every * every; };
+  std::int64_t due = INT64_MAX;
+  if (vel_) due = std::min(due, next(vel_every_));
+  if (structural_) due = std::min(due, next(struct_every_));
+  return due;
+}
+
 void RunAnalysis::sample(const World& w, std::int64_t step) {
   if (step < first_step_) return;
   if (vel_ && step % vel_every_ == 0) {

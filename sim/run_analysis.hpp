@@ -68,6 +68,8 @@ class RunAnalysis {
   bool enabled() const { return vel_ || structural_; }
   /// Samples what is due after step number `step` of w (t = step dt); cheap when nothing is.
   void sample(const World& w, std::int64_t step);
+  /// The first step after `step` at which sample() has something to do (INT64_MAX: none).
+  std::int64_t next_due(std::int64_t step) const;
   /// Writes the CSV files of the observables switched on into outdir.
   void write(const std::string& outdir) const;
   /// The "analysis" object of summary.json, as JSON text.

@@ -358,7 +358,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
           }
           break;
         }
-        if (k % 16 == 0) {  // the shares move only while no thread is in a loop
+        if (step % 16 == 0) {  // the shares move only while no thread is in a loop
           if (rank == 0) {
             const std::int64_t now = TeamBalance::ticks();
             balance_.add_region(now - mark);

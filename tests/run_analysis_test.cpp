@@ -144,6 +144,31 @@ TEST(RunAnalysis, SamplesOnlyWhatIsAskedInsideTheWindow) {
   EXPECT_DOUBLE_EQ(j["structure"]["N_c"].get<double>(), 3.0);
 }
 
+// The run advances in stretches up to the next step an output is due (sim/run.cpp): next_due
+// is the first step after k where sample() acts, inside the window, for both cadences.
+TEST(RunAnalysis, NextDueIsTheNextSampledStep) {
+  Params p;
+  p.run.dt = 1e-5;
+  p.run.duration = 0.01;  // 1000 steps
+  p.analysis.velocity_pdf = true;
+  p.analysis.velocity_interval = 7e-5;  // every 7 steps
+  p.analysis.structure = true;
+  p.analysis.interval = 2e-4;  // every 20 steps
+  p.analysis.window = 5e-3;    // from step 500
+  const RunAnalysis ra(p);
+  EXPECT_EQ(ra.next_due(0), 500);    // the window's first step, a structure step (20 * 25)
+  EXPECT_EQ(ra.next_due(500), 504);  // velocity, 7 * 72
+  EXPECT_EQ(ra.next_due(504), 511);
+  EXPECT_EQ(ra.next_due(518), 520);  // structure 20 * 26 before velocity 7 * 75
+  p.analysis.structure = false;
+  EXPECT_EQ(RunAnalysis(p).next_due(518), 525);
+  p.analysis.structure = true;
+  p.analysis.velocity_pdf = false;
+  EXPECT_EQ(RunAnalysis(p).next_due(518), 520);
+  p.analysis.structure = false;
+  EXPECT_EQ(RunAnalysis(p).next_due(518), INT64_MAX);
+}
+
 TEST(RunAnalysis, NothingAskedNothingComputed) {
   const Params p = quiet_params();
   EXPECT_FALSE(RunAnalysis(p).enabled());
