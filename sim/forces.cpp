@@ -662,10 +662,4 @@ void combine_tally_parts(const std::vector<TallyPart>& parts, ForceStats& st) {
   st.spring_energy += 0.5 * pspring;
 }
 
-void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st) {
-  std::vector<TallyPart> parts((pairs.overlap.size() + TallyPart::beads - 1) / TallyPart::beads);
-  reduce_tally_parts(pairs, walls, parts);
-  combine_tally_parts(parts, st);
-}
-
 }  // namespace magbeads::sim

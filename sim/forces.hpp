@@ -255,7 +255,5 @@ void reduce_tally_parts(const Tally& pairs, const Tally& walls, std::vector<Tall
 /// The parts summed into st in block order (bead-bead contacts counted once, from `pairs`,
 /// wall contacts from `walls`).
 void combine_tally_parts(const std::vector<TallyPart>& parts, ForceStats& st);
-/// Both, serially: the tallies summed into st.
-void reduce_tallies(const Tally& pairs, const Tally& walls, ForceStats& st);
 
 }  // namespace magbeads::sim
