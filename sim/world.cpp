@@ -266,6 +266,16 @@ World::StepPlan World::plan_for(std::int64_t step) const {
 
 StepStatus World::step() { return advance(1); }
 
+// The threads' parts of the closing kick's checks, combined (in rank order).
+World::StepPart World::step_parts_sum() const {
+  StepPart q{0.0, 0.0};
+  for (const StepPart& r : step_parts_) {
+    q.poison += r.poison;
+    q.ke2 = std::max(q.ke2, r.ke2);
+  }
+  return q;
+}
+
 // One step on one thread (no parallel region at all: sim/parallel.hpp).
 StepStatus World::step_serial() {
   const StepPlan plan = plan_for(s_.step);
@@ -282,7 +292,8 @@ StepStatus World::step_serial() {
   if (moved) rebuild((moved & 2) != 0);
   forces_and_closing_kick(plan);
   combine_tally_parts(tally_parts_, stats_);
-  return check(step_parts_[0].poison == 0.0, 0.5 * step_parts_[0].ke2);
+  const StepPart q = step_parts_sum();
+  return check(q.poison == 0.0, 0.5 * q.ke2);
 }
 
 // Steps on a team: one parallel region for as many steps as run without a list rebuild (its
@@ -340,13 +351,9 @@ StepStatus World::advance_team(std::int64_t nsteps) {
         // statistics (only it writes them).
         ForceStats st;
         combine_tally_parts(tally_parts_, st);
-        double poison = 0.0, ke2 = 0.0;
-        for (int r = 0; r < nt; ++r) {
-          poison += step_parts_[r].poison;
-          ke2 = std::max(ke2, step_parts_[r].ke2);
-        }
-        const bool bad = !(poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
-                         (ke_bound_ > 0.0 && 0.5 * ke2 > ke_bound_);
+        const StepPart q = step_parts_sum();
+        const bool bad = !(q.poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
+                         (ke_bound_ > 0.0 && 0.5 * q.ke2 > ke_bound_);
         if (rank == 0) stats_ = st;
         ++k;
         if (!resume) ++step;
@@ -376,12 +383,8 @@ StepStatus World::advance_team(std::int64_t nsteps) {
   }
   detail::current_balance = outer;
   if (failed) {
-    double poison = 0.0, ke2 = 0.0;
-    for (int r = 0; r < nt; ++r) {
-      poison += step_parts_[r].poison;
-      ke2 = std::max(ke2, step_parts_[r].ke2);
-    }
-    return check(poison == 0.0, 0.5 * ke2);
+    const StepPart q = step_parts_sum();
+    return check(q.poison == 0.0, 0.5 * q.ke2);
   }
   return {};
 }

@@ -158,6 +158,7 @@ class World {
     double poison, ke2;
   };
   std::vector<StepPart> step_parts_;
+  StepPart step_parts_sum() const;
   struct alignas(64) MovedPart {
     int moved;  // bits 1 and 2 of kick_and_drift's `moved`, this thread's beads
   };
