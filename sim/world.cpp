@@ -100,6 +100,8 @@ void World::refresh() {
 }
 
 void World::rebuild(bool far) {
+  // Without its own skin the dipole list is as old as the others: every rebuild is of all.
+  if (!far_own_skin_) far = true;
   set_reference(s_, ctx_.box);
   if (far && far_own_skin_) {
     s_.far_ref_x = s_.ref_x;

@@ -386,6 +386,40 @@ TEST(FarSkin, FarForcesAreAFreshListsAtEveryFarEvaluation) {
   EXPECT_LT(2 * far, all) << "the far list should be rebuilt far less often than the others";
 }
 
+// Without the split (magnetic.far_every = 1, the paper's numerics) the dipole list has no skin
+// of its own and is rebuilt with the contact list at every rebuild: after many rebuilds every
+// pair within r_c at the beads' current positions is still in it (a rebuild that skipped it
+// lost pairs as beads crossed the skin).
+TEST(FarSkin, WithoutTheSplitTheDipoleListIsRebuiltWithTheOthers) {
+  Params p = far_skin_params();
+  p.magnetic.far_every = 1;
+  p.magnetic.near_every = 1;
+  World w(p, hot_state(p));
+  const std::int64_t r0 = w.rebuilds(), f0 = w.far_rebuilds();
+  int missing = 0, pairs = 0;
+  for (int block = 0; block < 12; ++block) {
+    ASSERT_TRUE(w.advance(100).ok());
+    const State& s = w.state();
+    const ClusterList& cl = w.magnetic_clusters();
+    const int n = static_cast<int>(s.size());
+    for (int i = 0; i < n; ++i) {
+      const int c = cl.slot[i] / ClusterList::width;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i];
+        if (dx * dx + dy * dy + dz * dz >= p.magnetic.cutoff * p.magnetic.cutoff) continue;
+        ++pairs;
+        const auto b = cl.jslot.begin() + cl.offset[c], e = cl.jslot.begin() + cl.offset[c + 1];
+        missing += !std::binary_search(b, e, cl.slot[j]);
+      }
+    }
+  }
+  EXPECT_GT(pairs, 1000);
+  EXPECT_EQ(missing, 0) << "pairs within r_c missing from the dipole list";
+  EXPECT_GE(w.rebuilds() - r0, 3) << "no bead crossed the skin: the test does not test the rebuilds";
+  EXPECT_EQ(w.far_rebuilds() - f0, w.rebuilds() - r0);
+}
+
 // The same run with the far list rebuilt with the others (far_skin = skin) gives the same
 // far forces to rounding, and a restart (a World from the State, and from its checkpoint) made
 // where the far list is older than the others continues bit for bit.
