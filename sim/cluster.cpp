@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace magbeads::sim {
 
@@ -39,23 +40,32 @@ inline double gap(double a0, double a1, double b0, double b1, double period) {
 
 }  // namespace
 
+std::vector<std::int32_t> morton_order(const State& s, const Box& box, const std::vector<std::int32_t>* tie) {
+  const int n = static_cast<int>(s.size());
+  const double bin = 1.0e-3;
+  const int nbx = std::clamp(static_cast<int>(box.lx / bin), 1, 65535);
+  const int nby = std::clamp(static_cast<int>(box.ly / bin), 1, 65535);
+  // (key, tie, bead): the tie is the bead's id where given, its index otherwise
+  std::vector<std::tuple<std::uint32_t, std::int32_t, std::int32_t>> key(n);
+  for (int i = 0; i < n; ++i) {
+    const int ix = std::clamp(static_cast<int>(std::floor(s.x[i] / box.lx * nbx)), 0, nbx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(s.y[i] / box.ly * nby)), 0, nby - 1);
+    key[i] = {morton(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy)), tie ? (*tie)[i] : i, i};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<std::int32_t> order(n);
+  for (int k = 0; k < n; ++k) order[k] = std::get<2>(key[k]);
+  return order;
+}
+
 void build_clusters(const State& s, const Box& box, ClusterList& list, int threads) {
   constexpr int W = ClusterList::width;
   const int n = static_cast<int>(s.size());
   // 1. Order beads along a Morton curve of bins about one bead wide.
-  const double bin = 1.0e-3;
-  const int nbx = std::clamp(static_cast<int>(box.lx / bin), 1, 65535);
-  const int nby = std::clamp(static_cast<int>(box.ly / bin), 1, 65535);
-  std::vector<std::pair<std::uint32_t, std::int32_t>> key(n);
-  for (int i = 0; i < n; ++i) {
-    const int ix = std::clamp(static_cast<int>(std::floor(s.x[i] / box.lx * nbx)), 0, nbx - 1);
-    const int iy = std::clamp(static_cast<int>(std::floor(s.y[i] / box.ly * nby)), 0, nby - 1);
-    key[i] = {morton(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy)), i};
-  }
-  std::sort(key.begin(), key.end());
+  const std::vector<std::int32_t> order = morton_order(s, box);
   const int nc = (n + W - 1) / W;
   list.order.assign(static_cast<std::size_t>(nc) * W, -1);
-  for (int k = 0; k < n; ++k) list.order[k] = key[k].second;
+  std::copy(order.begin(), order.end(), list.order.begin());
 
   // 2. Bounding box of each cluster in x, y.  On periodic sides a cluster whose
   // beads straddle an edge gets a box in shifted coordinates (the Morton order

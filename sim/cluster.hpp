@@ -46,6 +46,11 @@ struct ClusterList {
   std::size_t evaluated_pairs() const { return jslot.size() * width; }
 };
 
+/// The beads of s along a Morton (Z-order) curve of 1 mm bins in x, y (bins clamped to the box),
+/// as a list of indices; beads in one bin in increasing `tie` (their ids; their indices when
+/// null).  A pure function of the positions and ties: build_clusters orders its clusters so,
+/// and World stores its beads in this order (neighbour.sort).
+std::vector<std::int32_t> morton_order(const State& s, const Box& box, const std::vector<std::int32_t>* tie = nullptr);
 /// Builds the cluster layout of s for list.cutoff (horizontal distance, as build_list), on
 /// `threads` threads; the result does not depend on the thread count.
 void build_clusters(const State& s, const Box& box, ClusterList& list, int threads = 1);

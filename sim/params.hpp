@@ -159,6 +159,13 @@ struct NeighbourParams {
   /// `skin` and is rebuilt with the others; on periodic sides it is shortened to fit half the
   /// cell (Derived::far_skin).
   double far_skin = 2e-3;
+  /// Keep the beads in a spatial order inside the World (issue 6; not in the paper): at every
+  /// rebuild of the dipole list (every rebuild without the split) they are renumbered along a
+  /// Morton curve of 1 mm bins (morton_order, sim/cluster.hpp), so that neighbours lie close in
+  /// memory and each thread's share of the beads is one compact region of the cell (its
+  /// neighbours mostly its own).  Outputs, checkpoints and World::state() keep the beads' ids;
+  /// only the order of floating-point sums changes (false: the ids' order throughout).
+  bool sort = true;
 };
 
 /// How the first State is made.

@@ -303,7 +303,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   };
   auto film = [&] {
     if (!hooks.frame || !hooks.next_frame_time) return;
-    if (hooks.next_frame_time() <= w.state().t + 0.5 * dt) hooks.frame(take_snapshot(w, false));
+    if (hooks.next_frame_time() <= w.time() + 0.5 * dt) hooks.frame(take_snapshot(w, false));
   };
   // A checkpoint holds the state after step k and every output written up to it.
   auto checkpoint = [&] {
@@ -323,9 +323,9 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   };
 
   log << "magbeads: " << (opt.resume ? "resuming " : "running ")
-      << (opt.scene_path.empty() ? "scene" : opt.scene_path) << ": N = " << w.state().size() << ", "
+      << (opt.scene_path.empty() ? "scene" : opt.scene_path) << ": N = " << w.size() << ", "
       << nsteps << " steps of " << dt << " s on " << w.threads() << " thread(s)";
-  if (opt.resume) log << ", from step " << w.state().step;
+  if (opt.resume) log << ", from step " << w.steps();
   log << "\n";
   const Margins margins = stability_margins(p);
   log << "magbeads: stability: " << summarize_margins(margins) << "\n";
@@ -338,7 +338,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     if (analysis.enabled()) analysis.sample(w, 0);
   }
 
-  const std::int64_t first_step = w.state().step;
+  const std::int64_t first_step = w.steps();
   auto last_ckpt = std::chrono::steady_clock::now();
   Progress progress(log, p.run.duration);
   g_stop = false;
@@ -366,9 +366,9 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     }
     return std::max(next, k + 1);
   };
-  for (std::int64_t k = w.state().step; k < nsteps;) {
+  for (std::int64_t k = w.steps(); k < nsteps;) {
     status = w.advance(next_event(k) - k);
-    k = w.state().step;
+    k = w.steps();
     if (!status.ok()) {
       code = exit_numerical;
       break;
@@ -386,21 +386,21 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       checkpoint();
       last_ckpt = std::chrono::steady_clock::now();
     }
-    progress.update(w.state().t, k - first_step);
+    progress.update(w.time(), k - first_step);
     if (g_stop) {
       code = exit_interrupted;
       if (ckpt_every || p.output.checkpoint_wall_interval > 0) checkpoint();  // `--resume` continues from here
       break;
     }
   }
-  progress.update(w.state().t, w.state().step - first_step, true);
+  progress.update(w.time(), w.steps() - first_step, true);
   const double wall = progress.elapsed();
   // Movie segments stay next to a checkpoint that stays (failed or interrupted runs), for --resume.
   const bool ckpt_stays = code != exit_ok && fs::exists(ckpt_path);
   if (hooks.finish) hooks.finish(ckpt_stays);
 
   // Final outputs, also after a failure or an interruption: nothing is lost.
-  if (code == exit_ok && (rows.empty() || rows.back().t < w.state().t)) observe();
+  if (code == exit_ok && (rows.empty() || rows.back().t < w.time())) observe();
   csv.close();
   fs::rename(csv_part, csv_final, ec);
   snapshot(code == exit_numerical ? "failed.xyz" : "final.xyz");
@@ -411,7 +411,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   j["scene"] = opt.scene_path;
   j["status"] = code == exit_ok ? "ok" : code == exit_numerical ? "numerical failure" : "interrupted";
   if (!status.ok()) j["error"] = status.message;
-  j["parameters"] = {{"N", w.state().size()},     {"lx_m", p.cell.lx},
+  j["parameters"] = {{"N", w.size()},     {"lx_m", p.cell.lx},
                      {"ly_m", p.cell.ly},          {"h_m", p.cell.h},
                      {"sandpaper_thickness_m", p.cell.sandpaper_thickness},
                      {"periodic", p.cell.periodic}, {"frequency_Hz", p.cell.frequency},
@@ -423,7 +423,8 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                      {"chi", p.magnetic.chi},      {"cutoff_m", p.magnetic.cutoff},
                      {"B_max_T", d.b_max},         {"dt_s", dt},
                      {"duration_s", p.run.duration}, {"seed", p.run.seed},
-                     {"skin_m", p.neighbour.skin}, {"far_skin_m", p.neighbour.far_skin}};
+                     {"skin_m", p.neighbour.skin}, {"far_skin_m", p.neighbour.far_skin},
+                     {"sorted_beads", p.neighbour.sort}};
   j["derived"] = {{"mass_kg", d.mass},
                   {"inertia_kg_m2", d.inertia},
                   {"amplitude_m", d.amplitude},
@@ -442,10 +443,10 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   j["stability"]["max_stable_dt_s"] = margins.max_stable_dt;
   j["stability"]["kinetic_energy_bound_J"] = kinetic_energy_bound(p);
   j["performance"] = {{"wall_time_s", wall},
-                      {"steps", w.state().step},
-                      {"steps_this_session", w.state().step - first_step},
+                      {"steps", w.steps()},
+                      {"steps_this_session", w.steps() - first_step},
                       {"resumed_from_step", first_step},
-                      {"steps_per_s", wall > 0 ? (w.state().step - first_step) / wall : 0.0},
+                      {"steps_per_s", wall > 0 ? (w.steps() - first_step) / wall : 0.0},
                       {"threads", w.threads()},
                       {"neighbour_rebuilds", w.rebuilds()},
                       {"dipole_list_rebuilds", w.far_rebuilds()},
@@ -463,10 +464,10 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
 
   if (code == exit_numerical) {
     log << "magbeads: numerical failure: " << status.message << "\n"
-        << "magbeads: outputs up to t = " << w.state().t << " s are in " << opt.outdir
+        << "magbeads: outputs up to t = " << w.time() << " s are in " << opt.outdir
         << " (snapshots/failed.xyz holds the failing state)\n";
   } else if (code == exit_interrupted) {
-    log << "magbeads: interrupted at t = " << w.state().t << " s; outputs so far are in " << opt.outdir << "\n";
+    log << "magbeads: interrupted at t = " << w.time() << " s; outputs so far are in " << opt.outdir << "\n";
   } else {
     std::string films;
     for (const auto& v : p.output.views) {

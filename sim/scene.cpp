@@ -254,6 +254,7 @@ const std::vector<Key<Params>>& params_table() {
       {"run.threads", Dim::none, ge(0), MB_REF(run.threads)},
       {"neighbour.skin", Dim::length, ge(0), MB_REF(neighbour.skin)},
       {"neighbour.far_skin", Dim::length, ge(0), MB_REF(neighbour.far_skin)},
+      {"neighbour.sort", Dim::none, any(), MB_REF(neighbour.sort)},
       {"init.kind", Dim::none, any(), MB_CHOICE(init.kind, "random", "lattice", "file", "idealized")},
       {"init.n", Dim::none, ge(1), MB_REF(init.n)},
       {"init.file", Dim::none, any(), MB_REF(init.file), {}, Flag::path},

@@ -45,6 +45,51 @@ void State::resize(std::size_t n) {
   floor_contact.assign(n, 0);
 }
 
+namespace {
+// Copies in's members into out, its per-bead arrays through put(dst, src) (dst sized first).
+template <class Put>
+void renumber(const State& in, State& out, Put&& put) {
+  const std::size_t n = in.size();
+  auto each = [&](const auto& src, auto& dst) {
+    if (src.size() != n) {  // an optional array left empty
+      dst = src;
+      return;
+    }
+    dst.resize(n);
+    put(dst.data(), src.data());
+  };
+  each(in.x, out.x); each(in.y, out.y); each(in.z, out.z);
+  each(in.vx, out.vx); each(in.vy, out.vy); each(in.vz, out.vz);
+  each(in.wx, out.wx); each(in.wy, out.wy); each(in.wz, out.wz);
+  each(in.fx, out.fx); each(in.fy, out.fy); each(in.fz, out.fz);
+  each(in.tx, out.tx); each(in.ty, out.ty); each(in.tz, out.tz);
+  each(in.ffx, out.ffx); each(in.ffy, out.ffy); each(in.ffz, out.ffz);
+  each(in.nfx, out.nfx); each(in.nfy, out.nfy); each(in.nfz, out.nfz);
+  each(in.floor_contact, out.floor_contact);
+  each(in.floor_nx, out.floor_nx); each(in.floor_ny, out.floor_ny); each(in.floor_nz, out.floor_nz);
+  each(in.ref_x, out.ref_x); each(in.ref_y, out.ref_y);
+  each(in.far_ref_x, out.far_ref_x); each(in.far_ref_y, out.far_ref_y);
+  out.has_reference = in.has_reference;
+  out.t = in.t;
+  out.step = in.step;
+  out.rng = in.rng;
+}
+}  // namespace
+
+void permute_state(const State& in, const std::vector<std::int32_t>& order, State& out) {
+  const std::size_t n = order.size();
+  renumber(in, out, [&](auto* dst, const auto* src) {
+    for (std::size_t k = 0; k < n; ++k) dst[k] = src[order[k]];
+  });
+}
+
+void unpermute_state(const State& in, const std::vector<std::int32_t>& order, State& out) {
+  const std::size_t n = order.size();
+  renumber(in, out, [&](auto* dst, const auto* src) {
+    for (std::size_t k = 0; k < n; ++k) dst[order[k]] = src[k];
+  });
+}
+
 std::uint64_t state_hash(const State& s) {
   std::uint64_t h = 1469598103934665603ULL;
   auto mix = [&h](const void* p, std::size_t n) {

@@ -69,6 +69,13 @@ struct State {
   void resize(std::size_t n);
 };
 
+/// `out` becomes `in` with its beads renumbered: out's per-bead arrays hold in's beads in
+/// `order` (out.q[k] = in.q[order[k]]; order a permutation of 0..n-1), its other members are
+/// in's.  An optional array that is empty in `in` (far_ref_x, ...) stays empty.
+void permute_state(const State& in, const std::vector<std::int32_t>& order, State& out);
+/// The inverse renumbering: out.q[order[k]] = in.q[k].
+void unpermute_state(const State& in, const std::vector<std::int32_t>& order, State& out);
+
 /// FNV-1a hash of every bit of the state's kinematics, contacts, RNG and clock:
 /// equal hashes mean bit-identical runs.
 std::uint64_t state_hash(const State& s);

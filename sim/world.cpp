@@ -64,7 +64,21 @@ World::World(const Params& p, State s)
   near_.cutoff = split_.r_out + skin;
   far_own_skin_ = far_every_ > 1 && d_.magnetic_on;
   magnetic_.cutoff = p_.magnetic.cutoff + (far_own_skin_ ? d_.far_skin : skin);
+  // The beads are renumbered at the dipole list's builds (neighbour.sort): rebuild() below,
+  // or, for a state taken from a running World, here, from the positions of that list's last
+  // build, which fixed the running World's order (a pure function of them and the ids).
+  if (p_.neighbour.sort && s_.size() > 0) {
+    id_.resize(s_.size());
+    for (std::size_t i = 0; i < id_.size(); ++i) id_[i] = static_cast<std::int32_t>(i);
+  }
   if (s_.has_reference && s_.ref_x.size() == s_.size()) {
+    if (!id_.empty()) {
+      State at;
+      const bool own = far_own_skin_ && s_.far_ref_x.size() == s_.size();
+      at.x = own ? s_.far_ref_x : s_.ref_x;
+      at.y = own ? s_.far_ref_y : s_.ref_y;
+      renumber(at);
+    }
     // Rebuild the lists exactly as they were: from the last builds' positions (the far list's
     // own, where it has them).  The state's forces are kept, not re-evaluated: they were
     // computed with the mid-step velocities, which the state no longer holds.  stats() stays
@@ -92,17 +106,55 @@ World::World(const Params& p, State s)
 }
 
 void World::refresh() {
+  take_edits();
+  view_current_ = false;
   rebuild();
   evaluate_forces();
   combine_tally_parts(tally_parts_, stats_);
+  stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
   evaluate_near();
   evaluate_far();
+  if (view_edited_) sync_view();
+}
+
+const State& World::state() const {
+  if (id_.empty()) return s_;
+  if (!view_current_) sync_view();
+  return view_;
+}
+
+State& World::mutable_state() {
+  if (id_.empty()) return s_;
+  if (!view_current_) sync_view();
+  view_edited_ = true;
+  return view_;
+}
+
+void World::sync_view() const {
+  unpermute_state(s_, id_, view_);
+  view_current_ = true;
+}
+
+void World::take_edits() {
+  if (view_edited_) permute_state(view_, id_, s_);
+}
+
+void World::renumber(const State& at) {
+  const std::vector<std::int32_t> order = morton_order(at, ctx_.box, &id_);
+  State renumbered;  // (not kept: a second copy of the state only for the moment)
+  permute_state(s_, order, renumbered);
+  s_ = std::move(renumbered);
+  std::vector<std::int32_t> id(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) id[k] = id_[order[k]];
+  id_ = std::move(id);
 }
 
 void World::rebuild(bool far) {
   // Without its own skin the dipole list is as old as the others: every rebuild is of all.
   if (!far_own_skin_) far = true;
   set_reference(s_, ctx_.box);
+  // Renumbered where the dipole list is built: its clusters are then runs of consecutive beads.
+  if (far && !id_.empty()) renumber(s_);
   if (far && far_own_skin_) {
     s_.far_ref_x = s_.ref_x;
     s_.far_ref_y = s_.ref_y;
@@ -113,13 +165,13 @@ void World::rebuild(bool far) {
   far_rebuilds_ += far;
 }
 
-bool World::far_list_stale() const {
+bool World::far_list_stale(const State& s) const {
   if (!far_own_skin_) return false;
   const double lim2 = 0.25 * d_.far_skin * d_.far_skin;
   const double lx = ctx_.box.lx, ly = ctx_.box.ly;
   bool stale = false;
-  for (std::size_t i = 0; i < s_.size(); ++i) {
-    double dx = s_.x[i] - s_.far_ref_x[i], dy = s_.y[i] - s_.far_ref_y[i];
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    double dx = s.x[i] - s.far_ref_x[i], dy = s.y[i] - s.far_ref_y[i];
     if (ctx_.box.periodic) {
       dx -= lx * std::nearbyint(dx / lx);
       dy -= ly * std::nearbyint(dy / ly);
@@ -294,6 +346,7 @@ StepStatus World::step_serial() {
   if (moved) rebuild((moved & 2) != 0);
   forces_and_closing_kick(plan);
   combine_tally_parts(tally_parts_, stats_);
+  stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
   const StepPart q = step_parts_sum();
   return check(q.poison == 0.0, 0.5 * q.ke2);
 }
@@ -356,7 +409,10 @@ StepStatus World::advance_team(std::int64_t nsteps) {
         const StepPart q = step_parts_sum();
         const bool bad = !(q.poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
                          (ke_bound_ > 0.0 && 0.5 * q.ke2 > ke_bound_);
-        if (rank == 0) stats_ = st;
+        if (rank == 0) {
+          stats_ = st;
+          stats_.max_overlap_bead = id_of(st.max_overlap_bead);
+        }
         ++k;
         if (!resume) ++step;
         resume = false;
@@ -510,12 +566,16 @@ void World::forces_and_closing_kick(const StepPlan& k) {
 }
 
 StepStatus World::advance(std::int64_t nsteps) {
-  if (ctx_.threads > 1) return advance_team(nsteps);
-  for (std::int64_t k = 0; k < nsteps; ++k) {
-    StepStatus st = step_serial();
-    if (!st.ok()) return st;
+  take_edits();
+  view_current_ = false;
+  StepStatus st;
+  if (ctx_.threads > 1) {
+    st = advance_team(nsteps);
+  } else {
+    for (std::int64_t k = 0; k < nsteps && st.ok(); ++k) st = step_serial();
   }
-  return {};
+  if (view_edited_) sync_view();
+  return st;
 }
 
 StepStatus World::check(bool finite, double ke_max) const {
@@ -526,7 +586,7 @@ StepStatus World::check(bool finite, double ke_max) const {
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] + s_.wx[i] +
                          s_.wy[i] + s_.wz[i])) {
-        st.bead = static_cast<int>(i);
+        st.bead = id_of(static_cast<int>(i));
         break;
       }
     std::ostringstream m;
@@ -565,41 +625,50 @@ StepStatus World::check(bool finite, double ke_max) const {
     }
     const Margins mg = stability_margins(p_);
     std::ostringstream m;
-    m << "bead " << worst << " has kinetic energy " << ke_max << " J at t = " << s_.t << " s (step " << s_.step
+    m << "bead " << id_of(static_cast<int>(worst)) << " has kinetic energy " << ke_max << " J at t = " << s_.t << " s (step " << s_.step
       << "), beyond the bound " << ke_bound_ << " J (100 times the largest the drive, gravity and field can give"
       << " a bead; docs/stability.md): the integration has blown up; reduce run.dt (now " << p_.run.dt << " s";
     if (mg.max_stable_dt > 0) m << ", the margins allow at most " << mg.max_stable_dt << " s; try half of it";
     m << ") or raise contact.k_n if beads sink into each other";
     st.error = StepError::energy;
-    st.bead = static_cast<int>(worst);
+    st.bead = id_of(static_cast<int>(worst));
     st.message = m.str();
   }
   return st;
 }
 
 Energies World::energies() const {
+  if (view_edited_) {  // edits not yet taken in: the energies of the edited state
+    State edited;
+    permute_state(view_, id_, edited);
+    return energies_of(edited);
+  }
+  return energies_of(s_);
+}
+
+Energies World::energies_of(const State& s) const {
   Energies e;
-  const std::size_t n = s_.size();
+  const std::size_t n = s.size();
   for (std::size_t i = 0; i < n; ++i) {
-    e.translational += 0.5 * d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]);
-    e.rotational += 0.5 * d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i]);
-    e.gravity += d_.mass * p_.run.gravity * s_.z[i];
+    e.translational += 0.5 * d_.mass * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    e.rotational += 0.5 * d_.inertia * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
+    e.gravity += d_.mass * p_.run.gravity * s.z[i];
   }
   e.spring = stats_.spring_energy;
   if (d_.magnetic_on) {
-    const double b = p_.field.at(s_.t);
+    const double b = p_.field.at(s.t);
     const DipoleLaw law = DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff);
     // The far list with its own skin is kept valid only for the far evaluations: between
     // them a bead may have left it, and the energy then takes a list built where it stands.
-    if (far_list_stale()) {
+    if (far_list_stale(s)) {
       ClusterList here;
       here.cutoff = p_.magnetic.cutoff;
-      build_clusters(s_, ctx_.box, here, ctx_.threads);
-      e.magnetic = dipole_energy_clustered(ctx_, law, here, s_);
+      build_clusters(s, ctx_.box, here, ctx_.threads);
+      e.magnetic = dipole_energy_clustered(ctx_, law, here, s);
     } else {
-      e.magnetic = dipole_energy_clustered(ctx_, law, magnetic_, s_);
+      e.magnetic = dipole_energy_clustered(ctx_, law, magnetic_, s);
     }
-    if (tail_.on) e.magnetic += dipole_tail_energy(law, tail_, s_);
+    if (tail_.on) e.magnetic += dipole_tail_energy(law, tail_, s);
   }
   return e;
 }

@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sim/cluster.hpp"
 #include "sim/near.hpp"
@@ -81,9 +82,24 @@ class World {
 
   const Params& params() const { return p_; }
   const Derived& derived() const { return d_; }
-  const State& state() const { return s_; }
-  /// Mutable access for tests and initial-state tweaks; call refresh() after editing positions.
-  State& mutable_state() { return s_; }
+  /// The state with bead i the bead of id i (the order the World was given).  With
+  /// neighbour.sort the World keeps its beads in its own order (internal_state()) and this is
+  /// a copy made when asked for: the reference stays valid, and current, until the next call
+  /// that steps, refreshes or edits the World (ask again after it).
+  const State& state() const;
+  /// Mutable access, in id order, for tests and initial-state tweaks; call refresh() after
+  /// editing positions.  Once taken, every later step first takes its edits in (and state()
+  /// stays current), so a reference kept from it stays usable.
+  State& mutable_state();
+  /// The state in the World's own bead order (neighbour.sort), the order of the lists' indices
+  /// (contact_list(), near_list(), magnetic_clusters()); internal_state() bead k has id ids()[k]
+  /// (ids() empty: the same order as state()).
+  const State& internal_state() const { return s_; }
+  const std::vector<std::int32_t>& ids() const { return id_; }
+  /// Simulated time [s], steps taken and beads (without a copy of the state).
+  double time() const { return s_.t; }
+  std::int64_t steps() const { return s_.step; }
+  std::size_t size() const { return s_.size(); }
   /// Rebuilds the lists and re-evaluates forces after the state was edited.
   void refresh();
 
@@ -119,9 +135,16 @@ class World {
  private:
   // Every list (`far`), or the contact and near lists only (the far one has its own skin).
   void rebuild(bool far = true);
+  // Renumbers s_ along the Morton curve of its positions (neighbour.sort), id_ along with it.
+  void renumber(const State& at);
+  // The view's edits into s_ (after mutable_state()), and s_ into the view.
+  void take_edits();
+  void sync_view() const;
+  Energies energies_of(const State& s) const;
+  int id_of(int k) const { return id_.empty() || k < 0 ? k : id_[k]; }
   void build_lists(const State& at, bool far);
   // Whether a bead has moved more than far_skin/2 since the far list's build.
-  bool far_list_stale() const;
+  bool far_list_stale(const State& s) const;
   void evaluate_forces();
   void evaluate_far();
   void evaluate_near();
@@ -137,7 +160,11 @@ class World {
 
   Params p_;
   Derived d_;
-  State s_;
+  State s_;  // in the World's own order: bead k has id id_[k] (neighbour.sort)
+  std::vector<std::int32_t> id_;  // empty without neighbour.sort
+  mutable State view_;             // s_ in id order, made when asked for (state())
+  mutable bool view_current_ = false;
+  bool view_edited_ = false;       // mutable_state() was handed out: view_ is kept in step with s_
   ForceContext ctx_;
   NeighbourList contact_;   // full list at a + skin
   ContactPairs contact_pairs_;  // its one-sided pass's index and scratch

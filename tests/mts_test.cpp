@@ -399,7 +399,7 @@ TEST(FarSkin, WithoutTheSplitTheDipoleListIsRebuiltWithTheOthers) {
   int missing = 0, pairs = 0;
   for (int block = 0; block < 12; ++block) {
     ASSERT_TRUE(w.advance(100).ok());
-    const State& s = w.state();
+    const State& s = w.internal_state();  // the list's bead order (neighbour.sort)
     const ClusterList& cl = w.magnetic_clusters();
     const int n = static_cast<int>(s.size());
     for (int i = 0; i < n; ++i) {

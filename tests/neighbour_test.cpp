@@ -272,7 +272,7 @@ TEST(Neighbour, WorldListsNeverMissAnInteractingPair) {
     for (int k = 0; k < 1500; ++k) {
       const StepStatus st = w.step();
       ASSERT_TRUE(st.ok()) << st.message;
-      const State& s = w.state();
+      const State& s = w.internal_state();  // the lists' bead order (neighbour.sort)
       const Pairs cl = pairs_of(w.contact_list(), s.size());
       std::set<std::pair<int, int>> ml;  // (i, j): the kernel adds j's force to i
       cluster_pairs(w.magnetic_clusters(), s.size(), &ml);

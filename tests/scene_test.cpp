@@ -191,7 +191,7 @@ cell: {lx: 6 cm, ly: 60mm, h: 1800 um, sandpaper_thickness: 85 µm, frequency: 0
 contact: {k_n: 200 N/m, k_t: 1e6 N s/m, floor_tilt_max: 44 mrad}
 magnetic: {cutoff: 1 cm}
 run: {dt: 10 us, duration: 1 min, gravity: 9.81 m/s^2}
-neighbour: {skin: 0.3 mm, far_skin: 2.5 mm}
+neighbour: {skin: 0.3 mm, far_skin: 2.5 mm, sort: false}
 init: {speed: 10 mm/s}
 output: {observables_interval: 10 ms, snapshot_interval: 0.5 s}
 )",
@@ -213,6 +213,8 @@ output: {observables_interval: 10 ms, snapshot_interval: 0.5 s}
   EXPECT_EQ(p.run.gravity, 9.81);
   EXPECT_EQ(p.neighbour.skin, 0.3e-3);
   EXPECT_EQ(p.neighbour.far_skin, 2.5e-3);
+  EXPECT_FALSE(p.neighbour.sort);
+  EXPECT_TRUE(Params{}.neighbour.sort);
   EXPECT_EQ(p.init.speed, 0.01);
   EXPECT_EQ(p.output.observables_interval, 0.01);
   EXPECT_EQ(p.output.snapshot_interval, 0.5);
