@@ -52,7 +52,8 @@ std::vector<std::int32_t> morton_order(const State& s, const Box& box, const std
     const int iy = std::clamp(static_cast<int>(std::floor(s.y[i] / box.ly * nby)), 0, nby - 1);
     key[i] = {morton(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy)), tie ? (*tie)[i] : i, i};
   }
-  std::sort(key.begin(), key.end());
+  // (A World with neighbour.sort hands in its beads in this order already: no sort then.)
+  if (!std::is_sorted(key.begin(), key.end())) std::sort(key.begin(), key.end());
   std::vector<std::int32_t> order(n);
   for (int k = 0; k < n; ++k) order[k] = std::get<2>(key[k]);
   return order;

@@ -83,6 +83,23 @@ void permute_state(const State& in, const std::vector<std::int32_t>& order, Stat
   });
 }
 
+void permute_state_in_place(State& s, const std::vector<std::int32_t>& order, std::vector<double>& buf) {
+  const std::size_t n = order.size();
+  buf.resize(n);
+  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.tx, &s.ty,
+                  &s.tz, &s.ffx, &s.ffy, &s.ffz, &s.nfx, &s.nfy, &s.nfz, &s.floor_nx, &s.floor_ny, &s.floor_nz,
+                  &s.ref_x, &s.ref_y, &s.far_ref_x, &s.far_ref_y}) {
+    if (v->size() != n) continue;  // an optional array left empty
+    for (std::size_t k = 0; k < n; ++k) buf[k] = (*v)[order[k]];
+    v->swap(buf);  // (buf now holds the old array: the next one's scratch)
+  }
+  if (s.floor_contact.size() == n) {
+    std::vector<std::uint8_t> f(n);
+    for (std::size_t k = 0; k < n; ++k) f[k] = s.floor_contact[order[k]];
+    s.floor_contact.swap(f);
+  }
+}
+
 void unpermute_state(const State& in, const std::vector<std::int32_t>& order, State& out) {
   const std::size_t n = order.size();
   renumber(in, out, [&](auto* dst, const auto* src) {

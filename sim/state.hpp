@@ -73,6 +73,9 @@ struct State {
 /// `order` (out.q[k] = in.q[order[k]]; order a permutation of 0..n-1), its other members are
 /// in's.  An optional array that is empty in `in` (far_ref_x, ...) stays empty.
 void permute_state(const State& in, const std::vector<std::int32_t>& order, State& out);
+/// The same renumbering of s in place, through one scratch array of n doubles (`buf`, kept
+/// between calls: no allocation once it has grown).
+void permute_state_in_place(State& s, const std::vector<std::int32_t>& order, std::vector<double>& buf);
 /// The inverse renumbering: out.q[order[k]] = in.q[k].
 void unpermute_state(const State& in, const std::vector<std::int32_t>& order, State& out);
 

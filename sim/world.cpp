@@ -141,9 +141,7 @@ void World::take_edits() {
 
 void World::renumber(const State& at) {
   const std::vector<std::int32_t> order = morton_order(at, ctx_.box, &id_);
-  State renumbered;  // (not kept: a second copy of the state only for the moment)
-  permute_state(s_, order, renumbered);
-  s_ = std::move(renumbered);
+  permute_state_in_place(s_, order, renumber_buf_);
   std::vector<std::int32_t> id(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) id[k] = id_[order[k]];
   id_ = std::move(id);

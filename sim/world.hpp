@@ -165,6 +165,7 @@ class World {
   mutable State view_;             // s_ in id order, made when asked for (state())
   mutable bool view_current_ = false;
   bool view_edited_ = false;       // mutable_state() was handed out: view_ is kept in step with s_
+  std::vector<double> renumber_buf_;  // renumber()'s scratch, one array of N doubles
   ForceContext ctx_;
   NeighbourList contact_;   // full list at a + skin
   ContactPairs contact_pairs_;  // its one-sided pass's index and scratch

@@ -76,6 +76,30 @@ void expect_morton_ordered(const World& w) {
   EXPECT_EQ(order, identity);
 }
 
+// The in-place renumbering the World uses is the copying one, and the inverse undoes it.
+TEST(BeadOrder, RenumberingInPlaceEqualsTheCopyAndIsUndone) {
+  const Params p = sort_params(true);
+  State s = hot(p);
+  s.far_ref_x.clear();  // an optional array left empty stays so
+  s.far_ref_y.clear();
+  for (std::size_t i = 0; i < s.size(); ++i) s.floor_contact[i] = static_cast<std::uint8_t>(i % 3);
+  std::vector<std::int32_t> order(s.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(3));
+  State copied, back;
+  permute_state(s, order, copied);
+  State in_place = s;
+  std::vector<double> buf;
+  permute_state_in_place(in_place, order, buf);
+  EXPECT_EQ(state_hash(in_place), state_hash(copied));
+  EXPECT_EQ(in_place.floor_contact, copied.floor_contact);
+  EXPECT_TRUE(in_place.far_ref_x.empty());
+  EXPECT_EQ(copied.x[5], s.x[order[5]]);
+  unpermute_state(copied, order, back);
+  EXPECT_EQ(state_hash(back), state_hash(s));
+  EXPECT_EQ(back.floor_contact, s.floor_contact);
+}
+
 TEST(BeadOrder, TheWorldKeepsItsBeadsInMortonOrderAndStateInIdOrder) {
   const Params p = sort_params(true);
   const State s0 = hot(p);
