@@ -290,6 +290,7 @@ struct WallPass {
 
   // Gravity, the sandpaper floor and the lid, branch-free: most beads touch one of the two,
   // in no pattern a branch predictor could follow.
+  template <bool Overwrite>
   inline void floor_and_lid(int i) const {
     const Kinematics k = kinematics(i);
     WallSum w;
@@ -304,8 +305,13 @@ struct WallPass {
     // Smooth lid: normal -e_z.
     const double dl = (z_lid - z[i]) - radius;
     wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
-    fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
-    tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    if constexpr (Overwrite) {
+      fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
+      tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
+    } else {
+      fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
+      tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    }
     overlap[i] = w.overlap;
     spring[i] = w.spring;
     contacts[i] = w.contacts;
@@ -556,7 +562,7 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
   run_pair_loop(ctx, full, BothEval<ContactEval, NearDipoleEval>{contact_eval(ctx, s, tally), near}, s);
 }
 
-void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) {
+void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite) {
   const Params& p = *ctx.p;
   const WallPass pass = wall_pass(ctx, t, s, walls);
   const int n = static_cast<int>(s.size());
@@ -608,8 +614,13 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls) 
     // Gravity, floor and lid of this thread's beads, vectorised (`simd`: bead i reads and
     // writes only its own entries, which the compiler cannot prove through the pass's
     // pointers).
+    if (overwrite) {
 #pragma omp simd
-    for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid(i);
+      for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<true>(i);
+    } else {
+#pragma omp simd
+      for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<false>(i);
+    }
     // Side walls, for the few beads within R of one (memchr finds them).  No barrier after
     // it: the caller meets one before it reads forces or tallies.
     for (std::uint8_t* q = at_side + mine.begin;

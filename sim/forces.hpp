@@ -237,7 +237,9 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
 /// and ends floor contacts first; new ones draw their tilted normals serially, in bead order.
 /// Called inside a parallel region (sim/parallel.hpp) it ends without a barrier: the caller
 /// meets one before it reads the forces or the tallies.
-void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls);
+/// overwrite: the beads' forces and torques are set to these instead (the first pass of an
+/// evaluation, which then needs no zeroing pass before it).
+void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite = false);
 /// One block of TallyPart::beads consecutive beads' part of the ForceStats, each summed in bead
 /// order (one cache line per block, so that the threads' blocks share none).
 struct alignas(64) TallyPart {

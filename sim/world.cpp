@@ -202,18 +202,10 @@ void World::build_lists(const State& at, bool far) {
 
 void World::evaluate_forces() {
   team(ctx_.threads, [&] {
-    const int n = static_cast<int>(s_.size());
-    double* __restrict fx = s_.fx.data(); double* __restrict fy = s_.fy.data(); double* __restrict fz = s_.fz.data();
-    double* __restrict tx = s_.tx.data(); double* __restrict ty = s_.ty.data(); double* __restrict tz = s_.tz.data();
-    // (no barrier: the wall pass finds its floor contacts, and meets one, before it adds
-    // forces; the tallies, sized once, are overwritten for every bead by the two passes)
-    const Share mine = team_share(n);
-#pragma omp simd
-    for (int i = mine.begin; i < mine.end; ++i) {
-      fx[i] = 0.0; fy[i] = 0.0; fz[i] = 0.0;
-      tx[i] = 0.0; ty[i] = 0.0; tz[i] = 0.0;
-    }
-    add_wall_forces(ctx_, s_.t, s_, wall_tally_);
+    // The wall pass sets every bead's force and torque (walls and gravity: no zeroing pass
+    // before it), each thread its own share of the beads, the share every later pass of the
+    // step gives it; the tallies, sized once, are overwritten for every bead by the two passes.
+    add_wall_forces(ctx_, s_.t, s_, wall_tally_, /*overwrite=*/true);
     add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
     // Each thread sums the tallies of its share's blocks of beads, in bead order, and goes on;
     // the blocks are combined in block order after the region (so the statistics do not
