@@ -280,6 +280,7 @@ struct WallPass {
   double vw;              // vertical velocity of floor, lid and sides (they move with the cell) [m/s]
   double lx, ly;          // side walls at x = 0, lx and y = 0, ly [m]
   bool sides;             // side walls (not periodic)
+  bool one_plate;         // no bead can touch floor and lid at once: z_lid - z_floor >= 2 R
   double radius, kn, weight;
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *nx, *ny, *nz;
   double *fx, *fy, *fz, *tx, *ty, *tz;
@@ -305,6 +306,34 @@ struct WallPass {
     // Smooth lid: normal -e_z.
     const double dl = (z_lid - z[i]) - radius;
     wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
+    if constexpr (Overwrite) {
+      fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
+      tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
+    } else {
+      fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
+      tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    }
+    overlap[i] = w.overlap;
+    spring[i] = w.spring;
+    contacts[i] = w.contacts;
+  }
+
+  // The same where no bead can touch floor and lid at once (the gap h - xi at least a, a
+  // property of the cell: WallPass::one_plate): the plate a bead is nearer decides which one
+  // contact it may have, and one contact law per bead is evaluated, not two.  The same bits as
+  // floor_and_lid: there the plate not touched adds exact zeros after (or before) the other.
+  template <bool Overwrite>
+  inline void floor_or_lid(int i) const {
+    const Kinematics k = kinematics(i);
+    WallSum w;
+    w.fz = -weight;  // gravity along -z (Sec. II A)
+    const double df = (z[i] - z_floor) - radius;
+    const double dl = (z_lid - z[i]) - radius;
+    const bool f = df < dl;  // nearer the sandpaper
+    const ContactLaw law{f ? floor.k_n : lid.k_n, f ? floor.gamma : lid.gamma, f ? floor.mu : lid.mu,
+                         f ? floor.kt_eff : lid.kt_eff};
+    const double d = f ? df : dl;
+    wall_contact(law, d < 0.0, f ? nx[i] : 0.0, f ? ny[i] : 0.0, f ? nz[i] : -1.0, d, k, radius, kn, w);
     if constexpr (Overwrite) {
       fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
       tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
@@ -348,6 +377,7 @@ WallPass wall_pass(const ForceContext& ctx, double t, State& s, Tally& walls) {
                   ContactLaw::make(kn, d.gamma_side, mu, kt, dt, d.mt_wall),
                   cm.z + p.cell.sandpaper_thickness, cm.z + p.cell.h, cm.v,
                   p.cell.lx, p.cell.ly, !p.cell.periodic,
+                  p.cell.h - p.cell.sandpaper_thickness >= 2.0 * d.radius,
                   d.radius, kn, d.mass * p.run.gravity,
                   s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
                   s.wx.data(), s.wy.data(), s.wz.data(), s.floor_nx.data(), s.floor_ny.data(), s.floor_nz.data(),
@@ -562,9 +592,10 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
   run_pair_loop(ctx, full, BothEval<ContactEval, NearDipoleEval>{contact_eval(ctx, s, tally), near}, s);
 }
 
-void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite) {
+void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite, bool both_plates) {
   const Params& p = *ctx.p;
-  const WallPass pass = wall_pass(ctx, t, s, walls);
+  WallPass pass = wall_pass(ctx, t, s, walls);
+  if (both_plates) pass.one_plate = false;
   const int n = static_cast<int>(s.size());
   team(ctx.threads, [&] {
     // Each thread's own copy: the compiler then knows that no store of the pass changes it.
@@ -614,7 +645,13 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, 
     // Gravity, floor and lid of this thread's beads, vectorised (`simd`: bead i reads and
     // writes only its own entries, which the compiler cannot prove through the pass's
     // pointers).
-    if (overwrite) {
+    if (wp.one_plate && overwrite) {
+#pragma omp simd
+      for (int i = mine.begin; i < mine.end; ++i) wp.floor_or_lid<true>(i);
+    } else if (wp.one_plate) {
+#pragma omp simd
+      for (int i = mine.begin; i < mine.end; ++i) wp.floor_or_lid<false>(i);
+    } else if (overwrite) {
 #pragma omp simd
       for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<true>(i);
     } else {

@@ -238,8 +238,11 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
 /// Called inside a parallel region (sim/parallel.hpp) it ends without a barrier: the caller
 /// meets one before it reads the forces or the tallies.
 /// overwrite: the beads' forces and torques are set to these instead (the first pass of an
-/// evaluation, which then needs no zeroing pass before it).
-void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite = false);
+/// evaluation, which then needs no zeroing pass before it).  Where no bead can touch floor and
+/// lid at once (h - xi >= a) one contact law is evaluated per bead, for the plate it is nearer;
+/// both_plates: both for every bead anyway (the reference that evaluation is tested against).
+void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite = false,
+                     bool both_plates = false);
 /// One block of TallyPart::beads consecutive beads' part of the ForceStats, each summed in bead
 /// order (one cache line per block, so that the threads' blocks share none).
 struct alignas(64) TallyPart {

@@ -123,6 +123,65 @@ TEST(Walls, FloorForceAtRestMatchesEq4WithMovingCell) {
   EXPECT_FALSE(wl.state().floor_contact[0]);
 }
 
+// Where no bead can touch floor and lid at once (h - xi >= a) the wall pass evaluates one
+// contact law per bead, for the nearer plate: the same forces, torques and tallies, to the
+// bit, as both laws for every bead (both_plates), for beads on the tilted sandpaper, under the
+// lid and in flight, moving and spinning.  In a gap narrower than a bead, both contacts act.
+TEST(Walls, OnePlateAtATimeGivesTheBitsOfBothPlates) {
+  Params p;
+  p.run.threads = 1;
+  const Derived d = derive(p);
+  const double t = 2.1e-3, R = p.bead.radius();
+  const CellMotion c = cell_motion(p.cell, d, t);
+  const double zf = c.z + p.cell.sandpaper_thickness, zl = c.z + p.cell.h;
+  std::vector<Bead> beads;
+  for (int k = 0; k < 64; ++k) {
+    const double u = (k % 8) / 7.0;  // from 6 um into the sandpaper to 6 um into the lid
+    const double z = zf + R - 6e-6 + u * ((zl - R + 6e-6) - (zf + R - 6e-6));
+    beads.push_back(Bead{(3 + (k % 8) * 6) * 1e-3, (3 + (k / 8) * 6) * 1e-3, z, 0.01 * std::sin(k), 0.02 * std::cos(k),
+                         0.03 * std::sin(2.0 * k), 40.0 * std::cos(3.0 * k), 30.0 * std::sin(k), 20.0});
+  }
+  State s = make_state(p, beads, t);
+  for (int k = 0; k < 64; ++k) {  // tilted sandpaper normals
+    const double a = 0.03 * std::sin(5.0 * k), b = 0.03 * std::cos(7.0 * k);
+    s.floor_nx[k] = a;
+    s.floor_ny[k] = b;
+    s.floor_nz[k] = std::sqrt(1.0 - a * a - b * b);
+  }
+  const ForceContext ctx{&p, &d, Box{p.cell.lx, p.cell.ly, p.cell.periodic}, 1};
+  State one = s, both = s;
+  Tally t1, t2;
+  t1.reset(s.size());
+  t2.reset(s.size());
+  add_wall_forces(ctx, t, one, t1, true);
+  add_wall_forces(ctx, t, both, t2, true, /*both_plates=*/true);
+  int touching = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_TRUE(same_bits(one.fx[i], both.fx[i]) && same_bits(one.fy[i], both.fy[i]) &&
+                same_bits(one.fz[i], both.fz[i]))
+        << "bead " << i;
+    EXPECT_TRUE(same_bits(one.tx[i], both.tx[i]) && same_bits(one.ty[i], both.ty[i]) &&
+                same_bits(one.tz[i], both.tz[i]))
+        << "bead " << i;
+    EXPECT_EQ(t1.contacts[i], t2.contacts[i]);
+    EXPECT_EQ(t1.overlap[i], t2.overlap[i]);
+    EXPECT_EQ(t1.spring[i], t2.spring[i]);
+    touching += t1.contacts[i];
+  }
+  EXPECT_EQ(touching, 16) << "a row on the sandpaper and a row under the lid";
+  // A gap narrower than a bead: one bead presses on both plates, and both push it.
+  Params q = p;
+  q.cell.h = p.cell.sandpaper_thickness + 0.99 * p.bead.diameter;
+  const Derived dq = derive(q);
+  const CellMotion cq = cell_motion(q.cell, dq, t);
+  State sq = make_state(q, {Bead{30e-3, 30e-3, cq.z + q.cell.sandpaper_thickness + 0.5 * (q.cell.h - q.cell.sandpaper_thickness)}}, t);
+  sq.floor_contact[0] = 1;
+  Tally tq;
+  tq.reset(1);
+  add_wall_forces(ForceContext{&q, &dq, Box{q.cell.lx, q.cell.ly, q.cell.periodic}, 1}, t, sq, tq, true);
+  EXPECT_EQ(tq.contacts[0], 2);
+}
+
 TEST(Walls, SideWallsPushInwardOnlyWhenClosed) {
   Params p = isolated_params();
   p.cell.periodic = false;
