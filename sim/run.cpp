@@ -424,7 +424,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                      {"B_max_T", d.b_max},         {"dt_s", dt},
                      {"duration_s", p.run.duration}, {"seed", p.run.seed},
                      {"skin_m", p.neighbour.skin}, {"far_skin_m", p.neighbour.far_skin},
-                     {"sorted_beads", p.neighbour.sort}};
+                     {"neighbour_sort", p.neighbour.sort}};
   j["derived"] = {{"mass_kg", d.mass},
                   {"inertia_kg_m2", d.inertia},
                   {"amplitude_m", d.amplitude},

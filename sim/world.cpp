@@ -615,7 +615,8 @@ StepStatus World::check(bool finite, double ke_max) const {
     }
     const Margins mg = stability_margins(p_);
     std::ostringstream m;
-    m << "bead " << id_of(static_cast<int>(worst)) << " has kinetic energy " << ke_max << " J at t = " << s_.t << " s (step " << s_.step
+    m << "bead " << id_of(static_cast<int>(worst)) << " has kinetic energy " << ke_max << " J at t = " << s_.t
+      << " s (step " << s_.step
       << "), beyond the bound " << ke_bound_ << " J (100 times the largest the drive, gravity and field can give"
       << " a bead; docs/stability.md): the integration has blown up; reduce run.dt (now " << p_.run.dt << " s";
     if (mg.max_stable_dt > 0) m << ", the margins allow at most " << mg.max_stable_dt << " s; try half of it";
