@@ -85,7 +85,8 @@ class World {
   /// The state with bead i the bead of id i (the order the World was given).  With
   /// neighbour.sort the World keeps its beads in its own order (internal_state()) and this is
   /// a copy made when asked for: the reference stays valid, and current, until the next call
-  /// that steps, refreshes or edits the World (ask again after it).
+  /// that steps, refreshes or edits the World (ask again after it).  It fills a cache, so two
+  /// threads must not call it on one World at once.
   const State& state() const;
   /// Mutable access, in id order, for tests and initial-state tweaks; call refresh() after
   /// editing positions.  Once taken, every later step first takes its edits in (and state()
