@@ -289,6 +289,21 @@ struct WallPass {
 
   Kinematics kinematics(int i) const { return {vx[i], vy[i], vz[i] - vw, wx[i], wy[i], wz[i]}; }
 
+  // Bead i's plate contacts and gravity into its forces (set, or added to) and its tallies.
+  template <bool Overwrite>
+  inline void put(int i, const WallSum& w) const {
+    if constexpr (Overwrite) {
+      fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
+      tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
+    } else {
+      fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
+      tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    }
+    overlap[i] = w.overlap;
+    spring[i] = w.spring;
+    contacts[i] = w.contacts;
+  }
+
   // Gravity, the sandpaper floor and the lid, branch-free: most beads touch one of the two,
   // in no pattern a branch predictor could follow.
   template <bool Overwrite>
@@ -306,16 +321,7 @@ struct WallPass {
     // Smooth lid: normal -e_z.
     const double dl = (z_lid - z[i]) - radius;
     wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
-    if constexpr (Overwrite) {
-      fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
-      tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
-    } else {
-      fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
-      tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
-    }
-    overlap[i] = w.overlap;
-    spring[i] = w.spring;
-    contacts[i] = w.contacts;
+    put<Overwrite>(i, w);
   }
 
   // The same where no bead can touch floor and lid at once (the gap h - xi at least a, a
@@ -334,16 +340,7 @@ struct WallPass {
                          f ? floor.kt_eff : lid.kt_eff};
     const double d = f ? df : dl;
     wall_contact(law, d < 0.0, f ? nx[i] : 0.0, f ? ny[i] : 0.0, f ? nz[i] : -1.0, d, k, radius, kn, w);
-    if constexpr (Overwrite) {
-      fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
-      tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
-    } else {
-      fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
-      tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
-    }
-    overlap[i] = w.overlap;
-    spring[i] = w.spring;
-    contacts[i] = w.contacts;
+    put<Overwrite>(i, w);
   }
 
   // Smooth side walls at x = 0, Lx and y = 0, Ly, moving vertically with the cell, added after
