@@ -481,7 +481,7 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
 }
 
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
-                        Tally& tally) {
+                        Tally& tally, const FusedKick* kick) {
   const ContactEval ev0 = contact_eval(ctx, s, tally);
   team(ctx.threads, [&] {
   // Each thread's own copies of the pass's constants and pointers: locals that the byte
@@ -558,27 +558,36 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
     // 2. Each bead sums its contacts in its row's order: its own, and the mirrored ones of
     // its lower-numbered partners with the force negated (Newton's third law) and the same
     // torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
+    // With a fused kick (the contacts are the step's last forces) every block of kKickBlock
+    // beads gets its closing kick as soon as its sums are in (sim/kick.hpp).
     const Share beads = team_share(n);
-    for (int i = beads.begin; i < beads.end; ++i) {
-      double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
-      ContactEval::Local loc{};
-      for (int k = off[i]; k < off[i + 1]; ++k) {
-        const bool own = idx[k] > i;
-        const int e = half[k];
-        if (!touch[e]) continue;
-        const int c = slot[e];
-        if (own) {
-          fx += cfx[c]; fy += cfy[c]; fz += cfz[c];
-        } else {
-          fx += -cfx[c]; fy += -cfy[c]; fz += -cfz[c];
+    const int block = kick ? kKickBlock : beads.end - beads.begin;
+    KickCheck check;
+    for (int b0 = beads.begin; b0 < beads.end; b0 += block) {
+      const int b1 = std::min(b0 + block, beads.end);
+      for (int i = b0; i < b1; ++i) {
+        double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
+        ContactEval::Local loc{};
+        for (int k = off[i]; k < off[i + 1]; ++k) {
+          const bool own = idx[k] > i;
+          const int e = half[k];
+          if (!touch[e]) continue;
+          const int c = slot[e];
+          if (own) {
+            fx += cfx[c]; fy += cfy[c]; fz += cfz[c];
+          } else {
+            fx += -cfx[c]; fy += -cfy[c]; fz += -cfz[c];
+          }
+          tx += ctqx[c]; ty += ctqy[c]; tz += ctqz[c];
+          ev.count(cdl[c], loc);
         }
-        tx += ctqx[c]; ty += ctqy[c]; tz += ctqz[c];
-        ev.count(cdl[c], loc);
+        fxs[i] += fx; fys[i] += fy; fzs[i] += fz;
+        txs[i] += tx; tys[i] += ty; tzs[i] += tz;
+        ev.finish(i, loc);
       }
-      fxs[i] += fx; fys[i] += fy; fzs[i] += fz;
-      txs[i] += tx; tys[i] += ty; tzs[i] += tz;
-      ev.finish(i, loc);
+      if (kick) closing_kick(s, kick->kick, b0, b1, check);
     }
+    if (kick) kick->checks[team_rank()] = check;
     team_sync();
   });
 }

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "sim/kick.hpp"
 #include "sim/neighbour.hpp"
 #include "sim/params.hpp"
 #include "sim/state.hpp"
@@ -226,8 +227,11 @@ struct ContactPairs {
 void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads = 1);
 /// The same forces, torques and tallies as add_contact_forces, bit for bit, evaluating each
 /// contact once (from its lower-numbered bead) and handing it to the other bead negated.
+/// kick: when the contacts are the step's last forces, the step's closing kick (sim/kick.hpp),
+/// run on each block of beads as soon as its sums are in; each thread's checks go to
+/// kick->checks[team_rank()].
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
-                        Tally& tally);
+                        Tally& tally, const FusedKick* kick = nullptr);
 /// The same, plus the near part of the dipole forces (DipoleSplit) of the pairs in the same
 /// list, in the same pass (the list must reach r_s + skin): the plain reference of the near
 /// per-bead list kernel (add_near_dipole_forces_listed, near.hpp), which World uses.

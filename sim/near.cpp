@@ -318,7 +318,7 @@ void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
 
 template <bool Periodic, bool Single>
 void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, NearLayout& L, State& s,
-                   double* ox, double* oy, double* oz) {
+                   double* ox, double* oy, double* oz, const FusedKick* kick) {
   const int n = static_cast<int>(L.bead.size());
   const std::int32_t* __restrict bead = L.bead.data();
   double* __restrict xs = L.xs.data();
@@ -359,12 +359,21 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
     } else
 #endif
       near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
+    // With a fused kick (this part is the step's last), each block of kKickBlock beads gets its
+    // closing kick as soon as its forces are handed over (sim/kick.hpp).
     const Share beads = team_share(n);
-    for (int i = beads.begin; i < beads.end; ++i) {
-      ox[i] += lfx[slot[i]];
-      oy[i] += lfy[slot[i]];
-      oz[i] += lfz[slot[i]];
+    const int block = kick ? kKickBlock : beads.end - beads.begin;
+    KickCheck check;
+    for (int b0 = beads.begin; b0 < beads.end; b0 += block) {
+      const int b1 = std::min(b0 + block, beads.end);
+      for (int i = b0; i < b1; ++i) {
+        ox[i] += lfx[slot[i]];
+        oy[i] += lfy[slot[i]];
+        oz[i] += lfz[slot[i]];
+      }
+      if (kick) closing_kick(s, kick->kick, b0, b1, check);
     }
+    if (kick) kick->checks[team_rank()] = check;
     team_sync();
   });
 }
@@ -429,13 +438,14 @@ void build_near_layout(const NeighbourList& full, const std::vector<std::int32_t
 }
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                   NearLayout& layout, State& s, bool single, double* ox, double* oy, double* oz) {
+                                   NearLayout& layout, State& s, bool single, double* ox, double* oy, double* oz,
+                                   const FusedKick* kick) {
   if (ctx.box.periodic)
-    single ? near_laid_out<true, true>(ctx, law, split, layout, s, ox, oy, oz)
-           : near_laid_out<true, false>(ctx, law, split, layout, s, ox, oy, oz);
+    single ? near_laid_out<true, true>(ctx, law, split, layout, s, ox, oy, oz, kick)
+           : near_laid_out<true, false>(ctx, law, split, layout, s, ox, oy, oz, kick);
   else
-    single ? near_laid_out<false, true>(ctx, law, split, layout, s, ox, oy, oz)
-           : near_laid_out<false, false>(ctx, law, split, layout, s, ox, oy, oz);
+    single ? near_laid_out<false, true>(ctx, law, split, layout, s, ox, oy, oz, kick)
+           : near_laid_out<false, false>(ctx, law, split, layout, s, ox, oy, oz, kick);
 }
 
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,

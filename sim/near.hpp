@@ -59,7 +59,11 @@ void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law
                                    NearLayout& layout, State& s, bool single = false);
 /// The same, adding the forces [N] to the arrays ox, oy, oz (indexed by bead) instead of s.f*
 /// (the near part's own arrays when it is applied as an impulse, magnetic.near_every > 1).
+/// kick: when this part is the step's last force, the step's closing kick (sim/kick.hpp), run
+/// on each block of beads as soon as its forces are in; each thread's checks go to
+/// kick->checks[team_rank()].
 void add_near_dipole_forces_listed(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
-                                   NearLayout& layout, State& s, bool single, double* ox, double* oy, double* oz);
+                                   NearLayout& layout, State& s, bool single, double* ox, double* oy, double* oz,
+                                   const FusedKick* kick = nullptr);
 
 }  // namespace magbeads::sim

@@ -55,7 +55,7 @@ World::World(const Params& p, State s)
   pair_tally_.reset(s_.size());
   wall_tally_.reset(s_.size());
   tally_parts_.resize((s_.size() + TallyPart::beads - 1) / TallyPart::beads);
-  step_parts_.assign(static_cast<std::size_t>(ctx_.threads), StepPart{0.0, 0.0});
+  step_parts_.assign(static_cast<std::size_t>(ctx_.threads), KickCheck{});
   moved_parts_.assign(static_cast<std::size_t>(ctx_.threads), MovedPart{0});
   balance_.reset(ctx_.threads);
   contact_.half = false;
@@ -200,22 +200,26 @@ void World::build_lists(const State& at, bool far) {
 // step()'s parallel region every thread runs them and their loops share the work; called
 // from outside (refresh(), the constructor) they open a region of their own.
 
-void World::evaluate_forces() {
+bool World::evaluate_forces(const FusedKick* kick) {
+  const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
+  // The contacts are the last of these passes unless a dipole sum comes after them.
+  const bool near_here = far_every_ > 1 && near_every_ == 1 && b_now != 0.0;
+  const bool sum_here = d_.magnetic_on && far_every_ == 1 && b_now != 0.0;
+  if (near_here || sum_here) kick = nullptr;
   team(ctx_.threads, [&] {
     // The wall pass sets every bead's force and torque (walls and gravity: no zeroing pass
     // before it), each thread its own share of the beads, the share every later pass of the
     // step gives it; the tallies, sized once, are overwritten for every bead by the two passes.
     add_wall_forces(ctx_, s_.t, s_, wall_tally_, /*overwrite=*/true);
-    add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_);
+    add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_, kick);
     // Each thread sums the tallies of its share's blocks of beads, in bead order, and goes on;
     // the blocks are combined in block order after the region (so the statistics do not
     // depend on the thread count), by the caller: combine_tally_parts(tally_parts_, stats_).
     reduce_tally_parts(pair_tally_, wall_tally_, tally_parts_);
-    const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
-    if (far_every_ > 1 && near_every_ == 1 && b_now != 0.0)
+    if (near_here)
       add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
                                     near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single);
-    if (d_.magnetic_on && far_every_ == 1 && b_now != 0.0) {
+    if (sum_here) {
       const DipoleLaw law = DipoleLaw::make(b_now, d_.moment_per_tesla, p_.magnetic.cutoff);
       add_dipole_forces_clustered(ctx_, law, magnetic_, s_);
       if (tail_.on) add_dipole_tail(ctx_, law, tail_, s_, s_.fx.data(), s_.fy.data(), s_.fz.data());
@@ -223,6 +227,7 @@ void World::evaluate_forces() {
       ++dipole_calls_;
     }
   });
+  return kick != nullptr;
 }
 
 namespace {
@@ -259,14 +264,17 @@ void World::evaluate_far() {
   });
 }
 
-void World::evaluate_near() {
-  if (near_every_ == 1) return;
+bool World::evaluate_near(const FusedKick* kick) {
+  if (near_every_ == 1) return false;
   const double b = p_.field.at(s_.t);
+  // (without a field the part is zeros: no pass over the beads to take the kick)
+  if (b == 0.0) kick = nullptr;
   part_forces(ctx_.threads, s_.nfx, s_.nfy, s_.nfz, b != 0.0, [&] {
     add_near_dipole_forces_listed(ctx_, DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff), split_,
                                   near_layout_, s_, p_.magnetic.precision == MagneticParams::Precision::single,
-                                  s_.nfx.data(), s_.nfy.data(), s_.nfz.data());
+                                  s_.nfx.data(), s_.nfy.data(), s_.nfz.data(), kick);
   });
+  return kick != nullptr;
 }
 
 // The step's coefficients: the half kicks, the impulses that open and close the near and
@@ -311,9 +319,9 @@ World::StepPlan World::plan_for(std::int64_t step) const {
 StepStatus World::step() { return advance(1); }
 
 // The threads' parts of the closing kick's checks, combined (in rank order).
-World::StepPart World::step_parts_sum() const {
-  StepPart q{0.0, 0.0};
-  for (const StepPart& r : step_parts_) {
+KickCheck World::step_parts_sum() const {
+  KickCheck q;
+  for (const KickCheck& r : step_parts_) {
     q.poison += r.poison;
     q.ke2 = std::max(q.ke2, r.ke2);
   }
@@ -337,7 +345,7 @@ StepStatus World::step_serial() {
   forces_and_closing_kick(plan);
   combine_tally_parts(tally_parts_, stats_);
   stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
-  const StepPart q = step_parts_sum();
+  const KickCheck q = step_parts_sum();
   return check(q.poison == 0.0, 0.5 * q.ke2);
 }
 
@@ -396,7 +404,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
         // statistics (only it writes them).
         ForceStats st;
         combine_tally_parts(tally_parts_, st);
-        const StepPart q = step_parts_sum();
+        const KickCheck q = step_parts_sum();
         const bool bad = !(q.poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
                          (ke_bound_ > 0.0 && 0.5 * q.ke2 > ke_bound_);
         if (rank == 0) {
@@ -431,7 +439,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
   }
   detail::current_balance = outer;
   if (failed) {
-    const StepPart q = step_parts_sum();
+    const KickCheck q = step_parts_sum();
     return check(q.poison == 0.0, 0.5 * q.ke2);
   }
   return {};
@@ -510,49 +518,31 @@ void World::kick_and_drift(const StepPlan& k, int& moved) {
 }
 
 void World::forces_and_closing_kick(const StepPlan& k) {
-  evaluate_forces();
-  if (k.near_close) evaluate_near();
+  // The closing kick (half kick, and the blocks' closing impulses) runs inside the step's last
+  // force pass where it can (sim/kick.hpp): in the contact pass while no block closes (3 steps
+  // in 4 with the defaults), in the near part's pass where only a near block closes; else, and
+  // where those passes do not run last, in a pass of its own.  The same operations on every
+  // bead either way, the same bits.  Non-finite values are caught on the way, and the largest
+  // kinetic energy of a bead (times 2) comes out for the blow-up check.
+  FusedKick fused;
+  fused.kick.hm = k.hm;
+  fused.kick.hi = k.hi;
+  fused.kick.cn = k.cn_close;
+  fused.kick.cf = k.cf_close;
+  fused.kick.impulses = k.close;
+  fused.kick.mass = d_.mass;
+  fused.kick.inertia = d_.inertia;
+  fused.checks = step_parts_.data();
+  bool kicked = evaluate_forces(k.close ? nullptr : &fused);
+  if (k.near_close) kicked = evaluate_near(k.far_close ? nullptr : &fused);
   if (k.far_close) evaluate_far();
-  const int n = static_cast<int>(s_.size());
-  const double hm = k.hm, hi = k.hi, cf_close = k.cf_close, cn_close = k.cn_close;
-  const double m = d_.mass, inertia = d_.inertia;
-  const double* __restrict x = s_.x.data(); const double* __restrict y = s_.y.data(); const double* __restrict z = s_.z.data();
-  double* __restrict vx = s_.vx.data(); double* __restrict vy = s_.vy.data(); double* __restrict vz = s_.vz.data();
-  double* __restrict wx = s_.wx.data(); double* __restrict wy = s_.wy.data(); double* __restrict wz = s_.wz.data();
-  const double* __restrict fx = s_.fx.data(); const double* __restrict fy = s_.fy.data(); const double* __restrict fz = s_.fz.data();
-  const double* __restrict tx = s_.tx.data(); const double* __restrict ty = s_.ty.data(); const double* __restrict tz = s_.tz.data();
-  const double* __restrict gfx = s_.ffx.data(); const double* __restrict gfy = s_.ffy.data(); const double* __restrict gfz = s_.ffz.data();
-  const double* __restrict gnx = s_.nfx.data(); const double* __restrict gny = s_.nfy.data(); const double* __restrict gnz = s_.nfz.data();
+  if (kicked) return;
   // (Without a barrier at its end, as kick_and_drift: the body of the step's second team.)
-  // The closing kick (half kick, and the blocks' closing impulses).  Non-finite values are
-  // caught on the way: x * 0 is 0 for finite x and NaN for NaN or Inf, so `poison` stays 0
-  // exactly while all is finite; and the largest kinetic energy of a bead (times 2) comes out
-  // for the blow-up check.
-  const Share mine = team_share(n);
-  double p = 0.0, e = 0.0;
-  if (k.close) {
-#pragma omp simd reduction(+ : p) reduction(max : e)
-    for (int i = mine.begin; i < mine.end; ++i) {
-      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-      vx[i] += cn_close * gnx[i]; vy[i] += cn_close * gny[i]; vz[i] += cn_close * gnz[i];
-      vx[i] += cf_close * gfx[i]; vy[i] += cf_close * gfy[i]; vz[i] += cf_close * gfz[i];
-      p += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-      e = std::max(e, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                          inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
-    }
-  } else {
-#pragma omp simd reduction(+ : p) reduction(max : e)
-    for (int i = mine.begin; i < mine.end; ++i) {
-      vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-      wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-      p += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
-      e = std::max(e, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
-                          inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
-    }
-  }
+  const Share mine = team_share(static_cast<int>(s_.size()));
+  KickCheck check;
+  closing_kick(s_, fused.kick, mine.begin, mine.end, check);
   // Each thread's part into its own slot (read after the region: no atomics, no barrier).
-  step_parts_[team_rank()] = {p, e};
+  step_parts_[team_rank()] = check;
 }
 
 StepStatus World::advance(std::int64_t nsteps) {

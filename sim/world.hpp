@@ -8,7 +8,8 @@
 //   3. rebuild the Verlet lists if a bead moved more than skin/2
 //   4. forces     F(x, v, t): walls, gravity, contacts, dipoles at B(t)
 //   5. half kick  with the new forces, and check the state is finite and
-//      overlaps are within bounds.
+//      overlaps are within bounds (run by the last force pass on each block of
+//      beads it has finished, where it can: sim/kick.hpp).
 // With multiple time stepping (magnetic.far_every = k > 1) the dipole sum is split
 // (DipoleSplit) and the far part enters as an impulse (r-RESPA): at the start of
 // every k-step block v += F_far k dt / 2m, then k steps as above with the near
@@ -146,9 +147,11 @@ class World {
   void build_lists(const State& at, bool far);
   // Whether a bead has moved more than far_skin/2 since the far list's build.
   bool far_list_stale(const State& s) const;
-  void evaluate_forces();
+  // The force passes.  kick: the step's closing kick, which the step's last pass runs on its
+  // blocks of beads (sim/kick.hpp) if it is the last; each says whether it ran it.
+  bool evaluate_forces(const FusedKick* kick = nullptr);
   void evaluate_far();
-  void evaluate_near();
+  bool evaluate_near(const FusedKick* kick = nullptr);
   struct StepPlan;
   // The two phases of step(), each run by a team (sim/parallel.hpp).
   // `moved`: bit 1 a bead left its skin (contact and near lists), bit 2 its far skin.
@@ -181,13 +184,9 @@ class World {
   ForceStats stats_;
   Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
   std::vector<TallyPart> tally_parts_;  // their sums per block of beads, combined into stats_
-  // Each thread's part of the closing kick's checks: sum of (state * 0) (0 while all is finite)
-  // and the largest 2 x kinetic energy of a bead [J].
-  struct alignas(64) StepPart {
-    double poison, ke2;
-  };
-  std::vector<StepPart> step_parts_;
-  StepPart step_parts_sum() const;
+  // Each thread's part of the closing kick's checks (sim/kick.hpp).
+  std::vector<KickCheck> step_parts_;
+  KickCheck step_parts_sum() const;
   struct alignas(64) MovedPart {
     int moved;  // bits 1 and 2 of kick_and_drift's `moved`, this thread's beads
   };
