@@ -214,6 +214,30 @@ void BM_BuildVerletList(benchmark::State& st) {
   st.counters["pairs"] = static_cast<double>(list.pairs());
 }
 
+// The rebuild's two short lists: the near dipole list (r_s + skin) and the contact list
+// (a + skin) from it.  range(1) = 0: a grid search, then filter_list; 1: both in the one grid
+// search (build_list's inner list, what World runs).
+void BM_BuildNearAndContact(benchmark::State& st) {
+  MainCase& m = main_case();
+  const Box box{m.p.cell.lx, m.p.cell.ly, m.p.cell.periodic};
+  const int threads = static_cast<int>(st.range(0));
+  NeighbourList near, contact;
+  near.half = contact.half = false;
+  near.cutoff = m.near.cutoff;
+  contact.cutoff = m.contact.cutoff;
+  for (auto _ : st) {
+    if (st.range(1) == 0) {
+      build_list(m.s, box, near, threads);
+      filter_list(m.s, box, near, contact, threads);
+    } else {
+      build_list(m.s, box, near, threads, &contact);
+    }
+    benchmark::DoNotOptimize(contact.index.data());
+  }
+  st.counters["beads/s"] = rate(static_cast<double>(m.s.size()));
+  st.counters["pairs"] = static_cast<double>(near.pairs() + contact.pairs());
+}
+
 void BM_BuildClusters(benchmark::State& st) {
   MainCase& m = main_case();
   const Box box{m.p.cell.lx, m.p.cell.ly, m.p.cell.periodic};
@@ -306,6 +330,7 @@ MAGBEADS_KERNEL(BM_ContactsOneSided);
 MAGBEADS_KERNEL(BM_Walls);
 MAGBEADS_KERNEL(BM_BuildContactList);
 MAGBEADS_KERNEL(BM_BuildVerletList);
+BENCHMARK(BM_BuildNearAndContact)->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMicrosecond);
 MAGBEADS_KERNEL(BM_BuildClusters);
 MAGBEADS_KERNEL(BM_KickRegionPerLoop);
 MAGBEADS_KERNEL(BM_KickBarrierPerLoop);

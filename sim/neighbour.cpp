@@ -119,38 +119,53 @@ Grid make_grid(const State& s, const Box& box, double cutoff, NeighbourList::Ste
 
 }  // namespace
 
-void build_list(const State& s, const Box& box, NeighbourList& list, int threads) {
+void build_list(const State& s, const Box& box, NeighbourList& list, int threads, NeighbourList* inner) {
+  if (inner && (inner->cutoff > list.cutoff || inner->half != list.half))
+    throw std::invalid_argument("build_list: the inner list must be as full as the list and no longer-ranged");
   const int n = static_cast<int>(s.size());
   const double cut2 = list.cutoff * list.cutoff;
+  const double in2 = inner ? inner->cutoff * inner->cutoff : -1.0;
   const Grid g = make_grid(s, box, list.cutoff, list.stencil);
   const bool half = list.half;
   // Appends the neighbours of i to buf in a fixed order (stencil bins increasing, beads
   // increasing within a bin).  Branch-free: every candidate is written and the end moves on
   // only for a neighbour (about half the candidates, in no order a branch predictor follows).
-  auto visit = [&](int i, std::vector<std::int32_t>& buf) {
+  // With an inner list its entries (the same test at the inner cutoff) go to buf2 as well:
+  // the pairs of the list within the inner cutoff, in the list's order.
+  auto visit = [&](int i, std::vector<std::int32_t>& buf, std::vector<std::int32_t>& buf2) {
     const double xi = s.x[i], yi = s.y[i];
     const int bi = g.bin_of(xi, yi, box.periodic);
     std::size_t most = 0;
     for (int q = g.stencil_start[bi]; q < g.stencil_start[bi + 1]; ++q)
       most += static_cast<std::size_t>(g.start[g.stencil[2 * q + 1]] - g.start[g.stencil[2 * q]]);
-    const std::size_t at = buf.size();
+    const std::size_t at = buf.size(), at2 = buf2.size();
     buf.resize(at + most);
+    if (inner) buf2.resize(at2 + most);
     std::int32_t* const out = buf.data() + at;
-    std::size_t c = 0;
+    std::int32_t* const out2 = inner ? buf2.data() + at2 : nullptr;
+    std::size_t c = 0, c2 = 0;
     for (int q = g.stencil_start[bi]; q < g.stencil_start[bi + 1]; ++q)
       for (int k = g.start[g.stencil[2 * q]], e = g.start[g.stencil[2 * q + 1]]; k < e; ++k) {
         const std::int32_t j = g.order[k];
         double dx = g.xs[k] - xi, dy = g.ys[k] - yi;
         displacement(box, dx, dy);
+        const double d2 = dx * dx + dy * dy;
+        const bool other = half ? j > i : j != i;
         out[c] = j;
-        c += static_cast<std::size_t>((dx * dx + dy * dy < cut2) & (half ? j > i : j != i));
+        c += static_cast<std::size_t>((d2 < cut2) & other);
+        if (out2) {
+          out2[c2] = j;
+          c2 += static_cast<std::size_t>((d2 < in2) & other);
+        }
       }
     buf.resize(at + c);
+    if (inner) buf2.resize(at2 + c2);
   };
   // One visit per bead: each thread fills its own buffer for a contiguous range of rows,
   // then the buffers are joined in row order (the same list for every thread count; it
   // visited twice, to count and then to fill).
   list.offset.assign(n + 1, 0);
+  if (inner) inner->offset.assign(n + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
 #ifdef MAGBEADS_HAVE_OPENMP
@@ -160,20 +175,30 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
 #endif
     const int lo = static_cast<int>(static_cast<long long>(n) * t / nt);
     const int hi = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
-    std::vector<std::int32_t> buf;
-    buf.reserve(n > 0 ? (list.index.size() / static_cast<std::size_t>(n) + 4) * static_cast<std::size_t>(hi - lo) : 0);
+    std::vector<std::int32_t> buf, buf2;
+    auto per_row = [&](const NeighbourList& l) {
+      return n > 0 ? (l.index.size() / static_cast<std::size_t>(n) + 4) * static_cast<std::size_t>(hi - lo) : 0;
+    };
+    buf.reserve(per_row(list));
+    if (inner) buf2.reserve(per_row(list));  // (the inner rows are written at the outer's length first)
     for (int i = lo; i < hi; ++i) {
-      const std::size_t before = buf.size();
-      visit(i, buf);
+      const std::size_t before = buf.size(), before2 = buf2.size();
+      visit(i, buf, buf2);
       list.offset[i + 1] = static_cast<std::int32_t>(buf.size() - before);
+      if (inner) inner->offset[i + 1] = static_cast<std::int32_t>(buf2.size() - before2);
     }
 #pragma omp barrier
 #pragma omp single
     {
       for (int i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
       list.index.resize(list.offset[n]);
+      if (inner) {
+        for (int i = 0; i < n; ++i) inner->offset[i + 1] += inner->offset[i];
+        inner->index.resize(inner->offset[n]);
+      }
     }
     std::copy(buf.begin(), buf.end(), list.index.begin() + list.offset[lo]);
+    if (inner) std::copy(buf2.begin(), buf2.end(), inner->index.begin() + inner->offset[lo]);
   }
 }
 

@@ -63,7 +63,12 @@ struct NeighbourList {
 /// Builds list with every pair whose horizontal distance is below list.cutoff,
 /// using a 2-D cell grid in x, y, on `threads` threads.  Deterministic: the
 /// result does not depend on the thread count.
-void build_list(const State& s, const Box& box, NeighbourList& list, int threads = 1);
+/// inner: a second, shorter-ranged list filled in the same grid search with the pairs of
+/// `list` within inner->cutoff, in list's order (what filter_list would make of it; the
+/// contact list from the near dipole list at every rebuild).  inner->half must equal
+/// list.half and inner->cutoff must not exceed list.cutoff (std::invalid_argument).
+void build_list(const State& s, const Box& box, NeighbourList& list, int threads = 1,
+                NeighbourList* inner = nullptr);
 
 /// Fills list with the pairs of `from` whose horizontal distance (at s) is below list.cutoff,
 /// in from's order: a shorter-ranged list from a longer one built from the same positions,

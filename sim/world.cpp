@@ -184,11 +184,12 @@ bool World::far_list_stale(const State& s) const {
 void World::build_lists(const State& at, bool far) {
   // With multiple time stepping the contact list (a + skin) is the near list (r_s + skin)
   // filtered: one grid search for both.
-  if (far_every_ > 1) build_list(at, ctx_.box, near_, ctx_.threads);
-  if (far_every_ > 1 && near_.cutoff >= contact_.cutoff)
-    filter_list(at, ctx_.box, near_, contact_, ctx_.threads);
-  else
+  if (far_every_ > 1 && near_.cutoff >= contact_.cutoff) {
+    build_list(at, ctx_.box, near_, ctx_.threads, &contact_);
+  } else {
+    if (far_every_ > 1) build_list(at, ctx_.box, near_, ctx_.threads);
     build_list(at, ctx_.box, contact_, ctx_.threads);
+  }
   index_contact_pairs(contact_, contact_pairs_, ctx_.threads);
   // With B = 0 throughout, the far-field list is never built and the dipole kernel never runs.
   if (far && d_.magnetic_on) build_clusters(at, ctx_.box, magnetic_, ctx_.threads);

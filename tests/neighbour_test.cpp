@@ -124,6 +124,16 @@ void check_all(const State& s, const Box& b, double cut) {
       filter_list(s, b, wide, f, threads);
       EXPECT_EQ(pairs_of(f, s.size()), want) << "filtered, half " << half << " threads " << threads;
       EXPECT_LE(f.pairs(), wide.pairs());
+      // Both in one grid search (World's rebuild): the same two lists, entry for entry.
+      NeighbourList wide2, f2;
+      wide2.cutoff = wide.cutoff;
+      f2.cutoff = cut;
+      wide2.half = f2.half = half;
+      build_list(s, b, wide2, threads, &f2);
+      EXPECT_EQ(wide2.offset, wide.offset);
+      EXPECT_EQ(wide2.index, wide.index);
+      EXPECT_EQ(f2.offset, f.offset) << "inner, half " << half << " threads " << threads;
+      EXPECT_EQ(f2.index, f.index) << "inner, half " << half << " threads " << threads;
     }
   // The dipole kernel's cluster layout must cover every pair within range.
   ClusterList cl;
@@ -198,7 +208,7 @@ TEST(Neighbour, RowsHoldEachNeighbourOnceInBinThenIndexOrder) {
   }
 }
 
-TEST(Neighbour, FilterRefusesAWiderOrDifferentlyHalvedList) {
+TEST(Neighbour, FilterAndInnerListRefuseAWiderOrDifferentlyHalvedList) {
   const State s = random_state(50, 10e-3, 10e-3, 4);
   const Box b{10e-3, 10e-3, false};
   NeighbourList from, l;
@@ -210,6 +220,11 @@ TEST(Neighbour, FilterRefusesAWiderOrDifferentlyHalvedList) {
   l.cutoff = 1e-3;
   l.half = true;
   EXPECT_THROW(filter_list(s, b, from, l), std::invalid_argument);
+  // The same rules for an inner list built in the same search.
+  EXPECT_THROW(build_list(s, b, from, 1, &l), std::invalid_argument);
+  l.half = false;
+  l.cutoff = 3e-3;
+  EXPECT_THROW(build_list(s, b, from, 1, &l), std::invalid_argument);
 }
 
 TEST(Neighbour, ListsAreThreadIndependentBitForBit) {
