@@ -72,8 +72,9 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
 
 /// Fills list with the pairs of `from` whose horizontal distance (at s) is below list.cutoff,
 /// in from's order: a shorter-ranged list from a longer one built from the same positions,
-/// without a second grid search (the contact list from the near dipole list).  list.half must
-/// equal from.half and list.cutoff must not exceed from.cutoff (std::invalid_argument).
+/// without a second grid search.  (World gets its contact list from build_list's inner list in
+/// the near list's own search; this is the reference that list is tested against.)  list.half
+/// must equal from.half and list.cutoff must not exceed from.cutoff (std::invalid_argument).
 void filter_list(const State& s, const Box& box, const NeighbourList& from, NeighbourList& list, int threads = 1);
 
 /// The same pairs by brute force, as (i, j) with i < j, sorted; for tests.
