@@ -560,11 +560,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
     // torque ((-R n) x F_t on j equals (R n) x (-F_t) on i).
     // With a fused kick (the contacts are the step's last forces) every block of kKickBlock
     // beads gets its closing kick as soon as its sums are in (sim/kick.hpp).
-    const Share beads = team_share(n);
-    const int block = kick ? kKickBlock : beads.end - beads.begin;
-    KickCheck check;
-    for (int b0 = beads.begin; b0 < beads.end; b0 += block) {
-      const int b1 = std::min(b0 + block, beads.end);
+    forces_then_kick(s, kick, team_share(n), [&](int b0, int b1) {
       for (int i = b0; i < b1; ++i) {
         double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0;
         ContactEval::Local loc{};
@@ -585,9 +581,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
         txs[i] += tx; tys[i] += ty; tzs[i] += tz;
         ev.finish(i, loc);
       }
-      if (kick) closing_kick(s, kick->kick, b0, b1, check);
-    }
-    if (kick) kick->checks[team_rank()] = check;
+    });
     team_sync();
   });
 }

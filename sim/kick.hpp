@@ -12,6 +12,7 @@
 
 #include <algorithm>
 
+#include "sim/parallel.hpp"
 #include "sim/state.hpp"
 
 namespace magbeads::sim {
@@ -81,5 +82,21 @@ inline void closing_kick(State& s, const ClosingKick& k, int begin, int end, Kic
 /// The block of beads a fused kick runs on at once: small enough that the block's arrays are
 /// still in L1 after the pass's work on it (15 arrays x 64 x 8 B = 7.5 kB).
 inline constexpr int kKickBlock = 64;
+
+/// The last loop of a force pass over this thread's beads: forces(b0, b1) finishes the forces
+/// of beads [b0, b1); with a fused kick, on blocks of kKickBlock beads, each followed by its
+/// closing kick, the thread's checks then in kick->checks[team_rank()]; without, one call for
+/// the whole share.
+template <class Forces>
+inline void forces_then_kick(State& s, const FusedKick* kick, Share beads, Forces&& forces) {
+  const int block = kick ? kKickBlock : beads.end - beads.begin;
+  KickCheck check;
+  for (int b0 = beads.begin; b0 < beads.end; b0 += block) {
+    const int b1 = std::min(b0 + block, beads.end);
+    forces(b0, b1);
+    if (kick) closing_kick(s, kick->kick, b0, b1, check);
+  }
+  if (kick) kick->checks[team_rank()] = check;
+}
 
 }  // namespace magbeads::sim

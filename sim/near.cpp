@@ -361,19 +361,13 @@ void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSp
       near_rows<Periodic, Single>(ctx, law, sp, xs, ys, zs, L.list, nullptr, lfx, lfy, lfz);
     // With a fused kick (this part is the step's last), each block of kKickBlock beads gets its
     // closing kick as soon as its forces are handed over (sim/kick.hpp).
-    const Share beads = team_share(n);
-    const int block = kick ? kKickBlock : beads.end - beads.begin;
-    KickCheck check;
-    for (int b0 = beads.begin; b0 < beads.end; b0 += block) {
-      const int b1 = std::min(b0 + block, beads.end);
+    forces_then_kick(s, kick, team_share(n), [&](int b0, int b1) {
       for (int i = b0; i < b1; ++i) {
         ox[i] += lfx[slot[i]];
         oy[i] += lfy[slot[i]];
         oz[i] += lfz[slot[i]];
       }
-      if (kick) closing_kick(s, kick->kick, b0, b1, check);
-    }
-    if (kick) kick->checks[team_rank()] = check;
+    });
     team_sync();
   });
 }

@@ -10,7 +10,6 @@
 #include <random>
 #include <vector>
 
-#include "sim/cluster.hpp"
 #include "sim/forces.hpp"
 #include "sim/init.hpp"
 #include "sim/kick.hpp"
