@@ -99,7 +99,7 @@ World::World(const Params& p, State s)
     build_lists(at, !far_own_skin_);
     ++rebuilds_;
     ++far_rebuilds_;
-    if (near_missing) evaluate_near(s_.t);
+    if (near_missing) evaluate_near();
   } else {
     refresh();
   }
@@ -109,11 +109,11 @@ void World::refresh() {
   take_edits();
   view_current_ = false;
   rebuild();
-  evaluate_forces(s_.t);
+  evaluate_forces();
   combine_tally_parts(tally_parts_, stats_);
   stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
-  evaluate_near(s_.t);
-  evaluate_far(s_.t);
+  evaluate_near();
+  evaluate_far();
   if (view_edited_) sync_view();
 }
 
@@ -201,8 +201,8 @@ void World::build_lists(const State& at, bool far) {
 // step()'s parallel region every thread runs them and their loops share the work; called
 // from outside (refresh(), the constructor) they open a region of their own.
 
-bool World::evaluate_forces(double t, const FusedKick* kick) {
-  const double b_now = d_.magnetic_on ? p_.field.at(t) : 0.0;
+bool World::evaluate_forces(const FusedKick* kick) {
+  const double b_now = d_.magnetic_on ? p_.field.at(s_.t) : 0.0;
   // The contacts are the last of these passes unless a dipole sum comes after them.
   const bool near_here = far_every_ > 1 && near_every_ == 1 && b_now != 0.0;
   const bool sum_here = d_.magnetic_on && far_every_ == 1 && b_now != 0.0;
@@ -211,7 +211,7 @@ bool World::evaluate_forces(double t, const FusedKick* kick) {
     // The wall pass sets every bead's force and torque (walls and gravity: no zeroing pass
     // before it), each thread its own share of the beads, the share every later pass of the
     // step gives it; the tallies, sized once, are overwritten for every bead by the two passes.
-    add_wall_forces(ctx_, t, s_, wall_tally_, /*overwrite=*/true);
+    add_wall_forces(ctx_, s_.t, s_, wall_tally_, /*overwrite=*/true);
     add_contact_forces(ctx_, contact_, contact_pairs_, s_, pair_tally_, kick);
     // Each thread sums the tallies of its share's blocks of beads, in bead order, and goes on;
     // the blocks are combined in block order after the region (so the statistics do not
@@ -252,9 +252,9 @@ void part_forces(int threads, std::vector<double>& gx, std::vector<double>& gy, 
 }
 }  // namespace
 
-void World::evaluate_far(double t) {
+void World::evaluate_far() {
   if (far_every_ == 1) return;
-  const double b = p_.field.at(t);
+  const double b = p_.field.at(s_.t);
   part_forces(ctx_.threads, s_.ffx, s_.ffy, s_.ffz, b != 0.0, [&] {
     const DipoleLaw law = DipoleLaw::make(b, d_.moment_per_tesla, p_.magnetic.cutoff);
     add_far_dipole_forces_clustered(ctx_, law, split_, magnetic_, s_,
@@ -265,9 +265,9 @@ void World::evaluate_far(double t) {
   });
 }
 
-bool World::evaluate_near(double t, const FusedKick* kick) {
+bool World::evaluate_near(const FusedKick* kick) {
   if (near_every_ == 1) return false;
-  const double b = p_.field.at(t);
+  const double b = p_.field.at(s_.t);
   // (without a field the part is zeros: no pass over the beads to take the kick)
   if (b == 0.0) kick = nullptr;
   part_forces(ctx_.threads, s_.nfx, s_.nfy, s_.nfz, b != 0.0, [&] {
@@ -278,16 +278,16 @@ bool World::evaluate_near(double t, const FusedKick* kick) {
   return kick != nullptr;
 }
 
-// The step's coefficients: the time of its forces, its drift (opening impulses, half kick,
-// drift, skin checks: sim/kick.hpp), the closing half kick and the impulses that close the
-// near and far blocks (0 away from block edges).
+// The step's coefficients: the half kicks, the impulses that open and close the near and
+// far blocks (0 away from block edges), and the skin check.
 struct World::StepPlan {
-  double t;                                     // the step's end, where its forces are taken [s]
-  Drift drift;                                  // the step's opening
-  double hm, hi;                                // dt / 2m [s/kg], dt / 2I [s/(kg m^2)]
-  double cf_close, cn_close;                    // k dt / 2m, m dt / 2m at block ends [s/kg]
-  bool close;                                   // a near or far block closes this step
+  double dt, hm, hi;                            // dt [s], dt / 2m [s/kg], dt / 2I [s/(kg m^2)]
+  double cf_open, cn_open, cf_close, cn_close;  // k dt / 2m, m dt / 2m at block edges [s/kg]
+  bool open, close;                             // a near or far block opens / closes this step
   bool near_close, far_close;
+  bool far_check;                               // check the far list's skin (before a far evaluation)
+  double lim2;                                  // (skin / 2)^2 [m^2]
+  double lim2_far;                              // (far_skin / 2)^2 [m^2]
 };
 
 World::StepPlan World::plan_for(std::int64_t step) const {
@@ -300,26 +300,20 @@ World::StepPlan World::plan_for(std::int64_t step) const {
   const bool far_close = far_every_ > 1 && (step + 1) % far_every_ == 0;
   const bool near_close = near_every_ > 1 && (step + 1) % near_every_ == 0;
   StepPlan plan{};
-  plan.t = static_cast<double>(step + 1) * dt;  // no accumulated rounding in t
+  plan.dt = dt;
   plan.hm = 0.5 * dt / d_.mass;
   plan.hi = 0.5 * dt / d_.inertia;
-  Drift& d = plan.drift;
-  d.dt = dt;
-  d.hm = plan.hm;
-  d.hi = plan.hi;
-  d.cf = far_open ? 0.5 * far_every_ * dt / d_.mass : 0.0;
-  d.cn = near_open ? 0.5 * near_every_ * dt / d_.mass : 0.0;
-  d.open = far_open || near_open;
-  // (the far list's skin is checked only before a far evaluation, the one time it is read)
-  d.far_check = far_close && far_own_skin_;
-  d.lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
-  d.lim2_far = 0.25 * d_.far_skin * d_.far_skin;
-  d.box = ctx_.box;
+  plan.cf_open = far_open ? 0.5 * far_every_ * dt / d_.mass : 0.0;
+  plan.cn_open = near_open ? 0.5 * near_every_ * dt / d_.mass : 0.0;
   plan.cf_close = far_close ? 0.5 * far_every_ * dt / d_.mass : 0.0;
   plan.cn_close = near_close ? 0.5 * near_every_ * dt / d_.mass : 0.0;
+  plan.open = far_open || near_open;
   plan.close = far_close || near_close;
   plan.near_close = near_close;
   plan.far_close = far_close;
+  plan.lim2 = 0.25 * p_.neighbour.skin * p_.neighbour.skin;
+  plan.far_check = far_close && far_own_skin_;
+  plan.lim2_far = 0.25 * d_.far_skin * d_.far_skin;
   return plan;
 }
 
@@ -331,59 +325,29 @@ KickCheck World::step_parts_sum() const {
   for (const KickCheck& r : step_parts_) {
     q.poison += r.poison;
     q.ke2 = std::max(q.ke2, r.ke2);
-    q.moved |= r.moved;
   }
   return q;
 }
 
-bool World::bad_step(const KickCheck& q, const ForceStats& st) const {
-  return !(q.poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
-         (ke_bound_ > 0.0 && 0.5 * q.ke2 > ke_bound_);
-}
-
-// A run of steps, the drift of each but the first run by the closing kick of the one before
-// (sim/kick.hpp): at 10^5 beads the step's arrays do not fit in the caches, and a drift pass of
-// its own streamed x, v, omega, F and T from memory again, all of which the closing kick has
-// just had in hand.  The same operations on every bead as with the drift at the step's start,
-// the same bits.  The run's last step has no next drift, so between runs (where outputs,
-// analysis and checkpoints look at the state) the state is a step's end, as without fusing.
-// A step found bad after its kick ran the next drift takes that drift back (undo_drift) before
-// the state is reported.
-//
-// Each step, with `plan` its coefficients: 0-3. opening impulses, half kick, drift, skin check
-// (here, or already done by the last step's kick); 4-6 the forces at the new positions and time
-// (after a rebuild of the lists when a bead left its skin: the contact and near lists, and the
-// far list too when a bead has left its own skin, checked only before a far evaluation, the one
-// time the far list is read), the near and far parts at a block's end, the closing kick (and
-// the next step's drift).
-
-// On one thread (no parallel region at all: sim/parallel.hpp).
-StepStatus World::advance_serial(std::int64_t nsteps) {
-  int next_moved = -1;  // >= 0: this step's drift ran in the last step's kick and found this
-  for (std::int64_t k = 0; k < nsteps; ++k) {
-    const StepPlan plan = plan_for(s_.step);
-    ++s_.step;
-    s_.t = plan.t;
-    int moved = next_moved;
-    if (moved < 0) {
-      moved = 0;
-      kick_and_drift(plan, moved);
-    }
-    if (moved) rebuild((moved & 2) != 0);
-    const bool more = k + 1 < nsteps;
-    StepPlan next{};
-    if (more) next = plan_for(s_.step);
-    forces_and_closing_kick(plan, more ? &next.drift : nullptr);
-    combine_tally_parts(tally_parts_, stats_);
-    stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
-    const KickCheck q = step_parts_sum();
-    if (bad_step(q, stats_)) {
-      if (more) undo_drift(s_, next.drift, 0, static_cast<int>(s_.size()));
-      return check(q.poison == 0.0, 0.5 * q.ke2);
-    }
-    next_moved = more ? q.moved : -1;
-  }
-  return {};
+// One step on one thread (no parallel region at all: sim/parallel.hpp).
+StepStatus World::step_serial() {
+  const StepPlan plan = plan_for(s_.step);
+  // The step's time first: the drift does not read it, the forces do.
+  ++s_.step;
+  s_.t = static_cast<double>(s_.step) * p_.run.dt;  // no accumulated rounding in t
+  // 0-3. Opening impulses, half kick, drift, skin check; 4-6 the forces at the new positions
+  // and time (after a rebuild of the lists when a bead left its skin: the contact and near
+  // lists, and the far list too when a bead has left its own skin, checked only before a far
+  // evaluation, the one time the far list is read), the near and far parts at a block's end,
+  // the closing kick.
+  int moved = 0;
+  kick_and_drift(plan, moved);
+  if (moved) rebuild((moved & 2) != 0);
+  forces_and_closing_kick(plan);
+  combine_tally_parts(tally_parts_, stats_);
+  stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
+  const KickCheck q = step_parts_sum();
+  return check(q.poison == 0.0, 0.5 * q.ke2);
 }
 
 // Steps on a team: one parallel region for as many steps as run without a list rebuild (its
@@ -396,39 +360,36 @@ StepStatus World::advance_team(std::int64_t nsteps) {
   TeamBalance* const outer = detail::current_balance;
   detail::current_balance = &balance_;
   const int nt = ctx_.threads;
-  const int n = static_cast<int>(s_.size());
   std::int64_t done = 0;
   bool pending = false;   // the step `done` has drifted and waits for its forces (after a rebuild)
   StepPlan pending_plan{};
   bool failed = false;
   while (done < nsteps && !failed) {
-    // The index of the region's first step (a pending one is already counted in s_.step).
-    const std::int64_t first = pending ? s_.step - 1 : s_.step;
+    const std::int64_t step0 = s_.step;
     int rebuild_flags = 0;
     std::int64_t done_after = done;
     team(nt, [&] {
       const int rank = team_rank();
-      std::int64_t k = done, step = first;
+      std::int64_t k = done, step = step0;
       bool resume = pending;
-      int next_moved = -1;  // >= 0: the step's drift ran in the last step's kick and found this
       std::int64_t mark = TeamBalance::ticks();
       for (;;) {
-        const StepPlan plan = resume ? pending_plan : plan_for(step);
-        if (!resume) {
-          // The step's time (one thread; nothing in the region reads it: the passes take plan.t).
+        StepPlan plan;
+        if (resume) {  // the step's drift and rebuild are done; s_.step already counts it
+          plan = pending_plan;
+        } else {
+          plan = plan_for(step);
+          // The step's time first (one thread; the others read it after the barrier below).
           if (rank == 0) {
             s_.step = step + 1;
-            s_.t = plan.t;
+            s_.t = static_cast<double>(s_.step) * p_.run.dt;  // no accumulated rounding in t
           }
-          int moved = next_moved;
-          if (moved < 0) {
-            moved = 0;
-            kick_and_drift(plan, moved);
-            moved_parts_[rank].moved = moved;
-            team_sync();
-            moved = 0;
-            for (int r = 0; r < nt; ++r) moved |= moved_parts_[r].moved;
-          }
+          int moved = 0;
+          kick_and_drift(plan, moved);
+          moved_parts_[rank].moved = moved;
+          team_sync();
+          moved = 0;
+          for (int r = 0; r < nt; ++r) moved |= moved_parts_[r].moved;
           if (moved) {  // every thread leaves; the lists are rebuilt between regions
             if (rank == 0) {
               rebuild_flags = moved;
@@ -438,31 +399,23 @@ StepStatus World::advance_team(std::int64_t nsteps) {
             break;
           }
         }
-        const bool more = k + 1 < nsteps;
-        StepPlan next{};
-        if (more) next = plan_for(step + 1);
-        forces_and_closing_kick(plan, more ? &next.drift : nullptr);
+        forces_and_closing_kick(plan);
         team_sync();
         // Every thread reads the parts and takes the same decision; thread 0 keeps the
         // statistics (only it writes them).
         ForceStats st;
         combine_tally_parts(tally_parts_, st);
         const KickCheck q = step_parts_sum();
-        const bool bad = bad_step(q, st);
+        const bool bad = !(q.poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
+                         (ke_bound_ > 0.0 && 0.5 * q.ke2 > ke_bound_);
         if (rank == 0) {
           stats_ = st;
           stats_.max_overlap_bead = id_of(st.max_overlap_bead);
         }
         ++k;
-        ++step;
+        if (!resume) ++step;
         resume = false;
-        next_moved = q.moved;
         if (bad || k == nsteps) {
-          // (each thread its own beads, the share its kick ran the drift on)
-          if (bad && more) {
-            const Share mine = team_share(n);
-            undo_drift(s_, next.drift, mine.begin, mine.end);
-          }
           if (rank == 0) {
             failed = bad;
             done_after = k;
@@ -493,22 +446,85 @@ StepStatus World::advance_team(std::int64_t nsteps) {
   return {};
 }
 
-void World::kick_and_drift(const StepPlan& k, int& moved) {
-  // (The loop ends without a barrier: step() meets one before it reads `moved`.)
-  const Share mine = team_share(static_cast<int>(s_.size()));
-  const int m = drift(s_, k.drift, mine.begin, mine.end);
+namespace {
+// One loop of kick_and_drift: opening impulses (Open), half kick, drift, and the skin checks
+// (Far: the far list's too); bit 1 of `moved` for the skin, bit 2 for the far skin.
+struct DriftArrays {
+  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  const double *fx, *fy, *fz, *tx, *ty, *tz, *gfx, *gfy, *gfz, *gnx, *gny, *gnz, *rx, *ry, *frx, *fry;
+};
+template <bool Open, bool Far>
+void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, double cf_open, double cn_open,
+                double lim2, double lim2_far, const Box& box, int& moved) {
+  double* __restrict x = a.x; double* __restrict y = a.y; double* __restrict z = a.z;
+  double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
+  double* __restrict wx = a.wx; double* __restrict wy = a.wy; double* __restrict wz = a.wz;
+  const double* __restrict fx = a.fx; const double* __restrict fy = a.fy; const double* __restrict fz = a.fz;
+  const double* __restrict tx = a.tx; const double* __restrict ty = a.ty; const double* __restrict tz = a.tz;
+  const double* __restrict gfx = a.gfx; const double* __restrict gfy = a.gfy; const double* __restrict gfz = a.gfz;
+  const double* __restrict gnx = a.gnx; const double* __restrict gny = a.gny; const double* __restrict gnz = a.gnz;
+  const double* __restrict rx = a.rx; const double* __restrict ry = a.ry;
+  const double* __restrict frx = a.frx; const double* __restrict fry = a.fry;
+  const double lx = box.lx, ly = box.ly;
+  const bool periodic = box.periodic;
+  const Share mine = team_share(n);
+  int m = 0;
+#pragma omp simd reduction(| : m)
+  for (int i = mine.begin; i < mine.end; ++i) {
+    if constexpr (Open) {
+      vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
+      vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
+    }
+    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
+    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+    x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+    const double dx = x[i] - rx[i], dy = y[i] - ry[i];
+    m |= dx * dx + dy * dy > lim2;
+    if constexpr (Far) {
+      // (minimum image: the near lists' rebuilds wrap positions into the box)
+      double ex = x[i] - frx[i], ey = y[i] - fry[i];
+      if (periodic) {
+        ex -= lx * std::nearbyint(ex * (1.0 / lx));
+        ey -= ly * std::nearbyint(ey * (1.0 / ly));
+      }
+      m |= (ex * ex + ey * ey > lim2_far) << 1;
+    }
+  }
   // (published to the team by the barrier that step() meets before it reads `moved`)
   if (m) __atomic_fetch_or(&moved, m, __ATOMIC_RELAXED);
 }
+}  // namespace
 
-void World::forces_and_closing_kick(const StepPlan& k, const Drift* next) {
+void World::kick_and_drift(const StepPlan& k, int& moved) {
+  const int n = static_cast<int>(s_.size());
+  const DriftArrays a{s_.x.data(),  s_.y.data(),  s_.z.data(),  s_.vx.data(), s_.vy.data(), s_.vz.data(),
+                      s_.wx.data(), s_.wy.data(), s_.wz.data(), s_.fx.data(), s_.fy.data(), s_.fz.data(),
+                      s_.tx.data(), s_.ty.data(), s_.tz.data(), s_.ffx.data(), s_.ffy.data(), s_.ffz.data(),
+                      s_.nfx.data(), s_.nfy.data(), s_.nfz.data(), s_.ref_x.data(), s_.ref_y.data(),
+                      s_.far_ref_x.data(), s_.far_ref_y.data()};
+  // (The loops end without a barrier: step() meets one before it reads `moved`.)
+  // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
+  // whether a bead left its skin: the Verlet lists stay valid while every bead is within
+  // skin/2 (horizontally) of its position at the last build, the far list within far_skin/2.
+  // The impulse arrays are read only at a block's opening (3 steps in 4 with the defaults
+  // go without), the far skin only before a far evaluation.
+  if (k.open && k.far_check)
+    drift_loop<true, true>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+  else if (k.open)
+    drift_loop<true, false>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+  else if (k.far_check)
+    drift_loop<false, true>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+  else
+    drift_loop<false, false>(n, a, k.dt, k.hm, k.hi, k.cf_open, k.cn_open, k.lim2, k.lim2_far, ctx_.box, moved);
+}
+
+void World::forces_and_closing_kick(const StepPlan& k) {
   // The closing kick (half kick, and the blocks' closing impulses) runs inside the step's last
   // force pass where it can (sim/kick.hpp): in the contact pass while no block closes (3 steps
   // in 4 with the defaults), in the near part's pass where only a near block closes; else, and
   // where those passes do not run last, in a pass of its own.  The same operations on every
   // bead either way, the same bits.  Non-finite values are caught on the way, and the largest
-  // kinetic energy of a bead (times 2) comes out for the blow-up check; with `next`, each
-  // block's kick is followed by the next step's drift and skin checks.
+  // kinetic energy of a bead (times 2) comes out for the blow-up check.
   FusedKick fused;
   fused.kick.hm = k.hm;
   fused.kick.hi = k.hi;
@@ -518,16 +534,14 @@ void World::forces_and_closing_kick(const StepPlan& k, const Drift* next) {
   fused.kick.mass = d_.mass;
   fused.kick.inertia = d_.inertia;
   fused.checks = step_parts_.data();
-  fused.next = next;
-  bool kicked = evaluate_forces(k.t, k.close ? nullptr : &fused);
-  if (k.near_close) kicked = evaluate_near(k.t, k.far_close ? nullptr : &fused);
-  if (k.far_close) evaluate_far(k.t);
+  bool kicked = evaluate_forces(k.close ? nullptr : &fused);
+  if (k.near_close) kicked = evaluate_near(k.far_close ? nullptr : &fused);
+  if (k.far_close) evaluate_far();
   if (kicked) return;
   // (Without a barrier at its end, as kick_and_drift: the body of the step's second team.)
   const Share mine = team_share(static_cast<int>(s_.size()));
   KickCheck check;
-  for (int b0 = mine.begin; b0 < mine.end; b0 += kKickBlock)
-    kick_block(s_, fused, b0, std::min(b0 + kKickBlock, mine.end), check);
+  closing_kick(s_, fused.kick, mine.begin, mine.end, check);
   // Each thread's part into its own slot (read after the region: no atomics, no barrier).
   step_parts_[team_rank()] = check;
 }
@@ -535,7 +549,12 @@ void World::forces_and_closing_kick(const StepPlan& k, const Drift* next) {
 StepStatus World::advance(std::int64_t nsteps) {
   take_edits();
   view_current_ = false;
-  const StepStatus st = ctx_.threads > 1 ? advance_team(nsteps) : advance_serial(nsteps);
+  StepStatus st;
+  if (ctx_.threads > 1) {
+    st = advance_team(nsteps);
+  } else {
+    for (std::int64_t k = 0; k < nsteps && st.ok(); ++k) st = step_serial();
+  }
   if (view_edited_) sync_view();
   return st;
 }

@@ -10,10 +10,6 @@
 //   5. half kick  with the new forces, and check the state is finite and
 //      overlaps are within bounds (run by the last force pass on each block of
 //      beads it has finished, where it can: sim/kick.hpp).
-// Inside one advance(n), steps 1-2 of the next step run right after step 5 on each
-// block (the same operations, the same bits; sim/kick.hpp, Drift), and their skin
-// check decides step 3 of the next step; the last step of the run has none, so
-// between calls the state is always a step's end.
 // With multiple time stepping (magnetic.far_every = k > 1) the dipole sum is split
 // (DipoleSplit) and the far part enters as an impulse (r-RESPA): at the start of
 // every k-step block v += F_far k dt / 2m, then k steps as above with the near
@@ -153,22 +149,17 @@ class World {
   bool far_list_stale(const State& s) const;
   // The force passes.  kick: the step's closing kick, which the step's last pass runs on its
   // blocks of beads (sim/kick.hpp) if it is the last; each says whether it ran it.
-  // t: the time of the forces [s] (the step's end: the passes inside a run of steps do not
-  // read s_.t, which one thread sets).
-  bool evaluate_forces(double t, const FusedKick* kick = nullptr);
-  void evaluate_far(double t);
-  bool evaluate_near(double t, const FusedKick* kick = nullptr);
+  bool evaluate_forces(const FusedKick* kick = nullptr);
+  void evaluate_far();
+  bool evaluate_near(const FusedKick* kick = nullptr);
   struct StepPlan;
   // The two phases of step(), each run by a team (sim/parallel.hpp).
   // `moved`: bit 1 a bead left its skin (contact and near lists), bit 2 its far skin.
   StepPlan plan_for(std::int64_t step) const;
-  StepStatus advance_serial(std::int64_t nsteps);
+  StepStatus step_serial();
   StepStatus advance_team(std::int64_t nsteps);
   void kick_and_drift(const StepPlan& k, int& moved);
-  // next: the next step's drift, run by the closing kick on each block (nullptr: none).
-  void forces_and_closing_kick(const StepPlan& k, const Drift* next);
-  // Whether a step whose forces and kick are done has failed (the checks of check()).
-  bool bad_step(const KickCheck& q, const ForceStats& st) const;
+  void forces_and_closing_kick(const StepPlan& k);
   StepStatus check(bool finite, double ke_max) const;
 
   Params p_;

@@ -1,9 +1,7 @@
 // The closing kick run inside the step's last force pass (sim/kick.hpp): the contact pass and
 // the near part's pass with a fused kick give the bits of the pass followed by the kick over
 // all beads, on 1 and 2 threads, with and without the blocks' closing impulses, and their
-// checks catch a non-finite bead and find the largest kinetic energy.  The next step's drift,
-// which the closing kick runs inside a run of steps, gives the bits of step-by-step stepping,
-// and a step found bad takes it back.
+// checks catch a non-finite bead and find the largest kinetic energy.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,7 +14,6 @@
 #include "sim/init.hpp"
 #include "sim/kick.hpp"
 #include "sim/near.hpp"
-#include "sim/world.hpp"
 #include "tests/world_test_util.hpp"
 
 using namespace magbeads::sim;
@@ -198,90 +195,6 @@ TEST(FusedKick, ChecksFindANonFiniteBeadAndTheLargestKineticEnergy) {
         EXPECT_TRUE(std::isnan(q.poison)) << "bad " << bad << ", " << threads << " threads";
       }
     }
-  }
-}
-
-// A busy system (drive, field ramp, friction, sandpaper tilts, side walls), small enough that
-// its lists are rebuilt every few dozen steps.
-Params busy(int threads) {
-  Params p;
-  p.cell.lx = p.cell.ly = 20e-3;
-  p.init.n = 200;
-  p.init.speed = 0.05;
-  p.field.points = {{0.0, 0.0}, {0.004, 0.03}};  // ramp to 300 G within the run
-  p.run.threads = threads;
-  return p;
-}
-
-// World::advance(n) runs each step's drift (but the first's) in the closing kick of the step
-// before; step() is a run of one step, whose drift runs at its start.  The two give the same
-// bits: on 1 and 2 threads, periodic, and where the kick has a pass of its own (the near part
-// every step, no split at all).  The runs cross list rebuilds (a rebuild after a drift run by
-// the kick) and every block edge of the split.
-TEST(FusedDrift, ARunOfStepsGivesTheBitsOfStepByStep) {
-  for (const int threads : {1, 2}) {
-    for (const int variant : {0, 1, 2, 3}) {
-      Params p = busy(threads);
-      if (variant == 1) p.cell.periodic = true;
-      if (variant == 2) p.magnetic.near_every = 1;
-      if (variant == 3) p.magnetic.far_every = 1;
-      World run(p, make_initial_state(p)), by_step(p, make_initial_state(p));
-      const int steps = 1000;
-      ASSERT_TRUE(run.advance(steps).ok());
-      for (int k = 0; k < steps; ++k) ASSERT_TRUE(by_step.step().ok());
-      EXPECT_GT(run.rebuilds(), 4) << "the run crosses list rebuilds";
-      EXPECT_EQ(run.rebuilds(), by_step.rebuilds());
-      EXPECT_EQ(state_hash(run.state()), state_hash(by_step.state()))
-          << threads << " threads, variant " << variant;
-      EXPECT_EQ(run.stats().max_overlap, by_step.stats().max_overlap);
-    }
-  }
-}
-
-// A step found bad inside a run of steps (an overlap beyond output.max_overlap at the first
-// step after an edit, with 99 steps still to go) has already run the next step's drift in its
-// closing kick: it is taken back, so the state reported is the bad step's, as step() leaves
-// it, to within rounding; the step count, bead and message are the same.
-TEST(FusedDrift, ABadStepTakesBackTheNextDrift) {
-  for (const int threads : {1, 2}) {
-    std::vector<State> got;
-    std::vector<StepStatus> status;
-    for (const bool by_step : {false, true}) {
-      // (few beads in a field: nothing overlaps by 1% until the edit)
-      Params p;
-      p.cell.lx = p.cell.ly = 10e-3;
-      p.init.n = 30;
-      p.field.points = {{0.0, 0.03}};
-      p.run.threads = threads;
-      p.output.max_overlap = 0.01;
-      World w(p, make_initial_state(p));
-      ASSERT_TRUE(w.advance(40).ok());
-      State& s = w.mutable_state();
-      s.x[1] = s.x[0] + 0.98e-3;
-      s.y[1] = s.y[0];
-      s.z[1] = s.z[0];
-      w.refresh();
-      status.push_back(by_step ? w.step() : w.advance(100));
-      got.push_back(w.state());
-    }
-    ASSERT_EQ(status[0].error, StepError::overlap) << status[0].message;
-    EXPECT_EQ(status[1].error, status[0].error);
-    EXPECT_EQ(status[1].message, status[0].message);
-    EXPECT_EQ(got[0].step, 41);
-    EXPECT_EQ(got[1].step, 41);
-    const State &a = got[0], &b = got[1];
-    double dx = 0.0, dv = 0.0, dw = 0.0, moved = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      dx = std::max({dx, std::abs(a.x[i] - b.x[i]), std::abs(a.y[i] - b.y[i]), std::abs(a.z[i] - b.z[i])});
-      dv = std::max({dv, std::abs(a.vx[i] - b.vx[i]), std::abs(a.vy[i] - b.vy[i]), std::abs(a.vz[i] - b.vz[i])});
-      dw = std::max({dw, std::abs(a.wx[i] - b.wx[i]), std::abs(a.wy[i] - b.wy[i]), std::abs(a.wz[i] - b.wz[i])});
-      moved = std::max(moved, std::abs(b.vz[i]) * 1e-5);  // what one drift moves a bead
-    }
-    // Rounding: positions ~1e-2 m (ulp ~2e-18 m), speeds ~0.1-1 m/s, spins ~1e3 rad/s.
-    EXPECT_LT(dx, 1e-16) << threads << " threads";
-    EXPECT_LT(dv, 1e-14) << threads << " threads";
-    EXPECT_LT(dw, 1e-10) << threads << " threads";
-    EXPECT_GT(moved, 1e3 * 1e-16) << "a drift not taken back would show";
   }
 }
 
