@@ -17,3 +17,9 @@ target_link_libraries(core_latency PRIVATE magbeads_flags Threads::Threads)
 
 add_executable(scaling_bench scaling.cpp)
 target_link_libraries(scaling_bench PRIVATE magbeads_sim magbeads_flags)
+
+# One core's memory bandwidth for structure-of-arrays passes (read against the large systems'
+# cost per bead-step, docs/benchmarks.md).
+add_executable(memory_bandwidth memory_bandwidth.cpp)
+target_link_libraries(memory_bandwidth PRIVATE magbeads_flags)
+target_compile_options(memory_bandwidth PRIVATE -fopenmp-simd)  # its one `omp simd` loop, no runtime
