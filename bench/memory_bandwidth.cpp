@@ -8,6 +8,7 @@
 // reads only; the written third also goes back to memory).
 //
 //   memory_bandwidth [doubles per array]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
