@@ -29,7 +29,10 @@ TEST_P(StabilityMatrix, RefusedOrStable) {
 }
 
 std::string case_name(const ::testing::TestParamInfo<MatrixCase>& info) {
-  std::string s = "c" + std::to_string(info.index) + "_";
+  // (appended piece by piece: "c" + std::string trips GCC 12's -Wrestrict false positive, PR 105651)
+  std::string s = "c";
+  s += std::to_string(info.index);
+  s += '_';
   for (char ch : info.param.name) s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
   return s;
 }
