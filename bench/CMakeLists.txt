@@ -10,13 +10,18 @@ target_link_libraries(accuracy_bench PRIVATE magbeads_sim magbeads_flags)
 add_executable(kernel_bench kernels.cpp)
 target_link_libraries(kernel_bench PRIVATE magbeads_sim magbeads_flags benchmark::benchmark)
 
-# Cost per bead-step from N = 2,000 to 100,000 at phi = 0.5 (bench/scaling.sh runs the sweep).
+# The round trip between the two cores (the barriers' floor).
 add_executable(core_latency core_latency.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(core_latency PRIVATE magbeads_flags Threads::Threads)
 
+# Cost per bead-step from N = 2,000 to 100,000 at phi = 0.5 (bench/scaling.sh runs the sweep).
 add_executable(scaling_bench scaling.cpp)
 target_link_libraries(scaling_bench PRIVATE magbeads_sim magbeads_flags)
+
+# Many small cells stepped in rounds: a large system's cost of its data's size alone.
+add_executable(cells_bench cells.cpp)
+target_link_libraries(cells_bench PRIVATE magbeads_sim magbeads_flags)
 
 # One core's memory bandwidth for structure-of-arrays passes (read against the large systems'
 # cost per bead-step, docs/benchmarks.md).
