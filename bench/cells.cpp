@@ -29,36 +29,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/proc.hpp"
 #include "sim/init.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
 
-namespace {
-
-double proc_status_bytes(const std::string& key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(key + ":", 0) == 0) return 1024.0 * std::atof(line.c_str() + key.size() + 1);
-  return 0.0;
-}
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace magbeads::sim;
+  using magbeads::bench::cpu_seconds;
+  using magbeads::bench::proc_status_bytes;
   std::vector<std::string> pos, sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

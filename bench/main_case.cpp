@@ -11,13 +11,13 @@
 // from a random state settled under the field for settle_steps, then times
 // timed_steps steps.
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include <vector>
 
+#include "bench/proc.hpp"
 #include "sim/init.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
@@ -50,16 +50,11 @@ int main(int argc, char** argv) {
   const auto r0 = w.rebuilds(), f0 = w.far_rebuilds();
   // CPU time of the process as well: with one thread on a shared machine, steps per CPU
   // second is the cost that other jobs do not change much (wall time they do).
-  auto cpu_now = [] {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
-  const double c0 = cpu_now();
+  const double c0 = magbeads::bench::cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   st = w.advance(timed);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = cpu_now() - c0;
+  const double cpu = magbeads::bench::cpu_seconds() - c0;
   if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
   std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near list pairs %zu)  "
               "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f  far-list rebuilds %lld  first thread's share %.3f\n",

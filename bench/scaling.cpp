@@ -24,35 +24,18 @@
 // is this N's peak: bench/scaling.sh runs the sweep.  Benchmarks measure; not part of ctest.
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "bench/proc.hpp"
 #include "sim/init.hpp"
 #include "sim/observables.hpp"
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
 
 namespace {
-
-/// A "Vm...:   1234 kB" line of /proc/self/status, in bytes (0 when unreadable).
-double proc_status_bytes(const std::string& key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(key + ":", 0) == 0) return 1024.0 * std::atof(line.c_str() + key.size() + 1);
-  return 0.0;
-}
-
-/// CPU time of the whole process (every thread) [s].
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -62,6 +45,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   using namespace magbeads::sim;
+  using magbeads::bench::cpu_seconds;
+  using magbeads::bench::proc_status_bytes;
   const double rss0 = proc_status_bytes("VmRSS");
   std::vector<std::string> pos, sets;
   double phi = 0.5;
