@@ -26,13 +26,13 @@
 // rebuilds: the list rebuilds of all cells during the timed steps.  Benchmarks measure; not
 // part of ctest.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/cell.hpp"
 #include "bench/proc.hpp"
 #include "sim/init.hpp"
 #include "sim/scene.hpp"
@@ -72,18 +72,10 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<World>> worlds;
   std::vector<Params> params(static_cast<std::size_t>(cells));
   try {
-    const Params base = load_scene_text("field: {b: 300 G}\n", "cells_bench", sets);
-    const double a = base.bead.diameter;
-    const double side = std::sqrt(static_cast<double>(n) * constants::pi * a * a / (4.0 * phi));
     for (int c = 0; c < cells; ++c) {
-      char buf[4][64];
-      std::snprintf(buf[0], sizeof buf[0], "init.n=%ld", n);
-      std::snprintf(buf[1], sizeof buf[1], "cell.lx=%.17g", side);
-      std::snprintf(buf[2], sizeof buf[2], "cell.ly=%.17g", side);
-      std::snprintf(buf[3], sizeof buf[3], "run.seed=%d", 1 + c);
-      std::vector<std::string> all = {buf[0], buf[1], buf[2], buf[3]};
-      all.insert(all.end(), sets.begin(), sets.end());
-      params[static_cast<std::size_t>(c)] = load_scene_text("field: {b: 300 G}\n", "cells_bench", all);
+      std::vector<std::string> own = {"run.seed=" + std::to_string(1 + c)};
+      own.insert(own.end(), sets.begin(), sets.end());
+      params[static_cast<std::size_t>(c)] = magbeads::bench::scaling_cell(n, phi, own, "cells_bench");
       params[static_cast<std::size_t>(c)].run.threads = threads;
     }
   } catch (const SceneError& e) {

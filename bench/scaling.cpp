@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cell.hpp"
 #include "bench/proc.hpp"
 #include "sim/init.hpp"
 #include "sim/observables.hpp"
@@ -78,16 +79,7 @@ int main(int argc, char** argv) {
   // The cell for N beads at area fraction phi (a = 1 mm unless overridden: resolved first).
   Params p;
   try {
-    const Params base = load_scene_text("field: {b: 300 G}\n", "scaling_bench", sets);
-    const double a = base.bead.diameter;
-    const double side = std::sqrt(static_cast<double>(n) * constants::pi * a * a / (4.0 * phi));
-    char buf[3][64];
-    std::snprintf(buf[0], sizeof buf[0], "init.n=%ld", n);
-    std::snprintf(buf[1], sizeof buf[1], "cell.lx=%.17g", side);
-    std::snprintf(buf[2], sizeof buf[2], "cell.ly=%.17g", side);
-    std::vector<std::string> all = {buf[0], buf[1], buf[2]};
-    all.insert(all.end(), sets.begin(), sets.end());
-    p = load_scene_text("field: {b: 300 G}\n", "scaling_bench", all);
+    p = magbeads::bench::scaling_cell(n, phi, sets, "scaling_bench");
   } catch (const SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
