@@ -42,6 +42,26 @@ target_compile_options(magbeads_flags INTERFACE -fno-math-errno -Wall -Wextra -W
 if(MAGBEADS_NATIVE)
   target_compile_options(magbeads_flags INTERFACE -march=native)
 endif()
+# The instruction set the pair kernels are compiled for (they choose at compile time): the
+# key of the pinned output hashes (tests/data/pinned/<isa>/).
+if(MAGBEADS_NATIVE)
+  set(_isa_flags -march=native)
+else()
+  set(_isa_flags "")
+endif()
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} ${_isa_flags} -dM -E -x c++ /dev/null
+                OUTPUT_VARIABLE _isa_defs ERROR_QUIET)
+if(_isa_defs MATCHES "__AVX512F__" AND _isa_defs MATCHES "__AVX512VL__" AND _isa_defs MATCHES "__AVX512DQ__")
+  set(MAGBEADS_PIN_ISA avx512)
+elseif(_isa_defs MATCHES "__x86_64__" AND NOT _isa_defs MATCHES "__FMA__" AND NOT MAGBEADS_NATIVE)
+  set(MAGBEADS_PIN_ISA portable)
+elseif(_isa_defs MATCHES "__FMA__")
+  set(MAGBEADS_PIN_ISA fma)
+else()
+  set(MAGBEADS_PIN_ISA other)
+endif()
+set(MAGBEADS_PIN_ISA ${MAGBEADS_PIN_ISA} CACHE INTERNAL "instruction set of the pair kernels (pinned hashes)")
+message(STATUS "magbeads: pair kernels for ${MAGBEADS_PIN_ISA}")
 if(MAGBEADS_FUZZ)
   # Coverage for libFuzzer and ASan + UBSan on everything the fuzz targets link.
   target_compile_options(magbeads_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -56,3 +56,26 @@ add_executable(stability_table stability_table.cpp)
 target_link_libraries(stability_table PRIVATE magbeads_sim magbeads_flags)
 magbeads_test(run_analysis_test unit run_analysis_test.cpp)
 magbeads_test(height_sweep_test validation height_sweep_test.cpp)
+
+# Pinned outputs (regression tier): the SHA-256 of observables.csv and final.xyz of the small
+# scenes in tests/data/pinned, per instruction set of the pair kernels (MAGBEADS_PIN_ISA:
+# avx512 for AVX-512 F/VL/DQ, portable for the x86-64 baseline build without -march=native;
+# other sets have no pinned hashes and are skipped), each run on 1 and 2 threads against the
+# same hashes.  Release builds only: another optimisation level or a sanitizer may round
+# differently.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT MAGBEADS_SANITIZE AND NOT MAGBEADS_FUZZ)
+  foreach(scene walls_b0 walls_ramp periodic_b300 paper_numerics)
+    foreach(threads 1 2)
+      add_test(NAME pinned.${scene}.threads${threads}
+               COMMAND ${CMAKE_COMMAND}
+                 -DBIN=$<TARGET_FILE:magbeads>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/tests/data/pinned/${scene}.yaml
+                 -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/pinned/${scene}.t${threads}
+                 -DEXPECTED=${PROJECT_SOURCE_DIR}/tests/data/pinned/${MAGBEADS_PIN_ISA}/${scene}.sha256
+                 -DTHREADS=${threads}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/pinned_run.cmake)
+      set_tests_properties(pinned.${scene}.threads${threads} PROPERTIES
+        LABELS regression SKIP_REGULAR_EXPRESSION "MAGBEADS_PIN_SKIPPED")
+    endforeach()
+  endforeach()
+endif()
