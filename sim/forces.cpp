@@ -21,6 +21,17 @@ void sample_cap(Rng& rng, double alpha, double& nx, double& ny, double& nz) {
   sample_cap_width(rng, 1.0 - std::cos(alpha), nx, ny, nz);
 }
 
+void sample_tilt_angle(Rng& rng, double alpha, double& nx, double& ny, double& nz) {
+  // Eq. 6 read as a tilt angle uniform in [0, alpha] (contact.floor_tilt: angle): the polar
+  // angle itself is uniform, which puts more normals near e_z than the cap's area does.
+  const double theta = rng.uniform() * alpha;
+  const double phi = 2.0 * constants::pi * rng.uniform();
+  const double sn = std::sin(theta);
+  nx = sn * std::cos(phi);
+  ny = sn * std::sin(phi);
+  nz = std::cos(theta);
+}
+
 void sample_cap_width(Rng& rng, double width, double& nx, double& ny, double& nz) {
   // Eq. 6: cos(alpha) <= n.e_z, |n| = 1.  Uniform on the cap means the area
   // element d(cos theta) d(phi) is uniform: cos theta ~ U[cos alpha, 1].
@@ -240,14 +251,21 @@ struct WallSum {
   int contacts = 0;
 };
 
+// Which rate a wall contact's dashpot damps (ContactParams::FloorDamping, the sandpaper's
+// reading; the lid and the side walls always damp the normal approach).
+enum Damping : int { damp_normal = 0, damp_vertical = 1, damp_relative = 2 };
+
 // One bead-wall contact (Eq. 3-5), added to w if `on`: normal n points from the wall into the
 // bead, delta < 0 is the overlap.  Branch-free, so that the wall pass vectorises; a contact
-// that is not on adds zeros.
+// that is not on adds zeros.  D is the dashpot's reading (a template argument, so that the
+// default's loop is the plain one).
+template <int D = damp_normal>
 inline void wall_contact(const ContactLaw& law, bool on, double nx, double ny, double nz, double delta,
                          const Kinematics& k, double radius, double kn, WallSum& w) {
-  // Eq. 4 along the contact normal; d(delta)/dt is the approach rate along n.
+  // Eq. 4 along the contact normal; d(delta)/dt is the approach rate along n, or with
+  // damp_vertical the rate of the overlap as measured (from the flat plane: the vertical speed).
   const double vn = k.vx * nx + k.vy * ny + k.vz * nz;
-  const double fn_on = law.normal(delta, vn);
+  const double fn_on = law.normal(delta, D == damp_vertical ? k.vz : vn);
   const double fn = on ? fn_on : 0.0;
   // Slip of the contact point at -R n: u = v_rel + omega x (-R n), minus its normal part.
   const double lx = -radius * nx, ly = -radius * ny, lz = -radius * nz;
@@ -263,6 +281,13 @@ inline void wall_contact(const ContactLaw& law, bool on, double nx, double ny, d
   w.fx += fn * nx + ftx;
   w.fy += fn * ny + fty;
   w.fz += fn * nz + ftz;
+  // damp_relative: the dashpot acts on the whole relative velocity, -gamma_n v_rel; fn above
+  // already holds its normal part, this adds the rest, -gamma_n (v_rel - (v_rel . n) n).
+  if constexpr (D == damp_relative) {
+    w.fx += on ? -law.gamma * (k.vx - vn * nx) : 0.0;
+    w.fy += on ? -law.gamma * (k.vy - vn * ny) : 0.0;
+    w.fz += on ? -law.gamma * (k.vz - vn * nz) : 0.0;
+  }
   // Torque (-R n) x F_t.
   w.tx += ly * ftz - lz * fty;
   w.ty += lz * ftx - lx * ftz;
@@ -306,7 +331,7 @@ struct WallPass {
 
   // Gravity, the sandpaper floor and the lid, branch-free: most beads touch one of the two,
   // in no pattern a branch predictor could follow.
-  template <bool Overwrite>
+  template <bool Overwrite, int D>
   inline void floor_and_lid(int i) const {
     const Kinematics k = kinematics(i);
     WallSum w;
@@ -317,7 +342,7 @@ struct WallPass {
     // did from the same comparison; taken from z, so that the loop reads only doubles: with the byte flag GCC
     // vectorised it 64 beads wide, eight registers per double, spilled to the stack)
     const double df = (z[i] - z_floor) - radius;
-    wall_contact(floor, df < 0.0, nx[i], ny[i], nz[i], df, k, radius, kn, w);
+    wall_contact<D>(floor, df < 0.0, nx[i], ny[i], nz[i], df, k, radius, kn, w);
     // Smooth lid: normal -e_z.
     const double dl = (z_lid - z[i]) - radius;
     wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
@@ -328,7 +353,7 @@ struct WallPass {
   // property of the cell: WallPass::one_plate): the plate a bead is nearer decides which one
   // contact it may have, and one contact law per bead is evaluated, not two.  The same bits as
   // floor_and_lid: there the plate not touched adds exact zeros after (or before) the other.
-  template <bool Overwrite>
+  template <bool Overwrite, int D>
   inline void floor_or_lid(int i) const {
     const Kinematics k = kinematics(i);
     WallSum w;
@@ -339,7 +364,15 @@ struct WallPass {
     const ContactLaw law{f ? floor.k_n : lid.k_n, f ? floor.gamma : lid.gamma, f ? floor.mu : lid.mu,
                          f ? floor.kt_eff : lid.kt_eff};
     const double d = f ? df : dl;
-    wall_contact(law, d < 0.0, f ? nx[i] : 0.0, f ? ny[i] : 0.0, f ? nz[i] : -1.0, d, k, radius, kn, w);
+    if constexpr (D == damp_normal) {
+      wall_contact(law, d < 0.0, f ? nx[i] : 0.0, f ? ny[i] : 0.0, f ? nz[i] : -1.0, d, k, radius, kn, w);
+    } else {
+      // Another reading of the sandpaper's dashpot: the lid's contact keeps the normal one.
+      if (f)
+        wall_contact<D>(law, d < 0.0, nx[i], ny[i], nz[i], d, k, radius, kn, w);
+      else
+        wall_contact(law, d < 0.0, 0.0, 0.0, -1.0, d, k, radius, kn, w);
+    }
     put<Overwrite>(i, w);
   }
 
@@ -592,10 +625,34 @@ void add_contact_and_near_dipole_forces(const ForceContext& ctx, const Neighbour
   run_pair_loop(ctx, full, BothEval<ContactEval, NearDipoleEval>{contact_eval(ctx, s, tally), near}, s);
 }
 
+namespace {
+// Gravity, floor and lid of one thread's beads, vectorised (`simd`: bead i reads and writes
+// only its own entries, which the compiler cannot prove through the pass's pointers); D is the
+// sandpaper dashpot's reading.
+template <int D>
+void plate_loop(const WallPass wp, Share mine, bool overwrite) {
+  if (wp.one_plate && overwrite) {
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) wp.floor_or_lid<true, D>(i);
+  } else if (wp.one_plate) {
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) wp.floor_or_lid<false, D>(i);
+  } else if (overwrite) {
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<true, D>(i);
+  } else {
+#pragma omp simd
+    for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<false, D>(i);
+  }
+}
+}  // namespace
+
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite, bool both_plates) {
   const Params& p = *ctx.p;
   WallPass pass = wall_pass(ctx, t, s, walls);
   if (both_plates) pass.one_plate = false;
+  // contact.lid_friction: false makes the lid frictionless (a reading of Sec. II).
+  if (!p.contact.lid_friction) pass.lid.mu = 0.0;
   const int n = static_cast<int>(s.size());
   team(ctx.threads, [&] {
     // Each thread's own copy: the compiler then knows that no store of the pass changes it.
@@ -628,11 +685,15 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, 
     // took 30.9 us, 22.6 with it.)
     Rng rng = s.rng;
     const double cap = 1.0 - std::cos(p.contact.floor_tilt_max);
+    const bool by_angle = p.contact.floor_tilt == ContactParams::FloorTilt::angle;
     team_sync();
     for (std::uint8_t* q = on_floor; (q = static_cast<std::uint8_t*>(std::memchr(q, 2, on_floor + n - q))); ++q) {
       const int i = static_cast<int>(q - on_floor);
       double nx, ny, nz;
-      sample_cap_width(rng, cap, nx, ny, nz);
+      if (by_angle)
+        sample_tilt_angle(rng, p.contact.floor_tilt_max, nx, ny, nz);
+      else
+        sample_cap_width(rng, cap, nx, ny, nz);
       if (i >= mine.begin && i < mine.end) {
         s.floor_nx[i] = nx;
         s.floor_ny[i] = ny;
@@ -645,18 +706,10 @@ void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, 
     // Gravity, floor and lid of this thread's beads, vectorised (`simd`: bead i reads and
     // writes only its own entries, which the compiler cannot prove through the pass's
     // pointers).
-    if (wp.one_plate && overwrite) {
-#pragma omp simd
-      for (int i = mine.begin; i < mine.end; ++i) wp.floor_or_lid<true>(i);
-    } else if (wp.one_plate) {
-#pragma omp simd
-      for (int i = mine.begin; i < mine.end; ++i) wp.floor_or_lid<false>(i);
-    } else if (overwrite) {
-#pragma omp simd
-      for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<true>(i);
-    } else {
-#pragma omp simd
-      for (int i = mine.begin; i < mine.end; ++i) wp.floor_and_lid<false>(i);
+    switch (p.contact.floor_damping) {
+      case ContactParams::FloorDamping::normal: plate_loop<damp_normal>(wp, mine, overwrite); break;
+      case ContactParams::FloorDamping::vertical: plate_loop<damp_vertical>(wp, mine, overwrite); break;
+      case ContactParams::FloorDamping::relative: plate_loop<damp_relative>(wp, mine, overwrite); break;
     }
     // Side walls, for the few beads within R of one (memchr finds them).  No barrier after
     // it: the caller meets one before it reads forces or tallies.

@@ -162,6 +162,9 @@ CellMotion cell_motion(const CellParams& c, const Derived& d, double t);
 void sample_cap(Rng& rng, double alpha, double& nx, double& ny, double& nz);
 /// The same with width = 1 - cos(alpha) given (the wall pass computes it once, not per draw).
 void sample_cap_width(Rng& rng, double width, double& nx, double& ny, double& nz);
+/// Sandpaper normal with its polar angle uniform in [0, alpha] and a uniform azimuth
+/// (contact.floor_tilt: angle, a reading of Eq. 6).
+void sample_tilt_angle(Rng& rng, double alpha, double& nx, double& ny, double& nz);
 
 /// What a force evaluation measured on the way.
 struct ForceStats {

@@ -65,10 +65,15 @@ Derived derive(const Params& p) {
   d.omega = 2.0 * constants::pi * p.cell.frequency;
   const double kn = p.contact.k_n;
   // Effective masses: m/2 for two equal beads, m against an infinitely heavy wall (Sec. II B).
-  d.gamma_bead = damping_for_restitution(kn, 0.5 * d.mass, p.contact.e_bead);
-  d.gamma_floor = damping_for_restitution(kn, d.mass, p.contact.e_floor);
-  d.gamma_lid = damping_for_restitution(kn, d.mass, p.contact.e_lid);
-  d.gamma_side = damping_for_restitution(kn, d.mass, p.contact.e_side);
+  // contact.wall_mass: pair computes the wall contacts' gamma_n with m/2 as well (a reading;
+  // the wall contacts then restitute more than stated).  contact.gamma_n > 0 replaces the
+  // bead-bead, lid and side values by that number (the paper's literal 4.19e-6).
+  const double m_wall = p.contact.wall_mass == ContactParams::WallMass::pair ? 0.5 * d.mass : d.mass;
+  const double g_n = p.contact.gamma_n;
+  d.gamma_bead = g_n > 0 ? g_n : damping_for_restitution(kn, 0.5 * d.mass, p.contact.e_bead);
+  d.gamma_floor = damping_for_restitution(kn, m_wall, p.contact.e_floor);
+  d.gamma_lid = g_n > 0 ? g_n : damping_for_restitution(kn, m_wall, p.contact.e_lid);
+  d.gamma_side = g_n > 0 ? g_n : damping_for_restitution(kn, m_wall, p.contact.e_side);
   d.contact_time_bead = contact_duration(kn, 0.5 * d.mass, d.gamma_bead);
   d.contact_time_wall = contact_duration(kn, d.mass, d.gamma_lid);
   // Effective mass of the contact-point slip velocity for a unit tangential

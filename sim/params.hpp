@@ -62,6 +62,45 @@ struct ContactParams {
   double mu = 0.5;                ///< mu [1], Coulomb friction coefficient, all contacts (Eq. 5).
   double k_t = 1.0e6;             ///< k_t [N s/m], tangential viscous constant (Eq. 5, Sec. II B).
   double floor_tilt_max = 0.044;  ///< alpha [rad], largest tilt of the sandpaper normal (Eq. 6).
+
+  // Readings of Sec. II that the paper leaves open.  The defaults are one consistent reading
+  // (the one every figure scene uses); docs/reproduction.md compares the others with the
+  // paper's observations.
+
+  /// What the sandpaper's dashpot (Eq. 4 with e_s) damps.  The overlap delta is measured from
+  /// the flat sandpaper plane and the force acts along the tilted normal n (Eq. 6); the paper
+  /// does not say which rate enters -gamma_n d(delta)/dt:
+  ///  * normal (default): the approach speed along the tilted normal, v_rel . n;
+  ///  * vertical: d(delta)/dt of the overlap as it is measured, the vertical v_rel . e_z;
+  ///  * relative: the whole relative velocity, -gamma_n v_rel (the spring still along n), so
+  ///    the dashpot also takes the bead's horizontal speed at every impact.
+  enum class FloorDamping { normal, vertical, relative };
+  FloorDamping floor_damping = FloorDamping::normal;
+  /// Effective mass with which the wall contacts' gamma_n is computed from e_s and e (Eq. 4):
+  /// bead (default: m, a bead against an infinitely heavy wall, which gives the wall exactly
+  /// the stated restitution) or pair (m/2, the bead-bead value, as a code that computes one
+  /// gamma_n per restitution for every contact would: the paper quotes a single gamma_n).
+  /// With pair, the wall contacts' effective restitution is above the stated e_s and e
+  /// (e_s = 0.7 acts as 0.778, e = 0.9 as 0.928).
+  enum class WallMass { bead, pair };
+  WallMass wall_mass = WallMass::bead;
+  /// How the sandpaper normal of a new floor contact is drawn within alpha (Eq. 6): cap
+  /// (default: uniform over the spherical cap's area, cos(theta) uniform in [cos alpha, 1],
+  /// mean tilt 2 alpha / 3) or angle (the polar angle theta uniform in [0, alpha], mean
+  /// tilt alpha / 2).  The azimuth is uniform either way; one draw per impact.
+  enum class FloorTilt { cap, angle };
+  FloorTilt floor_tilt = FloorTilt::cap;
+  /// gamma_n [kg/s] of the bead-bead, lid and side-wall contacts taken as a number (Eq. 4);
+  /// 0 (default) computes each from its restitution e_bead, e_lid, e_side.  The paper quotes
+  /// "e_g = 0.9 (leading to gamma_n = 4.19e-6 Pa s)" (Sec. II B), a value that equals a bead's
+  /// mass at 8000 kg/m^3 and gives no restitution 0.9 with k_n = 200 N/m (2 zeta sqrt(k_n m/2)
+  /// = 1.35e-3 kg/s does); 4.19e-6 kg/s, its literal reading, makes those contacts nearly
+  /// elastic (e = 0.9997).  The sandpaper keeps e_s.
+  double gamma_n = 0.0;
+  /// Whether the smooth polycarbonate lid has friction (Sec. II: "a unique friction
+  /// coefficient mu = 0.5 is considered for all types of contact"): true (default) or false,
+  /// a frictionless lid.
+  bool lid_friction = true;
 };
 
 /// One (t, B) point of a piecewise-linear field schedule.

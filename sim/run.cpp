@@ -1,3 +1,4 @@
+#include <array>
 #include "sim/run.hpp"
 
 #include <fcntl.h>
@@ -420,6 +421,11 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
                      {"e_bead", p.contact.e_bead}, {"e_floor", p.contact.e_floor},
                      {"e_lid", p.contact.e_lid},   {"e_side", p.contact.e_side},
                      {"floor_tilt_max_rad", p.contact.floor_tilt_max},
+                     {"floor_damping", std::array{"normal", "vertical", "relative"}[static_cast<int>(p.contact.floor_damping)]},
+                     {"wall_mass", std::array{"bead", "pair"}[static_cast<int>(p.contact.wall_mass)]},
+                     {"floor_tilt", std::array{"cap", "angle"}[static_cast<int>(p.contact.floor_tilt)]},
+                     {"gamma_n_kg_per_s", p.contact.gamma_n},
+                     {"lid_friction", p.contact.lid_friction},
                      {"chi", p.magnetic.chi},      {"cutoff_m", p.magnetic.cutoff},
                      {"B_max_T", d.b_max},         {"dt_s", dt},
                      {"duration_s", p.run.duration}, {"seed", p.run.seed},
