@@ -3,10 +3,12 @@
 // Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
 // 3 numerical failure (outputs up to the failure kept), 4 interrupted.
 #include <csignal>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -45,11 +47,13 @@ const char* kUsage =
     "      --slab keeps a side view's beads between LO and HI along its viewing axis\n"
     "  panel SPEC.yaml\n"
     "      lay out several snapshots or views into one labelled PNG\n"
-    "  analyze SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T]\n"
+    "  analyze SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T] [--scene S]\n"
     "      first-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and\n"
-    "      herringbone domains (Figs. 9-10) of a snapshot, as JSON on stdout; -o writes the\n"
+    "      herringbone domains (Figs. 9-10), lid fraction, stars, chain sizes and the first\n"
+    "      two peaks of g(rho) (Sec. III-IV) of a snapshot, as JSON on stdout; -o writes the\n"
     "      snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
-    "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol\n"
+    "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol;\n"
+    "      the lid threshold takes the sandpaper thickness of scene S (default 85 um)\n"
     "\n"
     "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
 
@@ -203,10 +207,37 @@ int cmd_analyze(const Args& a) {
     std::cerr << "magbeads analyze: " << e.what() << "\n";
     return sim::exit_bad_input;
   }
+  // The sandpaper thickness xi places the lid threshold (sim::lid_threshold); a snapshot does
+  // not carry it, so it comes from --scene or is the calibrated 85 um (Sec. II B).
+  double xi = sim::default_sandpaper_thickness;
+  std::string xi_source = "default";
+  if (!a.scene.empty()) {
+    try {
+      xi = sim::load_scene(a.scene, {}, {.allow_unstable = true}).cell.sandpaper_thickness;
+      xi_source = a.scene;
+    } catch (const sim::SceneError& e) {
+      std::cerr << e.what() << "\nmagbeads analyze: --scene " << a.scene << " is not a valid scene\n";
+      return sim::exit_bad_input;
+    }
+  }
   const sim::Structure st = sim::annotate(s, tol);
   const double a_m = s.diameter;
   int in_domain = 0;
   for (const int d : st.domain) in_domain += d >= 0;
+  const sim::BuckledMeasures bm = sim::buckled_measures(s, st.neighbours, st.chain, st.triangles, xi);
+  const sim::GPeaks pk = sim::g_peaks(sim::pair_correlation(s), st.distances.pairs > 0 ? st.distances.drho : 0.0);
+  // JSON has no NaN: a number not found is null.
+  auto num = [](double v) {
+    std::ostringstream o;
+    o.precision(10);
+    if (std::isfinite(v)) o << v;
+    else o << "null";
+    return o.str();
+  };
+  std::string sizes;
+  for (const int c : bm.chain_sizes) sizes += (sizes.empty() ? "" : ", ") + std::to_string(c);
+  std::string xi_json;
+  for (const char c : xi_source) xi_json += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
   std::cout.precision(10);
   std::cout << "{\n"
             << "  \"snapshot\": \"" << a.input << "\",\n"
@@ -223,7 +254,24 @@ int cmd_analyze(const Args& a) {
             << "  \"N_c_std\": " << st.chain.std_dev << ",\n"
             << "  \"upright_triangles\": " << st.triangles.size() << ",\n"
             << "  \"wedges\": " << st.wedge.size() << ",\n"
-            << "  \"beads_in_domains\": " << in_domain << "\n"
+            << "  \"beads_in_domains\": " << in_domain << ",\n"
+            << "  \"sandpaper_thickness_m\": " << xi << ",\n"
+            << "  \"sandpaper_thickness_from\": \"" << xi_json << "\",\n"
+            << "  \"lid_threshold_over_a\": " << num(sim::lid_threshold(s.h, xi) / a_m) << ",\n"
+            << "  \"lid_beads\": " << bm.lid_beads << ",\n"
+            << "  \"lid_fraction\": " << num(bm.lid_fraction) << ",\n"
+            << "  \"stars\": " << bm.stars << ",\n"
+            << "  \"star_beads\": " << bm.star_beads << ",\n"
+            << "  \"star_bead_fraction\": " << num(bm.star_bead_fraction) << ",\n"
+            << "  \"upright_fraction\": " << num(bm.upright_fraction) << ",\n"
+            << "  \"chain_size_counts\": [" << sizes << "],\n"
+            << "  \"long_chain_beads\": " << bm.long_chain_beads << ",\n"
+            << "  \"g_peak1_over_a\": " << num(pk.rho1 / a_m) << ",\n"
+            << "  \"g_peak1_height\": " << num(pk.g1) << ",\n"
+            << "  \"g_peak2_over_a\": " << num(pk.rho2 / a_m) << ",\n"
+            << "  \"g_peak2_height\": " << num(pk.g2) << ",\n"
+            << "  \"g_peak2_over_drho\": " << num(pk.rho2_over_drho()) << ",\n"
+            << "  \"g_peak_ratio\": " << num(pk.ratio()) << "\n"
             << "}\n";
   if (!a.outdir.empty()) {
     try {

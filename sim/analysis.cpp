@@ -584,6 +584,113 @@ Structure annotate(Snapshot& s, double tol, const WedgeOptions& opt) {
 
 // ---------------------------------------------------------------------------------------
 
+double lid_threshold(double h, double xi) { return 0.5 * (xi + h); }
+
+std::vector<char> lid_beads(const Snapshot& s, double xi) {
+  const double above = lid_threshold(s.h, xi);
+  std::vector<char> lid(s.size(), 0);
+  for (std::size_t i = 0; i < s.size(); ++i) lid[i] = s.pos[i][2] - s.z_cell > above ? 1 : 0;
+  return lid;
+}
+
+std::array<int, chain_size_bins> chain_size_histogram(const Chains& c) {
+  std::array<int, chain_size_bins> h{};
+  for (const int m : c.size) ++h[static_cast<std::size_t>(std::clamp(m, 1, chain_size_bins) - 1)];
+  return h;
+}
+
+BuckledMeasures buckled_measures(const Snapshot& s, const Neighbours& nb, const Chains& c,
+                                 const std::vector<Triangle>& tris, double xi) {
+  BuckledMeasures m;
+  const int n = static_cast<int>(s.size());
+  m.beads = n;
+  const std::vector<char> lid = lid_beads(s, xi);
+  // Stars: a lid bead whose >= 3 first neighbours are all off the lid; mark it and them.
+  std::vector<char> in_star(s.size(), 0);
+  for (int i = 0; i < n; ++i) {
+    m.lid_beads += lid[i];
+    if (!lid[i]) continue;
+    const auto& adj = nb.adjacency[i];
+    if (adj.size() < 3 || std::any_of(adj.begin(), adj.end(), [&](int j) { return lid[j] != 0; })) continue;
+    ++m.stars;
+    in_star[i] = 1;
+    for (const int j : adj) in_star[j] = 1;
+  }
+  for (const char b : in_star) m.star_beads += b;
+  m.upright_triangles = static_cast<int>(tris.size());
+  m.chain_sizes = chain_size_histogram(c);
+  for (const int k : c.size)
+    if (k >= chain_size_bins) m.long_chain_beads += k;
+  if (n > 0) {
+    m.lid_fraction = static_cast<double>(m.lid_beads) / n;
+    m.star_bead_fraction = static_cast<double>(m.star_beads) / n;
+    m.upright_fraction = 3.0 * m.upright_triangles / n;
+  }
+  return m;
+}
+
+std::vector<double> smooth_g(const PairCorrelation& g, double half_width) {
+  const int bins = static_cast<int>(g.g.size());
+  const int h = g.bin_width > 0.0 ? static_cast<int>(std::floor(half_width / g.bin_width + 1e-9)) : 0;
+  std::vector<double> out(g.g.size(), 0.0);
+  for (int k = 0; k < bins; ++k) {
+    double sum = 0.0, wsum = 0.0;
+    for (int j = std::max(0, k - h); j <= std::min(bins - 1, k + h); ++j) {
+      const double w = h + 1.0 - std::abs(j - k);  // h + 1 at the centre, 1 at +-h
+      sum += w * g.g[j], wsum += w;
+    }
+    out[k] = sum / wsum;
+  }
+  return out;
+}
+
+GPeaks g_peaks(const PairCorrelation& g, double drho, const PeakOptions& opt) {
+  GPeaks p;
+  if (drho > 0.0) p.drho = drho;
+  const int bins = static_cast<int>(g.g.size());
+  if (bins < 3 || g.samples == 0) return p;
+  const std::vector<double> sg = smooth_g(g, opt.smooth_half_width);
+  // A local maximum: higher than the bin before it, and the curve falls after it (at once, or
+  // after a plateau of equal bins; a plateau that runs to the end of the range is none).
+  auto local_max = [&](int k) {
+    if (k == 0 || !(sg[k] > sg[k - 1])) return false;
+    int j = k + 1;
+    while (j < bins && sg[j] == sg[k]) ++j;
+    return j < bins && sg[j] < sg[k];
+  };
+  // The highest local maximum with lo <= rho <= hi (lo exclusive with open_lo) that passes
+  // `keep`; -1 when none.  A tie keeps the first.
+  auto highest = [&](double lo, double hi, bool open_lo, auto keep) {
+    int best = -1;
+    for (int k = 0; k < bins; ++k) {
+      const double r = g.rho[k];
+      if (r < lo || (open_lo && r <= lo) || r > hi || !local_max(k) || !keep(k)) continue;
+      if (best < 0 || sg[k] > sg[best]) best = k;
+    }
+    return best;
+  };
+  const double lo1 = drho > 0.0 ? drho - opt.first_window : opt.first_lo;
+  const double hi1 = drho > 0.0 ? drho + opt.first_window : opt.first_hi;
+  const int k1 = highest(lo1, hi1, false, [](int) { return true; });
+  if (k1 < 0) return p;
+  p.rho1 = g.rho[k1], p.g1 = sg[k1];
+  // Prominence of a local maximum k > k1: its height above the higher of the lowest points
+  // on each side before the curve rises above it again (or reaches k1, or the range's end).
+  auto prominence = [&](int k) {
+    double left = sg[k], right = sg[k];
+    for (int i = k - 1; i >= k1 && sg[i] <= sg[k]; --i) left = std::min(left, sg[i]);
+    for (int i = k + 1; i < bins && sg[i] <= sg[k]; ++i) right = std::min(right, sg[i]);
+    return sg[k] - std::max(left, right);
+  };
+  const int k2 = highest(p.rho1 + opt.second_gap, opt.second_max, true,
+                         [&](int k) { return prominence(k) >= opt.min_prominence; });
+  if (k2 < 0) return p;
+  p.rho2 = g.rho[k2], p.g2 = sg[k2];
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------
+
 int eq11_bead_count(int n_x, int n_y, double phi) {
   const double s = eq10_mesh_over_a(phi);
   return 3 * static_cast<int>(std::lround(4.0 * phi * n_x * n_y * std::sqrt(3.0) / (3.0 * pi) * s * s));

@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -230,6 +231,114 @@ struct Structure {
 /// and domain_labels, and writes fields["chain"] (chain id) and fields["domain"] (domain,
 /// -1 for none) into s so the renderer can colour by them.
 Structure annotate(Snapshot& s, double tol = default_contact_tol, const WedgeOptions& opt = {});
+
+// ---------------------------------------------------------------------------------------
+// Stars and chains of the buckled phase (Sec. III, Fig. 1b, Fig. 5; Sec. IV, Fig. 8)
+// ---------------------------------------------------------------------------------------
+
+/// Default sandpaper thickness xi [m] (Sec. II B), for a snapshot read without its scene.
+inline constexpr double default_sandpaper_thickness = 85e-6;
+
+/// Height above the cell bottom z_cell above which a bead centre is "at the lid" [m]:
+/// (xi + h) / 2, halfway between the two planes a bead centre can touch, the floor contact
+/// plane z_cell + xi (centre at z_cell + xi + a/2) and the lid z_cell + h (centre at
+/// z_cell + h - a/2).  A bead of a buckled chain touches floor and lid in turn (Fig. 1b), so
+/// its centre sits at one of the two; at h/a = 1.8 they are 0.715 a apart and the
+/// threshold is 0.36 a from each.  In a flat phase (h/a = 1.2) the two are only
+/// h - xi - a = 0.115 a apart and vibrating beads may cross it now and then.
+double lid_threshold(double h, double xi);
+
+/// Per bead, 1 when its centre is at the lid: z - z_cell > lid_threshold(s.h, xi), with
+/// z_cell and h of the snapshot (Origin and Lattice of its XYZ frame); else 0.
+std::vector<char> lid_beads(const Snapshot& s, double xi = default_sandpaper_thickness);
+
+/// Chain-size histogram bins: sizes 1, 2, ..., chain_size_bins - 1, and chain_size_bins or more.
+inline constexpr int chain_size_bins = 12;
+
+/// What tells four-bead stars from zigzag chains in one snapshot.
+///  * A star is a lid bead with at least three first neighbours, all of them floor beads
+///    (not at the lid): one bead on a tripod of floor beads.  A lid bead inside a zigzag
+///    chain has two floor neighbours (one at a chain end), so no bead of a chain is a star.
+///  * A star bead is a star's centre or one of its (floor) first neighbours; a floor bead
+///    shared by two stars counts once.
+///  * chain_sizes[k] (k < chain_size_bins - 1) counts the chains (connected components of the
+///    first-neighbour graph, Fig. 7) of k + 1 beads; the last bin those of chain_size_bins or more.
+///  * upright_fraction = 3 (upright triangles) / N (Sec. III, Fig. 5: h/a > 1.95).
+struct BuckledMeasures {
+  int beads = 0;                 ///< N [1]
+  int lid_beads = 0;             ///< beads at the lid (lid_beads()) [1]
+  double lid_fraction = 0.0;     ///< lid_beads / N [1] (0.5 for zigzag chains, 0.25 for stars, 0 for N = 0)
+  int stars = 0;                 ///< star centres [1]
+  int star_beads = 0;            ///< distinct beads of stars (centres and their neighbours) [1]
+  double star_bead_fraction = 0.0;  ///< star_beads / N [1]
+  int upright_triangles = 0;     ///< closed upright triangles (upright_triangles()) [1]
+  double upright_fraction = 0.0; ///< 3 upright_triangles / N [1]
+  std::array<int, chain_size_bins> chain_sizes{};  ///< chains per size bin (see above) [1]
+  int long_chain_beads = 0;      ///< beads in the chains of the last bin (chain_size_bins or more) [1]
+};
+
+/// The measures above from a snapshot's first neighbours nb, their chains c and its upright
+/// triangles tris; the lid threshold uses the snapshot's z_cell and h and the sandpaper
+/// thickness xi [m].
+BuckledMeasures buckled_measures(const Snapshot& s, const Neighbours& nb, const Chains& c,
+                                 const std::vector<Triangle>& tris, double xi = default_sandpaper_thickness);
+
+/// Counts of chains per size bin (see BuckledMeasures::chain_sizes).
+std::array<int, chain_size_bins> chain_size_histogram(const Chains& c);
+
+/// How g_peaks() finds the first two peaks of g(rho) (Sec. IV, Fig. 8).
+struct PeakOptions {
+  /// Half width of the triangular smoothing kernel [m]: g is averaged over the bins within
+  /// it with weights falling linearly to zero at half_width + one bin (a single-bin spike
+  /// keeps its position, and stays the unique maximum).  0.04 mm (0.04 a): 2 bins at the
+  /// 0.02 mm bins of `analyze`, 1 bin at a run's 0.04 mm.
+  double smooth_half_width = 0.04e-3;
+  /// The first peak is the highest local maximum of the smoothed g within d_rho +- this [m].
+  double first_window = 0.2e-3;
+  /// Without d_rho (no first neighbours) the first peak is searched in [lo, hi] [m]
+  /// instead, the range of summary.json's first_peak_over_a.
+  double first_lo = 0.5e-3, first_hi = 1.6e-3;
+  /// The second peak lies beyond rho_1 + this [m] ...
+  double second_gap = 0.25e-3;
+  /// ... and at most at this rho [m]: zigzag chains put it at 2 d_rho (1.40 a at h/a = 1.8),
+  /// stars at sqrt(3) d_rho (1.21 a, two floor beads of one star).
+  double second_max = 2.5e-3;
+  /// A second-peak candidate must rise at least this far above the deeper side of the
+  /// valleys that separate it from higher ground (topographic prominence, in units of g) [1],
+  /// so that the ripples of a flat, noisy g are not taken for a peak.
+  double min_prominence = 0.1;
+};
+
+/// The first two peaks of g(rho), positions at bin centres and heights of the smoothed g;
+/// NaN where not found (null in JSON).
+struct GPeaks {
+  double rho1 = std::numeric_limits<double>::quiet_NaN();  ///< first-peak position [m]
+  double g1 = std::numeric_limits<double>::quiet_NaN();    ///< its height (smoothed g) [1]
+  double rho2 = std::numeric_limits<double>::quiet_NaN();  ///< second-peak position [m]
+  double g2 = std::numeric_limits<double>::quiet_NaN();    ///< its height (smoothed g) [1]
+  double drho = std::numeric_limits<double>::quiet_NaN();  ///< the d_rho used [m] (NaN: none given)
+
+  /// rho_2 / d_rho [1]: 2 for zigzag chains, sqrt(3) for stars (NaN without both).
+  double rho2_over_drho() const { return drho > 0.0 ? rho2 / drho : std::numeric_limits<double>::quiet_NaN(); }
+  /// g_1 / g_2 [1]: about 4 in the chains of h/a = 1.6-1.8 (Sec. IV).
+  double ratio() const { return g1 / g2; }
+};
+
+/// g smoothed with the triangular kernel of half width half_width [m] (see PeakOptions),
+/// normalised by the weights inside the range at its ends.
+std::vector<double> smooth_g(const PairCorrelation& g, double half_width);
+
+/// The first two peaks of g (Sec. IV: at h/a = 1.6-1.8 the peaks of one chain's neighbours
+/// lie d_rho apart, the first about four times higher than the second).  On the smoothed g
+/// (smooth_g), a local maximum is a bin higher than the bin before it after which the curve
+/// falls, at once or past a plateau of equal bins (the plateau's first bin is the peak); the
+/// first and last bins never are.
+///  1. First peak: the highest local maximum within d_rho +- first_window (when drho > 0),
+///     else within [first_lo, first_hi].  None: every field NaN but drho.
+///  2. Second peak: the highest local maximum in (rho_1 + second_gap, second_max] whose
+///     prominence is at least min_prominence.
+/// drho [m] is the mean horizontal first-neighbour distance of the same samples (Fig. 6).
+GPeaks g_peaks(const PairCorrelation& g, double drho, const PeakOptions& opt = {});
 
 // ---------------------------------------------------------------------------------------
 // The idealized system (Sec. V, Eq. 10-11)

@@ -176,6 +176,7 @@ void RunAnalysis::sample_structure(const World& w) {
     r.chains = ch.count();
     r.triangles = static_cast<int>(tris.size());
     r.wedges = static_cast<int>(ws.size());
+    r.buckled = buckled_measures(snap, nb, ch, tris, p_.cell.sandpaper_thickness);
     rows_.push_back(r);
   }
   if (ap.g_rho) {
@@ -183,6 +184,7 @@ void RunAnalysis::sample_structure(const World& w) {
     opt.bin_width = ap.g_rho_bin;
     opt.rho_max = ap.g_rho_max;
     g_.push_back(pair_correlation(snap, opt));
+    if (ap.structure) rows_.back().peaks = g_peaks(g_.back(), rows_.back().d.pairs > 0 ? rows_.back().d.drho : kNaN);
     const std::vector<int> tops = triangle_top_beads(snap, ch);
     if (tops.size() >= 2) g_top_.push_back(pair_correlation(snap, opt, tops));
   }
@@ -212,12 +214,23 @@ void RunAnalysis::write(const std::string& outdir) const {
   if (p_.analysis.structure) {
     std::ostringstream o;
     o << "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
-         "triangles,wedges\n";
-    for (const auto& r : rows_)
+         "triangles,wedges,lid_beads,lid_fraction,stars,star_beads,star_bead_fraction,upright_fraction";
+    for (int k = 1; k < chain_size_bins; ++k) o << ",chain_size_" << k;
+    o << ",chain_size_" << chain_size_bins << "_or_more,long_chain_beads,g_peak1_over_a,g_peak1_height,"
+         "g_peak2_over_a,g_peak2_height,g_peak2_over_drho,g_peak_ratio\n";
+    for (const auto& r : rows_) {
       o << csv(r.t) << "," << csv(r.b) << "," << csv(r.d.dz) << "," << csv(r.d.dz_std) << "," << csv(r.d.drho) << ","
         << csv(r.d.drho_std) << "," << csv(r.d.dz / a) << "," << csv(r.d.drho / a) << "," << r.d.pairs << ","
         << csv(r.nc) << "," << csv(r.nc_std) << "," << csv(r.nc_bead) << "," << r.chains << "," << r.triangles
-        << "," << r.wedges << "\n";
+        << "," << r.wedges;
+      const BuckledMeasures& m = r.buckled;
+      o << "," << m.lid_beads << "," << csv(m.lid_fraction) << "," << m.stars << "," << m.star_beads << ","
+        << csv(m.star_bead_fraction) << "," << csv(m.upright_fraction);
+      for (const int c : m.chain_sizes) o << "," << c;
+      const GPeaks& g = r.peaks;
+      o << "," << m.long_chain_beads << "," << csv(g.rho1 / a) << "," << csv(g.g1) << "," << csv(g.rho2 / a) << ","
+        << csv(g.g2) << "," << csv(g.rho2_over_drho()) << "," << csv(g.ratio()) << "\n";
+    }
     write_file_atomic(dir + "structure.csv", o.str());
   }
   if (p_.analysis.g_rho) {
@@ -296,6 +309,24 @@ std::string RunAnalysis::summary_json() const {
     const auto [drm, drsd] = mean_std(drho);
     const auto [ncm, ncsd] = mean_std(nc);
     const auto [trm, trsd] = mean_std(tri);
+    // Stars, lid fraction, upright fraction, chain sizes (Sec. III): means and standard
+    // deviations over the samples.
+    std::vector<double> lid, stars, star_beads, upright;
+    std::array<std::vector<double>, chain_size_bins> sizes;
+    for (const auto& r : rows_) {
+      lid.push_back(r.buckled.lid_fraction), stars.push_back(r.buckled.stars);
+      star_beads.push_back(r.buckled.star_bead_fraction), upright.push_back(r.buckled.upright_fraction);
+      for (int k = 0; k < chain_size_bins; ++k) sizes[k].push_back(r.buckled.chain_sizes[k]);
+    }
+    nlohmann::json size_mean = nlohmann::json::array(), size_std = nlohmann::json::array();
+    for (const auto& v : sizes) {
+      const auto [m, sd] = mean_std(v);
+      size_mean.push_back(number(m)), size_std.push_back(number(sd));
+    }
+    const auto [lidm, lidsd] = mean_std(lid);
+    const auto [stm, stsd] = mean_std(stars);
+    const auto [sbm, sbsd] = mean_std(star_beads);
+    const auto [upm, upsd] = mean_std(upright);
     j["structure"] = {{"file", "structure.csv"},
                       {"samples", rows_.size()},
                       {"contact_tol", ap.contact_tol},
@@ -311,17 +342,41 @@ std::string RunAnalysis::summary_json() const {
                       {"triangles", number(trm)},
                       {"h_over_a", p_.cell.h / a},
                       {"eq9_dz_over_a", number(eq9_dz_over_a(p_.cell.h / a, p_.cell.sandpaper_thickness / a))},
-                      {"eq9_drho_over_a", number(eq9_drho_over_a(p_.cell.h / a, p_.cell.sandpaper_thickness / a))}};
+                      {"eq9_drho_over_a", number(eq9_drho_over_a(p_.cell.h / a, p_.cell.sandpaper_thickness / a))},
+                      {"lid_threshold_over_a", lid_threshold(p_.cell.h, p_.cell.sandpaper_thickness) / a},
+                      {"lid_fraction", number(lidm)},
+                      {"lid_fraction_sample_std", number(lidsd)},
+                      {"stars", number(stm)},
+                      {"stars_sample_std", number(stsd)},
+                      {"star_bead_fraction", number(sbm)},
+                      {"star_bead_fraction_sample_std", number(sbsd)},
+                      {"upright_fraction", number(upm)},
+                      {"upright_fraction_sample_std", number(upsd)},
+                      {"chain_size_counts", size_mean},
+                      {"chain_size_counts_sample_std", size_std}};
   }
   if (ap.g_rho) {
     const PairCorrelation g = g_rho(), gt = g_top();
     const double phi = static_cast<double>(p_.init.n) * kPi * a * a / (4.0 * p_.cell.lx * p_.cell.ly);
+    // The first two peaks of the window-averaged g, d_rho the mean over the same samples
+    // (structure rows; without analysis.structure none, and the first peak's fallback range).
+    std::vector<double> drho;
+    for (const auto& r : rows_)
+      if (r.d.pairs > 0) drho.push_back(r.d.drho);
+    const GPeaks pk = g_peaks(g, drho.empty() ? kNaN : mean_std(drho).first);
     j["g_rho"] = {{"file", "g_rho.csv"},
                   {"samples", g.samples},
                   {"top_samples", gt.samples},
                   {"first_peak_over_a", number(g.samples ? peak_position(g, 0.5 * a, 1.6 * a) / a : kNaN)},
                   {"top_first_peak_over_a", number(gt.samples ? peak_position(gt, 1.5 * a, 3.2 * a) / a : kNaN)},
-                  {"eq10_mesh_over_a", number(eq10_mesh_over_a(phi))}};
+                  {"eq10_mesh_over_a", number(eq10_mesh_over_a(phi))},
+                  {"g_peak_drho_over_a", number(pk.drho / a)},
+                  {"g_peak1_over_a", number(pk.rho1 / a)},
+                  {"g_peak1_height", number(pk.g1)},
+                  {"g_peak2_over_a", number(pk.rho2 / a)},
+                  {"g_peak2_height", number(pk.g2)},
+                  {"g_peak2_over_drho", number(pk.rho2_over_drho())},
+                  {"g_peak_ratio", number(pk.ratio())}};
   }
   if (ap.theta) {
     // Six sectors centred on multiples of 60 deg: count and circular mean of each.

@@ -6,7 +6,8 @@
 //     analysis.velocity_central) into two histograms (Fig. 3);
 //   * every analysis.interval: one snapshot's structure (analysis.hpp): d_z, d_rho, N_c,
 //     contacts and triangles (Figs. 6-7), g(rho) and its top-bead variant (Fig. 8), the
-//     wedges' theta and opening angles (Fig. 10).
+//     wedges' theta and opening angles (Fig. 10); the lid fraction, stars, chain-size
+//     histogram, upright fraction and the first two peaks of g(rho) (Sec. III-IV).
 // Only what the scene switches on is computed.  At the end, write() puts velocity_pdf.csv,
 // structure.csv, g_rho.csv, theta.csv and wedges.csv into the run folder, and
 // summary_json() the numbers that summary.json reports under "analysis".
@@ -81,6 +82,10 @@ class RunAnalysis {
     NeighbourDistances d;
     double nc = 0, nc_std = 0, nc_bead = 0;
     int chains = 0, triangles = 0, wedges = 0;
+    /// Stars, lid fraction, chain sizes, upright fraction (Sec. III, Fig. 5).
+    BuckledMeasures buckled;
+    /// The first two peaks of this sample's g(rho) with d_rho = d.drho (Sec. IV; NaN without g_rho).
+    GPeaks peaks;
   };
   /// One wedge seen in a sample (Fig. 10).
   struct WedgeRow {

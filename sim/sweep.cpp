@@ -50,6 +50,15 @@ const std::vector<Column>& columns() {
       {"chains", &SweepRow::chains},
       {"N_c", &SweepRow::n_c},
       {"N_c_std", &SweepRow::n_c_std},
+      {"lid_fraction", &SweepRow::lid_fraction},
+      {"stars", &SweepRow::stars},
+      {"star_bead_fraction", &SweepRow::star_bead_fraction},
+      {"upright_fraction", &SweepRow::upright_fraction},
+      {"g_peak1_over_a", &SweepRow::g_peak1_over_a},
+      {"g_peak2_over_a", &SweepRow::g_peak2_over_a},
+      {"g_peak2_over_drho", &SweepRow::g_peak2_over_drho},
+      {"g_peak_ratio", &SweepRow::g_peak_ratio},
+      {"measures_samples", &SweepRow::measures_samples},
   };
   return c;
 }
@@ -218,6 +227,40 @@ SweepRow measure_variant(const Sweep& sw, std::size_t index, const std::string& 
     r.chains = static_cast<double>(st.chain.count());
     r.n_c = st.chain.mean;
     r.n_c_std = st.chain.std_dev;
+    // Stars and chains: the run's window means when it has them, else this snapshot.
+    const nlohmann::json none;
+    const nlohmann::json& an = j.contains("analysis") && j["analysis"].is_object() ? j["analysis"] : none;
+    const bool window_structure = an.contains("structure") && an["structure"].is_object();
+    const bool window_g = an.contains("g_rho") && an["g_rho"].is_object();
+    if (window_structure) {
+      const auto& w = an["structure"];
+      r.lid_fraction = number(w.value("lid_fraction", nlohmann::json()));
+      r.stars = number(w.value("stars", nlohmann::json()));
+      r.star_bead_fraction = number(w.value("star_bead_fraction", nlohmann::json()));
+      r.upright_fraction = number(w.value("upright_fraction", nlohmann::json()));
+      r.measures_samples = number(w.value("samples", nlohmann::json()));
+    } else {
+      const double xi = sw.variants.at(index).params.cell.sandpaper_thickness;
+      const BuckledMeasures m = buckled_measures(s, st.neighbours, st.chain, st.triangles, xi);
+      r.lid_fraction = m.lid_fraction;
+      r.stars = m.stars;
+      r.star_bead_fraction = m.star_bead_fraction;
+      r.upright_fraction = m.upright_fraction;
+      r.measures_samples = 0.0;
+    }
+    if (window_g) {
+      const auto& w = an["g_rho"];
+      r.g_peak1_over_a = number(w.value("g_peak1_over_a", nlohmann::json()));
+      r.g_peak2_over_a = number(w.value("g_peak2_over_a", nlohmann::json()));
+      r.g_peak2_over_drho = number(w.value("g_peak2_over_drho", nlohmann::json()));
+      r.g_peak_ratio = number(w.value("g_peak_ratio", nlohmann::json()));
+    } else {
+      const GPeaks pk = g_peaks(pair_correlation(s), st.distances.pairs > 0 ? st.distances.drho : 0.0);
+      r.g_peak1_over_a = pk.rho1 / a;
+      r.g_peak2_over_a = pk.rho2 / a;
+      r.g_peak2_over_drho = pk.rho2_over_drho();
+      r.g_peak_ratio = pk.ratio();
+    }
   } catch (const std::exception& e) {
     r.error = std::string("final snapshot: ") + e.what();
   }

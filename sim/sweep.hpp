@@ -52,6 +52,18 @@ struct SweepRow {
   double chains = nan;              ///< connected components of the contact graph [1]
   double n_c = nan;                 ///< N_c, mean chain size, singletons included (Fig. 7) [1]
   double n_c_std = nan;             ///< its standard deviation over chains [1]
+  // Stars and chains of the buckled phase (Sec. III-IV, analysis.hpp BuckledMeasures and
+  // g_peaks): the window means of summary.json's "analysis" when the run has them
+  // (analysis.structure for the first four, analysis.g_rho for the peaks), else the final snapshot.
+  double lid_fraction = nan;        ///< fraction of beads at the lid, z - z_cell > (xi + h) / 2 [1]
+  double stars = nan;               ///< lid beads whose >= 3 first neighbours are all floor beads [1]
+  double star_bead_fraction = nan;  ///< fraction of beads in a star (centre or its neighbours) [1]
+  double upright_fraction = nan;    ///< 3 (upright triangles) / N [1]
+  double g_peak1_over_a = nan;      ///< first peak of g(rho) / a (Fig. 8) [1]
+  double g_peak2_over_a = nan;      ///< second peak of g(rho) / a [1]
+  double g_peak2_over_drho = nan;   ///< second peak / d_rho: 2 for zigzag chains, sqrt(3) for stars [1]
+  double g_peak_ratio = nan;        ///< first / second peak height (Sec. IV: about 4) [1]
+  double measures_samples = nan;    ///< structure samples behind the four first (0: the final snapshot) [1]
 };
 
 /// How to run a sweep.

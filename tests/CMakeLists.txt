@@ -47,6 +47,7 @@ magbeads_test(world_test unit world_test.cpp)
 magbeads_test(sort_test unit sort_test.cpp)
 magbeads_test(kick_test unit kick_test.cpp)
 magbeads_test(analysis_test unit analysis_test.cpp)
+magbeads_test(analysis_buckled_test unit analysis_buckled_test.cpp)
 magbeads_test(checkpoint_test unit checkpoint_test.cpp)
 magbeads_test(stability_test unit stability_test.cpp)
 # The stability matrix (docs/stability.md): stiff and extreme cases, refused or run briefly.

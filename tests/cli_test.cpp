@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "sim/snapshot.hpp"
 #include "tests/command_test_util.hpp"
 #ifdef MAGBEADS_HAVE_RENDER_TESTS
 #include "render/image.hpp"
@@ -155,6 +157,15 @@ TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   ASSERT_EQ(sh(kBin + " analyze " + (d / "snapshots" / "final.xyz").string() + " -o " + out.string(), &log), 0) << log;
   for (const char* key : {"\"d_z_over_a\"", "\"d_rho_over_a\"", "\"N_c\"", "\"upright_triangles\""})
     EXPECT_NE(log.find(key), std::string::npos) << key << "\n" << log;
+  // The stars-and-chains measures (Sec. III-IV), and the output is JSON (null, not nan).
+  for (const char* key : {"\"lid_fraction\": ", "\"lid_beads\": ", "\"stars\": ", "\"star_beads\": ",
+                          "\"star_bead_fraction\": ", "\"upright_fraction\": ", "\"chain_size_counts\": [",
+                          "\"long_chain_beads\": ", "\"g_peak1_over_a\": ", "\"g_peak1_height\": ",
+                          "\"g_peak2_over_a\": ", "\"g_peak2_height\": ", "\"g_peak2_over_drho\": ",
+                          "\"g_peak_ratio\": ", "\"lid_threshold_over_a\": ", "\"sandpaper_thickness_m\": 8.5e-05",
+                          "\"sandpaper_thickness_from\": \"default\""})
+    EXPECT_NE(log.find(key), std::string::npos) << key << "\n" << log;
+  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
   const std::string xyz = slurp(out);
   EXPECT_NE(xyz.find("chain:"), std::string::npos);
   EXPECT_NE(xyz.find("domain:"), std::string::npos);
@@ -173,6 +184,44 @@ TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   EXPECT_GT(pairs(loose), pairs(strict)) << "half a diameter of tolerance finds more neighbours";
   EXPECT_EQ(sh(kBin + " analyze " + snap + " --contact-tol 1.5", &log), 2);
   EXPECT_NE(log.find("--contact-tol"), std::string::npos) << log;
+}
+
+// Four ideal stars at h/a = 1.8 (Sec. III): a lid bead above three floor beads at Eq. 9's d_rho.
+TEST(Cli, AnalyzeCountsStarsAndTakesTheSandpaperFromAScene) {
+  const fs::path d = fresh_dir("analyze_stars");
+  const double a = 1e-3, xi = 85e-6, h = 1.8e-3, pi = std::acos(-1.0);
+  const double zlo = xi + a / 2, zhi = h - a / 2, drho = std::sqrt(1.0 - (zhi - zlo) * (zhi - zlo) / (a * a)) * a;
+  magbeads::sim::Snapshot s;
+  s.lx = s.ly = 12e-3, s.h = h, s.z_cell = 2e-6;
+  for (const double x : {3e-3, 9e-3})
+    for (const double y : {3e-3, 9e-3}) {
+      s.pos.push_back({x, y, s.z_cell + zhi});
+      for (int k = 0; k < 3; ++k)
+        s.pos.push_back({x + drho * std::cos(2 * pi * k / 3), y + drho * std::sin(2 * pi * k / 3), s.z_cell + zlo});
+    }
+  fs::create_directories(d);
+  const std::string snap = (d / "stars.xyz").string();
+  magbeads::sim::write_xyz(snap, s);
+  std::string log;
+  ASSERT_EQ(sh(kBin + " analyze " + snap, &log), 0) << log;
+  EXPECT_NE(log.find("\"stars\": 4,"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"lid_fraction\": 0.25,"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"star_bead_fraction\": 1,"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"chain_size_counts\": [0, 0, 0, 4, 0, 0, 0, 0, 0, 0, 0, 0],"), std::string::npos) << log;
+  // Four stars alone in a closed cell: no second neighbour beyond sqrt(3) d_rho within 2.5 a.
+  const std::size_t k = log.find("\"g_peak2_over_drho\": ");
+  ASSERT_NE(k, std::string::npos) << log;
+  EXPECT_NEAR(std::stod(log.substr(k + 21)), std::sqrt(3.0), 0.05) << log;
+  EXPECT_NE(log.find("\"lid_threshold_over_a\": 0.9425,"), std::string::npos) << log;  // (xi + h) / 2a
+  // --scene: the sandpaper thickness of the scene moves the threshold to (0 + h) / 2.
+  const fs::path bare = d / "bare.yaml";
+  std::ofstream(bare) << "cell: {lx: 12 mm, ly: 12 mm, h: 1.8 mm, sandpaper_thickness: 0 mm}\ninit: {n: 16}\n";
+  ASSERT_EQ(sh(kBin + " analyze " + snap + " --scene " + bare.string(), &log), 0) << log;
+  EXPECT_NE(log.find("\"sandpaper_thickness_m\": 0,"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"sandpaper_thickness_from\": \"" + bare.string() + "\""), std::string::npos) << log;
+  EXPECT_NE(log.find("\"lid_threshold_over_a\": 0.9,"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"stars\": 4,"), std::string::npos) << log;
+  EXPECT_EQ(sh(kBin + " analyze " + snap + " --scene " + (d / "missing.yaml").string(), &log), 2) << log;
 }
 
 TEST(Cli, InterruptFinishesTheStepFinalisesOutputsAndExitsFour) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -142,6 +143,72 @@ TEST(RunAnalysis, SamplesOnlyWhatIsAskedInsideTheWindow) {
   EXPECT_FALSE(j.contains("theta"));
   EXPECT_EQ(j["structure"]["samples"], 5);
   EXPECT_DOUBLE_EQ(j["structure"]["N_c"].get<double>(), 3.0);
+}
+
+// The stars-and-chains measures of each sample (Sec. III-IV) on the resting triangle: its top
+// bead at the lid side of the gap (1/3 of the beads), all three in an upright triangle, no
+// star; structure.csv appends their columns after the old ones, summary.json their means.
+TEST(RunAnalysis, SamplesRecordLidFractionStarsChainSizesAndPeaks) {
+  Params p = quiet_params();
+  p.analysis.structure = true;
+  p.analysis.g_rho = true;
+  const Snapshot tri = idealized_triangles(1, 1, 0.5, p.cell.h, 1);
+  std::vector<test::Bead> beads;
+  for (int i = 0; i < 3; ++i) beads.push_back({10e-3 + tri.pos[i][0], 10e-3 + tri.pos[i][1], tri.pos[i][2]});
+  World w(p, test::make_state(p, beads));
+  RunAnalysis ra(p);
+  const std::int64_t steps = std::llround(p.run.duration / p.run.dt);
+  ra.sample(w, 0);
+  for (std::int64_t k = 1; k <= steps; ++k) {
+    ASSERT_TRUE(w.step().ok());
+    ra.sample(w, k);
+  }
+  ASSERT_EQ(ra.structure().size(), 5u);
+  for (const auto& r : ra.structure()) {
+    EXPECT_EQ(r.buckled.beads, 3);
+    EXPECT_EQ(r.buckled.lid_beads, 1);
+    EXPECT_DOUBLE_EQ(r.buckled.lid_fraction, 1.0 / 3.0);
+    EXPECT_EQ(r.buckled.stars, 0);
+    EXPECT_DOUBLE_EQ(r.buckled.upright_fraction, 1.0);
+    EXPECT_EQ(r.buckled.chain_sizes[2], 1);
+    // g of one triangle: pairs at a/2 (top-bottom) and a (bottom-bottom); d_rho = 2/3 a.
+    EXPECT_NEAR(r.peaks.drho, r.d.drho, 0.0);
+    EXPECT_NEAR(r.peaks.rho1, 0.5e-3, 0.03e-3);
+  }
+  const auto j = nlohmann::json::parse(ra.summary_json());
+  const auto& st = j["structure"];
+  EXPECT_NEAR(st["lid_fraction"].get<double>(), 1.0 / 3.0, 1e-15);
+  EXPECT_DOUBLE_EQ(st["lid_fraction_sample_std"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(st["stars"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(st["star_bead_fraction"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(st["upright_fraction"].get<double>(), 1.0);
+  EXPECT_NEAR(st["lid_threshold_over_a"].get<double>(), (85e-6 + p.cell.h) / 2e-3, 1e-12);
+  ASSERT_EQ(st["chain_size_counts"].size(), static_cast<std::size_t>(chain_size_bins));
+  EXPECT_DOUBLE_EQ(st["chain_size_counts"][2].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(st["chain_size_counts"][0].get<double>(), 0.0);
+  const auto& g = j["g_rho"];
+  for (const char* key : {"g_peak_drho_over_a", "g_peak1_over_a", "g_peak1_height", "g_peak2_over_a", "g_peak2_height",
+                          "g_peak2_over_drho", "g_peak_ratio"})
+    EXPECT_TRUE(g.contains(key)) << key;
+  EXPECT_NEAR(g["g_peak_drho_over_a"].get<double>(), 2.0 / 3.0, 0.02);
+  EXPECT_NEAR(g["g_peak1_over_a"].get<double>(), 0.5, 0.03);
+  // structure.csv: the old header first, then the new columns.
+  const fs::path dir = fs::temp_directory_path() / ("magbeads_run_analysis_buckled_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ra.write(dir.string());
+  std::ifstream f(dir / "structure.csv");
+  std::string header, row;
+  ASSERT_TRUE(std::getline(f, header));
+  ASSERT_TRUE(std::getline(f, row));
+  const std::string old = "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
+                          "triangles,wedges,";
+  EXPECT_EQ(header.rfind(old, 0), 0u) << header;
+  EXPECT_NE(header.find(",lid_fraction,stars,star_beads,star_bead_fraction,upright_fraction,chain_size_1,"),
+            std::string::npos) << header;
+  EXPECT_NE(header.find(",chain_size_12_or_more,long_chain_beads,g_peak1_over_a,"), std::string::npos) << header;
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ',')) << row;
+  fs::remove_all(dir);
 }
 
 // The run advances in stretches up to the next step an output is due (sim/run.cpp): next_due
