@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -89,6 +90,26 @@ TEST(Sweep, OneRowPerVariantWithItsValuesAndObservables) {
       EXPECT_FALSE(row[column(t, c)].empty()) << c << " of " << row[0];
     EXPECT_GE(std::stod(row[column(t, "N_c")]), 1.0);
   }
+  // The stars-and-chains columns follow the older ones, in this order; without an analysis
+  // section they are the final snapshot's, as `analyze` reports them.
+  const std::vector<std::string> added = {"lid_fraction",      "stars",          "star_bead_fraction",
+                                          "upright_fraction",  "g_peak1_over_a", "g_peak2_over_a",
+                                          "g_peak2_over_drho", "g_peak_ratio",   "measures_samples"};
+  ASSERT_GE(t[0].size(), added.size());
+  EXPECT_EQ(t[0][column(t, "N_c_std") + 1], added.front());
+  EXPECT_EQ(std::vector<std::string>(t[0].end() - static_cast<long>(added.size()), t[0].end()), added);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const auto& row = t[i];
+    EXPECT_EQ(row[column(t, "measures_samples")], "0") << row[0];
+    const double lid = std::stod(row[column(t, "lid_fraction")]);
+    EXPECT_GT(lid, 0.0) << row[0];
+    EXPECT_LT(lid, 1.0) << row[0];
+    std::string json;
+    ASSERT_EQ(sh(kBin + " analyze " + (d / row[0] / "snapshots" / "final.xyz").string(), &json), 0) << json;
+    const std::size_t k = json.find("\"lid_fraction\": ");
+    ASSERT_NE(k, std::string::npos) << json;
+    EXPECT_NEAR(std::stod(json.substr(k + 16)), lid, 1e-9) << row[0];
+  }
   // A taller gap lets first neighbours stack higher: d_z grows with h at each seed.
   const std::size_t dz = column(t, "d_z_over_a");
   EXPECT_GT(std::stod(t[3][dz]), std::stod(t[1][dz]));
@@ -101,6 +122,32 @@ TEST(Sweep, OneRowPerVariantWithItsValuesAndObservables) {
   // The folder now holds a sweep: a second one is refused without --force.
   EXPECT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string(), &log), 2);
   EXPECT_NE(log.find("--force"), std::string::npos) << log;
+}
+
+// With an analysis section the stars-and-chains columns are the window means of summary.json.
+TEST(Sweep, StarsAndChainsColumnsAreTheWindowMeansWhenTheRunsHaveThem) {
+  const fs::path d = fresh_dir("window");
+  std::string log;
+  ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() +
+                   " --set analysis.structure=true --set analysis.g_rho=true --set analysis.interval=10ms",
+               &log),
+            0)
+      << log;
+  const Table t = read_csv(d / "sweep.csv");
+  ASSERT_EQ(t.size(), 1u + 4u);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const auto& row = t[i];
+    const auto j = nlohmann::json::parse(slurp(d / row[0] / "summary.json"));
+    const auto& st = j.at("analysis").at("structure");
+    const auto& g = j.at("analysis").at("g_rho");
+    EXPECT_EQ(std::stod(row[column(t, "measures_samples")]), st.at("samples").get<double>()) << row[0];
+    EXPECT_GE(std::stod(row[column(t, "measures_samples")]), 2.0) << row[0];
+    EXPECT_DOUBLE_EQ(std::stod(row[column(t, "lid_fraction")]), st.at("lid_fraction").get<double>()) << row[0];
+    EXPECT_DOUBLE_EQ(std::stod(row[column(t, "upright_fraction")]), st.at("upright_fraction").get<double>());
+    EXPECT_DOUBLE_EQ(std::stod(row[column(t, "stars")]), st.at("stars").get<double>());
+    ASSERT_TRUE(g.at("g_peak1_over_a").is_number()) << g.dump();
+    EXPECT_DOUBLE_EQ(std::stod(row[column(t, "g_peak1_over_a")]), g.at("g_peak1_over_a").get<double>());
+  }
 }
 
 TEST(Sweep, AFailingVariantIsReportedAndTheOthersComplete) {
