@@ -8,6 +8,9 @@
 //  * g(rho) (Fig. 8, Eq. 10): pair correlation of horizontal distances, edge-corrected
 //    exactly for closed cells, minimum image for periodic ones; the "top" variant.
 //  * Triangles, wedges and herringbone domains (Sec. V, Fig. 9-10).
+//  * Stars and chains of the buckled phase (Sec. III-IV, Fig. 5, Fig. 8): the lid fraction,
+//    four-bead stars, the chain-size histogram, the upright fraction and the first two peaks
+//    of g(rho), which sit d_rho and 2 d_rho out for zigzag chains, sqrt(3) d_rho for stars.
 //  * The idealized initial state of Sec. V (Eq. 10-11).
 //
 // Horizontal distances use the minimum image (neighbour.hpp displacement()) when
