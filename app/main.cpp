@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,37 +22,61 @@ namespace {
 
 using namespace magbeads;
 
-const char* kUsage =
-    "usage: magbeads <command> [options]\n"
-    "\n"
-    "commands:\n"
-    "  run SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
-    "      [--allow-unstable]\n"
-    "      run a scene; OUTDIR defaults to runs/<scene>-<date>-<time>, a folder that holds\n"
-    "      files is never written into without --force\n"
-    "  run SCENE.yaml -o OUTDIR --resume [--threads N]\n"
-    "      continue a killed or interrupted run from OUTDIR/checkpoint.bin, bit for bit\n"
-    "  sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n"
-    "      run every variant of a scene's sweep: section into DIR/<key=value_...>/ and write\n"
-    "      DIR/sweep.csv and DIR/sweep.json; `mpirun -np K magbeads sweep ...` spreads them\n"
-    "  check SCENE.yaml [--set key=value]... [--allow-unstable]\n"
-    "      validate a scene and print derived quantities and stability margins; a dt or k_n\n"
-    "      that the margins refuse is accepted (and reported) only with --allow-unstable\n"
-    "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
-    "         [--width W] [--height H] [--crop \"[X0, Y0, X1, Y1]\"] [--gl osmesa|egl] [-o out.png]\n"
-    "         [--slab \"[LO, HI]\"]\n"
-    "      render a saved snapshot without simulating; --crop is a window in cell coordinates\n"
-    "      with units, as a view's crop key, e.g. --crop \"[15 mm, 15 mm, 45 mm, 45 mm]\";\n"
-    "      --slab keeps a side view's beads between LO and HI along its viewing axis\n"
-    "  panel SPEC.yaml\n"
-    "      lay out several snapshots or views into one labelled PNG\n"
-    "  analyze SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T]\n"
-    "      first-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and\n"
-    "      herringbone domains (Figs. 9-10) of a snapshot, as JSON on stdout; -o writes the\n"
-    "      snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
-    "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol\n"
-    "\n"
-    "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
+// One entry per command: its name and its lines of the usage text.
+struct CommandUsage {
+  const char* name;
+  const char* text;
+};
+
+const CommandUsage kCommands[] = {
+    {"run",
+     "  run SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
+     "      [--allow-unstable]\n"
+     "      run a scene; OUTDIR defaults to runs/<scene>-<date>-<time>, a folder that holds\n"
+     "      files is never written into without --force\n"
+     "  run SCENE.yaml -o OUTDIR --resume [--threads N]\n"
+     "      continue a killed or interrupted run from OUTDIR/checkpoint.bin, bit for bit\n"},
+    {"sweep",
+     "  sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n"
+     "      run every variant of a scene's sweep: section into DIR/<key=value_...>/ and write\n"
+     "      DIR/sweep.csv and DIR/sweep.json; `mpirun -np K magbeads sweep ...` spreads them\n"},
+    {"check",
+     "  check SCENE.yaml [--set key=value]... [--allow-unstable]\n"
+     "      validate a scene and print derived quantities and stability margins; a dt or k_n\n"
+     "      that the margins refuse is accepted (and reported) only with --allow-unstable\n"},
+    {"render",
+     "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
+     "         [--width W] [--height H] [--crop \"[X0, Y0, X1, Y1]\"] [--gl osmesa|egl] [-o out.png]\n"
+     "         [--slab \"[LO, HI]\"]\n"
+     "      render a saved snapshot without simulating; --crop is a window in cell coordinates\n"
+     "      with units, as a view's crop key, e.g. --crop \"[15 mm, 15 mm, 45 mm, 45 mm]\";\n"
+     "      --slab keeps a side view's beads between LO and HI along its viewing axis\n"},
+    {"panel",
+     "  panel SPEC.yaml\n"
+     "      lay out several snapshots or views into one labelled PNG\n"},
+    {"analyze",
+     "  analyze SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T]\n"
+     "      first-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and\n"
+     "      herringbone domains (Figs. 9-10) of a snapshot, as JSON on stdout; -o writes the\n"
+     "      snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
+     "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol\n"},
+};
+
+const char* kExitCodes = "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
+
+// The whole usage text: every command, then the exit codes.
+const std::string kUsage = [] {
+  std::string u = "usage: magbeads <command> [options]\n\ncommands:\n";
+  for (const CommandUsage& c : kCommands) u += c.text;
+  return u + "\n" + kExitCodes;
+}();
+
+// The usage of one command (`magbeads COMMAND --help`); empty for an unknown command.
+std::string command_usage(const std::string& command) {
+  for (const CommandUsage& c : kCommands)
+    if (command == c.name) return std::string("usage: magbeads ") + c.name + " [options]\n\n" + c.text + "\n" + kExitCodes;
+  return "";
+}
 
 struct Args {
   std::string command, input, outdir, scene;
@@ -100,6 +125,7 @@ bool parse_args(int argc, char** argv, Args& a, std::string& err) {
       a.resume = true;
     } else if (s == "--allow-unstable") {
       a.allow_unstable = true;
+
     } else if (s == "--scene") {
       if (!value(a.scene)) return false;
     } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
@@ -207,6 +233,16 @@ int cmd_analyze(const Args& a) {
   const double a_m = s.diameter;
   int in_domain = 0;
   for (const int d : st.domain) in_domain += d >= 0;
+  // d_z, d_rho and their spreads are averages over first-neighbour pairs: without a pair there
+  // is no value, and JSON says so with null (as the sweep tables do), not with a 0 that reads
+  // as a measurement.
+  auto per_pair = [&](double v) {
+    if (st.distances.pairs == 0) return std::string("null");
+    std::ostringstream o;
+    o.precision(10);
+    o << v;
+    return o.str();
+  };
   std::cout.precision(10);
   std::cout << "{\n"
             << "  \"snapshot\": \"" << a.input << "\",\n"
@@ -214,10 +250,10 @@ int cmd_analyze(const Args& a) {
             << "  \"contact_tol\": " << tol << ",\n"
             << "  \"time_s\": " << s.time << ",\n"
             << "  \"contact_pairs\": " << st.neighbours.pairs.size() << ",\n"
-            << "  \"d_z_over_a\": " << st.distances.dz / a_m << ",\n"
-            << "  \"d_z_std_over_a\": " << st.distances.dz_std / a_m << ",\n"
-            << "  \"d_rho_over_a\": " << st.distances.drho / a_m << ",\n"
-            << "  \"d_rho_std_over_a\": " << st.distances.drho_std / a_m << ",\n"
+            << "  \"d_z_over_a\": " << per_pair(st.distances.dz / a_m) << ",\n"
+            << "  \"d_z_std_over_a\": " << per_pair(st.distances.dz_std / a_m) << ",\n"
+            << "  \"d_rho_over_a\": " << per_pair(st.distances.drho / a_m) << ",\n"
+            << "  \"d_rho_std_over_a\": " << per_pair(st.distances.drho_std / a_m) << ",\n"
             << "  \"chains\": " << st.chain.count() << ",\n"
             << "  \"N_c\": " << st.chain.mean << ",\n"
             << "  \"N_c_std\": " << st.chain.std_dev << ",\n"
@@ -249,6 +285,15 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "--version") {
     std::cout << "magbeads " << MAGBEADS_VERSION << "\n";
     return 0;
+  }
+  // `magbeads COMMAND --help` prints that command's usage, whatever else the line holds.
+  if (argc >= 2) {
+    const std::string usage = command_usage(argv[1]);
+    for (int i = 2; i < argc && !usage.empty(); ++i)
+      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+        std::cout << usage;
+        return 0;
+      }
   }
   if (!parse_args(argc, argv, a, err)) {
     std::cerr << "magbeads: " << err << "\n" << kUsage;

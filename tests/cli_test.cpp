@@ -1,10 +1,13 @@
 // The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/command_test_util.hpp"
 #ifdef MAGBEADS_HAVE_RENDER_TESTS
@@ -145,6 +148,38 @@ TEST(Cli, CheckAndRunRefuseAnUnstableDtUnlessAllowed) {
 TEST(Cli, UnknownCommandAndHelp) {
   EXPECT_EQ(sh(kBin + " frobnicate"), 2);
   EXPECT_EQ(sh(kBin + " --help"), 0);
+}
+
+// `magbeads COMMAND --help` (or -h) prints that command's usage on stdout and exits 0, for
+// every command, wherever the option stands; an unknown command stays an error.
+TEST(Cli, EveryCommandsHelpPrintsItsUsageAndExitsZero) {
+  for (const char* cmd : {"run", "sweep", "check", "render", "panel", "analyze"}) {
+    for (const std::string& line : {std::string(" ") + cmd + " --help", std::string(" ") + cmd + " -h",
+                                     std::string(" ") + cmd + " SOMETHING.yaml --help"}) {
+      std::string out;
+      const int rc = magbeads::test::run_command("cli_help", "(" + kBin + line + " 2>/dev/null)", &out);
+      EXPECT_EQ(rc, 0) << line << "\n" << out;
+      EXPECT_NE(out.find(std::string("usage: magbeads ") + cmd), std::string::npos) << line << "\n" << out;
+      EXPECT_NE(out.find(std::string("  ") + cmd + " "), std::string::npos) << line << "\n" << out;
+      EXPECT_EQ(out.find("magbeads: "), std::string::npos) << "no error message: " << line << "\n" << out;
+    }
+  }
+  std::string out;
+  EXPECT_EQ(magbeads::test::run_command("cli_help", "(" + kBin + " analyze --help 2>/dev/null)", &out), 0);
+  EXPECT_NE(out.find("--contact-tol"), std::string::npos) << out;
+  EXPECT_EQ(out.find("sweep SCENE"), std::string::npos) << "analyze's usage only:\n" << out;
+  EXPECT_EQ(sh(kBin + " frobnicate --help"), 2);
+}
+
+// Two beads 2 mm apart (a = 1 mm) have no first neighbours: d_z and d_rho are averages over
+// no pair, so analyze reports them as null, not as a 0 that reads as a measurement.
+TEST(Cli, AnalyzeWritesNullDistancesWithoutFirstNeighbours) {
+  std::string out;
+  ASSERT_EQ(magbeads::test::run_command("cli_null", "(" + kBin + " analyze " + kSrc + "/tests/data/two_beads.xyz 2>/dev/null)", &out), 0)
+      << out;
+  EXPECT_NE(out.find("\"contact_pairs\": 0,"), std::string::npos) << out;
+  for (const char* key : {"d_z_over_a", "d_z_std_over_a", "d_rho_over_a", "d_rho_std_over_a"})
+    EXPECT_NE(out.find(std::string("\"") + key + "\": null,"), std::string::npos) << key << "\n" << out;
 }
 
 TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
