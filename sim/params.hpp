@@ -172,7 +172,7 @@ struct NeighbourParams {
 struct InitParams {
   enum class Kind { random, lattice, file, idealized };
   Kind kind = Kind::random;   ///< random non-overlapping, square lattice, extended-XYZ file, or the idealized triangles (Sec. V).
-  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file, kind = idealized from Eq. 11.
+  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file (the loader reads it; a stated init.n must agree), kind = idealized from Eq. 11.
   std::string file;           ///< extended-XYZ file for kind = file (positions, velocities if present).
   double speed = 0.0;         ///< rms initial speed per component [m/s] of random velocities.
   /// kind = idealized: n_x [1], top-bead lattice sites per row; L_x = n_x s (Sec. V, Eq. 10-11).

@@ -38,6 +38,7 @@
 #include <variant>
 
 #include "sim/analysis.hpp"
+#include "sim/snapshot.hpp"
 #include "sim/stability.hpp"
 #include "sim/units.hpp"
 
@@ -1197,6 +1198,35 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     if (!final_of.count("cell.ly")) p.cell.ly = c.ly;
     if (!final_of.count("init.n")) p.init.n = c.n;
     if (!final_of.count("cell.periodic")) p.cell.periodic = true;
+  }
+
+  // 2c. A file initial state sets N: the loader reads the file's bead count into init.n, so
+  //     that validation (capacity, area fraction) and the outputs see the beads the run will
+  //     have.  A scene may still state init.n, but it must be the file's count.
+  if (p.init.kind == InitParams::Kind::file && !p.init.file.empty() && !L.failed.count("init.file") &&
+      !L.failed.count("init.n")) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p.init.file, ec)) {
+      const auto where = [&](const std::string& key) {
+        auto it = L.origins.find(key);
+        return it != L.origins.end() ? it->second : Origin{name, 0, 0};
+      };
+      try {
+        const Snapshot from = read_xyz(p.init.file);
+        const int file_beads = static_cast<int>(from.size());
+        if (!final_of.count("init.n")) {
+          p.init.n = file_beads;
+        } else if (p.init.n != file_beads) {
+          L.error(where("init.n"), "init.n",
+                  "is " + std::to_string(p.init.n) + " but init.file \"" + p.init.file + "\" holds " +
+                      std::to_string(file_beads) + " beads; init.kind file takes N from the file: leave init.n out");
+          L.failed.insert("init.n");
+        }
+      } catch (const std::exception& e) {
+        L.error(where("init.file"), "init.file", e.what());
+        L.failed.insert("init.file");
+      }
+    }
   }
 
   // 3. Validate, placing each problem at the key it names.

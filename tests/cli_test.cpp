@@ -182,6 +182,26 @@ TEST(Cli, AnalyzeWritesNullDistancesWithoutFirstNeighbours) {
     EXPECT_NE(out.find(std::string("\"") + key + "\": null,"), std::string::npos) << key << "\n" << out;
 }
 
+// A scene that reads two beads from a file runs without init.n; one whose init.n is not the
+// file's count is refused at that key (file:line:col, exit 2) and writes nothing.
+TEST(Cli, InitFileRunsWithTheFilesBeadCount) {
+  const fs::path d = fresh_dir("init_file"), bad = fresh_dir("init_file_bad");
+  const fs::path scene_dir = fresh_dir("init_file_scene");
+  fs::create_directories(scene_dir);
+  const std::string body = "cell: {lx: 10 mm, ly: 10 mm, h: 1.8 mm}\nrun: {duration: 2 ms}\ninit:\n  kind: file\n  file: " +
+                           kSrc + "/tests/data/two_beads.xyz\n";
+  std::ofstream(scene_dir / "two.yaml") << body;
+  std::ofstream(scene_dir / "two_n5.yaml") << body << "  n: 5\n";
+  std::string log;
+  ASSERT_EQ(sh(kBin + " run " + (scene_dir / "two.yaml").string() + " -o " + d.string(), &log), 0) << log;
+  EXPECT_NE(slurp(d / "summary.json").find("\"N\": 2,"), std::string::npos) << slurp(d / "summary.json");
+  EXPECT_EQ(sh(kBin + " run " + (scene_dir / "two_n5.yaml").string() + " -o " + bad.string(), &log), 2) << log;
+  EXPECT_NE(log.find((scene_dir / "two_n5.yaml").string() + ":6:"), std::string::npos) << log;
+  EXPECT_NE(log.find("init.n"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(bad)) << "a refused scene wrote its folder";
+  fs::remove_all(scene_dir);
+}
+
 TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   const fs::path d = fresh_dir("analyze");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);

@@ -333,6 +333,25 @@ TEST(Scene, ResolvedYamlListsEveryKey) {
   EXPECT_NE(text.find("points: [[0, 0], [10, 0.03]]"), std::string::npos) << text;
 }
 
+// init.kind: file takes N from the file: a small cell that holds the file's two beads loads
+// without init.n (the default 2291 would not fit), validation and the resolved scene see
+// N = 2, and an init.n that is not the file's count is an error at that key's line.
+TEST(Scene, InitFileTakesNFromTheFile) {
+  const std::string file = kData + "/two_beads.xyz";
+  const std::string base = "cell: {lx: 10 mm, ly: 10 mm, h: 1.8 mm}\ninit:\n  kind: file\n  file: " + file + "\n";
+  const std::vector<Diagnostic> none = errors_of(base);
+  EXPECT_TRUE(none.empty()) << all(none);
+  const Params p = load_scene_text(base, "scene.yaml");
+  EXPECT_EQ(p.init.n, 2);
+  EXPECT_NE(resolved_yaml(p).find("n: 2\n"), std::string::npos) << resolved_yaml(p);
+  EXPECT_TRUE(same_params(p, load_scene_text(resolved_yaml(p), "resolved.yaml"))) << "the resolved scene reloads";
+  EXPECT_TRUE(errors_of(base + "  n: 2\n").empty()) << "the file's own count may be stated";
+  const std::vector<Diagnostic> d = errors_of(base + "  n: 5\n");
+  EXPECT_TRUE(has(d, "init.n", "holds 2 beads", 5)) << all(d);
+  EXPECT_EQ(d.size(), 1u) << all(d);
+  EXPECT_TRUE(has(errors_of(base, {"init.n=7"}), "init.n", "holds 2 beads")) << all(errors_of(base, {"init.n=7"}));
+}
+
 TEST(Scene, InitFileIsResolvedAgainstTheSceneDirectory) {
   const fs::path dir = fs::temp_directory_path() / ("magbeads_init_test_" + std::to_string(::getpid()));
   fs::create_directories(dir / "sub");
