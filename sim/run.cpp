@@ -200,9 +200,14 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       log << "magbeads: --resume: " << opt.outdir << " holds no run (no scene.resolved.yaml)\n";
       return exit_bad_input;
     }
-    if (saved != resolved_yaml(p)) {
+    // The physics and the outputs must be the run's; the thread count changes neither (runs
+    // are bit-identical on any number of threads), so --threads may differ.
+    if (const auto diff = resolved_differences(saved, resolved_yaml(p), {"run.threads"}); !diff.empty()) {
       log << "magbeads: --resume: the scene differs from the one " << opt.outdir
-          << " was run with (scene.resolved.yaml); resume with that scene\n";
+          << " was run with (scene.resolved.yaml):";
+      for (std::size_t k = 0; k < diff.size(); ++k)
+        log << (k ? ";" : "") << " " << diff[k].key << " is " << diff[k].b << " here, " << diff[k].a << " in the run";
+      log << "; resume with that scene\n";
       return exit_bad_input;
     }
     if (!fs::exists(ckpt_path)) {

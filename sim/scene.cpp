@@ -1500,6 +1500,57 @@ std::string resolved_yaml(const Params& p) {
   return out;
 }
 
+namespace {
+// A resolved scene as (dotted key, value text) in file order: a section line "sec:", then one
+// "  key: value" line per key, continued by deeper-indented lines (views).
+std::vector<std::pair<std::string, std::string>> resolved_entries(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(text);
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] != ' ') {
+      section = line.substr(0, line.find(':'));
+    } else if (line.rfind("    ", 0) == 0 && !out.empty()) {
+      out.back().second += "\n" + line;
+    } else {
+      const std::size_t b = line.find_first_not_of(' '), c = line.find(':', b);
+      if (b == std::string::npos || c == std::string::npos) continue;
+      const std::size_t v = line.find_first_not_of(' ', c + 1);
+      out.emplace_back(section + "." + line.substr(b, c - b), v == std::string::npos ? "" : line.substr(v));
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<ResolvedDifference> resolved_differences(const std::string& a, const std::string& b,
+                                                     const std::vector<std::string>& ignore) {
+  const auto ea = resolved_entries(a), eb = resolved_entries(b);
+  auto value_in = [](const std::vector<std::pair<std::string, std::string>>& e, const std::string& key) {
+    for (const auto& [k, v] : e)
+      if (k == key) return std::optional<std::string>(v);
+    return std::optional<std::string>();
+  };
+  auto shown = [](const std::optional<std::string>& v) {
+    if (!v) return std::string("absent");
+    std::string s = *v;
+    for (char& ch : s)
+      if (ch == '\n') ch = ' ';
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+  };
+  std::vector<ResolvedDifference> out;
+  std::set<std::string> seen;
+  for (const auto* e : {&ea, &eb})
+    for (const auto& entry : *e) {
+      const std::string& key = entry.first;
+      if (!seen.insert(key).second || std::find(ignore.begin(), ignore.end(), key) != ignore.end()) continue;
+      const auto va = value_in(ea, key), vb = value_in(eb, key);
+      if (va != vb) out.push_back(ResolvedDifference{key, shown(va), shown(vb)});
+    }
+  return out;
+}
+
 std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   std::vector<Diagnostic> out;
   auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };

@@ -68,6 +68,19 @@ Params load_scene_text(const std::string& text, const std::string& name,
 /// written as points.  load_scene_text(resolved_yaml(p), ...) == p exactly.
 std::string resolved_yaml(const Params& p);
 
+/// One key whose value differs between two resolved scenes.
+struct ResolvedDifference {
+  std::string key;  ///< dotted key, e.g. "run.seed" ("output.views" for any view field)
+  std::string a;    ///< its value in the first text, as written there ("absent" when missing)
+  std::string b;    ///< its value in the second text
+};
+
+/// The keys whose values differ between two resolved scenes (texts of resolved_yaml()), in
+/// file order; keys named in `ignore` (e.g. run.threads, which changes no result) are left
+/// out.  Empty when they agree.
+std::vector<ResolvedDifference> resolved_differences(const std::string& a, const std::string& b,
+                                                     const std::vector<std::string>& ignore = {});
+
 /// Semantic checks on an assembled Params (also used by the CLI `check`): ranges of single
 /// keys and the cross-key rules (gap h - xi > a, beads fit, dt resolves contacts and the
 /// vibration and the overlap stays below a/100, field points increasing, init file exists, views encodable, ...).

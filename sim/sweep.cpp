@@ -165,9 +165,15 @@ std::string check_sweep_outdir(const Sweep& sw, const SweepOptions& opt) {
     return "--resume: " + opt.outdir + " is not the folder of an earlier sweep";
   for (const auto& v : sw.variants) {
     const fs::path scene = fs::path(opt.outdir) / v.name / "scene.resolved.yaml";
-    if (fs::exists(scene, ec) && slurp(scene) != resolved_yaml(v.params))
+    if (!fs::exists(scene, ec)) continue;
+    // As run --resume: the thread count changes no result, every other key must be the run's.
+    const auto diff = resolved_differences(slurp(scene), resolved_yaml(v.params), {"run.threads"});
+    if (!diff.empty()) {
+      std::string keys;
+      for (const auto& d : diff) keys += (keys.empty() ? "" : "; ") + d.key + " is " + d.b + " here, " + d.a + " in the run";
       return "--resume: variant " + v.name + " in " + opt.outdir +
-             " was run with another scene (its scene.resolved.yaml differs); resume with that scene";
+             " was run with another scene (its scene.resolved.yaml differs: " + keys + "); resume with that scene";
+    }
   }
   return "";
 }

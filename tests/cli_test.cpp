@@ -347,6 +347,27 @@ TEST(Cli, InterruptThenResumeIsBitIdentical) {
   EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
 }
 
+// The thread count is not physics: a run started on 2 threads and killed resumes on 1 (and the
+// other way round), bit-identical to an uninterrupted run.
+TEST(Cli, ResumeAcceptsAnyThreadCount) {
+  const std::string kShort = " --set run.duration=0.4s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.1s";
+  const fs::path ref = fresh_dir("resume_threads_ref");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kShort + " --threads 1"), 0);
+  for (const auto& [first, second] : {std::pair{"2", "1"}, std::pair{"1", "2"}}) {
+    const fs::path d = fresh_dir(std::string("resume_threads_") + first);
+    std::string log;
+    const int rc = sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
+                      d.string() + kShort + " --threads " + first, &log);
+    if (rc == 0) continue;  // finished before the kill: nothing to resume
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << log;
+    ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kShort + " --resume --threads " + second, &log), 0)
+        << "started on " << first << " thread(s), resumed on " << second << ":\n" << log;
+    EXPECT_NE(log.find("from step"), std::string::npos) << log;
+    EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << first << " -> " << second;
+    EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz")) << first << " -> " << second;
+  }
+}
+
 TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   const fs::path d = fresh_dir("resume_bad");
   std::string log;
@@ -356,6 +377,7 @@ TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   // Another scene than the one the folder was run with.
   EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --set run.seed=8 --resume", &log), 2);
   EXPECT_NE(log.find("scene differs"), std::string::npos) << log;
+  EXPECT_NE(log.find("run.seed is 8 here, 7 in the run"), std::string::npos) << "the message names the key\n" << log;
   // A damaged checkpoint.
   {
     std::fstream f(d / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
