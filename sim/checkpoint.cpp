@@ -12,10 +12,11 @@ constexpr char kMagic[8] = {'M', 'B', 'C', 'K', 'P', 'T', '\0', '\0'};
 // 2: far-field forces ffx, ffy, ffz (multiple time stepping), filming cursor;
 // 3: near-field forces nfx, nfy, nfz (magnetic.near_every);
 // 4: the far cluster list's reference positions far_ref_x, far_ref_y (neighbour.far_skin;
-// empty, or one per bead).  Versions 2 and 3 are still read: a state without near forces gets
-// them evaluated where a World made from it starts, one without far references builds the far
-// list from ref_x, ref_y.
-constexpr std::uint32_t kVersion = 4;
+// empty, or one per bead); 5: the analysis samples so far (RunCursor::analysis).  Versions 2
+// to 4 are still read: a state without near forces gets them evaluated where a World made from
+// it starts, one without far references builds the far list from ref_x, ref_y, and one without
+// analysis samples resumes only a run without analysis (run.cpp refuses the others).
+constexpr std::uint32_t kVersion = 5;
 constexpr std::uint32_t kOldestVersion = 2;
 
 struct Writer {
@@ -87,6 +88,7 @@ std::string encode_checkpoint(const State& s, const RunCursor& c) {
   w.put_vec(c.row_ek);
   w.put_vec(c.row_em);
   w.put_vec(c.film);
+  w.put_vec(std::vector<char>(c.analysis.begin(), c.analysis.end()));
   const auto crc = static_cast<std::uint32_t>(
       crc32(0L, reinterpret_cast<const Bytef*>(w.out.data()), static_cast<uInt>(w.out.size())));
   w.put(crc);
@@ -128,6 +130,11 @@ void decode_checkpoint(const std::string& bytes, const std::string& name, State&
   r.get_vec(k.row_ek, k.row_t.size());
   r.get_vec(k.row_em, k.row_t.size());
   r.get_vec(k.film, UINT64_MAX);
+  if (version >= 5) {
+    std::vector<char> analysis;
+    r.get_vec(analysis, UINT64_MAX);
+    k.analysis.assign(analysis.begin(), analysis.end());
+  }
   if (r.pos != body.size()) throw CheckpointError(name + ": trailing bytes in checkpoint");
   s = std::move(t);
   c = std::move(k);

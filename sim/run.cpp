@@ -219,11 +219,6 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       log << "magbeads: --resume: " << opt.outdir << " has no observables.csv to continue\n";
       return exit_bad_input;
     }
-    if (RunAnalysis(p).enabled()) {
-      log << "magbeads: --resume: the scene's analysis: histograms are kept in memory only, so a run with"
-             " analysis cannot be resumed yet; rerun it\n";
-      return exit_bad_input;
-    }
     if (!slurp(ckpt_path, bytes)) {
       log << "magbeads: --resume: cannot read " << ckpt_path << "\n";
       return exit_bad_input;
@@ -248,6 +243,15 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   }
   World w(p, std::move(s0));
   RunAnalysis analysis(p);  // the scene's analysis: observables, sampled on their own cadence
+  if (opt.resume && analysis.enabled()) {
+    // The samples taken before the checkpoint, so that histograms and PDFs continue exactly.
+    try {
+      analysis.load_state(cursor.analysis, ckpt_path);
+    } catch (const CheckpointError& e) {
+      log << "magbeads: --resume: " << e.what() << "\n";
+      return exit_bad_input;
+    }
+  }
 
   std::error_code ec;
   const bool created = !fs::exists(opt.outdir, ec);
@@ -324,6 +328,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     // Movies: the segment filmed since the last checkpoint is closed first, so the checkpoint
     // never points at frames that are not safely on disk.
     if (hooks.checkpoint) c.film = hooks.checkpoint();
+    if (analysis.enabled()) c.analysis = analysis.save_state();
     write_file_atomic(ckpt_path, encode_checkpoint(w.state(), c));
   };
 

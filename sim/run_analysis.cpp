@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/checkpoint.hpp"
 #include "sim/run.hpp"
 
 namespace magbeads::sim {
@@ -188,6 +190,64 @@ void RunAnalysis::sample_structure(const World& w) {
   }
   if (ap.theta)
     for (const Wedge& wd : ws) wedges_.push_back(WedgeRow{snap.time, wd.theta_deg, wd.opening_deg, wd.domain});
+}
+
+// ---------------------------------------------------------------------------------------
+// Checkpoint state
+
+namespace {
+// Counts the values fields() visits (a vector counts once): the shape of a record, stored
+// with the samples so that a checkpoint written by a build whose records have other fields is
+// refused instead of misread.
+struct FieldCounter {
+  std::uint32_t n = 0;
+  template <class T>
+  void operator()(const T&) {
+    ++n;
+  }
+};
+template <class R>
+std::uint32_t field_count(R r) {
+  FieldCounter c;
+  if constexpr (requires { r.fields(c); }) r.fields(c);
+  else visit_fields(r, c);
+  return c.n;
+}
+
+constexpr char kStateTag[8] = {'a', 'n', 'a', 'l', 'y', 's', 'i', 's'};
+}  // namespace
+
+template <class F>
+void RunAnalysis::state_fields(F&& f) {
+  f(vx_), f(vy_), f(rows_), f(wedges_), f(g_), f(g_top_);
+}
+
+std::string RunAnalysis::save_state() const {
+  ByteWriter w;
+  w.out.append(kStateTag, sizeof kStateTag);
+  // The shape of every record, then the samples.
+  w(field_count(VelocityHistogram(1.0, 1.0))), w(field_count(StructureRow{})), w(field_count(WedgeRow{})),
+      w(field_count(PairCorrelation{}));
+  const_cast<RunAnalysis*>(this)->state_fields(w);  // the writer only reads
+  return w.out;
+}
+
+void RunAnalysis::load_state(const std::string& bytes, const std::string& name) {
+  if (bytes.size() < sizeof kStateTag || std::memcmp(bytes.data(), kStateTag, sizeof kStateTag) != 0)
+    throw CheckpointError(name + ": the checkpoint holds no analysis samples (written by a run without analysis, or by an older magbeads)");
+  ByteReader r{bytes, name, sizeof kStateTag};
+  std::uint32_t nh = 0, ns = 0, nw = 0, ng = 0;
+  r(nh), r(ns), r(nw), r(ng);
+  if (nh != field_count(VelocityHistogram(1.0, 1.0)) || ns != field_count(StructureRow{}) || nw != field_count(WedgeRow{}) ||
+      ng != field_count(PairCorrelation{}))
+    throw CheckpointError(name + ": the checkpoint's analysis samples have other fields than this magbeads writes; rerun");
+  RunAnalysis t = *this;
+  t.state_fields(r);
+  if (r.pos != bytes.size()) throw CheckpointError(name + ": trailing bytes in the checkpoint's analysis samples");
+  if (t.vx_.counts.size() != vx_.counts.size() || t.vy_.counts.size() != vy_.counts.size() || t.vx_.bin != vx_.bin ||
+      t.vx_.max != vx_.max)
+    throw CheckpointError(name + ": the checkpoint's velocity histograms have other bins than the scene's analysis");
+  *this = std::move(t);
 }
 
 void RunAnalysis::write(const std::string& outdir) const {

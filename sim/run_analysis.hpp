@@ -10,7 +10,10 @@
 // Only what the scene switches on is computed.  At the end, write() puts velocity_pdf.csv,
 // structure.csv, g_rho.csv, theta.csv and wedges.csv into the run folder, and
 // summary_json() the numbers that summary.json reports under "analysis".
-// The histograms live in memory only: a run with analysis cannot be resumed (run.cpp refuses).
+// A checkpoint carries every sample taken so far (save_state(), load_state()), so a run
+// with analysis resumes bit for bit.  Each record lists its fields once, in fields(f), which
+// both directions of the checkpoint codec use (sim/checkpoint.hpp): a new field of a record is
+// one more f(...) there.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +43,18 @@ struct VelocityHistogram {
   double centre(std::size_t k) const { return -max + (static_cast<double>(k) + 0.5) * bin; }
   /// PDF of bin k [s/m]: counts_k / (samples bin), so the PDF integrates to the in-range fraction.
   double pdf(std::size_t k) const;
+  /// Calls f on every field (checkpoints read and write the histogram through this list).
+  template <class F>
+  void fields(F&& f) {
+    f(bin), f(max), f(counts), f(samples), f(outside), f(s1), f(s2), f(s3), f(s4);
+  }
 };
+
+/// Calls f on every field of one sample's g(rho) (checkpoints read and write it through this list).
+template <class F>
+void visit_fields(PairCorrelation& g, F&& f) {
+  f(g.bin_width), f(g.rho), f(g.g), f(g.g_std), f(g.samples);
+}
 
 /// Gaussian fit of a velocity histogram and its moments.
 struct GaussianFit {
@@ -72,6 +86,12 @@ class RunAnalysis {
   std::int64_t next_due(std::int64_t step) const;
   /// Writes the CSV files of the observables switched on into outdir.
   void write(const std::string& outdir) const;
+  /// Every sample taken so far, as bytes for a checkpoint (RunCursor::analysis).
+  std::string save_state() const;
+  /// Continues from save_state()'s bytes, replacing the samples so far.  Throws
+  /// CheckpointError (naming `name`) when they are damaged or were written for another
+  /// analysis (other observables, bins or record fields).
+  void load_state(const std::string& bytes, const std::string& name);
   /// The "analysis" object of summary.json, as JSON text.
   std::string summary_json() const;
 
@@ -81,11 +101,25 @@ class RunAnalysis {
     NeighbourDistances d;
     double nc = 0, nc_std = 0, nc_bead = 0;
     int chains = 0, triangles = 0, wedges = 0;
+    /// Calls f on every field: checkpoints write and read a row through this one list, so a
+    /// new field of the row (or of d) is one more f(...) here.
+    template <class F>
+    void fields(F&& f) {
+      f(t), f(b);
+      f(d.dz), f(d.dz_std), f(d.drho), f(d.drho_std), f(d.pairs);
+      f(nc), f(nc_std), f(nc_bead);
+      f(chains), f(triangles), f(wedges);
+    }
   };
   /// One wedge seen in a sample (Fig. 10).
   struct WedgeRow {
     double t = 0, theta_deg = 0, opening_deg = 0;
     int domain = -1;
+    /// Calls f on every field (checkpoints read and write a wedge through this list).
+    template <class F>
+    void fields(F&& f) {
+      f(t), f(theta_deg), f(opening_deg), f(domain);
+    }
   };
   const VelocityHistogram& vx() const { return vx_; }
   const VelocityHistogram& vy() const { return vy_; }
@@ -99,6 +133,9 @@ class RunAnalysis {
  private:
   static PairCorrelation average_or_empty(const std::vector<PairCorrelation>& gs);
   void sample_structure(const World& w);
+  /// Calls f on every piece of sampled state, in checkpoint order (save_state(), load_state()).
+  template <class F>
+  void state_fields(F&& f);
 
   Params p_;
   bool vel_ = false, structural_ = false;

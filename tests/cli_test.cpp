@@ -25,6 +25,17 @@ using magbeads::test::signal_after;
 using magbeads::test::slurp;
 
 int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("cli", cmd, log); }
+
+// summary.json without its "performance" object, the one part that describes the session
+// (wall time, steps/s, steps and list rebuilds since the start or the resume) and not the run.
+std::string without_performance(const std::string& json) {
+  const std::size_t a = json.find("  \"performance\": {");
+  if (a == std::string::npos) return json;
+  const std::size_t b = json.find("\n  }", a);
+  if (b == std::string::npos) return json;
+  const std::size_t e = json.find('\n', b + 1);
+  return json.substr(0, a) + json.substr(e == std::string::npos ? json.size() : e + 1);
+}
 fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("cli", name); }
 
 }  // namespace
@@ -330,6 +341,41 @@ TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
     EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << "killed at " << when << " s";
     for (const char* f : {"final.xyz", "snap_000001.xyz", "snap_000004.xyz"})
       EXPECT_EQ(slurp(ref / "snapshots" / f), slurp(d / "snapshots" / f)) << f << ", killed at " << when << " s";
+  }
+  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
+}
+
+// A run with analysis: (velocity PDFs, structure samples, g(rho), wedge angles) killed before
+// and inside its averaging window resumes bit for bit: every CSV it writes, and summary.json
+// but for the session's performance figures, are those of an uninterrupted run.
+TEST(Cli, KillNineBeforeAndInsideTheAnalysisWindowThenResumeIsBitIdentical) {
+  const std::string sc = scene("tiny_analysis.yaml");
+  const fs::path ref = fresh_dir("analysis_ref");
+  ASSERT_EQ(sh(kBin + " run " + sc + " -o " + ref.string()), 0);
+  const std::vector<std::string> files = {"observables.csv", "velocity_pdf.csv", "structure.csv", "g_rho.csv",
+                                          "theta.csv", "wedges.csv"};
+  const std::string structure = slurp(ref / "structure.csv");
+  ASSERT_GT(std::count(structure.begin(), structure.end(), '\n'), 2) << "the window holds samples";
+  // The window opens at t = 0.5 s, as snap_000002.xyz is written; the first checkpoint is at 1 ms.
+  const std::vector<std::pair<std::string, std::string>> kills = {
+      {"checkpoint.bin", "0"}, {"snapshots/snap_000001.xyz", "0"}, {"snapshots/snap_000002.xyz", "0"},
+      {"snapshots/snap_000002.xyz", "0.3"}, {"snapshots/snap_000003.xyz", "0"}};
+  int resumed = 0;
+  for (std::size_t k = 0; k < kills.size(); ++k) {
+    const auto& [file, when] = kills[k];
+    const fs::path d = fresh_dir("analysis_kill_" + std::to_string(k));
+    std::string log;
+    const int rc = sh(signal_after("KILL", when, d / file) + kBin + " run " + sc + " -o " + d.string(), &log);
+    if (rc == 0) continue;  // this machine finished first: nothing to resume
+    ++resumed;
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed " << when << " s after " << file;
+    ASSERT_EQ(sh(kBin + " run " + sc + " -o " + d.string() + " --resume", &log), 0) << log;
+    EXPECT_NE(log.find("from step"), std::string::npos) << log;
+    for (const std::string& f : files)
+      EXPECT_EQ(slurp(ref / f), slurp(d / f)) << f << ", killed " << when << " s after " << file;
+    EXPECT_EQ(without_performance(slurp(ref / "summary.json")), without_performance(slurp(d / "summary.json")))
+        << "killed " << when << " s after " << file;
+    EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
   }
   EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
 }

@@ -10,9 +10,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/checkpoint.hpp"
 #include "sim/init.hpp"
 #include "sim/run.hpp"
 #include "sim/scene.hpp"
@@ -142,6 +144,58 @@ TEST(RunAnalysis, SamplesOnlyWhatIsAskedInsideTheWindow) {
   EXPECT_FALSE(j.contains("theta"));
   EXPECT_EQ(j["structure"]["samples"], 5);
   EXPECT_DOUBLE_EQ(j["structure"]["N_c"].get<double>(), 3.0);
+}
+
+// A checkpoint carries the samples: save_state() halfway, load_state() into a fresh analysis
+// of the same scene, and both halves sampled on give the same summary and files as one
+// analysis that ran through; damaged or foreign bytes are refused.
+TEST(RunAnalysis, SavedStateContinuesBitForBit) {
+  Params p = quiet_params();
+  p.analysis.structure = p.analysis.velocity_pdf = p.analysis.g_rho = p.analysis.theta = true;
+  p.analysis.window = 0.0;
+  const Snapshot tri = idealized_triangles(1, 1, 0.5, p.cell.h, 1);
+  std::vector<test::Bead> beads;
+  for (int i = 0; i < 3; ++i) beads.push_back({10e-3 + tri.pos[i][0], 10e-3 + tri.pos[i][1], tri.pos[i][2]});
+  World w(p, test::make_state(p, beads));
+  RunAnalysis through(p), first(p);
+  const std::int64_t steps = std::llround(p.run.duration / p.run.dt);
+  std::string saved;
+  std::unique_ptr<RunAnalysis> second;
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    if (k > 0) {
+      ASSERT_TRUE(w.step().ok());
+    }
+    through.sample(w, k);
+    if (!second) first.sample(w, k);
+    else second->sample(w, k);
+    if (k == steps / 2) {
+      saved = first.save_state();
+      second = std::make_unique<RunAnalysis>(p);
+      second->load_state(saved, "ck");
+    }
+  }
+  ASSERT_FALSE(through.structure().empty());
+  EXPECT_GT(through.structure().size(), first.structure().size()) << "the halves split the samples";
+  EXPECT_EQ(second->summary_json(), through.summary_json());
+  EXPECT_EQ(second->save_state(), through.save_state());
+  EXPECT_EQ(second->vx().counts, through.vx().counts);
+  EXPECT_EQ(second->g_rho().g, through.g_rho().g);
+  // Damage: a cut, a foreign blob, bytes from a scene with other histogram bins.
+  RunAnalysis fresh(p);
+  EXPECT_THROW(fresh.load_state(saved.substr(0, saved.size() / 2), "ck"), CheckpointError);
+  EXPECT_THROW(fresh.load_state("", "ck"), CheckpointError);
+  EXPECT_THROW(fresh.load_state(saved + "x", "ck"), CheckpointError);
+  Params q = p;
+  q.analysis.velocity_bin *= 2;
+  RunAnalysis other(q);
+  EXPECT_THROW(other.load_state(saved, "ck"), CheckpointError);
+  // ... and the checkpoint file carries the bytes.
+  RunCursor c;
+  c.analysis = saved;
+  State s2;
+  RunCursor c2;
+  decode_checkpoint(encode_checkpoint(w.state(), c), "ck", s2, c2);
+  EXPECT_EQ(c2.analysis, saved);
 }
 
 // The run advances in stretches up to the next step an output is due (sim/run.cpp): next_due

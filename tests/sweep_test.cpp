@@ -182,6 +182,33 @@ TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
   EXPECT_GT(resumed, 0) << "every sweep finished before its kill: nothing was tested";
 }
 
+// A sweep of a scene with analysis: resumes too, every variant's analysis files bit for bit.
+TEST(Sweep, ResumeContinuesVariantsWithAnalysis) {
+  const std::string opts = " --set run.duration=0.6s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
+                           " --set cell.h=1.8mm --set analysis.window=0.3s --set analysis.interval=20ms"
+                           " --set analysis.structure=true --set analysis.velocity_pdf=true --set analysis.g_rho=true"
+                           " --set analysis.theta=true";
+  const fs::path ref = fresh_dir("analysis_ref");
+  ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
+  int resumed = 0;
+  for (const char* when : {"0", "1.5"}) {  // seconds after the first variant's first checkpoint
+    const fs::path d = fresh_dir(std::string("analysis_") + when);
+    if (sh(magbeads::test::signal_after("KILL", when, d / "run.seed=1" / "checkpoint.bin") + kBin + " sweep " +
+           scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
+      continue;  // finished before the kill: nothing to resume
+    ++resumed;
+    std::string log;
+    ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;
+    EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv"))) << "killed at " << when;
+    for (const char* v : {"run.seed=1", "run.seed=2"})
+      for (const char* f : {"structure.csv", "velocity_pdf.csv", "g_rho.csv", "theta.csv", "wedges.csv", "observables.csv"}) {
+        ASSERT_TRUE(fs::exists(ref / v / f)) << v << "/" << f;
+        EXPECT_EQ(slurp(ref / v / f), slurp(d / v / f)) << v << "/" << f << ", killed at " << when;
+      }
+  }
+  EXPECT_GT(resumed, 0) << "every sweep finished before its kill: nothing was tested";
+}
+
 TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
   if (kMpiexec.empty() || !fs::exists(kMpiexec)) GTEST_SKIP() << "built without MPI, or no mpirun";
   const fs::path serial = fresh_dir("serial"), mpi = fresh_dir("mpi");
