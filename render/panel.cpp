@@ -39,6 +39,10 @@ double parse_si_quantity(const std::string& text) {
 
 namespace {
 
+// Exit code of a bad spec (file, key or value; a snapshot that cannot be read), as every
+// command's for bad input (sim::exit_bad_input).
+constexpr int kBadSpec = 2;
+
 // A spec error located in the YAML file.
 struct SpecError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -167,10 +171,10 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
       root = YAML::LoadFile(spec_path);
     } catch (const YAML::BadFile&) {
       err << spec_path << ": cannot open\n";
-      return 1;
+      return kBadSpec;
     } catch (const YAML::ParserException& e) {
       err << spec_path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg << "\n";
-      return 1;
+      return kBadSpec;
     }
     SpecReader rd(spec_path);
     if (!root.IsMap()) rd.fail(root, "(top level)", "expected a map");
@@ -274,6 +278,7 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
     return 0;
   } catch (const SpecError& e) {
     err << e.what() << "\n";
+    return kBadSpec;
   } catch (const std::exception& e) {
     err << spec_path << ": " << e.what() << "\n";
   }

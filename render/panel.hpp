@@ -34,7 +34,9 @@ namespace magbeads::render {
 using SnapshotLoader = std::function<sim::Snapshot(const std::string& path)>;
 
 /// Renders the panel figure described by the YAML file spec_yaml_path.  Returns 0 on success;
-/// on error writes "file:line:col: key: message" lines to err and returns 1.
+/// on a bad spec (unreadable or malformed file, unknown key, bad value, a snapshot that cannot
+/// be read) writes "file:line:col: key: message" to err and returns 2, the exit code of bad
+/// input; on any other failure (GL, writing the PNG) writes the message and returns 1.
 int run_panel(const std::string& spec_yaml_path, std::ostream& err);
 /// Same, with a custom snapshot loader.
 int run_panel(const std::string& spec_yaml_path, std::ostream& err, const SnapshotLoader& load);

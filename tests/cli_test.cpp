@@ -282,6 +282,34 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
   EXPECT_FALSE(fs::exists(d / "bad.png"));
 }
 
+// The panel example of examples/panel runs as shipped (copied elsewhere, so that the source
+// tree stays clean): one PNG with the top view above the side view, both labelled; a spec with
+// a misspelt key exits 2 naming file, line and key, and writes nothing.
+TEST(Cli, PanelExampleRendersAndABadSpecExitsTwo) {
+  const fs::path d = fresh_dir("panel_example");
+  fs::create_directories(d);
+  for (const char* f : {"top_and_side.yaml", "snapshot.xyz"})
+    fs::copy_file(kSrc + "/examples/panel/" + f, d / f);
+  std::string log;
+  ASSERT_EQ(sh(kBin + " panel " + (d / "top_and_side.yaml").string(), &log), 0) << log;
+  const magbeads::render::Image img = magbeads::render::read_png((d / "top_and_side.png").string());
+  EXPECT_EQ(img.width, 8 + 480 + 8) << "one column of 480 px panels with 8 px padding";
+  EXPECT_GT(img.height, 420 + 120 + 3 * 8) << "two rows with their label strips";
+  // The same spec with font_size misspelt.
+  std::string spec = slurp(d / "top_and_side.yaml");
+  const std::size_t at = spec.find("font_size:");
+  ASSERT_NE(at, std::string::npos);
+  spec.replace(at, 10, "font_sise:");
+  spec.replace(spec.find("output: top_and_side.png"), 24, "output: bad.png");
+  const int line = 1 + static_cast<int>(std::count(spec.begin(), spec.begin() + static_cast<long>(at), '\n'));
+  std::ofstream(d / "bad.yaml") << spec;
+  EXPECT_EQ(sh(kBin + " panel " + (d / "bad.yaml").string(), &log), 2) << log;
+  EXPECT_NE(log.find((d / "bad.yaml").string() + ":" + std::to_string(line) + ":"), std::string::npos) << log;
+  EXPECT_NE(log.find("font_sise"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d / "bad.png"));
+  EXPECT_EQ(sh(kBin + " panel " + (d / "missing.yaml").string(), &log), 2) << log;
+}
+
 // --crop draws a window of the cell (the paper's 30 mm x 30 mm panels of a 60 mm cell): the
 // quarter [0, 6 mm]^2 of the 12 mm cell, drawn at the same size, shows its beads twice as wide,
 // so it is a different picture with foreground where that quarter has beads; a crop that is not

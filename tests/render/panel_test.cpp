@@ -66,7 +66,7 @@ panels:
     view: {view: top, widht: 100}
 )");
   std::ostringstream err;
-  EXPECT_EQ(run_panel(spec, err, stub_loader), 1);
+  EXPECT_EQ(run_panel(spec, err, stub_loader), 2);
   EXPECT_NE(err.str().find(spec + ":4:"), std::string::npos) << err.str();
   EXPECT_NE(err.str().find("panels[0].view.widht"), std::string::npos) << err.str();
 
@@ -77,14 +77,14 @@ panels:
       crop: [5 mm, 5 mm, 15 furlongs, 15 mm]
 )");
   std::ostringstream err2;
-  EXPECT_EQ(run_panel(spec2, err2, stub_loader), 1);
+  EXPECT_EQ(run_panel(spec2, err2, stub_loader), 2);
   EXPECT_NE(err2.str().find(":5:"), std::string::npos) << err2.str();
   EXPECT_NE(err2.str().find("panels[0].view.crop[2]"), std::string::npos) << err2.str();
   EXPECT_NE(err2.str().find("furlongs"), std::string::npos) << err2.str();
 
   const std::string spec3 = d.write("output: fig.png\npanels:\n  - {snapshot: missing.xyz}\n");
   std::ostringstream err3;
-  EXPECT_EQ(run_panel(spec3, err3, stub_loader), 1);
+  EXPECT_EQ(run_panel(spec3, err3, stub_loader), 2);
   EXPECT_NE(err3.str().find("panels[0].snapshot"), std::string::npos) << err3.str();
   EXPECT_NE(err3.str().find("no such snapshot"), std::string::npos) << err3.str();
 }
