@@ -201,9 +201,14 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
       log << "magbeads: --resume: " << opt.outdir << " holds no run (no scene.resolved.yaml)\n";
       return exit_bad_input;
     }
-    if (saved != resolved_yaml(p)) {
+    // The physics and the outputs must be the run's; the thread count changes neither (runs
+    // are bit-identical on any number of threads), so --threads may differ.
+    if (const auto diff = resolved_differences(saved, resolved_yaml(p), {"run.threads"}); !diff.empty()) {
       log << "magbeads: --resume: the scene differs from the one " << opt.outdir
-          << " was run with (scene.resolved.yaml); resume with that scene\n";
+          << " was run with (scene.resolved.yaml):";
+      for (std::size_t k = 0; k < diff.size(); ++k)
+        log << (k ? ";" : "") << " " << diff[k].key << " is " << diff[k].b << " here, " << diff[k].a << " in the run";
+      log << "; resume with that scene\n";
       return exit_bad_input;
     }
     if (!fs::exists(ckpt_path)) {
@@ -213,11 +218,6 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     }
     if (!fs::exists(csv_part) && !fs::exists(csv_final)) {
       log << "magbeads: --resume: " << opt.outdir << " has no observables.csv to continue\n";
-      return exit_bad_input;
-    }
-    if (RunAnalysis(p).enabled()) {
-      log << "magbeads: --resume: the scene's analysis: histograms are kept in memory only, so a run with"
-             " analysis cannot be resumed yet; rerun it\n";
       return exit_bad_input;
     }
     if (!slurp(ckpt_path, bytes)) {
@@ -244,6 +244,15 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   }
   World w(p, std::move(s0));
   RunAnalysis analysis(p);  // the scene's analysis: observables, sampled on their own cadence
+  if (opt.resume && analysis.enabled()) {
+    // The samples taken before the checkpoint, so that histograms and PDFs continue exactly.
+    try {
+      analysis.load_state(cursor.analysis, ckpt_path);
+    } catch (const CheckpointError& e) {
+      log << "magbeads: --resume: " << e.what() << "\n";
+      return exit_bad_input;
+    }
+  }
 
   std::error_code ec;
   const bool created = !fs::exists(opt.outdir, ec);
@@ -320,6 +329,7 @@ int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
     // Movies: the segment filmed since the last checkpoint is closed first, so the checkpoint
     // never points at frames that are not safely on disk.
     if (hooks.checkpoint) c.film = hooks.checkpoint();
+    if (analysis.enabled()) c.analysis = analysis.save_state();
     write_file_atomic(ckpt_path, encode_checkpoint(w.state(), c));
   };
 

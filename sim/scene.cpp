@@ -38,6 +38,7 @@
 #include <variant>
 
 #include "sim/analysis.hpp"
+#include "sim/snapshot.hpp"
 #include "sim/stability.hpp"
 #include "sim/units.hpp"
 
@@ -1204,6 +1205,35 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     if (!final_of.count("cell.periodic")) p.cell.periodic = true;
   }
 
+  // 2c. A file initial state sets N: the loader reads the file's bead count into init.n, so
+  //     that validation (capacity, area fraction) and the outputs see the beads the run will
+  //     have.  A scene may still state init.n, but it must be the file's count.
+  if (p.init.kind == InitParams::Kind::file && !p.init.file.empty() && !L.failed.count("init.file") &&
+      !L.failed.count("init.n")) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p.init.file, ec)) {
+      const auto where = [&](const std::string& key) {
+        auto it = L.origins.find(key);
+        return it != L.origins.end() ? it->second : Origin{name, 0, 0};
+      };
+      try {
+        const Snapshot from = read_xyz(p.init.file);
+        const int file_beads = static_cast<int>(from.size());
+        if (!final_of.count("init.n")) {
+          p.init.n = file_beads;
+        } else if (p.init.n != file_beads) {
+          L.error(where("init.n"), "init.n",
+                  "is " + std::to_string(p.init.n) + " but init.file \"" + p.init.file + "\" holds " +
+                      std::to_string(file_beads) + " beads; init.kind file takes N from the file: leave init.n out");
+          L.failed.insert("init.n");
+        }
+      } catch (const std::exception& e) {
+        L.error(where("init.file"), "init.file", e.what());
+        L.failed.insert("init.file");
+      }
+    }
+  }
+
   // 3. Validate, placing each problem at the key it names.
   for (Diagnostic d : validate(p, opt)) {
     bool skip = false;
@@ -1472,6 +1502,57 @@ std::string resolved_yaml(const Params& p) {
     }
     out += "  " + k.name.substr(dot + 1) + ": " + value_yaml(k, p, "    ") + "\n";
   }
+  return out;
+}
+
+namespace {
+// A resolved scene as (dotted key, value text) in file order: a section line "sec:", then one
+// "  key: value" line per key, continued by deeper-indented lines (views).
+std::vector<std::pair<std::string, std::string>> resolved_entries(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(text);
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] != ' ') {
+      section = line.substr(0, line.find(':'));
+    } else if (line.rfind("    ", 0) == 0 && !out.empty()) {
+      out.back().second += "\n" + line;
+    } else {
+      const std::size_t b = line.find_first_not_of(' '), c = line.find(':', b);
+      if (b == std::string::npos || c == std::string::npos) continue;
+      const std::size_t v = line.find_first_not_of(' ', c + 1);
+      out.emplace_back(section + "." + line.substr(b, c - b), v == std::string::npos ? "" : line.substr(v));
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<ResolvedDifference> resolved_differences(const std::string& a, const std::string& b,
+                                                     const std::vector<std::string>& ignore) {
+  const auto ea = resolved_entries(a), eb = resolved_entries(b);
+  auto value_in = [](const std::vector<std::pair<std::string, std::string>>& e, const std::string& key) {
+    for (const auto& [k, v] : e)
+      if (k == key) return std::optional<std::string>(v);
+    return std::optional<std::string>();
+  };
+  auto shown = [](const std::optional<std::string>& v) {
+    if (!v) return std::string("absent");
+    std::string s = *v;
+    for (char& ch : s)
+      if (ch == '\n') ch = ' ';
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+  };
+  std::vector<ResolvedDifference> out;
+  std::set<std::string> seen;
+  for (const auto* e : {&ea, &eb})
+    for (const auto& entry : *e) {
+      const std::string& key = entry.first;
+      if (!seen.insert(key).second || std::find(ignore.begin(), ignore.end(), key) != ignore.end()) continue;
+      const auto va = value_in(ea, key), vb = value_in(eb, key);
+      if (va != vb) out.push_back(ResolvedDifference{key, shown(va), shown(vb)});
+    }
   return out;
 }
 

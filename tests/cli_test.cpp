@@ -1,11 +1,14 @@
 // The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/snapshot.hpp"
 #include "tests/command_test_util.hpp"
@@ -24,6 +27,17 @@ using magbeads::test::signal_after;
 using magbeads::test::slurp;
 
 int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("cli", cmd, log); }
+
+// summary.json without its "performance" object, the one part that describes the session
+// (wall time, steps/s, steps and list rebuilds since the start or the resume) and not the run.
+std::string without_performance(const std::string& json) {
+  const std::size_t a = json.find("  \"performance\": {");
+  if (a == std::string::npos) return json;
+  const std::size_t b = json.find("\n  }", a);
+  if (b == std::string::npos) return json;
+  const std::size_t e = json.find('\n', b + 1);
+  return json.substr(0, a) + json.substr(e == std::string::npos ? json.size() : e + 1);
+}
 fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("cli", name); }
 
 }  // namespace
@@ -149,6 +163,58 @@ TEST(Cli, UnknownCommandAndHelp) {
   EXPECT_EQ(sh(kBin + " --help"), 0);
 }
 
+// `magbeads COMMAND --help` (or -h) prints that command's usage on stdout and exits 0, for
+// every command, wherever the option stands; an unknown command stays an error.
+TEST(Cli, EveryCommandsHelpPrintsItsUsageAndExitsZero) {
+  for (const char* cmd : {"run", "sweep", "check", "render", "panel", "analyze"}) {
+    for (const std::string& line : {std::string(" ") + cmd + " --help", std::string(" ") + cmd + " -h",
+                                     std::string(" ") + cmd + " SOMETHING.yaml --help"}) {
+      std::string out;
+      const int rc = magbeads::test::run_command("cli_help", "(" + kBin + line + " 2>/dev/null)", &out);
+      EXPECT_EQ(rc, 0) << line << "\n" << out;
+      EXPECT_NE(out.find(std::string("usage: magbeads ") + cmd), std::string::npos) << line << "\n" << out;
+      EXPECT_NE(out.find(std::string("  ") + cmd + " "), std::string::npos) << line << "\n" << out;
+      EXPECT_EQ(out.find("magbeads: "), std::string::npos) << "no error message: " << line << "\n" << out;
+    }
+  }
+  std::string out;
+  EXPECT_EQ(magbeads::test::run_command("cli_help", "(" + kBin + " analyze --help 2>/dev/null)", &out), 0);
+  EXPECT_NE(out.find("--contact-tol"), std::string::npos) << out;
+  EXPECT_EQ(out.find("sweep SCENE"), std::string::npos) << "analyze's usage only:\n" << out;
+  EXPECT_EQ(sh(kBin + " frobnicate --help"), 2);
+}
+
+// Two beads 2 mm apart (a = 1 mm) have no first neighbours: d_z and d_rho are averages over
+// no pair, so analyze reports them as null, not as a 0 that reads as a measurement.
+TEST(Cli, AnalyzeWritesNullDistancesWithoutFirstNeighbours) {
+  std::string out;
+  ASSERT_EQ(magbeads::test::run_command("cli_null", "(" + kBin + " analyze " + kSrc + "/tests/data/two_beads.xyz 2>/dev/null)", &out), 0)
+      << out;
+  EXPECT_NE(out.find("\"contact_pairs\": 0,"), std::string::npos) << out;
+  for (const char* key : {"d_z_over_a", "d_z_std_over_a", "d_rho_over_a", "d_rho_std_over_a"})
+    EXPECT_NE(out.find(std::string("\"") + key + "\": null,"), std::string::npos) << key << "\n" << out;
+}
+
+// A scene that reads two beads from a file runs without init.n; one whose init.n is not the
+// file's count is refused at that key (file:line:col, exit 2) and writes nothing.
+TEST(Cli, InitFileRunsWithTheFilesBeadCount) {
+  const fs::path d = fresh_dir("init_file"), bad = fresh_dir("init_file_bad");
+  const fs::path scene_dir = fresh_dir("init_file_scene");
+  fs::create_directories(scene_dir);
+  const std::string body = "cell: {lx: 10 mm, ly: 10 mm, h: 1.8 mm}\nrun: {duration: 2 ms}\ninit:\n  kind: file\n  file: " +
+                           kSrc + "/tests/data/two_beads.xyz\n";
+  std::ofstream(scene_dir / "two.yaml") << body;
+  std::ofstream(scene_dir / "two_n5.yaml") << body << "  n: 5\n";
+  std::string log;
+  ASSERT_EQ(sh(kBin + " run " + (scene_dir / "two.yaml").string() + " -o " + d.string(), &log), 0) << log;
+  EXPECT_NE(slurp(d / "summary.json").find("\"N\": 2,"), std::string::npos) << slurp(d / "summary.json");
+  EXPECT_EQ(sh(kBin + " run " + (scene_dir / "two_n5.yaml").string() + " -o " + bad.string(), &log), 2) << log;
+  EXPECT_NE(log.find((scene_dir / "two_n5.yaml").string() + ":6:"), std::string::npos) << log;
+  EXPECT_NE(log.find("init.n"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(bad)) << "a refused scene wrote its folder";
+  fs::remove_all(scene_dir);
+}
+
 TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   const fs::path d = fresh_dir("analyze");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
@@ -265,6 +331,34 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
   EXPECT_FALSE(fs::exists(d / "bad.png"));
 }
 
+// The panel example of examples/panel runs as shipped (copied elsewhere, so that the source
+// tree stays clean): one PNG with the top view above the side view, both labelled; a spec with
+// a misspelt key exits 2 naming file, line and key, and writes nothing.
+TEST(Cli, PanelExampleRendersAndABadSpecExitsTwo) {
+  const fs::path d = fresh_dir("panel_example");
+  fs::create_directories(d);
+  for (const char* f : {"top_and_side.yaml", "snapshot.xyz"})
+    fs::copy_file(kSrc + "/examples/panel/" + f, d / f);
+  std::string log;
+  ASSERT_EQ(sh(kBin + " panel " + (d / "top_and_side.yaml").string(), &log), 0) << log;
+  const magbeads::render::Image img = magbeads::render::read_png((d / "top_and_side.png").string());
+  EXPECT_EQ(img.width, 8 + 480 + 8) << "one column of 480 px panels with 8 px padding";
+  EXPECT_GT(img.height, 420 + 120 + 3 * 8) << "two rows with their label strips";
+  // The same spec with font_size misspelt.
+  std::string spec = slurp(d / "top_and_side.yaml");
+  const std::size_t at = spec.find("font_size:");
+  ASSERT_NE(at, std::string::npos);
+  spec.replace(at, 10, "font_sise:");
+  spec.replace(spec.find("output: top_and_side.png"), 24, "output: bad.png");
+  const int line = 1 + static_cast<int>(std::count(spec.begin(), spec.begin() + static_cast<long>(at), '\n'));
+  std::ofstream(d / "bad.yaml") << spec;
+  EXPECT_EQ(sh(kBin + " panel " + (d / "bad.yaml").string(), &log), 2) << log;
+  EXPECT_NE(log.find((d / "bad.yaml").string() + ":" + std::to_string(line) + ":"), std::string::npos) << log;
+  EXPECT_NE(log.find("font_sise"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(d / "bad.png"));
+  EXPECT_EQ(sh(kBin + " panel " + (d / "missing.yaml").string(), &log), 2) << log;
+}
+
 // --crop draws a window of the cell (the paper's 30 mm x 30 mm panels of a 60 mm cell): the
 // quarter [0, 6 mm]^2 of the 12 mm cell, drawn at the same size, shows its beads twice as wide,
 // so it is a different picture with foreground where that quarter has beads; a crop that is not
@@ -328,6 +422,41 @@ TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
   EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
 }
 
+// A run with analysis: (velocity PDFs, structure samples, g(rho), wedge angles) killed before
+// and inside its averaging window resumes bit for bit: every CSV it writes, and summary.json
+// but for the session's performance figures, are those of an uninterrupted run.
+TEST(Cli, KillNineBeforeAndInsideTheAnalysisWindowThenResumeIsBitIdentical) {
+  const std::string sc = scene("tiny_analysis.yaml");
+  const fs::path ref = fresh_dir("analysis_ref");
+  ASSERT_EQ(sh(kBin + " run " + sc + " -o " + ref.string()), 0);
+  const std::vector<std::string> files = {"observables.csv", "velocity_pdf.csv", "structure.csv", "g_rho.csv",
+                                          "theta.csv", "wedges.csv"};
+  const std::string structure = slurp(ref / "structure.csv");
+  ASSERT_GT(std::count(structure.begin(), structure.end(), '\n'), 2) << "the window holds samples";
+  // The window opens at t = 0.5 s, as snap_000002.xyz is written; the first checkpoint is at 1 ms.
+  const std::vector<std::pair<std::string, std::string>> kills = {
+      {"checkpoint.bin", "0"}, {"snapshots/snap_000001.xyz", "0"}, {"snapshots/snap_000002.xyz", "0"},
+      {"snapshots/snap_000002.xyz", "0.3"}, {"snapshots/snap_000003.xyz", "0"}};
+  int resumed = 0;
+  for (std::size_t k = 0; k < kills.size(); ++k) {
+    const auto& [file, when] = kills[k];
+    const fs::path d = fresh_dir("analysis_kill_" + std::to_string(k));
+    std::string log;
+    const int rc = sh(signal_after("KILL", when, d / file) + kBin + " run " + sc + " -o " + d.string(), &log);
+    if (rc == 0) continue;  // this machine finished first: nothing to resume
+    ++resumed;
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed " << when << " s after " << file;
+    ASSERT_EQ(sh(kBin + " run " + sc + " -o " + d.string() + " --resume", &log), 0) << log;
+    EXPECT_NE(log.find("from step"), std::string::npos) << log;
+    for (const std::string& f : files)
+      EXPECT_EQ(slurp(ref / f), slurp(d / f)) << f << ", killed " << when << " s after " << file;
+    EXPECT_EQ(without_performance(slurp(ref / "summary.json")), without_performance(slurp(d / "summary.json")))
+        << "killed " << when << " s after " << file;
+    EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
+  }
+  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
+}
+
 TEST(Cli, InterruptThenResumeIsBitIdentical) {
   const fs::path ref = fresh_dir("resume_int_ref"), d = fresh_dir("resume_int");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
@@ -341,6 +470,27 @@ TEST(Cli, InterruptThenResumeIsBitIdentical) {
   EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
 }
 
+// The thread count is not physics: a run started on 2 threads and killed resumes on 1 (and the
+// other way round), bit-identical to an uninterrupted run.
+TEST(Cli, ResumeAcceptsAnyThreadCount) {
+  const std::string kShort = " --set run.duration=0.4s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.1s";
+  const fs::path ref = fresh_dir("resume_threads_ref");
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kShort + " --threads 1"), 0);
+  for (const auto& [first, second] : {std::pair{"2", "1"}, std::pair{"1", "2"}}) {
+    const fs::path d = fresh_dir(std::string("resume_threads_") + first);
+    std::string log;
+    const int rc = sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
+                      d.string() + kShort + " --threads " + first, &log);
+    if (rc == 0) continue;  // finished before the kill: nothing to resume
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << log;
+    ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kShort + " --resume --threads " + second, &log), 0)
+        << "started on " << first << " thread(s), resumed on " << second << ":\n" << log;
+    EXPECT_NE(log.find("from step"), std::string::npos) << log;
+    EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << first << " -> " << second;
+    EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz")) << first << " -> " << second;
+  }
+}
+
 TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   const fs::path d = fresh_dir("resume_bad");
   std::string log;
@@ -350,6 +500,7 @@ TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   // Another scene than the one the folder was run with.
   EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --set run.seed=8 --resume", &log), 2);
   EXPECT_NE(log.find("scene differs"), std::string::npos) << log;
+  EXPECT_NE(log.find("run.seed is 8 here, 7 in the run"), std::string::npos) << "the message names the key\n" << log;
   // A damaged checkpoint.
   {
     std::fstream f(d / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
