@@ -1,4 +1,4 @@
-// The `magbeads` command: run, check, render and panel.
+// The `magbeads` command: run, sweep, check, render, panel and analyze.
 //
 // Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
 // 3 numerical failure (outputs up to the failure kept), 4 interrupted.

@@ -1,4 +1,4 @@
-// Error against run time for the accuracy knobs (issue 6): the magnetic cutoff, the
+// Error against run time for the accuracy knobs (docs/accuracy.md): the magnetic cutoff, the
 // multiple-time-stepping split (far_every, near_cutoff, switch_width) and dt.
 //
 //   accuracy_bench forces      SETTING...   force error against the uncut direct sum

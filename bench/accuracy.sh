@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Error against run time for every accuracy knob (issue 6): runs bench/accuracy_bench (force
+# Error against run time for every accuracy knob (docs/accuracy.md): runs bench/accuracy_bench (force
 # error, energy drift, observables) and bench/main_case_bench (steps/s, 1 and 2 threads) for
 # each setting below, then tools/accuracy_report.py writes docs/accuracy.md and its plot.
 #

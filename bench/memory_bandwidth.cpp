@@ -3,7 +3,7 @@
 // ... 32, over arrays far larger than the caches (default 4M doubles each) and, for contrast,
 // small enough to stay in them.  Prints ns per element and GB/s read; the best of 7 passes,
 // the caches flushed before each by a 256 MB sweep.  The step's cost per bead-step at 10^5
-// beads is read against it (docs/benchmarks.md, ninth session): on this project's VM one core
+// beads is read against it (docs/benchmarks.md): on this project's VM one core
 // read 25-28 GB/s from memory over 3 arrays and 12-18 GB/s over 24-32 (the GB/s count the
 // reads only; the written third also goes back to memory).
 //

@@ -57,7 +57,7 @@ struct DipoleLaw {
   }
 };
 
-/// Split of the dipole pair potential for multiple time stepping (not in the paper, issue 6).
+/// Split of the dipole pair potential for multiple time stepping (not in the paper; docs/accuracy.md).
 ///
 /// U = U S(r) + U (1 - S(r)): the near part U S is integrated every step with the
 /// contacts, the far part U (1 - S) every k steps as an impulse (r-RESPA).  S = 1 below

@@ -4,7 +4,7 @@
 //
 // Why: at 10^5 beads a step's arrays no longer fit in the caches, and the closing kick's own
 // pass streamed x, v, omega, F and T from memory again: 7.8 of ~80 ns per bead-step on one
-// thread, against 1.6 ns at 2,000 beads (perf of scaling_bench, seventh session).  Run on a
+// thread, against 1.6 ns at 2,000 beads (perf of scaling_bench; docs/benchmarks.md).  Run on a
 // block of 64 beads right after the contact sums (or the near part's hand-over) it reads what
 // the pass has just written.  Every bead gets the same operations in the same order as in the
 // pass of its own, so the trajectory has the same bits (tests/kick_test.cpp).

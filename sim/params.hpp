@@ -131,18 +131,18 @@ struct FieldParams {
 struct MagneticParams {
   double chi = 2.98;       ///< chi_m [1], volume susceptibility of AISI 52100 steel (Sec. II).
   /// r_c [m]: pairs farther apart than r_c feel no pair force (Sec. II A), only the tail below.
-  /// The paper's is 10 mm (10 a).  Default 6 mm (issue 6): with the mean-field tail its force
+  /// The paper's is 10 mm (10 a).  Default 6 mm (docs/accuracy.md): with the mean-field tail its force
   /// error against the uncut sum is 2.6e-3, below the paper's 10 a without a tail (4.3e-3),
   /// and the far pair sum costs a third (docs/accuracy.md).
   double cutoff = 6e-3;
-  /// What the beads beyond r_c do (issue 6; not in the paper): none, the paper's truncation, or
+  /// What the beads beyond r_c do (not in the paper; docs/accuracy.md): none, the paper's truncation, or
   /// mean_field (the default): they act as a uniform layer of N / (Lx Ly) beads per area at the
   /// beads' mean height (sim/tail.hpp), which pushes beads near a side wall towards it and beads
   /// away from the mean height further from it.  Evaluated with the far part (every far_every
   /// steps).  The paper's numerics: magnetic.cutoff: 10 mm, magnetic.tail: none.
   enum class Tail { none, mean_field };
   Tail tail = Tail::mean_field;
-  /// Multiple time stepping (issue 6; not in the paper): the dipole sum is split into a near part,
+  /// Multiple time stepping (not in the paper; docs/accuracy.md): the dipole sum is split into a near part,
   /// evaluated every step with the contacts, and a far part evaluated every `far_every` steps and
   /// applied as an impulse (r-RESPA, kick-drift-kick).  1 = the paper's direct sum every step;
   /// 0 = auto (the default): the largest k <= 20 whose block k dt stays within a third of the
@@ -155,19 +155,19 @@ struct MagneticParams {
   double near_cutoff = 2.0e-3;
   /// w [m]: width of the switching region below near_cutoff (used when far_every != 1).
   double switch_width = 0.8e-3;
-  /// Arithmetic of the near part's pair forces (used when far_every != 1; issue 6, not in the
+  /// Arithmetic of the near part's pair forces (used when far_every != 1; not in the
   /// paper): double (the default, and the paper's), or single, where each pair's separation is
   /// taken in double and the force evaluated and summed in single precision, 16 pairs per
   /// AVX-512 instruction instead of 8 (relative force error ~1e-6, docs/accuracy.md).
   enum class Precision { double_, single };
   Precision precision = Precision::double_;
-  /// Arithmetic of the far part's pair forces (used when far_every != 1; issue 6, not in the
+  /// Arithmetic of the far part's pair forces (used when far_every != 1; not in the
   /// paper): double, or single (the default), separations in double and the force evaluated and
   /// summed in float, sixteen pairs per AVX-512 instruction: the force error against the uncut
   /// sum is unchanged to four digits (the float rounding, ~1e-6 of the far part, is far below
   /// the truncation and splitting errors) and the run 6-8% faster (docs/accuracy.md).
   Precision far_precision = Precision::single;
-  /// A third level of multiple time stepping (issue 6; not in the paper): the near part too is
+  /// A third level of multiple time stepping (not in the paper; docs/accuracy.md): the near part too is
   /// applied as an impulse, every `near_every` = m steps (m divides far_every; used when
   /// far_every != 1), while contacts, walls and gravity act every step.  The near dipole force
   /// is soft against the contacts (its stiffness 8K/a^5 at 300 G is ~0.4 N/m against
@@ -189,7 +189,7 @@ struct RunParams {
 /// Neighbour search: cell lists and Verlet lists with a skin.
 struct NeighbourParams {
   double skin = 0.5e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2 sideways (0.5 mm, as the LAMMPS peer).
-  /// Skin of the far dipole part's cluster list [m] (issue 6; not in the paper), used when
+  /// Skin of the far dipole part's cluster list [m] (not in the paper; docs/accuracy.md), used when
   /// magnetic.far_every > 1: that list (r_c + far_skin) is checked only before a far
   /// evaluation (every far_every steps) and rebuilt when a bead has moved more than far_skin/2
   /// sideways since its last build, independently of the contact and near lists.  A larger
@@ -198,7 +198,7 @@ struct NeighbourParams {
   /// `skin` and is rebuilt with the others; on periodic sides it is shortened to fit half the
   /// cell (Derived::far_skin).
   double far_skin = 2e-3;
-  /// Keep the beads in a spatial order inside the World (issue 6; not in the paper): at every
+  /// Keep the beads in a spatial order inside the World (not in the paper; docs/accuracy.md): at every
   /// rebuild of the dipole list (every rebuild without the split) they are renumbered along a
   /// Morton curve of 1 mm bins (morton_order, sim/cluster.hpp), so that neighbours lie close in
   /// memory and each thread's share of the beads is one compact region of the cell (its
@@ -241,7 +241,7 @@ struct AnalysisParams {
   double contact_tol = 0.02;       ///< [1] first neighbours: |r_ij| < a (1 + contact_tol) (Fig. 6).
 };
 
-/// One filmed view (issue: renderer): what to draw, how, and how often.
+/// One filmed view : what to draw, how, and how often.
 /// The renderer turns (Snapshot, ViewSpec) into pixels; nothing here knows GL.
 struct ViewSpec {
   enum class Projection { top, side, perspective };

@@ -34,7 +34,7 @@ struct SweepRow {
   std::string status = "pending";   ///< ok | failed | interrupted | pending (not run)
   int exit_code = -1;               ///< the run's exit code (ExitCode), -1 when not run
   std::string error;                ///< why it failed
-  double wall_s = nan;              ///< wall-clock time of the session that finished the variant [s]
+  double wall_s = nan;              ///< wall-clock time of the run that finished the variant [s]
   double beads = nan;               ///< N [1]
   double t_end_s = nan;             ///< simulated time reached [s]
   double epsilon = nan;             ///< E_m / E_k of the last-2-s averages (Eq. 7-8) [1]

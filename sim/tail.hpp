@@ -1,4 +1,4 @@
-// Design note: the mean-field tail of the dipole sum beyond the cutoff (issue 6).
+// Design note: the mean-field tail of the dipole sum beyond the cutoff (docs/accuracy.md).
 //
 // The paper cuts Eq. 2 at r_c = 10 a.  Against the uncut sum that leaves an RMS force error of
 // 4.3e-3 on the patterned main case, and most of it is not random: it is the beads within a

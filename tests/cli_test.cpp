@@ -28,7 +28,7 @@ using magbeads::test::slurp;
 
 int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("cli", cmd, log); }
 
-// summary.json without its "performance" object, the one part that describes the session
+// summary.json without its "performance" object, the one part that describes the machine and the wall clock
 // (wall time, steps/s, steps and list rebuilds since the start or the resume) and not the run.
 std::string without_performance(const std::string& json) {
   const std::size_t a = json.find("  \"performance\": {");
@@ -424,7 +424,7 @@ TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
 
 // A run with analysis: (velocity PDFs, structure samples, g(rho), wedge angles) killed before
 // and inside its averaging window resumes bit for bit: every CSV it writes, and summary.json
-// but for the session's performance figures, are those of an uninterrupted run.
+// but for the wall-clock performance figures, are those of an uninterrupted run.
 TEST(Cli, KillNineBeforeAndInsideTheAnalysisWindowThenResumeIsBitIdentical) {
   const std::string sc = scene("tiny_analysis.yaml");
   const fs::path ref = fresh_dir("analysis_ref");

@@ -119,7 +119,7 @@ TEST(Restitution, DerivedDampingAndDurationsMatchClosedForms) {
   EXPECT_NEAR(d.gamma_bead / (m / 2), 663.4, 0.1);
   EXPECT_NEAR(d.gamma_lid / m, 469.1, 0.1);
   EXPECT_NEAR(d.contact_time_bead, contact_time(200, m / 2, 0.9), 1e-12 * d.contact_time_bead);
-  EXPECT_NEAR(d.contact_time_bead, 3.17e-4, 0.01e-4);  // README section 2
+  EXPECT_NEAR(d.contact_time_bead, 3.17e-4, 0.01e-4);  // ../shared/anchors/lammps/README.md (the LAMMPS peer decks)
   EXPECT_NEAR(d.contact_time_wall, contact_time(200, m, 0.9), 1e-12 * d.contact_time_wall);
   EXPECT_EQ(damping_for_restitution(200, m, 1.0), 0.0);
   EXPECT_NEAR(d.mt_bead, m / 7, 1e-20);

@@ -1,5 +1,5 @@
 // Induced-dipole force, Eq. 2, against closed forms, an independent vector evaluation,
-// and LAMMPS's two-atom check (shared/anchors/lammps/forcecheck.log, README section 2).
+// and LAMMPS's two-atom check (../shared/anchors/lammps/forcecheck.log and its README.md, the LAMMPS peer decks beside the repository).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -73,7 +73,7 @@ V3 realised(const V3& r) {
 }
 
 TEST(Dipole, PrefactorMatchesEq1AndEq2) {
-  // m = 3.725e-5 A m^2 and K = 4.1627e-4 N for a = 1 mm, chi = 2.98, B = 300 G (README section 2).
+  // m = 3.725e-5 A m^2 and K = 4.1627e-4 N for a = 1 mm, chi = 2.98, B = 300 G (../shared/anchors/lammps/README.md).
   EXPECT_NEAR(moment(kB), 3.725e-5, 1e-8);
   EXPECT_NEAR(k_contact(kB), 4.162687e-4, 1e-9);
   const Params p = field_params();
@@ -168,7 +168,7 @@ TEST(Dipole, LawIsZeroBeyondCutoff) {
   EXPECT_EQ(fz, 0.0);
 }
 
-// LAMMPS 29 Sep 2021, in.forcecheck, force on atom 2 [N] (forcecheck.log, README section 2).
+// LAMMPS 29 Sep 2021, in.forcecheck, force on atom 2 [N] (../shared/anchors/lammps/forcecheck.log).
 // LAMMPS's rounded Coulomb constant (qqr2e = 8.9876e9) puts a constant +5.36 ppm on every
 // number, so these are compared at 1e-5 relative, and the ratio to ours must be that constant.
 struct LammpsCase {

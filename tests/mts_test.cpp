@@ -1,4 +1,4 @@
-// Multiple time stepping of the dipole sum (magnetic.far_every > 1, issue 6): the
+// Multiple time stepping of the dipole sum (magnetic.far_every > 1): the
 // split of Eq. 2 into a near and a far part (DipoleSplit), the far kernel of the
 // cluster layout and the near pass that shares the contact list, and the World's
 // impulse scheme (restart bit for bit in the middle of a block, same bits for every

@@ -1,4 +1,4 @@
-// The stability matrix (issue 5): stiff and extreme cases, each either refused up front
+// The stability matrix: stiff and extreme cases, each either refused up front
 // by the scene validator (sim/stability.hpp) or run for a short time and measured.
 // Shared by stability_matrix_test (the assertions) and stability_table (docs/stability.md).
 #pragma once
@@ -45,7 +45,7 @@ inline std::vector<std::string> base_sets() {
   return {"cell.lx=10 mm", "cell.ly=10 mm", "init.n=64", "field.b=300 G", "run.threads=1", "run.duration=1 s"};
 }
 
-/// Every case of the matrix (issue 5: k_n 200 to 1e5 N/m, B to 2000 G, e 0.1 to 1, mu 0 and 1,
+/// Every case of the matrix (k_n 200 to 1e5 N/m, B to 2000 G, e 0.1 to 1, mu 0 and 1,
 /// Gamma to 10, h to 1.01 a, phi to 0.8, N = 1 and 20,000, k_t = 1e6 N s/m throughout).
 inline std::vector<MatrixCase> matrix_cases() {
   return {
