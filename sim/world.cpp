@@ -406,8 +406,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
         ForceStats st;
         combine_tally_parts(tally_parts_, st);
         const KickCheck q = step_parts_sum();
-        const bool bad = !(q.poison == 0.0) || st.max_overlap > p_.output.max_overlap * p_.bead.diameter ||
-                         (ke_bound_ > 0.0 && 0.5 * q.ke2 > ke_bound_);
+        const bool bad = failure(q.poison == 0.0, st.max_overlap, 0.5 * q.ke2) != StepError::none;
         if (rank == 0) {
           stats_ = st;
           stats_.max_overlap_bead = id_of(st.max_overlap_bead);
@@ -559,11 +558,21 @@ StepStatus World::advance(std::int64_t nsteps) {
   return st;
 }
 
+StepError World::failure(bool finite, double max_overlap, double ke_max) const {
+  if (!finite) return StepError::non_finite;
+  if (max_overlap > p_.output.max_overlap * p_.bead.diameter) return StepError::overlap;
+  // Energy blow-up: no bead can hold 100 times the largest energy the drive, gravity and
+  // the field could give it (kinetic_energy_bound(), sim/stability.hpp).
+  if (ke_bound_ > 0.0 && ke_max > ke_bound_) return StepError::energy;
+  return StepError::none;
+}
+
 StepStatus World::check(bool finite, double ke_max) const {
   const std::size_t n = s_.size();
   StepStatus st;
   st.t = s_.t;
-  if (!finite) {
+  const StepError e = failure(finite, stats_.max_overlap, ke_max);
+  if (e == StepError::non_finite) {
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] + s_.wx[i] +
                          s_.wy[i] + s_.wz[i])) {
@@ -579,7 +588,7 @@ StepStatus World::check(bool finite, double ke_max) const {
     return st;
   }
   const double a = p_.bead.diameter;
-  if (stats_.max_overlap > p_.output.max_overlap * a) {
+  if (e == StepError::overlap) {
     std::ostringstream m;
     m << "bead " << stats_.max_overlap_bead << " overlaps by " << stats_.max_overlap / a
       << " a at t = " << s_.t << " s (bound output.max_overlap = " << p_.output.max_overlap
@@ -590,9 +599,7 @@ StepStatus World::check(bool finite, double ke_max) const {
     st.message = m.str();
     return st;
   }
-  // Energy blow-up: no bead can hold 100 times the largest energy the drive, gravity and
-  // the field could give it (kinetic_energy_bound(), sim/stability.hpp).
-  if (ke_bound_ > 0.0 && ke_max > ke_bound_) {
+  if (e == StepError::energy) {
     // Which bead: the step's closing kick found only the largest energy.
     std::size_t worst = 0;
     double most = -1.0;

@@ -160,6 +160,10 @@ class World {
   StepStatus advance_team(std::int64_t nsteps);
   void kick_and_drift(const StepPlan& k, int& moved);
   void forces_and_closing_kick(const StepPlan& k);
+  // The one failure predicate of a step, read by both drivers: which failure (none when the
+  // step is sound) from whether every position and velocity is finite, the largest overlap
+  // [m] and the largest kinetic energy [J].  check() turns it into the status and message.
+  StepError failure(bool finite, double max_overlap, double ke_max) const;
   StepStatus check(bool finite, double ke_max) const;
 
   Params p_;
