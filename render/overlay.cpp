@@ -95,6 +95,25 @@ int text_width(const std::string& text, int px) {
   return layout(text, px, [](const FT_Bitmap&, int, int) {});
 }
 
+TextExtent text_extent(const std::string& text, int px) {
+  TextExtent e;
+  const int advance = layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
+    if (bm.width == 0 || bm.rows == 0) return;
+    e.left = std::min(e.left, left);
+    e.right = std::max(e.right, left + static_cast<int>(bm.width));
+    e.ascent = std::max(e.ascent, top);
+    e.descent = std::max(e.descent, static_cast<int>(bm.rows) - top);
+  });
+  e.right = std::max(e.right, advance);
+  Font& f = font();
+  std::lock_guard<std::mutex> lock(f.mutex);
+  FT_Set_Pixel_Sizes(f.face, 0, static_cast<FT_UInt>(std::max(px, 1)));
+  const FT_Size_Metrics& m = f.face->size->metrics;  // 26.6, rounded outwards by FreeType
+  e.ascent = std::max(e.ascent, static_cast<int>((m.ascender + 63) >> 6));
+  e.descent = std::max(e.descent, static_cast<int>((-m.descender + 63) >> 6));
+  return e;
+}
+
 void draw_text(Image& img, const std::string& text, int x, int baseline, int px, const glm::vec4& color) {
   layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
     for (unsigned row = 0; row < bm.rows; ++row) {
@@ -105,6 +124,23 @@ void draw_text(Image& img, const std::string& text, int x, int baseline, int px,
         if (xx < 0 || xx >= img.width) continue;
         const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
         if (a > 0.0f) blend(img.at(xx, y), color, a);
+      }
+    }
+  });
+}
+
+void draw_text_vertical(Image& img, const std::string& text, int x, int y, int px, const glm::vec4& color) {
+  // Text-space pixel (u, v) (u along the advance, v down from the baseline) lands on image
+  // pixel (x + v, y - 1 - u).
+  layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
+    for (unsigned row = 0; row < bm.rows; ++row) {
+      const int xx = x - top + static_cast<int>(row);
+      if (xx < 0 || xx >= img.width) continue;
+      for (unsigned col = 0; col < bm.width; ++col) {
+        const int yy = y - 1 - (left + static_cast<int>(col));
+        if (yy < 0 || yy >= img.height) continue;
+        const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
+        if (a > 0.0f) blend(img.at(xx, yy), color, a);
       }
     }
   });
