@@ -34,6 +34,7 @@ add_library(magbeads_render STATIC
   colormap.cpp
   frame.cpp
   image.cpp
+  layout.cpp
   overlay.cpp
   gl_context.cpp
   gl_context_osmesa.cpp

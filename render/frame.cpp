@@ -272,7 +272,8 @@ Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
     f.overlays.colorbar = bar;
   }
   if (view.scalebar && cam.projection == Camera::Projection::orthographic) {
-    const double visible = 2.0 * cam.window_half_extent(view.width, view.height).x;
+    // A fifth of the window's width: with a scale bar the cell image keeps the window's aspect.
+    const double visible = 2.0 * cam.half_width;
     const double len = nice_length(visible / 5.0);
     f.overlays.scalebar = ScaleBar{static_cast<float>(len), length_label(len)};
   }

@@ -65,13 +65,14 @@ struct ScaleBar {
   std::string label;     ///< e.g. "5 mm"
 };
 
-/// What is composited on the image after drawing.
+/// What is composited on the image after drawing, in margins around the cell image
+/// (render/layout.hpp says where).
 struct Overlays {
-  std::optional<ColorBar> colorbar;   ///< right edge, when set
-  std::optional<ScaleBar> scalebar;   ///< bottom left, when set
-  std::string text;                   ///< top left, already substituted ("t = 1.23 s  B = 300 G")
+  std::optional<ColorBar> colorbar;   ///< right of the cell, when set
+  std::optional<ScaleBar> scalebar;   ///< below the cell at its left, when set
+  std::string text;                   ///< above the cell, already substituted ("t = 1.23 s  B = 300 G")
   glm::vec4 ink{0.0f, 0.0f, 0.0f, 1}; ///< text and bar colour
-  float font_px = 0.0f;               ///< font size [px]; 0 = from the image height
+  float font_px = 0.0f;               ///< font size [px]; 0 = from the image size
 };
 
 /// Everything the renderer draws, in world units [m].

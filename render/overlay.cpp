@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -151,47 +150,47 @@ void fill_rect(Image& img, int x, int y, int w, int h, const glm::vec4& color) {
     for (int xx = std::max(0, x); xx < std::min(img.width, x + w); ++xx) blend(img.at(xx, yy), color, 1.0f);
 }
 
+namespace {
+
+void draw_placed(Image& img, const TextPlacement& t, const glm::vec4& ink) {
+  if (t.text.empty()) return;
+  if (t.vertical) draw_text_vertical(img, t.text, t.x, t.y, t.px, ink);
+  else draw_text(img, t.text, t.x, t.y, t.px, ink);
+}
+
+}  // namespace
+
+void draw_overlays(Image& img, const Frame& frame, const Layout& layout) {
+  const Overlays& o = frame.overlays;
+  if (layout.text) draw_placed(img, *layout.text, o.ink);
+
+  if (layout.scalebar && o.scalebar) {
+    const Rect& b = layout.scalebar->bar;
+    fill_rect(img, b.x, b.y, b.w, b.h, o.ink);
+    draw_placed(img, layout.scalebar->label, o.ink);
+  }
+
+  if (layout.colorbar && o.colorbar) {
+    const Layout::ColorBar& c = *layout.colorbar;
+    const Rect& b = c.bar;
+    for (int y = b.y; y < b.bottom(); ++y) {
+      const float t = b.h > 1 ? 1.0f - static_cast<float>(y - b.y) / static_cast<float>(b.h - 1) : 0.5f;
+      fill_rect(img, b.x, y, b.w, 1, glm::vec4(colormap(o.colorbar->colormap, t), 1.0f));
+    }
+    fill_rect(img, b.x - 1, b.y - 1, b.w + 2, 1, o.ink);
+    fill_rect(img, b.x - 1, b.bottom(), b.w + 2, 1, o.ink);
+    fill_rect(img, b.x - 1, b.y, 1, b.h, o.ink);
+    fill_rect(img, b.right(), b.y, 1, b.h, o.ink);
+    draw_placed(img, c.hi, o.ink);
+    draw_placed(img, c.lo, o.ink);
+    draw_placed(img, c.title, o.ink);
+  }
+}
+
 void draw_overlays(Image& img, const Frame& frame) {
   const Overlays& o = frame.overlays;
   if (!o.colorbar && !o.scalebar && o.text.empty()) return;
-  const int px = o.font_px > 0 ? static_cast<int>(o.font_px) : std::clamp(img.height / 28, 10, 40);
-  const int pad = std::max(4, px / 2);
-
-  if (!o.text.empty()) draw_text(img, o.text, pad, pad + px, px, o.ink);
-
-  if (o.scalebar && frame.camera.projection == Camera::Projection::orthographic) {
-    const float len_px = o.scalebar->length / frame.camera.pixel_size(img.width, img.height);
-    const int thick = std::max(2, px / 4);
-    const int x = pad, y = img.height - pad - thick;
-    fill_rect(img, x, y, static_cast<int>(std::lround(len_px)), thick, o.ink);
-    draw_text(img, o.scalebar->label, x, y - thick, px, o.ink);
-  }
-
-  if (o.colorbar) {
-    const ColorBar& cb = *o.colorbar;
-    const int bar_w = std::max(8, px);
-    const int top = pad + px * 2, bottom = img.height - pad - px * 2;
-    char lo[32], hi[32];
-    std::snprintf(lo, sizeof lo, "%g", cb.lo);
-    std::snprintf(hi, sizeof hi, "%g", cb.hi);
-    const int label_w = std::max(text_width(lo, px), text_width(hi, px));
-    const int x = img.width - pad - label_w - pad / 2 - bar_w;
-    if (bottom - top > 4) {
-      for (int y = top; y < bottom; ++y) {
-        const float t = 1.0f - static_cast<float>(y - top) / static_cast<float>(bottom - top - 1);
-        fill_rect(img, x, y, bar_w, 1, glm::vec4(colormap(cb.colormap, t), 1.0f));
-      }
-      const int lw = 1;
-      fill_rect(img, x - lw, top - lw, bar_w + 2 * lw, lw, o.ink);
-      fill_rect(img, x - lw, bottom, bar_w + 2 * lw, lw, o.ink);
-      fill_rect(img, x - lw, top, lw, bottom - top, o.ink);
-      fill_rect(img, x + bar_w, top, lw, bottom - top, o.ink);
-      draw_text(img, hi, x + bar_w + pad / 2, top + px / 2, px, o.ink);
-      draw_text(img, lo, x + bar_w + pad / 2, bottom, px, o.ink);
-      const int label_x = std::max(0, std::min(x, img.width - pad - text_width(cb.label, px)));
-      draw_text(img, cb.label, label_x, top - pad / 2 - 2, px, o.ink);
-    }
-  }
+  draw_overlays(img, frame, layout_frame(frame, img.width, img.height));
 }
 
 }  // namespace magbeads::render

@@ -1,9 +1,10 @@
 // CPU-side 2-D overlays composited on a rendered image: text (FreeType, DejaVu Sans), a colour
-// bar and a scale bar.
+// bar and a scale bar, drawn where layout_frame() (render/layout.hpp) puts them.
 #pragma once
 
 #include "render/frame.hpp"
 #include "render/image.hpp"
+#include "render/layout.hpp"
 
 #include <glm/glm.hpp>
 
@@ -38,7 +39,9 @@ TextExtent text_extent(const std::string& text, int px);
 
 /// Fills a rectangle, alpha-blended and clipped.
 void fill_rect(Image& img, int x, int y, int w, int h, const glm::vec4& color);
-/// Composites frame.overlays on img (rendered from frame.camera at img's size).
+/// Composites frame.overlays on img where layout puts them (layout_frame(frame, img.width, img.height)).
+void draw_overlays(Image& img, const Frame& frame, const Layout& layout);
+/// The same, laying the frame out for img's size first.
 void draw_overlays(Image& img, const Frame& frame);
 
 }  // namespace magbeads::render

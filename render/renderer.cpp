@@ -16,8 +16,11 @@
 //    glReadPixels.  GL reads bottom-up; instead of copying rows afterwards the projection is
 //    mirrored in y, so the bottom GL row is the top image row and the read lands top-down.
 // 5. Overlays (text, colour bar, scale bar) are drawn on the CPU (overlay.cpp).
+// With overlays the scene is drawn into a viewport inside the image, the cell rectangle of
+// layout_frame() (layout.hpp) grown by its bleed, and the overlays go in the margins around it.
 #include "render/renderer.hpp"
 
+#include "render/layout.hpp"
 #include "render/overlay.hpp"
 #include "render/shaders.hpp"
 
@@ -133,7 +136,9 @@ class CoverageBitmap {
   std::vector<std::uint64_t> bits_;
 };
 
-std::vector<std::uint32_t> draw_order(const Frame& frame, const glm::mat4& view, int w, int h) {
+// The camera's window is drawn on a w x h cell; the viewport (and the bitmap) reaches `bleed`
+// pixels beyond it on every side.
+std::vector<std::uint32_t> draw_order(const Frame& frame, const glm::mat4& view, int w, int h, int bleed) {
   const std::size_t n = frame.spheres.size();
   const bool ortho = frame.camera.projection == Camera::Projection::orthographic;
   std::vector<float> depth(n);
@@ -146,8 +151,8 @@ std::vector<std::uint32_t> draw_order(const Frame& frame, const glm::mat4& view,
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return depth[a] < depth[b]; });
   if (ortho) {
     const float px = frame.camera.pixel_size(w, h);
-    const glm::vec2 half = frame.camera.window_half_extent(w, h);
-    CoverageBitmap hidden(w, h);
+    const glm::vec2 half = frame.camera.window_half_extent(w, h) + glm::vec2(static_cast<float>(bleed) * px);
+    CoverageBitmap hidden(w + 2 * bleed, h + 2 * bleed);
     std::vector<std::uint32_t> kept;
     kept.reserve(n);
     for (std::uint32_t i : order) {
@@ -373,8 +378,14 @@ struct Renderer::Impl {
     samples = std::clamp(samples, 1, std::max(1, max_samples));
     const Target& t = target(w, h, samples);
 
+    // The scene's viewport: the whole image, or with overlays the cell rectangle (grown by
+    // the bleed) that the layout leaves beside them.  Image rows are GL rows here (the
+    // projection is mirrored in y), so the layout's top-down rectangle is used as it is.
+    const Layout layout = layout_frame(frame, w, h);
+    const Rect port = layout.scene();
+    const int cw = layout.cell.w, ch = layout.cell.h;
+
     g.BindFramebuffer(GL_FRAMEBUFFER, t.draw_fbo);
-    g.Viewport(0, 0, w, h);
     const glm::vec4 bg = frame.background;
     g.ClearColor(bg.r, bg.g, bg.b, bg.a);
     g.ClearDepth(1.0);
@@ -382,17 +393,21 @@ struct Renderer::Impl {
     g.Enable(GL_DEPTH_TEST);
     g.DepthFunc(GL_LESS);
     g.Disable(GL_BLEND);
-    g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);  // the whole image: glClear ignores the viewport
+    g.Viewport(port.x, port.y, port.w, port.h);
 
     const Camera& cam = frame.camera;
-    const glm::mat4 flip_y = glm::mat4(1.0f, 0, 0, 0, 0, -1.0f, 0, 0, 0, 0, 1.0f, 0, 0, 0, 0, 1.0f);
+    // Mirrored in y, and the camera's window (made for the cell) shrunk to its share of the
+    // viewport, which is wider by the bleed.
+    const float sx = static_cast<float>(cw) / static_cast<float>(port.w), sy = static_cast<float>(ch) / static_cast<float>(port.h);
+    const glm::mat4 to_viewport = glm::mat4(sx, 0, 0, 0, 0, -sy, 0, 0, 0, 0, 1.0f, 0, 0, 0, 0, 1.0f);
     const glm::mat4 view = cam.view_matrix();
-    const glm::mat4 proj = flip_y * cam.projection_matrix(w, h);
+    const glm::mat4 proj = to_viewport * cam.projection_matrix(cw, ch);
     const bool ortho = cam.projection == Camera::Projection::orthographic;
 
     if (!frame.spheres.empty()) {
       timings.raster = lap();  // setup; the clear is queued here and done with the draws
-      const std::vector<std::uint32_t> order = draw_order(frame, view, w, h);
+      const std::vector<std::uint32_t> order = draw_order(frame, view, cw, ch, layout.bleed);
       timings.order = lap();
       scratch.resize(order.size() * 8);
       float* p = scratch.data();
@@ -411,7 +426,7 @@ struct Renderer::Impl {
       g.UniformMatrix4fv(sp.view, 1, GL_FALSE, glm::value_ptr(view));
       g.UniformMatrix4fv(sp.proj, 1, GL_FALSE, glm::value_ptr(proj));
       g.Uniform1i(sp.ortho, ortho ? 1 : 0);
-      g.Uniform1f(sp.pixel, cam.pixel_size(w, h));
+      g.Uniform1f(sp.pixel, cam.pixel_size(cw, ch));
       g.Uniform4f(sp.depth, proj[2][2], proj[3][2], proj[2][3], proj[3][3]);
       const glm::vec3 l = glm::normalize(frame.lighting.direction);
       g.Uniform3f(sp.light, l.x, l.y, l.z);
@@ -445,7 +460,7 @@ struct Renderer::Impl {
       g.UseProgram(line_prog);
       const glm::mat4 vp = proj * view;
       g.UniformMatrix4fv(lu.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-      g.Uniform2f(lu.viewport, static_cast<float>(w), static_cast<float>(h));
+      g.Uniform2f(lu.viewport, static_cast<float>(port.w), static_cast<float>(port.h));
       g.BindVertexArray(line_vao);
       g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(frame.lines.size()));
     }
@@ -471,7 +486,7 @@ struct Renderer::Impl {
     g.BindFramebuffer(GL_FRAMEBUFFER, 0);
     check("render");
     timings.readback = lap();
-    draw_overlays(img, frame);
+    draw_overlays(img, frame, layout);
     timings.overlay = lap();
   }
 };

@@ -1,7 +1,9 @@
 // Pixels: one bead lands where it should with the expected colour (top and side views, both
-// backends); occlusion between beads; shader errors name file and line; overlays draw.
+// backends); occlusion between beads; shader errors name file and line; overlays draw, beside
+// the beads and inside the image.
 #include "render/colormap.hpp"
 #include "render/frame.hpp"
+#include "render/layout.hpp"
 #include "render/renderer.hpp"
 #include "render_test_util.hpp"
 #include "sim/params.hpp"
@@ -154,18 +156,24 @@ TEST_P(RendererTest, OverlaysAreDrawn) {
   bare.overlays = Overlays{};
   const Image with = renderer(GetParam()).render(f, 320, 240, 1);
   const Image without = renderer(GetParam()).render(bare, 320, 240, 1);
-  auto dark_pixels = [](const Image& img, int x0, int y0, int x1, int y1) {
+  auto dark_pixels = [](const Image& img, const Rect& r) {
     int n = 0;
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) n += img.at(x, y)[0] < 128;
+    for (int y = r.y; y < r.bottom(); ++y)
+      for (int x = r.x; x < r.right(); ++x) n += img.at(x, y)[0] < 128;
     return n;
   };
-  EXPECT_GT(dark_pixels(with, 0, 0, 160, 30), dark_pixels(without, 0, 0, 160, 30) + 20);      // text
-  EXPECT_GT(dark_pixels(with, 0, 200, 100, 240), dark_pixels(without, 0, 200, 100, 240) + 20);  // scale bar
-  // Colour bar: viridis purple near its bottom, at the right edge.
+  const Layout L = layout_frame(f, 320, 240);
+  ASSERT_TRUE(L.text && L.scalebar && L.colorbar);
+  // Text, scale bar and the colour bar's title, each where the layout puts it.
+  EXPECT_GT(dark_pixels(with, L.text->box), dark_pixels(without, L.text->box) + 20);
+  EXPECT_GT(dark_pixels(with, L.scalebar->box), dark_pixels(without, L.scalebar->box) + 20);
+  EXPECT_GT(dark_pixels(with, L.colorbar->title.box), dark_pixels(without, L.colorbar->title.box) + 20);
+  // Colour bar: viridis purple near its bottom, right of the cell.
   bool found = false;
-  for (int y = 150; y < 220 && !found; ++y)
-    for (int x = 250; x < 320 && !found; ++x) {
+  const Rect& bar = L.colorbar->bar;
+  EXPECT_GE(bar.x, L.scene().right());
+  for (int y = bar.y + bar.h * 3 / 4; y < bar.bottom() && !found; ++y)
+    for (int x = bar.x; x < bar.right() && !found; ++x) {
       const auto c = test::rgb(with, x, y);
       found = c[2] > 0.45f && c[1] < 0.2f && c[0] > 0.2f;
     }
