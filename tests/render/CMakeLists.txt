@@ -35,3 +35,6 @@ target_link_libraries(render_video_test PRIVATE magbeads_render PkgConfig::MAGBE
 
 magbeads_test(render_panel_test render panel_test.cpp)
 target_link_libraries(render_panel_test PRIVATE magbeads_render)
+
+magbeads_test(render_layout_test render layout_test.cpp)
+target_link_libraries(render_layout_test PRIVATE magbeads_render)
