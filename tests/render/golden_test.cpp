@@ -1,5 +1,7 @@
-// Golden images (about 160 x 120) compared with a tolerance: foreground coverage first, then
-// the mean squared difference.  Both GL backends must match the same golden.
+// Golden images compared with a tolerance: foreground coverage first, then the mean squared
+// difference.  Both GL backends must match the same golden.  Most are about 160 x 120; the
+// overlay cases are a small (320 x 320) and a large (1280 x 720) frame of a top and a side
+// view with text, colour bar and scale bar laid out beside the cell.
 //
 // Regenerate after an intended change:  MAGBEADS_UPDATE_GOLDEN=1 ctest -L render -R Golden
 // (writes tests/data/golden/*.png in the source tree; look at them before committing).
@@ -23,7 +25,25 @@ using sim::ViewSpec;
 struct GoldenCase {
   std::string name;
   std::function<Frame()> frame;
+  int width = 160;
+  int height = 120;
 };
+
+// A top or side view of 250 beads at width x height with every overlay.
+GoldenCase overlay_case(const std::string& name, ViewSpec::Projection view, int width, int height) {
+  return {name,
+          [=] {
+            ViewSpec v;
+            v.view = view;
+            v.width = width;
+            v.height = height;
+            v.overlay = "t = {t} s   B = {B} G";
+            v.colorbar = true;
+            v.scalebar = true;
+            return build_frame(test::random_snapshot(250, 5), v);
+          },
+          width, height};
+}
 
 // Tolerances: coverage within 1 % of the image, RMS difference below 6 grey levels.
 constexpr double coverage_tolerance = 0.01;
@@ -59,7 +79,8 @@ std::vector<GoldenCase> cases() {
          v.color_by = ViewSpec::ColorBy::chain;
          v.slab = {5e-3, 15e-3};
          return build_frame(test::random_snapshot(60, 3), v);
-       }},
+       },
+       160, 40},
       {"perspective_height_colorbar",
        [] {
          ViewSpec v;
@@ -70,6 +91,10 @@ std::vector<GoldenCase> cases() {
          v.colorbar = true;
          return build_frame(test::random_snapshot(60, 4), v);
        }},
+      overlay_case("top_overlays_small", ViewSpec::Projection::top, 320, 320),
+      overlay_case("top_overlays_large", ViewSpec::Projection::top, 1280, 720),
+      overlay_case("side_overlays_small", ViewSpec::Projection::side, 320, 320),
+      overlay_case("side_overlays_large", ViewSpec::Projection::side, 1280, 720),
   };
 }
 
@@ -106,7 +131,7 @@ TEST(GoldenTest, OsmesaMatchesTheGoldens) {
   Renderer r(Backend::osmesa, false);
   for (const GoldenCase& gc : cases()) {
     const Frame f = gc.frame();
-    check_golden(gc, r.render(f, 160, gc.name == "side_chain" ? 40 : 120, 4), "osmesa");
+    check_golden(gc, r.render(f, gc.width, gc.height, 4), "osmesa");
   }
 }
 
@@ -117,9 +142,8 @@ TEST(GoldenTest, BothBackendsRenderTheSameImages) {
   Renderer egl(Backend::egl, false);
   for (const GoldenCase& gc : cases()) {
     const Frame f = gc.frame();
-    const int h = gc.name == "side_chain" ? 40 : 120;
-    const Image a = osmesa.render(f, 160, h, 4);
-    const Image b = egl.render(f, 160, h, 4);
+    const Image a = osmesa.render(f, gc.width, gc.height, 4);
+    const Image b = egl.render(f, gc.width, gc.height, 4);
     const ImageDiff d = compare_images(a, b, background_of(f));
     EXPECT_NEAR(d.coverage_a, d.coverage_b, coverage_tolerance) << gc.name;
     EXPECT_LE(d.mse, mse_tolerance) << gc.name;

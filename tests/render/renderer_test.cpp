@@ -180,6 +180,79 @@ TEST_P(RendererTest, OverlaysAreDrawn) {
   EXPECT_TRUE(found);
 }
 
+// Beads packed over the whole cell, red and without highlights, and every overlay in a pure
+// blue ink: a pixel whose green and blue differ is overlay (ink over the white background, or
+// the viridis gradient); bead, outline and background pixels have green = blue.
+TEST_P(RendererTest, OverlaysStayBesideTheBeadsAndInsideTheImage) {
+  struct Case {
+    int w, h;
+    ViewSpec::Projection view;
+  };
+  for (const Case& k : {Case{320, 320, ViewSpec::Projection::top}, Case{1280, 720, ViewSpec::Projection::top},
+                        Case{960, 160, ViewSpec::Projection::side}}) {
+    SCOPED_TRACE(std::to_string(k.w) + " x " + std::to_string(k.h));
+    const bool side = k.view == ViewSpec::Projection::side;
+    std::vector<std::array<double, 3>> pos;
+    for (int i = 0; i < 20; ++i)
+      if (side)
+        for (double z : {0.5e-3, 1.3e-3}) pos.push_back({(i + 0.5) * 1e-3, 15e-3, 1e-4 + z});
+      else
+        for (int j = 0; j < 20; ++j) pos.push_back({(i + 0.5) * 1e-3, (j + 0.5) * 1e-3, 1e-4 + 0.9e-3});
+    ViewSpec v;
+    v.view = k.view;
+    v.width = k.w;
+    v.height = k.h;
+    v.overlay = "t = {t} s   B = {B} G";
+    v.colorbar = true;
+    v.scalebar = true;
+    Frame f = build_frame(test::snapshot(pos), v);
+    ASSERT_EQ(f.spheres.size(), pos.size());
+    for (Sphere& sp : f.spheres) sp.color = glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
+    f.lighting.specular = 0.0f;
+    f.overlays.ink = glm::vec4(0.0f, 0.0f, 1.0f, 1.0f);
+    const Layout L = layout_frame(f, k.w, k.h);
+    ASSERT_TRUE(L.text && L.colorbar && L.scalebar);
+    const Rect scene = L.scene();
+    const Image img = renderer(GetParam()).render(f, k.w, k.h, 4);
+    auto overlay = [&](int x, int y) {
+      const auto c = test::rgb(img, x, y);
+      return std::abs(c[1] - c[2]) > 0.08f;
+    };
+    auto bead = [&](int x, int y) {
+      const auto c = test::rgb(img, x, y);
+      return c[0] > c[1] + 0.3f;
+    };
+    int on_cell = 0, beside = 0, bead_in = 0, bead_out = 0, edge = 0;
+    for (int y = 0; y < k.h; ++y)
+      for (int x = 0; x < k.w; ++x) {
+        const bool in = x >= scene.x && x < scene.right() && y >= scene.y && y < scene.bottom();
+        if (overlay(x, y)) ++(in ? on_cell : beside);
+        if (bead(x, y)) ++(in ? bead_in : bead_out);
+        if (overlay(x, y) && (x == 0 || y == 0 || x == k.w - 1 || y == k.h - 1)) ++edge;
+      }
+    EXPECT_EQ(on_cell, 0) << "overlay pixels on the cell " << scene.x << "," << scene.y << " " << scene.w << "x" << scene.h;
+    EXPECT_GT(beside, 200) << "overlays drawn";
+    EXPECT_EQ(edge, 0) << "overlay pixels on the image's border: cut off";
+    EXPECT_EQ(bead_out, 0) << "bead pixels in the margins";
+    // The beads fill the cell: all but the gaps between touching beads (a side view: two rows
+    // in a window padded above and below).
+    EXPECT_GT(bead_in, (side ? 0.5 : 0.7) * L.cell.w * L.cell.h);
+    // Each part is drawn where the layout puts it: ink in the text's box, the gradient's
+    // yellow end at the top of the bar, ink in the title's and the scale bar's boxes.
+    auto ink_in = [&](const Rect& r) {
+      int n = 0;
+      for (int y = r.y; y < r.bottom(); ++y)
+        for (int x = r.x; x < r.right(); ++x) n += overlay(x, y);
+      return n;
+    };
+    EXPECT_GT(ink_in(L.text->box), 50);
+    EXPECT_GT(ink_in(L.colorbar->title.box), 30);
+    EXPECT_GT(ink_in(L.scalebar->box), 30);
+    const auto top = test::rgb(img, L.colorbar->bar.x + L.colorbar->bar.w / 2, L.colorbar->bar.y);
+    EXPECT_GT(top[1], 0.8f) << "viridis yellow at the top of the bar";
+  }
+}
+
 TEST_P(RendererTest, PerspectiveViewDrawsSomething) {
   auto s = test::random_snapshot(30, 3);
   ViewSpec v;
