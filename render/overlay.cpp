@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -95,6 +94,25 @@ int text_width(const std::string& text, int px) {
   return layout(text, px, [](const FT_Bitmap&, int, int) {});
 }
 
+TextExtent text_extent(const std::string& text, int px) {
+  TextExtent e;
+  const int advance = layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
+    if (bm.width == 0 || bm.rows == 0) return;
+    e.left = std::min(e.left, left);
+    e.right = std::max(e.right, left + static_cast<int>(bm.width));
+    e.ascent = std::max(e.ascent, top);
+    e.descent = std::max(e.descent, static_cast<int>(bm.rows) - top);
+  });
+  e.right = std::max(e.right, advance);
+  Font& f = font();
+  std::lock_guard<std::mutex> lock(f.mutex);
+  FT_Set_Pixel_Sizes(f.face, 0, static_cast<FT_UInt>(std::max(px, 1)));
+  const FT_Size_Metrics& m = f.face->size->metrics;  // 26.6, rounded outwards by FreeType
+  e.ascent = std::max(e.ascent, static_cast<int>((m.ascender + 63) >> 6));
+  e.descent = std::max(e.descent, static_cast<int>((-m.descender + 63) >> 6));
+  return e;
+}
+
 void draw_text(Image& img, const std::string& text, int x, int baseline, int px, const glm::vec4& color) {
   layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
     for (unsigned row = 0; row < bm.rows; ++row) {
@@ -110,52 +128,69 @@ void draw_text(Image& img, const std::string& text, int x, int baseline, int px,
   });
 }
 
+void draw_text_vertical(Image& img, const std::string& text, int x, int y, int px, const glm::vec4& color) {
+  // Text-space pixel (u, v) (u along the advance, v down from the baseline) lands on image
+  // pixel (x + v, y - 1 - u).
+  layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
+    for (unsigned row = 0; row < bm.rows; ++row) {
+      const int xx = x - top + static_cast<int>(row);
+      if (xx < 0 || xx >= img.width) continue;
+      for (unsigned col = 0; col < bm.width; ++col) {
+        const int yy = y - 1 - (left + static_cast<int>(col));
+        if (yy < 0 || yy >= img.height) continue;
+        const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
+        if (a > 0.0f) blend(img.at(xx, yy), color, a);
+      }
+    }
+  });
+}
+
 void fill_rect(Image& img, int x, int y, int w, int h, const glm::vec4& color) {
   for (int yy = std::max(0, y); yy < std::min(img.height, y + h); ++yy)
     for (int xx = std::max(0, x); xx < std::min(img.width, x + w); ++xx) blend(img.at(xx, yy), color, 1.0f);
 }
 
+namespace {
+
+void draw_placed(Image& img, const TextPlacement& t, const glm::vec4& ink) {
+  if (t.text.empty()) return;
+  if (t.vertical) draw_text_vertical(img, t.text, t.x, t.y, t.px, ink);
+  else draw_text(img, t.text, t.x, t.y, t.px, ink);
+}
+
+}  // namespace
+
+void draw_overlays(Image& img, const Frame& frame, const Layout& layout) {
+  const Overlays& o = frame.overlays;
+  if (layout.text) draw_placed(img, *layout.text, o.ink);
+
+  if (layout.scalebar && o.scalebar) {
+    const Rect& b = layout.scalebar->bar;
+    fill_rect(img, b.x, b.y, b.w, b.h, o.ink);
+    draw_placed(img, layout.scalebar->label, o.ink);
+  }
+
+  if (layout.colorbar && o.colorbar) {
+    const Layout::ColorBar& c = *layout.colorbar;
+    const Rect& b = c.bar;
+    for (int y = b.y; y < b.bottom(); ++y) {
+      const float t = b.h > 1 ? 1.0f - static_cast<float>(y - b.y) / static_cast<float>(b.h - 1) : 0.5f;
+      fill_rect(img, b.x, y, b.w, 1, glm::vec4(colormap(o.colorbar->colormap, t), 1.0f));
+    }
+    fill_rect(img, b.x - 1, b.y - 1, b.w + 2, 1, o.ink);
+    fill_rect(img, b.x - 1, b.bottom(), b.w + 2, 1, o.ink);
+    fill_rect(img, b.x - 1, b.y, 1, b.h, o.ink);
+    fill_rect(img, b.right(), b.y, 1, b.h, o.ink);
+    draw_placed(img, c.hi, o.ink);
+    draw_placed(img, c.lo, o.ink);
+    draw_placed(img, c.title, o.ink);
+  }
+}
+
 void draw_overlays(Image& img, const Frame& frame) {
   const Overlays& o = frame.overlays;
   if (!o.colorbar && !o.scalebar && o.text.empty()) return;
-  const int px = o.font_px > 0 ? static_cast<int>(o.font_px) : std::clamp(img.height / 28, 10, 40);
-  const int pad = std::max(4, px / 2);
-
-  if (!o.text.empty()) draw_text(img, o.text, pad, pad + px, px, o.ink);
-
-  if (o.scalebar && frame.camera.projection == Camera::Projection::orthographic) {
-    const float len_px = o.scalebar->length / frame.camera.pixel_size(img.width, img.height);
-    const int thick = std::max(2, px / 4);
-    const int x = pad, y = img.height - pad - thick;
-    fill_rect(img, x, y, static_cast<int>(std::lround(len_px)), thick, o.ink);
-    draw_text(img, o.scalebar->label, x, y - thick, px, o.ink);
-  }
-
-  if (o.colorbar) {
-    const ColorBar& cb = *o.colorbar;
-    const int bar_w = std::max(8, px);
-    const int top = pad + px * 2, bottom = img.height - pad - px * 2;
-    char lo[32], hi[32];
-    std::snprintf(lo, sizeof lo, "%g", cb.lo);
-    std::snprintf(hi, sizeof hi, "%g", cb.hi);
-    const int label_w = std::max(text_width(lo, px), text_width(hi, px));
-    const int x = img.width - pad - label_w - pad / 2 - bar_w;
-    if (bottom - top > 4) {
-      for (int y = top; y < bottom; ++y) {
-        const float t = 1.0f - static_cast<float>(y - top) / static_cast<float>(bottom - top - 1);
-        fill_rect(img, x, y, bar_w, 1, glm::vec4(colormap(cb.colormap, t), 1.0f));
-      }
-      const int lw = 1;
-      fill_rect(img, x - lw, top - lw, bar_w + 2 * lw, lw, o.ink);
-      fill_rect(img, x - lw, bottom, bar_w + 2 * lw, lw, o.ink);
-      fill_rect(img, x - lw, top, lw, bottom - top, o.ink);
-      fill_rect(img, x + bar_w, top, lw, bottom - top, o.ink);
-      draw_text(img, hi, x + bar_w + pad / 2, top + px / 2, px, o.ink);
-      draw_text(img, lo, x + bar_w + pad / 2, bottom, px, o.ink);
-      const int label_x = std::max(0, std::min(x, img.width - pad - text_width(cb.label, px)));
-      draw_text(img, cb.label, label_x, top - pad / 2 - 2, px, o.ink);
-    }
-  }
+  draw_overlays(img, frame, layout_frame(frame, img.width, img.height));
 }
 
 }  // namespace magbeads::render
