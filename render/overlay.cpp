@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 namespace magbeads::render {
 
@@ -113,18 +114,24 @@ TextExtent text_extent(const std::string& text, int px) {
   return e;
 }
 
+namespace {
+// Blends one glyph's coverage into img; to_pixel(row, col) gives the image pixel of the
+// bitmap's pixel (row, col), pixels outside the image are skipped.
+template <class ToPixel>
+void blit_glyph(Image& img, const FT_Bitmap& bm, const glm::vec4& color, ToPixel to_pixel) {
+  for (unsigned row = 0; row < bm.rows; ++row)
+    for (unsigned col = 0; col < bm.width; ++col) {
+      const auto [xx, yy] = to_pixel(static_cast<int>(row), static_cast<int>(col));
+      if (xx < 0 || xx >= img.width || yy < 0 || yy >= img.height) continue;
+      const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
+      if (a > 0.0f) blend(img.at(xx, yy), color, a);
+    }
+}
+}  // namespace
+
 void draw_text(Image& img, const std::string& text, int x, int baseline, int px, const glm::vec4& color) {
   layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
-    for (unsigned row = 0; row < bm.rows; ++row) {
-      const int y = baseline - top + static_cast<int>(row);
-      if (y < 0 || y >= img.height) continue;
-      for (unsigned col = 0; col < bm.width; ++col) {
-        const int xx = x + left + static_cast<int>(col);
-        if (xx < 0 || xx >= img.width) continue;
-        const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
-        if (a > 0.0f) blend(img.at(xx, y), color, a);
-      }
-    }
+    blit_glyph(img, bm, color, [&](int row, int col) { return std::pair{x + left + col, baseline - top + row}; });
   });
 }
 
@@ -132,16 +139,7 @@ void draw_text_vertical(Image& img, const std::string& text, int x, int y, int p
   // Text-space pixel (u, v) (u along the advance, v down from the baseline) lands on image
   // pixel (x + v, y - 1 - u).
   layout(text, px, [&](const FT_Bitmap& bm, int left, int top) {
-    for (unsigned row = 0; row < bm.rows; ++row) {
-      const int xx = x - top + static_cast<int>(row);
-      if (xx < 0 || xx >= img.width) continue;
-      for (unsigned col = 0; col < bm.width; ++col) {
-        const int yy = y - 1 - (left + static_cast<int>(col));
-        if (yy < 0 || yy >= img.height) continue;
-        const float a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col] / 255.0f;
-        if (a > 0.0f) blend(img.at(xx, yy), color, a);
-      }
-    }
+    blit_glyph(img, bm, color, [&](int row, int col) { return std::pair{x - top + row, y - 1 - (left + col)}; });
   });
 }
 
