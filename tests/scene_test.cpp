@@ -676,5 +676,31 @@ TEST(Scene, InputsThatHangYamlCppLoadAllAreFine) {
   EXPECT_TRUE(errors_of("--- # nothing\n...\n").empty());
 }
 
+// Every scene the repository ships (scenes/ and its folders: figure scenes, reduced forms,
+// height sweeps, the fidelity study's sweeps) loads and validates as it stands, with the
+// stability margins enforced: a scene a user is told to run must not be refused.
+TEST(ShippedScenes, EveryFileUnderScenesLoads) {
+  const fs::path root = fs::path(MAGBEADS_SOURCE_DIR) / "scenes";
+  int plain = 0, sweeps = 0;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
+    const std::string path = e.path().string();
+    try {
+      if (is_sweep_scene(path)) {
+        const Sweep sw = load_sweep(path);
+        EXPECT_FALSE(sw.variants.empty()) << path;
+        ++sweeps;
+      } else {
+        load_scene(path);
+        ++plain;
+      }
+    } catch (const SceneError& err) {
+      ADD_FAILURE() << path << ":\n" << err.what();
+    }
+  }
+  EXPECT_GE(plain, 10);
+  EXPECT_GE(sweeps, 4);
+}
+
 }  // namespace
 }  // namespace magbeads::sim
