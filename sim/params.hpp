@@ -56,7 +56,12 @@ struct CellParams {
 struct ContactParams {
   double k_n = 200.0;             ///< k_n [N/m], normal stiffness (Eq. 4, Sec. II B).
   double e_bead = 0.9;            ///< e_g [1], bead-bead restitution (Sec. II B).
-  double e_floor = 0.7;           ///< e_s [1], bead-sandpaper restitution (Sec. II B).
+  /// e_s [1], bead-sandpaper restitution (Sec. II B).  e_s and alpha (floor_tilt_max) are the
+  /// paper's calibration on Fig. 3; any pair on the curve of equal Fig. 3 width fits that figure's
+  /// width, and the main case's buckled phase depends on which: stars at the paper's (0.7,
+  /// 0.044), chains at the calibration es088 (0.88, 0.061).  The defaults stay the paper's;
+  /// docs/fidelity.md has the study.
+  double e_floor = 0.7;
   double e_lid = 0.9;             ///< e [1], bead-lid restitution (Sec. II B).
   double e_side = 0.9;            ///< e [1], bead-side-wall restitution (Sec. II B).
   double mu = 0.5;                ///< mu [1], Coulomb friction coefficient, all contacts (Eq. 5).
