@@ -23,13 +23,18 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // JSON has no NaN: missing numbers are null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-// Mean and population standard deviation of a list (NaN, NaN when empty).
+// Mean and population standard deviation of a list (NaN, NaN when empty).  Two passes: the
+// deviations are summed about the mean, so equal samples give a deviation at rounding level
+// (one pass, E[x^2] - m^2, cancels to ~1e-9 of the mean's size).
 std::pair<double, double> mean_std(const std::vector<double>& v) {
   if (v.empty()) return {kNaN, kNaN};
-  double s1 = 0, s2 = 0;
-  for (double x : v) s1 += x, s2 += x * x;
-  const double m = s1 / static_cast<double>(v.size());
-  return {m, std::sqrt(std::max(0.0, s2 / static_cast<double>(v.size()) - m * m))};
+  const double n = static_cast<double>(v.size());
+  double s1 = 0;
+  for (double x : v) s1 += x;
+  const double m = s1 / n;
+  double s2 = 0;
+  for (double x : v) s2 += (x - m) * (x - m);
+  return {m, std::sqrt(s2 / n)};
 }
 
 // Full-precision CSV number.

@@ -180,7 +180,8 @@ TEST(RunAnalysis, SamplesRecordLidFractionStarsChainSizesAndPeaks) {
   const auto j = nlohmann::json::parse(ra.summary_json());
   const auto& st = j["structure"];
   EXPECT_NEAR(st["lid_fraction"].get<double>(), 1.0 / 3.0, 1e-15);
-  EXPECT_DOUBLE_EQ(st["lid_fraction_sample_std"].get<double>(), 0.0);
+  // Every sample is the same triangle: no spread beyond rounding.
+  EXPECT_NEAR(st["lid_fraction_sample_std"].get<double>(), 0.0, 1e-15);
   EXPECT_DOUBLE_EQ(st["stars"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(st["star_bead_fraction"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(st["upright_fraction"].get<double>(), 1.0);
