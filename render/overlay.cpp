@@ -185,10 +185,4 @@ void draw_overlays(Image& img, const Frame& frame, const Layout& layout) {
   }
 }
 
-void draw_overlays(Image& img, const Frame& frame) {
-  const Overlays& o = frame.overlays;
-  if (!o.colorbar && !o.scalebar && o.text.empty()) return;
-  draw_overlays(img, frame, layout_frame(frame, img.width, img.height));
-}
-
 }  // namespace magbeads::render

@@ -41,7 +41,5 @@ TextExtent text_extent(const std::string& text, int px);
 void fill_rect(Image& img, int x, int y, int w, int h, const glm::vec4& color);
 /// Composites frame.overlays on img where layout puts them (layout_frame(frame, img.width, img.height)).
 void draw_overlays(Image& img, const Frame& frame, const Layout& layout);
-/// The same, laying the frame out for img's size first.
-void draw_overlays(Image& img, const Frame& frame);
 
 }  // namespace magbeads::render
