@@ -31,17 +31,7 @@ struct GoldenCase {
 
 // A top or side view of 250 beads at width x height with every overlay.
 GoldenCase overlay_case(const std::string& name, ViewSpec::Projection view, int width, int height) {
-  return {name,
-          [=] {
-            ViewSpec v;
-            v.view = view;
-            v.width = width;
-            v.height = height;
-            v.overlay = "t = {t} s   B = {B} G";
-            v.colorbar = true;
-            v.scalebar = true;
-            return build_frame(test::random_snapshot(250, 5), v);
-          },
+  return {name, [=] { return build_frame(test::random_snapshot(250, 5), test::overlay_view(view, width, height)); },
           width, height};
 }
 

@@ -34,16 +34,7 @@ const std::vector<Size> sizes = {
     {960, 160, ViewSpec::Projection::side},
 };
 
-ViewSpec with_overlays(const Size& s, const std::string& text = "t = {t} s   B = {B} G") {
-  ViewSpec v;
-  v.view = s.view;
-  v.width = s.w;
-  v.height = s.h;
-  v.overlay = text;
-  v.colorbar = true;
-  v.scalebar = true;
-  return v;
-}
+ViewSpec with_overlays(const Size& s) { return test::overlay_view(s.view, s.w, s.h); }
 
 // Every box that overlays draw into, named.
 std::vector<std::pair<std::string, Rect>> overlay_boxes(const Layout& L) {

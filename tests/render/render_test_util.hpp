@@ -1,7 +1,8 @@
-// Shared helpers of the render tests: tiny snapshots and pixel probes.
+// Shared helpers of the render tests: tiny snapshots, a view with every overlay, pixel probes.
 #pragma once
 
 #include "render/image.hpp"
+#include "sim/params.hpp"
 #include "sim/snapshot.hpp"
 
 #include <unistd.h>
@@ -53,6 +54,19 @@ inline sim::Snapshot random_snapshot(int n, unsigned seed) {
   s.fields["domain"] = domain;
   s.fields["chain"] = chain;
   return s;
+}
+
+/// A width x height view with every overlay: the text "t = {t} s   B = {B} G", the colour bar
+/// and the scale bar.
+inline sim::ViewSpec overlay_view(sim::ViewSpec::Projection view, int width, int height) {
+  sim::ViewSpec v;
+  v.view = view;
+  v.width = width;
+  v.height = height;
+  v.overlay = "t = {t} s   B = {B} G";
+  v.colorbar = true;
+  v.scalebar = true;
+  return v;
 }
 
 /// RGB of pixel (x, y) as floats in [0, 1].

@@ -198,14 +198,7 @@ TEST_P(RendererTest, OverlaysStayBesideTheBeadsAndInsideTheImage) {
         for (double z : {0.5e-3, 1.3e-3}) pos.push_back({(i + 0.5) * 1e-3, 15e-3, 1e-4 + z});
       else
         for (int j = 0; j < 20; ++j) pos.push_back({(i + 0.5) * 1e-3, (j + 0.5) * 1e-3, 1e-4 + 0.9e-3});
-    ViewSpec v;
-    v.view = k.view;
-    v.width = k.w;
-    v.height = k.h;
-    v.overlay = "t = {t} s   B = {B} G";
-    v.colorbar = true;
-    v.scalebar = true;
-    Frame f = build_frame(test::snapshot(pos), v);
+    Frame f = build_frame(test::snapshot(pos), test::overlay_view(k.view, k.w, k.h));
     ASSERT_EQ(f.spheres.size(), pos.size());
     for (Sphere& sp : f.spheres) sp.color = glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
     f.lighting.specular = 0.0f;
