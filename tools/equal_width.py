@@ -16,13 +16,13 @@ import math
 import os
 import sys
 
+import study_table  # the same directory
+
 
 def mean_se(xs):
-    n = len(xs)
-    m = sum(xs) / n
-    if n < 2:
-        return m, float("nan")
-    return m, math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1) / n)
+    """Mean and standard error between seeds (NaN for one seed), as tools/study_table.py."""
+    m, se, _ = study_table.mean_se(xs)
+    return m, float("nan") if se is None else se
 
 
 def main(argv):

@@ -79,12 +79,12 @@ def mean_se(xs):
 def load(label, d):
     with open(os.path.join(d, "sweep.json")) as f:
         sw = json.load(f)
-    rows = sw["rows"]
+    keys = sw["keys"]
     groups = {}
-    for r in rows:
+    for r in sw["rows"]:
         name = r["variant"]
-        # The folder name joins key=value parts with "_" (sweep.cpp); drop the seed's part.
-        key = "_".join(p for p in name.split("_run.seed=")[0].split("_") if not p.startswith("run.seed="))
+        # The group: the variant's swept values without the seed's (sweep.json's keys and values).
+        key = "_".join(f"{k}={v}" for k, v in zip(keys, r["values"]) if k != "run.seed")
         path = os.path.join(d, name, "summary.json")
         s = None
         if r.get("status") == "ok" and os.path.exists(path):
