@@ -268,8 +268,8 @@ def main():
               f"lid; our ramp leaves a quarter to a third there: {'; '.join(forms)} (see the snapshots). So N_c "
               "counts clusters of 4-5 beads where the paper counts chains of about 5, and Fig. 1's h = 1.8 mm "
               "shows stars, not a labyrinth. A sudden quench to 300 G of the same case gives the "
-              "labyrinth of buckled chains instead, while on a 30 mm patch a 300 G/s ramp gives stars again. [fidelity.md](fidelity.md) "
-              "studies why: none of the readings Sec. II leaves open changes the stars; along the curve of "
+              "labyrinth of buckled chains instead, while on a 30 mm patch a 300 G/s ramp gives stars "
+              "again. [fidelity.md](fidelity.md) studies why: none of the readings Sec. II leaves open changes the stars; along the curve of "
               "equal Fig. 3 width in (e_s, alpha) the labyrinth appears from e_s = 0.87 on, where Fig. 3's "
               "single bead starts to reach the lid and its PDF grows fat tails, and the calibration es088 "
               "(e_s = 0.88, alpha = 0.061) gives the labyrinth's g(rho) with chains longer than the paper's.")

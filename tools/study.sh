@@ -34,8 +34,9 @@ done
 # off scenes/study/fig3_grid.yaml by tools/equal_width.py.  The last rows change the protocol,
 # not the model: a longer hold at 300 G, and the ramp rate (a 10 ms ramp is the quench), with
 # the paper's (e_s, alpha) and with the calibration es088 (the curve's point at e_s = 0.88).
+es088="contact.e_floor=0.88;contact.floor_tilt_max=0.061"
 readings() {
-  cat <<'EOF'
+  cat <<EOF
 paper|fig3 patch|
 vertical|fig3 patch|contact.floor_damping=vertical
 relative|fig3 patch|contact.floor_damping=relative
@@ -46,19 +47,19 @@ lid_frictionless|fig3 patch|contact.lid_friction=false
 curve_0.8|fig3 patch|contact.e_floor=0.8;contact.floor_tilt_max=0.036
 curve_0.85|fig3 patch|contact.e_floor=0.85;contact.floor_tilt_max=0.033
 curve_0.87|fig3 patch|contact.e_floor=0.87;contact.floor_tilt_max=0.047
-curve_0.88|fig3 patch|contact.e_floor=0.88;contact.floor_tilt_max=0.061
+curve_0.88|fig3 patch|$es088
 curve_0.9|fig3 patch|contact.e_floor=0.9;contact.floor_tilt_max=0.087
 curve_0.95|fig3 patch|contact.e_floor=0.95;contact.floor_tilt_max=0.107
 curve_0.85_lid_frictionless|fig3|contact.e_floor=0.85;contact.floor_tilt_max=0.033;contact.lid_friction=false
-curve_0.88_lid_frictionless|fig3|contact.e_floor=0.88;contact.floor_tilt_max=0.061;contact.lid_friction=false
+curve_0.88_lid_frictionless|fig3|$es088;contact.lid_friction=false
 hold_10|patch|run.duration=21 s
 ramp_300|patch|field.ramp={rate: 300 G/s, to: 300 G}
 quench|patch|field.ramp={rate: 30000 G/s, to: 300 G}
 ramp_3|patch|field.ramp={rate: 3 G/s, to: 300 G};run.duration=101 s
-es088_hold_10|patch|contact.e_floor=0.88;contact.floor_tilt_max=0.061;run.duration=21 s
-es088_ramp_300|patch|contact.e_floor=0.88;contact.floor_tilt_max=0.061;field.ramp={rate: 300 G/s, to: 300 G}
-es088_quench|patch|contact.e_floor=0.88;contact.floor_tilt_max=0.061;field.ramp={rate: 30000 G/s, to: 300 G}
-es088_ramp_3|patch|contact.e_floor=0.88;contact.floor_tilt_max=0.061;field.ramp={rate: 3 G/s, to: 300 G};run.duration=101 s
+es088_hold_10|patch|$es088;run.duration=21 s
+es088_ramp_300|patch|$es088;field.ramp={rate: 300 G/s, to: 300 G}
+es088_quench|patch|$es088;field.ramp={rate: 30000 G/s, to: 300 G}
+es088_ramp_3|patch|$es088;field.ramp={rate: 3 G/s, to: 300 G};run.duration=101 s
 EOF
 }
 
