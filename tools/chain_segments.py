@@ -6,7 +6,8 @@ Fig. 7) and the segments left when the branch beads (three or more contacts) are
 
 Contacts are pairs closer than 1.02 a (a = 1 mm, the analysis' default contact_tol), with side
 walls (no minimum image: the snapshots of the main case).  Prints per snapshot the
-number-average component size N_c (single beads included), the number-average segment size
+number-average component size N_c (single beads included), the fraction of the beads in
+components of 12 or more, the number of four-bead components, the number-average segment size
 (the beads with at most two contacts, grouped along their contacts) and the fraction of branch
 beads.  docs/fidelity.md uses it to ask whether the paper's chains, which it does not define,
 could end at branch points.
@@ -75,8 +76,10 @@ def main(paths):
         whole = component_sizes(adj, [True] * n)
         branch = [len(a) >= 3 for a in adj]
         segments = component_sizes(adj, [not b for b in branch])
-        print(f"{p}: N_c {sum(whole) / len(whole):.2f}  segments {sum(segments) / len(segments):.2f}"
-              f"  branch beads {sum(branch) / n:.3f}")
+        long_beads = sum(k for k in whole if k >= 12)
+        fours = sum(1 for k in whole if k == 4)
+        print(f"{p}: N_c {sum(whole) / len(whole):.2f}  in 12+ {long_beads / n:.2f}  four-bead {fours}"
+              f"  segments {sum(segments) / len(segments):.2f}  branch beads {sum(branch) / n:.3f}")
     return 0
 
 
