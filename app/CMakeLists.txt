@@ -11,6 +11,7 @@ if(MAGBEADS_MPI)
 endif()
 target_compile_definitions(magbeads PRIVATE MAGBEADS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(magbeads PRIVATE magbeads_sim magbeads_flags)
+target_include_directories(magbeads PRIVATE ${PROJECT_SOURCE_DIR})  # "app/<name>.hpp"
 if(MAGBEADS_RENDER)
   target_link_libraries(magbeads PRIVATE magbeads_render)
 endif()

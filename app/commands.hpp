@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "sim/params.hpp"
-#include "sim/run.hpp"
+#include "sim/model/params.hpp"
+#include "sim/run/run.hpp"
 
 namespace magbeads::app {
 

@@ -7,8 +7,8 @@
 #include "app/commands.hpp"
 #include "render/filmer.hpp"
 #include "render/panel.hpp"
-#include "sim/scene.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/io/snapshot.hpp"
 
 namespace magbeads::app {
 

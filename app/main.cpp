@@ -14,10 +14,10 @@
 
 #include "app/commands.hpp"
 #include "app/sweep.hpp"
-#include "sim/analysis.hpp"
-#include "sim/snapshot.hpp"
-#include "sim/run.hpp"
-#include "sim/scene.hpp"
+#include "sim/analysis/analysis.hpp"
+#include "sim/io/snapshot.hpp"
+#include "sim/run/run.hpp"
+#include "sim/io/scene.hpp"
 
 namespace {
 

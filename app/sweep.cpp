@@ -18,8 +18,8 @@
 #include <sstream>
 
 #include "app/commands.hpp"
-#include "sim/run.hpp"
-#include "sim/sweep.hpp"
+#include "sim/run/run.hpp"
+#include "sim/run/sweep.hpp"
 
 #ifdef MAGBEADS_HAVE_MPI
 #define OMPI_SKIP_MPICXX 1

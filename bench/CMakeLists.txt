@@ -1,4 +1,5 @@
 # Benchmarks: they measure, they assert nothing.  Results go in notes and docs.
+include_directories(${PROJECT_SOURCE_DIR})  # "bench/<name>.hpp"
 add_executable(main_case_bench main_case.cpp)
 target_link_libraries(main_case_bench PRIVATE magbeads_sim magbeads_flags)
 

@@ -28,17 +28,17 @@
 #include <string>
 #include <vector>
 
-#include "sim/analysis.hpp"
-#include "sim/cluster.hpp"
-#include "sim/forces.hpp"
-#include "sim/near.hpp"
-#include "sim/neighbour.hpp"
-#include "sim/init.hpp"
-#include "sim/near.hpp"
-#include "sim/run.hpp"
-#include "sim/scene.hpp"
-#include "sim/tail.hpp"
-#include "sim/world.hpp"
+#include "sim/analysis/analysis.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/physics/neighbour.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/run/run.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/tail.hpp"
+#include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
 

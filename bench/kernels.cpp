@@ -20,14 +20,14 @@
 #include <string>
 #include <vector>
 
-#include "sim/cluster.hpp"
-#include "sim/forces.hpp"
-#include "sim/init.hpp"
-#include "sim/near.hpp"
-#include "sim/parallel.hpp"
-#include "sim/neighbour.hpp"
-#include "sim/scene.hpp"
-#include "sim/world.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/physics/parallel.hpp"
+#include "sim/physics/neighbour.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
 
@@ -251,7 +251,7 @@ void BM_BuildClusters(benchmark::State& st) {
   st.counters["pairs"] = static_cast<double>(list.evaluated_pairs());
 }
 
-// What a parallel region costs (sim/parallel.hpp's design note): 1000 half kicks over the main
+// What a parallel region costs (sim/physics/parallel.hpp's design note): 1000 half kicks over the main
 // case's beads per iteration, each its own `parallel for` (a region per loop, as the step had),
 // or all orphaned `omp for` loops inside one region (a barrier per loop, as the step's phases
 // have now), or serial.  The time per iteration divided by 1000 is the time per loop.
@@ -287,7 +287,7 @@ void BM_KickBarrierPerLoop(benchmark::State& st) {
   }
   (void)threads;
 }
-// The same loop ending with the kernels' spinning barrier (team_sync, sim/parallel.hpp)
+// The same loop ending with the kernels' spinning barrier (team_sync, sim/physics/parallel.hpp)
 // instead of libgomp's, inside a team().
 void BM_KickTeamSyncPerLoop(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "bench/proc.hpp"
-#include "sim/init.hpp"
-#include "sim/scene.hpp"
-#include "sim/world.hpp"
+#include "sim/init/init.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/world.hpp"
 
 int main(int argc, char** argv) {
   using namespace magbeads::sim;

@@ -31,10 +31,10 @@
 
 #include "bench/cell.hpp"
 #include "bench/proc.hpp"
-#include "sim/init.hpp"
-#include "sim/observables.hpp"
-#include "sim/scene.hpp"
-#include "sim/world.hpp"
+#include "sim/init/init.hpp"
+#include "sim/analysis/observables.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/world.hpp"
 
 namespace {
 

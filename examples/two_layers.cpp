@@ -8,9 +8,9 @@
 //   ./build/release/examples/two_layers
 #include <cstdio>
 
-#include "sim/init.hpp"
-#include "sim/observables.hpp"
-#include "sim/world.hpp"
+#include "sim/init/init.hpp"
+#include "sim/analysis/observables.hpp"
+#include "sim/physics/world.hpp"
 
 int main() {
   using namespace magbeads::sim;

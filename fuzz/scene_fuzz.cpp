@@ -1,4 +1,4 @@
-// libFuzzer target: the scene loader (sim/scene.hpp) on arbitrary bytes.
+// libFuzzer target: the scene loader (sim/io/scene.hpp) on arbitrary bytes.
 //
 // The input is a scene text, optionally followed by a NUL byte and --set overrides, one a
 // line.  Every outcome but two is a finding: the loader either returns Params or throws
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/scene.hpp"
-#include "sim/stability.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/stability.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer target: the extended-XYZ reader (sim/snapshot.hpp) on arbitrary bytes.
+// libFuzzer target: the extended-XYZ reader (sim/io/snapshot.hpp) on arbitrary bytes.
 //
 // parse_xyz either returns a Snapshot or throws XyzError; anything else (another
 // exception, a crash, a sanitizer report, memory beyond libFuzzer's limit for a small
@@ -11,7 +11,7 @@
 #include <exception>
 #include <string>
 
-#include "sim/snapshot.hpp"
+#include "sim/io/snapshot.hpp"
 
 namespace {
 

@@ -1,5 +1,7 @@
 # The off-screen renderer: snapshot -> Frame -> GL (OSMesa or EGL) -> RGBA -> PNG / MP4.
-# Public headers are included as "render/<name>.hpp" from the project root.
+# Public headers are included as "render/<name>.hpp".  Like the sim layers (sim/CMakeLists.txt)
+# the include path holds this folder and what it links, not the source root: the renderer sees
+# the scene's views (sim/model) and snapshots (sim/io), and a physics header is out of its reach.
 #
 # GL entry points: we link neither libGL nor libOpenGL; each context loads its functions
 # through OSMesaGetProcAddress or eglGetProcAddress (render/gl_api.hpp).  Each backend is
@@ -46,9 +48,12 @@ add_library(magbeads_render STATIC
   render_command.cpp
   ${embedded}
 )
-target_include_directories(magbeads_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+set(render_root ${CMAKE_BINARY_DIR}/layers/render)
+file(MAKE_DIRECTORY ${render_root})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${render_root}/render SYMBOLIC)
+target_include_directories(magbeads_render PUBLIC $<BUILD_INTERFACE:${render_root}>)
 target_link_libraries(magbeads_render
-  PUBLIC magbeads_sim glm::glm
+  PUBLIC magbeads_io glm::glm
   PRIVATE magbeads_flags yaml-cpp PkgConfig::MAGBEADS_FREETYPE PkgConfig::MAGBEADS_PNG PkgConfig::MAGBEADS_AV)
 if(MAGBEADS_OSMESA_FOUND)
   target_link_libraries(magbeads_render PRIVATE PkgConfig::MAGBEADS_OSMESA)

@@ -4,8 +4,8 @@
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/video.hpp"
-#include "sim/params.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/model/params.hpp"
+#include "sim/io/snapshot.hpp"
 
 #include <cmath>
 #include <cstdlib>

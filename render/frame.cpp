@@ -1,8 +1,8 @@
 #include "render/frame.hpp"
 
 #include "render/colormap.hpp"
-#include "sim/params.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/model/params.hpp"
+#include "sim/io/snapshot.hpp"
 
 #include <algorithm>
 #include <cmath>

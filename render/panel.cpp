@@ -5,8 +5,8 @@
 #include "render/image.hpp"
 #include "render/overlay.hpp"
 #include "render/renderer.hpp"
-#include "sim/params.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/model/params.hpp"
+#include "sim/io/snapshot.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -6,6 +6,7 @@ include(GoogleTest)
 function(magbeads_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE magbeads_sim magbeads_flags GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/<name>.hpp"
   target_compile_definitions(${name} PRIVATE
     MAGBEADS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MAGBEADS_BINARY="$<TARGET_FILE:magbeads>")
   add_dependencies(${name} magbeads)

@@ -9,8 +9,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "sim/analysis.hpp"
-#include "sim/state.hpp"
+#include "sim/analysis/analysis.hpp"
+#include "sim/init/init.hpp"
+#include "sim/model/state.hpp"
 
 namespace magbeads::sim {
 namespace {

@@ -11,8 +11,9 @@
 #include <numeric>
 #include <string>
 
-#include "sim/analysis.hpp"
-#include "sim/state.hpp"
+#include "sim/analysis/analysis.hpp"
+#include "sim/init/init.hpp"
+#include "sim/model/state.hpp"
 
 namespace magbeads::sim {
 namespace {

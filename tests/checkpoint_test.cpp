@@ -1,9 +1,9 @@
 // Checkpoint files: exact round trip, and every kind of damage refused whole.
 #include <gtest/gtest.h>
 
-#include "sim/checkpoint.hpp"
-#include "sim/init.hpp"
-#include "sim/world.hpp"
+#include "sim/io/checkpoint.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/snapshot.hpp"
+#include "sim/io/snapshot.hpp"
 #include "tests/command_test_util.hpp"
 #ifdef MAGBEADS_HAVE_RENDER_TESTS
 #include "render/image.hpp"

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/cluster.hpp"
-#include "sim/forces.hpp"
-#include "sim/init.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/init/init.hpp"
 
 using namespace magbeads::sim;
 
@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(Cells, ClusterVsVerlet,
                                            Case{9e-3, 9e-3, 37, true, 4e-3}));
 
 // The cluster-pair rows against brute force over every pair of clusters, by the rule of
-// sim/cluster.hpp: the j-beads of every cluster whose box comes within the list range of the
+// sim/physics/cluster.hpp: the j-beads of every cluster whose box comes within the list range of the
 // i-cluster's box, and that are themselves within range of that box.  Sparse cells make
 // every cluster stretched (Morton-consecutive beads lie far apart), which the grid search
 // must handle by each cluster's own extent.

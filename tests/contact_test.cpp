@@ -9,9 +9,9 @@
 #include <random>
 #include <vector>
 
-#include "sim/forces.hpp"
-#include "sim/init.hpp"
-#include "sim/neighbour.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/neighbour.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

@@ -7,7 +7,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "sim/init.hpp"
+#include "sim/init/init.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

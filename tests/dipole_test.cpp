@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "sim/forces.hpp"
+#include "sim/physics/forces.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

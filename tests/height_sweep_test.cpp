@@ -8,9 +8,9 @@
 #include <cmath>
 #include <map>
 
-#include "sim/init.hpp"
-#include "sim/run_analysis.hpp"
-#include "sim/scene.hpp"
+#include "sim/init/init.hpp"
+#include "sim/run/run_analysis.hpp"
+#include "sim/io/scene.hpp"
 
 namespace magbeads::sim {
 namespace {

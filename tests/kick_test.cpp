@@ -1,4 +1,4 @@
-// The closing kick run inside the step's last force pass (sim/kick.hpp): the contact pass and
+// The closing kick run inside the step's last force pass (sim/physics/kick.hpp): the contact pass and
 // the near part's pass with a fused kick give the bits of the pass followed by the kick over
 // all beads, on 1 and 2 threads, with and without the blocks' closing impulses, and their
 // checks catch a non-finite bead and find the largest kinetic energy.
@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "sim/forces.hpp"
-#include "sim/init.hpp"
-#include "sim/kick.hpp"
-#include "sim/near.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/kick.hpp"
+#include "sim/physics/near.hpp"
 #include "tests/world_test_util.hpp"
 
 using namespace magbeads::sim;

@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
-#include "sim/checkpoint.hpp"
-#include "sim/cluster.hpp"
-#include "sim/near.hpp"
-#include "sim/forces.hpp"
-#include "sim/init.hpp"
-#include "sim/world.hpp"
+#include "sim/io/checkpoint.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/world.hpp"
 #include "tests/world_test_util.hpp"
 
 using namespace magbeads::sim;

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "sim/cluster.hpp"
-#include "sim/neighbour.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/neighbour.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

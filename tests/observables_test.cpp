@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/init.hpp"
-#include "sim/observables.hpp"
-#include "sim/world.hpp"
+#include "sim/init/init.hpp"
+#include "sim/analysis/observables.hpp"
+#include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
 

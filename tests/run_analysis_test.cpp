@@ -2,7 +2,7 @@
 // on samples with a known answer, the cadence and window of the samples, the files a run
 // writes (only those asked for), the analysis keys of the scene loader and the idealized
 // initial state of Sec. V (N = 672, the cell from the lattice, periodic, 224 triangles).
-#include "sim/run_analysis.hpp"
+#include "sim/run/run_analysis.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,10 +15,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sim/checkpoint.hpp"
-#include "sim/init.hpp"
-#include "sim/run.hpp"
-#include "sim/scene.hpp"
+#include "sim/io/checkpoint.hpp"
+#include "sim/init/init.hpp"
+#include "sim/run/run.hpp"
+#include "sim/io/scene.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {
@@ -266,7 +266,7 @@ TEST(RunAnalysis, SavedStateContinuesBitForBit) {
   EXPECT_EQ(c2.analysis, saved);
 }
 
-// The run advances in stretches up to the next step an output is due (sim/run.cpp): next_due
+// The run advances in stretches up to the next step an output is due (sim/run/run.cpp): next_due
 // is the first step after k where sample() acts, inside the window, for both cadences.
 TEST(RunAnalysis, NextDueIsTheNextSampledStep) {
   Params p;

@@ -1,6 +1,6 @@
 // Scene loader: defaults, keys, units, overrides, the resolved round trip, and the corpus of
 // bad scenes in tests/data/bad (one file per class of error, each with its line).
-#include "sim/scene.hpp"
+#include "sim/io/scene.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

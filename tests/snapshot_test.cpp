@@ -1,5 +1,5 @@
 // Extended-XYZ snapshots: exact round trip, optional columns, and malformed files.
-#include "sim/snapshot.hpp"
+#include "sim/io/snapshot.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

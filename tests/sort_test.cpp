@@ -13,10 +13,10 @@
 #include <utility>
 #include <vector>
 
-#include "sim/checkpoint.hpp"
-#include "sim/cluster.hpp"
-#include "sim/init.hpp"
-#include "sim/world.hpp"
+#include "sim/io/checkpoint.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
 

@@ -1,5 +1,5 @@
 // The stability matrix: stiff and extreme cases, each either refused up front
-// by the scene validator (sim/stability.hpp) or run for a short time and measured.
+// by the scene validator (sim/physics/stability.hpp) or run for a short time and measured.
 // Shared by stability_matrix_test (the assertions) and stability_table (docs/stability.md).
 #pragma once
 
@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "sim/init.hpp"
-#include "sim/scene.hpp"
-#include "sim/stability.hpp"
-#include "sim/world.hpp"
+#include "sim/init/init.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/stability.hpp"
+#include "sim/physics/world.hpp"
 
 namespace magbeads::sim::test {
 

@@ -1,12 +1,12 @@
-// Stability margins (sim/stability.hpp): what check and run print and what the scene
+// Stability margins (sim/physics/stability.hpp): what check and run print and what the scene
 // validator refuses; the energy blow-up check of a running World.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "sim/scene.hpp"
-#include "sim/stability.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/stability.hpp"
 #include "world_test_util.hpp"
 
 namespace magbeads::sim {

@@ -1,4 +1,4 @@
-// The mean-field tail of the dipole sum beyond r_c (sim/tail.hpp): its integrals against
+// The mean-field tail of the dipole sum beyond r_c (sim/physics/tail.hpp): its integrals against
 // closed forms and a brute-force quadrature, the table against the integrals, the force
 // against the uncut pair sum it stands in for, and the energy against the force.
 #include <gtest/gtest.h>
@@ -6,11 +6,11 @@
 #include <cmath>
 #include <random>
 
-#include "sim/cluster.hpp"
-#include "sim/init.hpp"
-#include "sim/scene.hpp"
-#include "sim/tail.hpp"
-#include "sim/world.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/init/init.hpp"
+#include "sim/io/scene.hpp"
+#include "sim/physics/tail.hpp"
+#include "sim/physics/world.hpp"
 
 namespace magbeads::sim {
 namespace {

@@ -1,5 +1,5 @@
 // Units of scene quantities: every unit of every dimension, and every way to get one wrong.
-#include "sim/units.hpp"
+#include "sim/io/units.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "sim/forces.hpp"
+#include "sim/physics/forces.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

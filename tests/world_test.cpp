@@ -5,8 +5,8 @@
 #include <limits>
 #include <vector>
 
-#include "sim/init.hpp"
-#include "sim/world.hpp"
+#include "sim/init/init.hpp"
+#include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
 

@@ -12,9 +12,9 @@
 #include <cstring>
 #include <vector>
 
-#include "sim/params.hpp"
-#include "sim/state.hpp"
-#include "sim/world.hpp"
+#include "sim/model/params.hpp"
+#include "sim/model/state.hpp"
+#include "sim/physics/world.hpp"
 
 namespace magbeads::sim::test {
 

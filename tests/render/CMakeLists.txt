@@ -20,6 +20,7 @@ else()
   # match.  Those tests run with leak checking off; every other test keeps it.
   add_executable(render_renderer_test renderer_test.cpp golden_test.cpp)
   target_link_libraries(render_renderer_test PRIVATE magbeads_sim magbeads_flags GTest::gtest_main)
+  target_include_directories(render_renderer_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(render_renderer_test PRIVATE
     MAGBEADS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MAGBEADS_BINARY="$<TARGET_FILE:magbeads>")
   add_dependencies(render_renderer_test magbeads)

@@ -6,7 +6,7 @@
 #include "render/video.hpp"
 #include "render/image.hpp"
 #include "render_test_util.hpp"
-#include "sim/params.hpp"
+#include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 #include "render/colormap.hpp"
 #include "render/frame.hpp"
 #include "render_test_util.hpp"
-#include "sim/params.hpp"
+#include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include "render/frame.hpp"
 #include "render/renderer.hpp"
 #include "render_test_util.hpp"
-#include "sim/params.hpp"
+#include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
 

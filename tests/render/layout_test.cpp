@@ -4,7 +4,7 @@
 #include "render/frame.hpp"
 #include "render/layout.hpp"
 #include "render_test_util.hpp"
-#include "sim/params.hpp"
+#include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
 

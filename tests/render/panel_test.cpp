@@ -2,7 +2,7 @@
 #include "render/image.hpp"
 #include "render/panel.hpp"
 #include "render_test_util.hpp"
-#include "sim/params.hpp"
+#include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 #pragma once
 
 #include "render/image.hpp"
-#include "sim/params.hpp"
-#include "sim/snapshot.hpp"
+#include "sim/model/params.hpp"
+#include "sim/io/snapshot.hpp"
 
 #include <unistd.h>
 

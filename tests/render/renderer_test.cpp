@@ -6,7 +6,7 @@
 #include "render/layout.hpp"
 #include "render/renderer.hpp"
 #include "render_test_util.hpp"
-#include "sim/params.hpp"
+#include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
 

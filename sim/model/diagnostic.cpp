@@ -1,0 +1,20 @@
+#include "sim/model/diagnostic.hpp"
+
+namespace magbeads::sim {
+
+std::string Diagnostic::str() const {
+  std::string s;
+  if (!file.empty()) {
+    s += file;
+    if (line > 0) {
+      s += ":" + std::to_string(line);
+      if (col > 0) s += ":" + std::to_string(col);
+    }
+    s += ": ";
+  }
+  if (!key.empty()) s += key + ": ";
+  s += message;
+  return s;
+}
+
+}  // namespace magbeads::sim

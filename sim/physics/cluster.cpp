@@ -1,0 +1,514 @@
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/parallel.hpp"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+namespace magbeads::sim {
+
+namespace {
+
+// Interleaves the bits of x and y (16 bits each): the Morton key of a bin.
+std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0xFFFF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+// Smallest distance along one axis between intervals [a0, a1] and [b0, b1],
+// over the periodic images when period > 0.
+inline double gap(double a0, double a1, double b0, double b1, double period) {
+  auto g = [](double p0, double p1, double q0, double q1) {
+    return std::max(0.0, std::max(q0 - p1, p0 - q1));
+  };
+  double d = g(a0, a1, b0, b1);
+  if (period > 0) d = std::min({d, g(a0, a1, b0 + period, b1 + period), g(a0, a1, b0 - period, b1 - period)});
+  return d;
+}
+
+}  // namespace
+
+std::vector<std::int32_t> morton_order(const State& s, const Box& box, const std::vector<std::int32_t>* tie) {
+  const int n = static_cast<int>(s.size());
+  const double bin = 1.0e-3;
+  const int nbx = std::clamp(static_cast<int>(box.lx / bin), 1, 65535);
+  const int nby = std::clamp(static_cast<int>(box.ly / bin), 1, 65535);
+  // (key, tie, bead): the tie is the bead's id where given, its index otherwise
+  std::vector<std::tuple<std::uint32_t, std::int32_t, std::int32_t>> key(n);
+  for (int i = 0; i < n; ++i) {
+    const int ix = std::clamp(static_cast<int>(std::floor(s.x[i] / box.lx * nbx)), 0, nbx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(s.y[i] / box.ly * nby)), 0, nby - 1);
+    key[i] = {morton(static_cast<std::uint32_t>(ix), static_cast<std::uint32_t>(iy)), tie ? (*tie)[i] : i, i};
+  }
+  // (A World with neighbour.sort hands in its beads in this order already: no sort then.)
+  if (!std::is_sorted(key.begin(), key.end())) std::sort(key.begin(), key.end());
+  std::vector<std::int32_t> order(n);
+  for (int k = 0; k < n; ++k) order[k] = std::get<2>(key[k]);
+  return order;
+}
+
+void build_clusters(const State& s, const Box& box, ClusterList& list, int threads) {
+  constexpr int W = ClusterList::width;
+  const int n = static_cast<int>(s.size());
+  // 1. Order beads along a Morton curve of bins about one bead wide.
+  const std::vector<std::int32_t> order = morton_order(s, box);
+  const int nc = (n + W - 1) / W;
+  list.order.assign(static_cast<std::size_t>(nc) * W, -1);
+  std::copy(order.begin(), order.end(), list.order.begin());
+
+  // 2. Bounding box of each cluster in x, y.  On periodic sides a cluster whose
+  // beads straddle an edge gets a box in shifted coordinates (the Morton order
+  // keeps clusters compact, so a cluster spans less than half the box).
+  std::vector<double> x0(nc), x1(nc), y0(nc), y1(nc);
+  for (int c = 0; c < nc; ++c) {
+    const int first = list.order[c * W];
+    double ax = s.x[first], ay = s.y[first];
+    x0[c] = x1[c] = ax;
+    y0[c] = y1[c] = ay;
+    for (int l = 1; l < W; ++l) {
+      const int i = list.order[c * W + l];
+      if (i < 0) break;
+      double dx = s.x[i] - ax, dy = s.y[i] - ay;
+      displacement(box, dx, dy);
+      x0[c] = std::min(x0[c], ax + dx);
+      x1[c] = std::max(x1[c], ax + dx);
+      y0[c] = std::min(y0[c], ay + dy);
+      y1[c] = std::max(y1[c], ay + dy);
+    }
+  }
+
+  // 3. Cluster pairs whose boxes come within the list range, found through a
+  // coarse grid of cells about the range wide: each cluster is entered in every
+  // cell its box overlaps, and cluster c searches the cells that its own box,
+  // widened by the range, overlaps.  Each search is as wide as its own cluster, so
+  // the few clusters the Morton curve stretches (where it jumps between quadrants;
+  // at the top-level jump one spans the whole box) cost only their own rows: O(N)
+  // however large the box.  (A search radius from the largest extent of all
+  // clusters made every search span the box: O(N^2), 2.5 s per build at 10^5 beads
+  // against 0.5 s now; docs/benchmarks.md.)
+  const double cut = list.cutoff;
+  const double cell = std::max(cut, 1e-6);
+  const int gx = std::max(1, static_cast<int>(box.lx / cell));
+  const int gy = std::max(1, static_cast<int>(box.ly / cell));
+  const double cx = box.lx / gx, cy = box.ly / gy;
+  // Cells [lo, hi] along one axis that cover [v0, v1]: clamped on closed sides; on
+  // periodic sides at most one period of cells, wrapped when used.
+  auto span = [&](double v0, double v1, double c, int g, int& lo, int& hi) {
+    lo = static_cast<int>(std::clamp(std::floor(v0 / c), -1e8, 1e8));
+    hi = static_cast<int>(std::clamp(std::floor(v1 / c), -1e8, 1e8));
+    if (box.periodic) {
+      hi = std::min(hi, lo + g - 1);
+    } else {
+      lo = std::clamp(lo, 0, g - 1);
+      hi = std::clamp(hi, 0, g - 1);
+    }
+  };
+  auto wrap = [](int i, int g) { return ((i % g) + g) % g; };
+  // Visits the cells of the box [a0, a1] x [b0, b1].
+  auto for_cells = [&](double a0, double a1, double b0, double b1, auto&& f) {
+    int xlo, xhi, ylo, yhi;
+    span(a0, a1, cx, gx, xlo, xhi);
+    span(b0, b1, cy, gy, ylo, yhi);
+    for (int iy = ylo; iy <= yhi; ++iy)
+      for (int ix = xlo; ix <= xhi; ++ix) f(static_cast<std::size_t>(wrap(iy, gy)) * gx + wrap(ix, gx));
+  };
+  // The grid in compressed-row form: the clusters overlapping each cell, increasing.
+  std::vector<std::int32_t> gstart(static_cast<std::size_t>(gx) * gy + 1, 0), gitem;
+  for (int c = 0; c < nc; ++c) for_cells(x0[c], x1[c], y0[c], y1[c], [&](std::size_t g) { ++gstart[g + 1]; });
+  for (std::size_t g = 0; g + 1 < gstart.size(); ++g) gstart[g + 1] += gstart[g];
+  gitem.resize(gstart.back());
+  {
+    std::vector<std::int32_t> fill(gstart.begin(), gstart.end() - 1);
+    for (int c = 0; c < nc; ++c) for_cells(x0[c], x1[c], y0[c], y1[c], [&](std::size_t g) { gitem[fill[g]++] = c; });
+  }
+  // The search box is widened by a hair beyond the range, so that a periodic image
+  // whose cell index rounds the other way at a cell edge is still found.
+  const double reach = cut * (1.0 + 1e-6);
+  std::vector<double> sx(list.order.size(), 0.0), sy(list.order.size(), 0.0);
+  for (std::size_t k = 0; k < list.order.size(); ++k)
+    if (list.order[k] >= 0) {
+      sx[k] = s.x[list.order[k]];
+      sy[k] = s.y[list.order[k]];
+    }
+  const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
+  // Visits the listed j-slots of cluster c and sorts them: the row does not depend on
+  // which thread visits it.
+  // `seen` (one per thread) marks the clusters already tested for c: a cluster that
+  // overlaps several of the searched cells is tested once.
+  auto visit = [&](int c, std::vector<std::int32_t>& row, std::vector<std::int32_t>& seen,
+                   std::vector<std::int32_t>& near) {
+    row.clear();
+    near.clear();
+    for_cells(x0[c] - reach, x1[c] + reach, y0[c] - reach, y1[c] + reach, [&](std::size_t g) {
+      for (std::int32_t q = gstart[g]; q < gstart[g + 1]; ++q) {
+        const int d = gitem[q];
+        if (seen[d] == c) continue;
+        seen[d] = c;
+        const double g1 = gap(x0[c], x1[c], x0[d], x1[d], px);
+        const double g2 = gap(y0[c], y1[c], y0[d], y1[d], py);
+        if (g1 * g1 + g2 * g2 < cut * cut) near.push_back(d);
+      }
+    });
+    // The cells are met in grid order: put the clusters, and so their slots, in increasing order.
+    std::sort(near.begin(), near.end());
+    // Keep the j-beads of each cluster d that come within reach of c's box (their
+    // coordinates copied in slot order, sx/sy: the clusters' beads lie together in memory).
+    for (const int d : near)
+      for (int m = 0; m < W; ++m) {
+        const int k = d * W + m;
+        if (list.order[k] < 0) break;
+        const double b1 = gap(x0[c], x1[c], sx[k], sx[k], px);
+        const double b2 = gap(y0[c], y1[c], sy[k], sy[k], py);
+        if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
+      }
+  };
+  // One visit per cluster into its own row (the search and its sort are the cost of a
+  // build: visiting twice, to count and then to fill, doubled it), then the rows joined.
+  std::vector<std::vector<std::int32_t>> rows(nc);
+  list.offset.assign(nc + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::int32_t> seen(nc, -1), near;
+#pragma omp for schedule(dynamic, 8)
+    for (int c = 0; c < nc; ++c) visit(c, rows[c], seen, near);
+#pragma omp single
+    {
+      for (int c = 0; c < nc; ++c) list.offset[c + 1] = list.offset[c] + static_cast<std::int32_t>(rows[c].size());
+      list.jslot.resize(list.offset[nc]);
+    }
+#pragma omp for schedule(dynamic, 8)
+    for (int c = 0; c < nc; ++c) std::copy(rows[c].begin(), rows[c].end(), list.jslot.begin() + list.offset[c]);
+  }
+  list.xs.assign(list.order.size(), 0.0);
+  list.ys.assign(list.order.size(), 0.0);
+  list.zs.assign(list.order.size(), 0.0);
+  list.fxs.assign(list.order.size(), 0.0);
+  list.fys.assign(list.order.size(), 0.0);
+  list.fzs.assign(list.order.size(), 0.0);
+  list.slot.assign(n, -1);
+  for (int k = 0; k < n; ++k) list.slot[list.order[k]] = k;
+}
+
+namespace {
+
+// Which part of the Eq. 2 sum a kernel adds: all of it, or the far part of a DipoleSplit (the
+// near part runs on per-bead lists, near.hpp).
+enum class Part { full, far };
+
+// Force on the eight i-beads of one cluster from every j-bead of its listed
+// clusters (Eq. 2), portable version: the loop over the eight i-lanes vectorises.
+template <bool Periodic, Part P>
+void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
+                      double* fx, double* fy, double* fz) {
+  constexpr int W = ClusterList::width;
+  const double* xs = L.xs.data();
+  const double* ys = L.ys.data();
+  const double* zs = L.zs.data();
+  double xi[W], yi[W], zi[W], ax[W] = {}, ay[W] = {}, az[W] = {};
+  for (int l = 0; l < W; ++l) {
+    xi[l] = xs[c * W + l];
+    yi[l] = ys[c * W + l];
+    zi[l] = zs[c * W + l];
+  }
+  const double lx = box.lx, ly = box.ly, ilx = 1.0 / lx, ily = 1.0 / ly;
+  for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
+    {
+      const int k = L.jslot[q];
+      const double xj = xs[k], yj = ys[k], zj = zs[k];
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        double dx = xj - xi[l], dy = yj - yi[l];
+        const double dz = zj - zi[l];
+        if constexpr (Periodic) {
+          dx -= lx * std::nearbyint(dx * ilx);
+          dy -= ly * std::nearbyint(dy * ily);
+        }
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const bool in = r2 < law.rc2 && r2 > 0.0;  // r2 = 0 only for the bead itself
+        const double r2s = in ? r2 : 1.0;
+        double gx, gy, gz;
+        if constexpr (P == Part::far)
+          split_dipole_force<true>(law, sp, dx, dy, dz, r2s, gx, gy, gz);
+        else
+          law.force(dx, dy, dz, r2s, gx, gy, gz);
+        ax[l] -= in ? gx : 0.0;
+        ay[l] -= in ? gy : 0.0;
+        az[l] -= in ? gz : 0.0;
+      }
+    }
+  }
+  for (int l = 0; l < W; ++l) {
+    fx[l] = ax[l];
+    fy[l] = ay[l];
+    fz[l] = az[l];
+  }
+}
+
+#if defined(__AVX512F__)
+// The same with AVX-512 intrinsics: 1/r from vrsqrt14pd refined by two Newton
+// steps (error ~1e-16, double precision) instead of a division and a square root.
+template <bool Periodic, Part P>
+void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
+                    double* fx, double* fy, double* fz) {
+  constexpr int W = ClusterList::width;
+  const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
+  const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
+  const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), th = _mm512_set1_pd(1.5);
+  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0), zero = _mm512_setzero_pd();
+  const __m512d rc2 = _mm512_set1_pd(law.rc2), kk = _mm512_set1_pd(law.k);
+  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
+  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  // Far part only (DipoleSplit): switch constants.
+  const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w), three = _mm512_set1_pd(3.0);
+  const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
+  const __m512d k3 = _mm512_set1_pd(law.k / 3.0), m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
+  const __m512d rout2 = _mm512_set1_pd(sp.r_out * sp.r_out);
+  __m512d ax = zero, ay = zero, az = zero;
+  for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
+    {
+      const int k = L.jslot[q];
+      __m512d dx = _mm512_sub_pd(_mm512_set1_pd(L.xs[k]), xi);
+      __m512d dy = _mm512_sub_pd(_mm512_set1_pd(L.ys[k]), yi);
+      const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(L.zs[k]), zi);
+      if constexpr (Periodic) {
+        dx = _mm512_fnmadd_pd(vlx, _mm512_roundscale_pd(_mm512_mul_pd(dx, vilx), rn), dx);
+        dy = _mm512_fnmadd_pd(vly, _mm512_roundscale_pd(_mm512_mul_pd(dy, vily), rn), dy);
+      }
+      __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+      const __mmask8 in = _mm512_cmp_pd_mask(r2, rc2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
+      r2 = _mm512_mask_blend_pd(in, one, r2);
+      __m512d ir = _mm512_rsqrt14_pd(r2);
+      const __m512d hr2 = _mm512_mul_pd(half, r2);
+      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
+      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
+      const __m512d ir2 = _mm512_mul_pd(ir, ir);
+      // Eq. 2: force on j is s [(1 - 5 dz^2/r^2) r + 2 dz e_z], s = K / r^5; on i the opposite.
+      const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
+      const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
+      const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
+      // The whole force; for the far part also beyond r_s, where u = 1 makes 1 - S = 1 and
+      // S' = 0 exactly (the switch would give the same bits): most j-beads of a far list are
+      // beyond r_s from all eight i-lanes and skip the switch (kernel_bench
+      // BM_DipoleFarClustered/threads:1: 499 -> 285 us, the full kernel 250).
+      bool plain = true;
+      if constexpr (P != Part::full) plain = _mm512_mask_cmp_pd_mask(in, r2, rout2, _CMP_LT_OQ) == 0;
+      if (plain) {
+        ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
+        ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
+        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
+      } else {
+        // DipoleSplit far part: (1 - S) F + U S'(r) r/|r|, with u = clamp((r - r_in)/w, 0, 1),
+        // 1 - S = u^3 (10 - 15u + 6u^2), S' = -30 u^2 (1 - u)^2 / w, U = (K/3)(1 - 3 dz^2/r^2)/r^3.
+        __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
+        u = _mm512_min_pd(_mm512_max_pd(u, zero), one);
+        const __m512d u2 = _mm512_mul_pd(u, u), v = _mm512_sub_pd(one, u);
+        const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
+        const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
+        const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
+        const __m512d gg = g;  // 1 - S
+        const __m512d hh = _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir);
+        const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
+        ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
+        ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
+        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
+      }
+    }
+  }
+  _mm512_storeu_pd(fx, ax);
+  _mm512_storeu_pd(fy, ay);
+  _mm512_storeu_pd(fz, az);
+}
+#endif
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+// The far part in single precision (magnetic.far_precision: single): sixteen lanes, the
+// cluster's eight i-beads against two j-beads at once (lanes 0-7 the first, 8-15 the second).
+// Separations are taken in double (positions span the cell), then the force is evaluated and
+// summed in float: 1/r from vrsqrt14ps and one Newton step (~23 bits).  The two halves are
+// added and widened to double at the end.
+template <bool Periodic>
+void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp,
+                               const Box& box, double* fx, double* fy, double* fz) {
+  constexpr int W = ClusterList::width;
+  const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
+  const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
+  const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
+  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
+  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), th = _mm512_set1_ps(1.5f);
+  const __m512 five = _mm512_set1_ps(5.0f), two = _mm512_set1_ps(2.0f), three = _mm512_set1_ps(3.0f);
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 rc2 = _mm512_set1_ps(static_cast<float>(law.rc2)), kk = _mm512_set1_ps(static_cast<float>(law.k));
+  const __m512 k3 = _mm512_set1_ps(static_cast<float>(law.k / 3.0));
+  const __m512 rin = _mm512_set1_ps(static_cast<float>(sp.r_in)), iw = _mm512_set1_ps(static_cast<float>(sp.inv_w));
+  const __m512 six = _mm512_set1_ps(6.0f), m15 = _mm512_set1_ps(-15.0f), ten = _mm512_set1_ps(10.0f);
+  const __m512 m30iw = _mm512_set1_ps(static_cast<float>(-30.0 * sp.inv_w));
+  const __m512 rout2 = _mm512_set1_ps(static_cast<float>(sp.r_out * sp.r_out));
+  const auto sep = [&](double cj, __m512d ci, __m512d len, __m512d ilen) {
+    __m512d d = _mm512_sub_pd(_mm512_set1_pd(cj), ci);
+    if constexpr (Periodic) d = _mm512_fnmadd_pd(len, _mm512_roundscale_pd(_mm512_mul_pd(d, ilen), rn), d);
+    return d;
+  };
+  const auto join = [](__m512d lo, __m512d hi) {
+    return _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(lo)), _mm512_cvtpd_ps(hi), 1);
+  };
+  __m512 ax = zero, ay = zero, az = zero;
+  const int q0 = L.offset[c], q1 = L.offset[c + 1];
+  for (int q = q0; q < q1; q += 2) {
+    const int ka = L.jslot[q], kb = L.jslot[q + 1 < q1 ? q + 1 : q];
+    const __mmask16 lanes = q + 1 < q1 ? 0xFFFF : 0x00FF;
+    const __m512 dx = join(sep(L.xs[ka], xi, vlx, vilx), sep(L.xs[kb], xi, vlx, vilx));
+    const __m512 dy = join(sep(L.ys[ka], yi, vly, vily), sep(L.ys[kb], yi, vly, vily));
+    const __m512 dz = join(sep(L.zs[ka], zi, vlx, vilx), sep(L.zs[kb], zi, vlx, vilx));
+    __m512 r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
+    const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, rc2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
+    r2 = _mm512_mask_blend_ps(in, one, r2);
+    __m512 ir = _mm512_rsqrt14_ps(r2);
+    ir = _mm512_mul_ps(ir, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(ir, ir), th));
+    const __m512 ir2 = _mm512_mul_ps(ir, ir);
+    // Eq. 2, as cluster_avx512.
+    const __m512 sv = _mm512_mul_ps(kk, _mm512_mul_ps(_mm512_mul_ps(ir2, ir2), ir));
+    const __m512 dz2r2 = _mm512_mul_ps(_mm512_mul_ps(dz, dz), ir2);
+    const __m512 cv = _mm512_mul_ps(sv, _mm512_fnmadd_ps(five, dz2r2, one));
+    if (_mm512_mask_cmp_ps_mask(in, r2, rout2, _CMP_LT_OQ) == 0) {
+      ax = _mm512_mask3_fnmadd_ps(cv, dx, ax, in);
+      ay = _mm512_mask3_fnmadd_ps(cv, dy, ay, in);
+      az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(two, sv, cv), dz, az, in);
+    } else {
+      // The DipoleSplit far part, as cluster_avx512.
+      __m512 u = _mm512_mul_ps(_mm512_sub_ps(_mm512_mul_ps(r2, ir), rin), iw);
+      u = _mm512_min_ps(_mm512_max_ps(u, zero), one);
+      const __m512 u2 = _mm512_mul_ps(u, u), v = _mm512_sub_ps(one, u);
+      const __m512 g = _mm512_mul_ps(_mm512_mul_ps(u2, u), _mm512_fmadd_ps(_mm512_fmadd_ps(six, u, m15), u, ten));
+      const __m512 ds = _mm512_mul_ps(m30iw, _mm512_mul_ps(u2, _mm512_mul_ps(v, v)));
+      const __m512 uu = _mm512_mul_ps(k3, _mm512_mul_ps(_mm512_fnmadd_ps(three, dz2r2, one), _mm512_mul_ps(ir2, ir)));
+      const __m512 hh = _mm512_mul_ps(_mm512_mul_ps(uu, ds), ir);
+      const __m512 cf = _mm512_fmadd_ps(g, cv, hh);
+      ax = _mm512_mask3_fnmadd_ps(cf, dx, ax, in);
+      ay = _mm512_mask3_fnmadd_ps(cf, dy, ay, in);
+      az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(_mm512_mul_ps(two, g), sv, cf), dz, az, in);
+    }
+  }
+  const auto fold = [](__m512 a) {
+    return _mm512_cvtps_pd(_mm256_add_ps(_mm512_castps512_ps256(a), _mm512_extractf32x8_ps(a, 1)));
+  };
+  _mm512_storeu_pd(fx, fold(ax));
+  _mm512_storeu_pd(fy, fold(ay));
+  _mm512_storeu_pd(fz, fold(az));
+}
+#endif
+
+template <bool Periodic, Part P>
+void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, ClusterList& L, State& s,
+               bool single = false) {
+  constexpr bool Far = P == Part::far;
+  double* __restrict ox = Far ? s.ffx.data() : s.fx.data();
+  double* __restrict oy = Far ? s.ffy.data() : s.fy.data();
+  double* __restrict oz = Far ? s.ffz.data() : s.fz.data();
+  constexpr int W = ClusterList::width;
+  const int nslots = static_cast<int>(L.order.size());
+  const int nc = L.clusters();
+  team(ctx.threads, [&] {
+  // Positions into cluster order; padding slots repeat their cluster's first
+  // bead (their lanes are computed and discarded).
+#pragma omp for schedule(static) nowait
+  for (int k = 0; k < nslots; ++k) {
+    const int i = L.order[k] >= 0 ? L.order[k] : L.order[(k / W) * W];
+    L.xs[k] = s.x[i];
+    L.ys[k] = s.y[i];
+    L.zs[k] = s.z[i];
+  }
+  team_sync();
+  // Dynamic schedule: clusters near the walls have shorter lists.  Which thread
+  // takes a cluster does not change any bead's summation order.
+#pragma omp for schedule(dynamic, 4) nowait
+  for (int c = 0; c < nc; ++c) {
+    alignas(64) double fx[W], fy[W], fz[W];
+#if defined(__AVX512F__)
+#if defined(__AVX512DQ__)
+    if (P == Part::far && single)
+      cluster_far_avx512_single<Periodic>(L, c, law, sp, ctx.box, fx, fy, fz);
+    else
+#endif
+      cluster_avx512<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
+#else
+    cluster_portable<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
+#endif
+    for (int l = 0; l < W; ++l) {
+      L.fxs[c * W + l] = fx[l];
+      L.fys[c * W + l] = fy[l];
+      L.fzs[c * W + l] = fz[l];
+    }
+  }
+  team_sync();
+  // To the beads in bead order (the team_sync above: every cluster is done): the
+  // same single addition per bead as a scatter from the clusters, the same bits.
+  const int n = static_cast<int>(L.slot.size());
+#pragma omp for schedule(static) nowait
+  for (int i = 0; i < n; ++i) {
+    const int k = L.slot[i];
+    ox[i] += L.fxs[k];
+    oy[i] += L.fys[k];
+    oz[i] += L.fzs[k];
+  }
+  team_sync();
+  });
+}
+
+}  // namespace
+
+void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list,
+                                 State& s) {
+  const DipoleSplit none{};
+  if (ctx.box.periodic)
+    clustered<true, Part::full>(ctx, law, none, list, s);
+  else
+    clustered<false, Part::full>(ctx, law, none, list, s);
+}
+
+void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& split,
+                                     ClusterList& list, State& s, bool single) {
+  if (ctx.box.periodic)
+    clustered<true, Part::far>(ctx, law, split, list, s, single);
+  else
+    clustered<false, Part::far>(ctx, law, split, list, s, single);
+}
+
+double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,
+                               const State& s) {
+  constexpr int W = ClusterList::width;
+  double u = 0.0;
+  for (int c = 0; c < L.clusters(); ++c)
+    for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
+      const int j = L.order[L.jslot[q]];
+      for (int l = 0; l < W; ++l) {
+        const int i = L.order[c * W + l];
+        if (i < 0) break;
+        {
+          if (j <= i) continue;  // each unordered pair once
+          double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+          const double dz = s.z[j] - s.z[i];
+          displacement(ctx.box, dx, dy);
+          u += law.energy(dz, dx * dx + dy * dy + dz * dz);
+        }
+      }
+    }
+  return u;
+}
+
+}  // namespace magbeads::sim
