@@ -7,7 +7,7 @@
 // thread, against 1.6 ns at 2,000 beads (perf of scaling_bench; docs/benchmarks.md).  Run on a
 // block of 64 beads right after the contact sums (or the near part's hand-over) it reads what
 // the pass has just written.  Every bead gets the same operations in the same order as in the
-// pass of its own, so the trajectory has the same bits (tests/kick_test.cpp).
+// pass of its own, so the trajectory has the same bits (tests/physics/kick_test.cpp).
 #pragma once
 
 #include <algorithm>

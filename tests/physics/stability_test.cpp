@@ -7,7 +7,7 @@
 
 #include "sim/io/scene.hpp"
 #include "sim/physics/stability.hpp"
-#include "world_test_util.hpp"
+#include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {
 namespace {
