@@ -198,7 +198,7 @@ void World::build_lists(const State& at, bool far) {
 }
 
 // The force passes below are written for a team (sim/physics/parallel.hpp): called from inside
-// step()'s parallel region every thread runs them and their loops share the work; called
+// run_steps()' parallel region every thread runs them and their loops share the work; called
 // from outside (refresh(), the constructor) they open a region of their own.
 
 bool World::evaluate_forces(const FusedKick* kick) {
@@ -329,34 +329,23 @@ KickCheck World::step_parts_sum() const {
   return q;
 }
 
-// One step on one thread (no parallel region at all: sim/physics/parallel.hpp).
-StepStatus World::step_serial() {
-  const StepPlan plan = plan_for(s_.step);
-  // The step's time first: the drift does not read it, the forces do.
-  ++s_.step;
-  s_.t = static_cast<double>(s_.step) * p_.run.dt;  // no accumulated rounding in t
-  // 0-3. Opening impulses, half kick, drift, skin check; 4-6 the forces at the new positions
-  // and time (after a rebuild of the lists when a bead left its skin: the contact and near
-  // lists, and the far list too when a bead has left its own skin, checked only before a far
-  // evaluation, the one time the far list is read), the near and far parts at a block's end,
-  // the closing kick.
-  int moved = 0;
-  kick_and_drift(plan, moved);
-  if (moved) rebuild((moved & 2) != 0);
-  forces_and_closing_kick(plan);
-  combine_tally_parts(tally_parts_, stats_);
-  stats_.max_overlap_bead = id_of(stats_.max_overlap_bead);
-  const KickCheck q = step_parts_sum();
-  return check(q.poison == 0.0, 0.5 * q.ke2);
-}
-
-// Steps on a team: one parallel region for as many steps as run without a list rebuild (its
-// serial parts and their own regions run between two), each step's phases separated by the
-// team's spinning barriers: no region's fork and join a step (each a futex call or two, and
-// the wake-up of the other thread, ~3 us on this project's VMs: kernel_bench's Kick
+// The step driver, the one for every thread count.  Each thread of the team runs a step's
+// phases in this order (a run on one thread is a team of one: team() then opens no parallel
+// region and team_sync() does nothing, sim/physics/parallel.hpp):
+//   plan       the step's coefficients: half kicks, the impulses of the blocks that open or
+//              close this step (plan_for)
+//   time       t of the step's end (one thread; the drift does not read it, the forces do)
+//   drift      opening impulses, half kick, drift, skin check (kick_and_drift)
+//   [rebuild]  a bead left its skin: the team leaves its region, the lists are rebuilt
+//              between regions, and the team comes back to the same step's forces
+//   forces     forces at the new positions and time, the closing kick (forces_and_closing_kick)
+//   check      the one failure predicate, failure(), on the threads' combined parts
+// One parallel region serves as many steps as run without a rebuild, the phases separated
+// by the team's spinning barriers: no region's fork and join a step (each a futex call or two,
+// and the wake-up of the other thread, ~3 us on this project's VMs: kernel_bench's Kick
 // benchmarks).  The loops split their work by team_share, balanced to the threads' speeds
-// (balance_, updated every 16 steps).
-StepStatus World::advance_team(std::int64_t nsteps) {
+// (balance_, updated every 16 steps on a team of more than one).
+StepStatus World::run_steps(std::int64_t nsteps) {
   TeamBalance* const outer = detail::current_balance;
   detail::current_balance = &balance_;
   const int nt = ctx_.threads;
@@ -372,7 +361,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
       const int rank = team_rank();
       std::int64_t k = done, step = step0;
       bool resume = pending;
-      std::int64_t mark = TeamBalance::ticks();
+      std::int64_t mark = nt > 1 ? TeamBalance::ticks() : 0;
       for (;;) {
         StepPlan plan;
         if (resume) {  // the step's drift and rebuild are done; s_.step already counts it
@@ -421,7 +410,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
           }
           break;
         }
-        if (step % 16 == 0) {  // the shares move only while no thread is in a loop
+        if (nt > 1 && step % 16 == 0) {  // the shares move only while no thread is in a loop
           if (rank == 0) {
             const std::int64_t now = TeamBalance::ticks();
             balance_.add_region(now - mark);
@@ -431,7 +420,7 @@ StepStatus World::advance_team(std::int64_t nsteps) {
           team_sync();
         }
       }
-      if (rank == 0) balance_.add_region(TeamBalance::ticks() - mark);
+      if (nt > 1 && rank == 0) balance_.add_region(TeamBalance::ticks() - mark);
     });
     done = done_after;
     pending = rebuild_flags != 0;
@@ -489,7 +478,7 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
       m |= (ex * ex + ey * ey > lim2_far) << 1;
     }
   }
-  // (published to the team by the barrier that step() meets before it reads `moved`)
+  // (published to the team by the barrier that run_steps() meets before it reads `moved`)
   if (m) __atomic_fetch_or(&moved, m, __ATOMIC_RELAXED);
 }
 }  // namespace
@@ -501,7 +490,7 @@ void World::kick_and_drift(const StepPlan& k, int& moved) {
                       s_.tx.data(), s_.ty.data(), s_.tz.data(), s_.ffx.data(), s_.ffy.data(), s_.ffz.data(),
                       s_.nfx.data(), s_.nfy.data(), s_.nfz.data(), s_.ref_x.data(), s_.ref_y.data(),
                       s_.far_ref_x.data(), s_.far_ref_y.data()};
-  // (The loops end without a barrier: step() meets one before it reads `moved`.)
+  // (The loops end without a barrier: run_steps() meets one before it reads `moved`.)
   // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
   // whether a bead left its skin: the Verlet lists stay valid while every bead is within
   // skin/2 (horizontally) of its position at the last build, the far list within far_skin/2.
@@ -548,12 +537,7 @@ void World::forces_and_closing_kick(const StepPlan& k) {
 StepStatus World::advance(std::int64_t nsteps) {
   take_edits();
   view_current_ = false;
-  StepStatus st;
-  if (ctx_.threads > 1) {
-    st = advance_team(nsteps);
-  } else {
-    for (std::int64_t k = 0; k < nsteps && st.ok(); ++k) st = step_serial();
-  }
+  const StepStatus st = run_steps(nsteps);
   if (view_edited_) sync_view();
   return st;
 }

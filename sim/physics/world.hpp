@@ -153,11 +153,11 @@ class World {
   void evaluate_far();
   bool evaluate_near(const FusedKick* kick = nullptr);
   struct StepPlan;
-  // The two phases of step(), each run by a team (sim/physics/parallel.hpp).
-  // `moved`: bit 1 a bead left its skin (contact and near lists), bit 2 its far skin.
+  // The step driver (every thread count) and the phases it runs, each by a team
+  // (sim/physics/parallel.hpp).  `moved`: bit 1 a bead left its skin (contact and near lists),
+  // bit 2 its far skin.
+  StepStatus run_steps(std::int64_t nsteps);
   StepPlan plan_for(std::int64_t step) const;
-  StepStatus step_serial();
-  StepStatus advance_team(std::int64_t nsteps);
   void kick_and_drift(const StepPlan& k, int& moved);
   void forces_and_closing_kick(const StepPlan& k);
   // The one failure predicate of a step, read by both drivers: which failure (none when the
