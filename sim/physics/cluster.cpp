@@ -232,8 +232,8 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
         double dx = xj - xi[l], dy = yj - yi[l];
         const double dz = zj - zi[l];
         if constexpr (Periodic) {
-          dx -= lx * std::nearbyint(dx * ilx);
-          dy -= ly * std::nearbyint(dy * ily);
+          dx = lanes::min_image(dx, lx, ilx);
+          dy = lanes::min_image(dy, ly, ily);
         }
         const double r2 = dx * dx + dy * dy + dz * dz;
         const bool in = r2 < law.rc2 && r2 > 0.0;  // r2 = 0 only for the bead itself
@@ -266,16 +266,13 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
   const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
   const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
   const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), th = _mm512_set1_pd(1.5);
-  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0), zero = _mm512_setzero_pd();
-  const __m512d rc2 = _mm512_set1_pd(law.rc2), kk = _mm512_set1_pd(law.k);
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+  const __m512d rc2 = _mm512_set1_pd(law.rc2);
+  const law::Dipole<__m512d> dl(law);
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-  // Far part only (DipoleSplit): switch constants.
-  const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w), three = _mm512_set1_pd(3.0);
-  const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
-  const __m512d k3 = _mm512_set1_pd(law.k / 3.0), m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
+  // Far part only (DipoleSplit): the switch.
+  const law::Switch<__m512d> sw(sp);
   const __m512d rout2 = _mm512_set1_pd(sp.r_out * sp.r_out);
   __m512d ax = zero, ay = zero, az = zero;
   for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
@@ -285,47 +282,26 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
       __m512d dy = _mm512_sub_pd(_mm512_set1_pd(L.ys[k]), yi);
       const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(L.zs[k]), zi);
       if constexpr (Periodic) {
-        dx = _mm512_fnmadd_pd(vlx, _mm512_roundscale_pd(_mm512_mul_pd(dx, vilx), rn), dx);
-        dy = _mm512_fnmadd_pd(vly, _mm512_roundscale_pd(_mm512_mul_pd(dy, vily), rn), dy);
+        dx = lanes::min_image(dx, vlx, vilx);
+        dy = lanes::min_image(dy, vly, vily);
       }
       __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
       const __mmask8 in = _mm512_cmp_pd_mask(r2, rc2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
       r2 = _mm512_mask_blend_pd(in, one, r2);
-      __m512d ir = _mm512_rsqrt14_pd(r2);
-      const __m512d hr2 = _mm512_mul_pd(half, r2);
-      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
-      ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
-      const __m512d ir2 = _mm512_mul_pd(ir, ir);
-      // Eq. 2: force on j is s [(1 - 5 dz^2/r^2) r + 2 dz e_z], s = K / r^5; on i the opposite.
-      const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
-      const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
-      const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
+      __m512d ir, ir2;
+      lanes::inverse_root(r2, ir, ir2);
+      // Eq. 2 (laws.hpp): force on j, on i the opposite.
+      const law::Eq2<__m512d> e(dl.k, dz, ir, ir2);
       // The whole force; for the far part also beyond r_s, where u = 1 makes 1 - S = 1 and
       // S' = 0 exactly (the switch would give the same bits): most j-beads of a far list are
       // beyond r_s from all eight i-lanes and skip the switch (kernel_bench
       // BM_DipoleFarClustered/threads:1: 499 -> 285 us, the full kernel 250).
       bool plain = true;
       if constexpr (P != Part::full) plain = _mm512_mask_cmp_pd_mask(in, r2, rout2, _CMP_LT_OQ) == 0;
-      if (plain) {
-        ax = _mm512_mask3_fnmadd_pd(cv, dx, ax, in);
-        ay = _mm512_mask3_fnmadd_pd(cv, dy, ay, in);
-        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(two, sv, cv), dz, az, in);
-      } else {
-        // DipoleSplit far part: (1 - S) F + U S'(r) r/|r|, with u = clamp((r - r_in)/w, 0, 1),
-        // 1 - S = u^3 (10 - 15u + 6u^2), S' = -30 u^2 (1 - u)^2 / w, U = (K/3)(1 - 3 dz^2/r^2)/r^3.
-        __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
-        u = _mm512_min_pd(_mm512_max_pd(u, zero), one);
-        const __m512d u2 = _mm512_mul_pd(u, u), v = _mm512_sub_pd(one, u);
-        const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
-        const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
-        const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
-        const __m512d gg = g;  // 1 - S
-        const __m512d hh = _mm512_mul_pd(_mm512_mul_pd(uu, ds), ir);
-        const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
-        ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
-        ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
-        az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
-      }
+      const law::PairCoef<__m512d> f = plain ? law::full(e) : law::split<true>(e, dl, sw, r2, ir, ir2);
+      ax = _mm512_mask3_fnmadd_pd(f.xy, dx, ax, in);
+      ay = _mm512_mask3_fnmadd_pd(f.xy, dy, ay, in);
+      az = _mm512_mask3_fnmadd_pd(f.z, dz, az, in);
     }
   }
   _mm512_storeu_pd(fx, ax);
@@ -349,19 +325,14 @@ void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law
   const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), th = _mm512_set1_ps(1.5f);
-  const __m512 five = _mm512_set1_ps(5.0f), two = _mm512_set1_ps(2.0f), three = _mm512_set1_ps(3.0f);
-  const __m512 zero = _mm512_setzero_ps();
-  const __m512 rc2 = _mm512_set1_ps(static_cast<float>(law.rc2)), kk = _mm512_set1_ps(static_cast<float>(law.k));
-  const __m512 k3 = _mm512_set1_ps(static_cast<float>(law.k / 3.0));
-  const __m512 rin = _mm512_set1_ps(static_cast<float>(sp.r_in)), iw = _mm512_set1_ps(static_cast<float>(sp.inv_w));
-  const __m512 six = _mm512_set1_ps(6.0f), m15 = _mm512_set1_ps(-15.0f), ten = _mm512_set1_ps(10.0f);
-  const __m512 m30iw = _mm512_set1_ps(static_cast<float>(-30.0 * sp.inv_w));
+  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
+  const __m512 rc2 = _mm512_set1_ps(static_cast<float>(law.rc2));
+  const law::Dipole<__m512> dl(law);
+  const law::Switch<__m512> sw(sp);
   const __m512 rout2 = _mm512_set1_ps(static_cast<float>(sp.r_out * sp.r_out));
   const auto sep = [&](double cj, __m512d ci, __m512d len, __m512d ilen) {
     __m512d d = _mm512_sub_pd(_mm512_set1_pd(cj), ci);
-    if constexpr (Periodic) d = _mm512_fnmadd_pd(len, _mm512_roundscale_pd(_mm512_mul_pd(d, ilen), rn), d);
+    if constexpr (Periodic) d = lanes::min_image(d, len, ilen);
     return d;
   };
   const auto join = [](__m512d lo, __m512d hi) {
@@ -378,31 +349,15 @@ void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law
     __m512 r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
     const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, rc2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
     r2 = _mm512_mask_blend_ps(in, one, r2);
-    __m512 ir = _mm512_rsqrt14_ps(r2);
-    ir = _mm512_mul_ps(ir, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(ir, ir), th));
-    const __m512 ir2 = _mm512_mul_ps(ir, ir);
-    // Eq. 2, as cluster_avx512.
-    const __m512 sv = _mm512_mul_ps(kk, _mm512_mul_ps(_mm512_mul_ps(ir2, ir2), ir));
-    const __m512 dz2r2 = _mm512_mul_ps(_mm512_mul_ps(dz, dz), ir2);
-    const __m512 cv = _mm512_mul_ps(sv, _mm512_fnmadd_ps(five, dz2r2, one));
-    if (_mm512_mask_cmp_ps_mask(in, r2, rout2, _CMP_LT_OQ) == 0) {
-      ax = _mm512_mask3_fnmadd_ps(cv, dx, ax, in);
-      ay = _mm512_mask3_fnmadd_ps(cv, dy, ay, in);
-      az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(two, sv, cv), dz, az, in);
-    } else {
-      // The DipoleSplit far part, as cluster_avx512.
-      __m512 u = _mm512_mul_ps(_mm512_sub_ps(_mm512_mul_ps(r2, ir), rin), iw);
-      u = _mm512_min_ps(_mm512_max_ps(u, zero), one);
-      const __m512 u2 = _mm512_mul_ps(u, u), v = _mm512_sub_ps(one, u);
-      const __m512 g = _mm512_mul_ps(_mm512_mul_ps(u2, u), _mm512_fmadd_ps(_mm512_fmadd_ps(six, u, m15), u, ten));
-      const __m512 ds = _mm512_mul_ps(m30iw, _mm512_mul_ps(u2, _mm512_mul_ps(v, v)));
-      const __m512 uu = _mm512_mul_ps(k3, _mm512_mul_ps(_mm512_fnmadd_ps(three, dz2r2, one), _mm512_mul_ps(ir2, ir)));
-      const __m512 hh = _mm512_mul_ps(_mm512_mul_ps(uu, ds), ir);
-      const __m512 cf = _mm512_fmadd_ps(g, cv, hh);
-      ax = _mm512_mask3_fnmadd_ps(cf, dx, ax, in);
-      ay = _mm512_mask3_fnmadd_ps(cf, dy, ay, in);
-      az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(_mm512_mul_ps(two, g), sv, cf), dz, az, in);
-    }
+    __m512 ir, ir2;
+    lanes::inverse_root(r2, ir, ir2);
+    // Eq. 2 and the far part (laws.hpp) in float, as cluster_avx512.
+    const law::Eq2<__m512> e(dl.k, dz, ir, ir2);
+    const bool plain = _mm512_mask_cmp_ps_mask(in, r2, rout2, _CMP_LT_OQ) == 0;
+    const law::PairCoef<__m512> f = plain ? law::full(e) : law::split<true>(e, dl, sw, r2, ir, ir2);
+    ax = _mm512_mask3_fnmadd_ps(f.xy, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_ps(f.xy, dy, ay, in);
+    az = _mm512_mask3_fnmadd_ps(f.z, dz, az, in);
   }
   const auto fold = [](__m512 a) {
     return _mm512_cvtps_pd(_mm256_add_ps(_mm512_castps512_ps256(a), _mm512_extractf32x8_ps(a, 1)));

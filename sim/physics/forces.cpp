@@ -1,4 +1,5 @@
 #include "sim/physics/forces.hpp"
+#include "sim/physics/kick.hpp"
 #include "sim/physics/parallel.hpp"
 
 #include <Eigen/Core>
@@ -78,8 +79,8 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
       double dx = x[j] - xi, dy = y[j] - yi;
       const double dz = z[j] - zi;
       if constexpr (Periodic) {
-        dx -= lx * std::nearbyint(dx * ilx);
-        dy -= ly * std::nearbyint(dy * ily);
+        dx = lanes::min_image(dx, lx, ilx);
+        dy = lanes::min_image(dy, ly, ily);
       }
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (r2 >= reach2) continue;
@@ -555,8 +556,8 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
       double dx = x[j] - x[i], dy = y[j] - y[i];
       const double dz = z[j] - z[i];
       if (periodic) {
-        dx -= lx * std::nearbyint(dx * (1.0 / lx));
-        dy -= ly * std::nearbyint(dy * (1.0 / ly));
+        dx = lanes::min_image(dx, lx, 1.0 / lx);
+        dy = lanes::min_image(dy, ly, 1.0 / ly);
       }
       touch[e] = dx * dx + dy * dy + dz * dz < ev.a2;
     }
@@ -578,8 +579,8 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
         double dx = x[j] - x[i], dy = y[j] - y[i];
         const double dz = z[j] - z[i];
         if (periodic) {
-          dx -= lx * std::nearbyint(dx * (1.0 / lx));
-          dy -= ly * std::nearbyint(dy * (1.0 / ly));
+          dx = lanes::min_image(dx, lx, 1.0 / lx);
+          dy = lanes::min_image(dy, ly, 1.0 / ly);
         }
         const double r2 = dx * dx + dy * dy + dz * dz;
         contact_pair(ev.law, ev.a, ev.radius, dx, dy, dz, r2, vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i],

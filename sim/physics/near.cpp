@@ -1,4 +1,5 @@
 #include "sim/physics/near.hpp"
+#include "sim/physics/kick.hpp"
 #include "sim/physics/parallel.hpp"
 
 #include <algorithm>
@@ -22,16 +23,11 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
                              int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2, const Box& box,
                              double& fx, double& fy, double& fz) {
   const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), th = _mm512_set1_pd(1.5);
-  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0), three = _mm512_set1_pd(3.0);
-  const __m512d zero = _mm512_setzero_pd();
-  const __m512d vrs2 = _mm512_set1_pd(rs2), kk = _mm512_set1_pd(law.k), k3 = _mm512_set1_pd(law.k / 3.0);
-  const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w);
-  const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
-  const __m512d m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
+  const law::Dipole<__m512d> dl(law);
+  const law::Switch<__m512d> sw(sp);
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
   __m512d ax = zero, ay = zero, az = zero;
   for (int k = b; k < e; k += 8) {
     const __mmask8 lanes = static_cast<__mmask8>(e - k >= 8 ? 0xFF : (1u << (e - k)) - 1u);
@@ -40,37 +36,21 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
     __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(yi, lanes, j, y, 8), yi);
     const __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zi, lanes, j, z, 8), zi);
     if constexpr (Periodic) {
-      dx = _mm512_fnmadd_pd(vlx, _mm512_roundscale_pd(_mm512_mul_pd(dx, vilx), rn), dx);
-      dy = _mm512_fnmadd_pd(vly, _mm512_roundscale_pd(_mm512_mul_pd(dy, vily), rn), dy);
+      dx = lanes::min_image(dx, vlx, vilx);
+      dy = lanes::min_image(dy, vly, vily);
     }
     __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
     // Lanes past the list's end gathered bead i itself: r2 = 0, masked out with the far pairs.
     const __mmask8 in = _mm512_mask_cmp_pd_mask(lanes, r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
     // (no early exit for empty lanes: the branch mispredicts more than the arithmetic costs)
     r2 = _mm512_mask_blend_pd(in, one, r2);
-    __m512d ir = _mm512_rsqrt14_pd(r2);
-    const __m512d hr2 = _mm512_mul_pd(half, r2);
-    ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
-    ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
-    const __m512d ir2 = _mm512_mul_pd(ir, ir);
-    // Eq. 2: force on j is s [(1 - 5 dz^2/r^2) r + 2 dz e_z], s = K / r^5; on i the opposite.
-    const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
-    const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
-    const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
-    // DipoleSplit near part: S F - U S'(r) r/|r|, u = clamp((r - r_in)/w, 0, 1),
-    // S = 1 - u^3 (10 - 15u + 6u^2), S' = -30 u^2 (1 - u)^2 / w, U = (K/3)(1 - 3 dz^2/r^2)/r^3.
-    __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
-    u = _mm512_min_pd(_mm512_max_pd(u, zero), one);
-    const __m512d u2 = _mm512_mul_pd(u, u), v = _mm512_sub_pd(one, u);
-    const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
-    const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
-    const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
-    const __m512d gg = _mm512_sub_pd(one, g);  // S
-    const __m512d hh = _mm512_mul_pd(_mm512_mul_pd(uu, ds), _mm512_sub_pd(zero, ir));
-    const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
-    ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
-    az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
+    __m512d ir, ir2;
+    lanes::inverse_root(r2, ir, ir2);
+    // Eq. 2 and the DipoleSplit near part (laws.hpp).
+    const law::PairCoef<__m512d> f = law::split<false>(law::Eq2<__m512d>(dl.k, dz, ir, ir2), dl, sw, r2, ir, ir2);
+    ax = _mm512_mask3_fnmadd_pd(f.xy, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_pd(f.xy, dy, ay, in);
+    az = _mm512_mask3_fnmadd_pd(f.z, dz, az, in);
   }
   fx = _mm512_reduce_add_pd(ax);
   fy = _mm512_reduce_add_pd(ay);
@@ -85,16 +65,11 @@ inline void near_block_avx512(const double* x, const double* y, const double* z,
                               int width, int a0, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                               const Box& box, double* fx, double* fy, double* fz) {
   const __m512d xi = _mm512_loadu_pd(x + a0), yi = _mm512_loadu_pd(y + a0), zi = _mm512_loadu_pd(z + a0);
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), th = _mm512_set1_pd(1.5);
-  const __m512d five = _mm512_set1_pd(5.0), two = _mm512_set1_pd(2.0), three = _mm512_set1_pd(3.0);
-  const __m512d zero = _mm512_setzero_pd();
-  const __m512d vrs2 = _mm512_set1_pd(rs2), kk = _mm512_set1_pd(law.k), k3 = _mm512_set1_pd(law.k / 3.0);
-  const __m512d rin = _mm512_set1_pd(sp.r_in), iw = _mm512_set1_pd(sp.inv_w);
-  const __m512d six = _mm512_set1_pd(6.0), m15 = _mm512_set1_pd(-15.0), ten = _mm512_set1_pd(10.0);
-  const __m512d m30iw = _mm512_set1_pd(-30.0 * sp.inv_w);
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
+  const law::Dipole<__m512d> dl(law);
+  const law::Switch<__m512d> sw(sp);
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
   __m512d ax = zero, ay = zero, az = zero;
   for (int k = 0; k < width; ++k) {
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ell + 8 * k));
@@ -102,34 +77,20 @@ inline void near_block_avx512(const double* x, const double* y, const double* z,
     __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(j, y, 8), yi);
     const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(j, z, 8), zi);
     if constexpr (Periodic) {
-      dx = _mm512_fnmadd_pd(vlx, _mm512_roundscale_pd(_mm512_mul_pd(dx, vilx), rn), dx);
-      dy = _mm512_fnmadd_pd(vly, _mm512_roundscale_pd(_mm512_mul_pd(dy, vily), rn), dy);
+      dx = lanes::min_image(dx, vlx, vilx);
+      dy = lanes::min_image(dy, vly, vily);
     }
     __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
     // Padding entries are the row itself: r2 = 0, masked out with the far pairs.
     const __mmask8 in = _mm512_cmp_pd_mask(r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
     r2 = _mm512_mask_blend_pd(in, one, r2);
-    __m512d ir = _mm512_rsqrt14_pd(r2);
-    const __m512d hr2 = _mm512_mul_pd(half, r2);
-    ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
-    ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), th));
-    const __m512d ir2 = _mm512_mul_pd(ir, ir);
-    // Eq. 2 and the DipoleSplit near part, as near_bead_avx512.
-    const __m512d sv = _mm512_mul_pd(kk, _mm512_mul_pd(_mm512_mul_pd(ir2, ir2), ir));
-    const __m512d dz2r2 = _mm512_mul_pd(_mm512_mul_pd(dz, dz), ir2);
-    const __m512d cv = _mm512_mul_pd(sv, _mm512_fnmadd_pd(five, dz2r2, one));
-    __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(r2, ir), rin), iw);
-    u = _mm512_min_pd(_mm512_max_pd(u, zero), one);
-    const __m512d u2 = _mm512_mul_pd(u, u), v = _mm512_sub_pd(one, u);
-    const __m512d g = _mm512_mul_pd(_mm512_mul_pd(u2, u), _mm512_fmadd_pd(_mm512_fmadd_pd(six, u, m15), u, ten));
-    const __m512d ds = _mm512_mul_pd(m30iw, _mm512_mul_pd(u2, _mm512_mul_pd(v, v)));
-    const __m512d uu = _mm512_mul_pd(k3, _mm512_mul_pd(_mm512_fnmadd_pd(three, dz2r2, one), _mm512_mul_pd(ir2, ir)));
-    const __m512d gg = _mm512_sub_pd(one, g);  // S
-    const __m512d hh = _mm512_mul_pd(_mm512_mul_pd(uu, ds), _mm512_sub_pd(zero, ir));
-    const __m512d cf = _mm512_fmadd_pd(gg, cv, hh);
-    ax = _mm512_mask3_fnmadd_pd(cf, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_pd(cf, dy, ay, in);
-    az = _mm512_mask3_fnmadd_pd(_mm512_fmadd_pd(_mm512_mul_pd(two, gg), sv, cf), dz, az, in);
+    __m512d ir, ir2;
+    lanes::inverse_root(r2, ir, ir2);
+    // Eq. 2 and the DipoleSplit near part (laws.hpp).
+    const law::PairCoef<__m512d> f = law::split<false>(law::Eq2<__m512d>(dl.k, dz, ir, ir2), dl, sw, r2, ir, ir2);
+    ax = _mm512_mask3_fnmadd_pd(f.xy, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_pd(f.xy, dy, ay, in);
+    az = _mm512_mask3_fnmadd_pd(f.z, dz, az, in);
   }
   _mm512_storeu_pd(fx, ax);
   _mm512_storeu_pd(fy, ay);
@@ -148,19 +109,14 @@ inline void near_bead_avx512_single(const double* x, const double* y, const doub
   const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
   const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
   const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
-  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), th = _mm512_set1_ps(1.5f);
-  const __m512 five = _mm512_set1_ps(5.0f), two = _mm512_set1_ps(2.0f), three = _mm512_set1_ps(3.0f);
-  const __m512 zero = _mm512_setzero_ps();
-  const __m512 vrs2 = _mm512_set1_ps(static_cast<float>(rs2)), kk = _mm512_set1_ps(static_cast<float>(law.k));
-  const __m512 k3 = _mm512_set1_ps(static_cast<float>(law.k / 3.0));
-  const __m512 rin = _mm512_set1_ps(static_cast<float>(sp.r_in)), iw = _mm512_set1_ps(static_cast<float>(sp.inv_w));
-  const __m512 six = _mm512_set1_ps(6.0f), m15 = _mm512_set1_ps(-15.0f), ten = _mm512_set1_ps(10.0f);
-  const __m512 m30iw = _mm512_set1_ps(static_cast<float>(-30.0 * sp.inv_w));
+  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
+  const __m512 vrs2 = _mm512_set1_ps(static_cast<float>(rs2));
+  const law::Dipole<__m512> dl(law);
+  const law::Switch<__m512> sw(sp);
   // The separation along one axis of eight listed neighbours, in double, wrapped.
   const auto sep = [](const double* c, __m512d ci, __mmask8 m, __m256i j, __m512d len, __m512d ilen) {
     __m512d d = _mm512_sub_pd(_mm512_mask_i32gather_pd(ci, m, j, c, 8), ci);
-    if constexpr (Periodic) d = _mm512_fnmadd_pd(len, _mm512_roundscale_pd(_mm512_mul_pd(d, ilen), rn), d);
+    if constexpr (Periodic) d = lanes::min_image(d, len, ilen);
     return d;
   };
   const auto join = [](__m512d lo, __m512d hi) {
@@ -187,25 +143,13 @@ inline void near_bead_avx512_single(const double* x, const double* y, const doub
     // Lanes past the list's end gathered bead i itself: r2 = 0, masked out with the far pairs.
     const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
     r2 = _mm512_mask_blend_ps(in, one, r2);
-    __m512 ir = _mm512_rsqrt14_ps(r2);
-    ir = _mm512_mul_ps(ir, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(ir, ir), th));
-    const __m512 ir2 = _mm512_mul_ps(ir, ir);
-    // Eq. 2, and the DipoleSplit near part, as in near_bead_avx512.
-    const __m512 sv = _mm512_mul_ps(kk, _mm512_mul_ps(_mm512_mul_ps(ir2, ir2), ir));
-    const __m512 dz2r2 = _mm512_mul_ps(_mm512_mul_ps(dz, dz), ir2);
-    const __m512 cv = _mm512_mul_ps(sv, _mm512_fnmadd_ps(five, dz2r2, one));
-    __m512 u = _mm512_mul_ps(_mm512_sub_ps(_mm512_mul_ps(r2, ir), rin), iw);
-    u = _mm512_min_ps(_mm512_max_ps(u, zero), one);
-    const __m512 u2 = _mm512_mul_ps(u, u), v = _mm512_sub_ps(one, u);
-    const __m512 g = _mm512_mul_ps(_mm512_mul_ps(u2, u), _mm512_fmadd_ps(_mm512_fmadd_ps(six, u, m15), u, ten));
-    const __m512 ds = _mm512_mul_ps(m30iw, _mm512_mul_ps(u2, _mm512_mul_ps(v, v)));
-    const __m512 uu = _mm512_mul_ps(k3, _mm512_mul_ps(_mm512_fnmadd_ps(three, dz2r2, one), _mm512_mul_ps(ir2, ir)));
-    const __m512 gg = _mm512_sub_ps(one, g);  // S
-    const __m512 hh = _mm512_mul_ps(_mm512_mul_ps(uu, ds), _mm512_sub_ps(zero, ir));
-    const __m512 cf = _mm512_fmadd_ps(gg, cv, hh);
-    ax = _mm512_mask3_fnmadd_ps(cf, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_ps(cf, dy, ay, in);
-    az = _mm512_mask3_fnmadd_ps(_mm512_fmadd_ps(_mm512_mul_ps(two, gg), sv, cf), dz, az, in);
+    __m512 ir, ir2;
+    lanes::inverse_root(r2, ir, ir2);
+    // Eq. 2 and the DipoleSplit near part (laws.hpp), in float.
+    const law::PairCoef<__m512> f = law::split<false>(law::Eq2<__m512>(dl.k, dz, ir, ir2), dl, sw, r2, ir, ir2);
+    ax = _mm512_mask3_fnmadd_ps(f.xy, dx, ax, in);
+    ay = _mm512_mask3_fnmadd_ps(f.xy, dy, ay, in);
+    az = _mm512_mask3_fnmadd_ps(f.z, dz, az, in);
   }
   fx = static_cast<double>(_mm512_reduce_add_ps(ax));
   fy = static_cast<double>(_mm512_reduce_add_ps(ay));
@@ -214,7 +158,7 @@ inline void near_bead_avx512_single(const double* x, const double* y, const doub
 #endif
 #endif
 
-// The same, one neighbour at a time (split_dipole_force, forces.hpp).
+// The same, one neighbour at a time (split_dipole_force, laws.hpp).
 template <bool Periodic>
 inline void near_bead_portable(const double* x, const double* y, const double* z, const std::int32_t* idx, int b,
                                int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
@@ -227,8 +171,8 @@ inline void near_bead_portable(const double* x, const double* y, const double* z
     double dx = x[j] - xi, dy = y[j] - yi;
     const double dz = z[j] - zi;
     if constexpr (Periodic) {
-      dx -= box.lx * std::nearbyint(dx * ilx);
-      dy -= box.ly * std::nearbyint(dy * ily);
+      dx = lanes::min_image(dx, box.lx, ilx);
+      dy = lanes::min_image(dy, box.ly, ily);
     }
     const double r2 = dx * dx + dy * dy + dz * dz;
     if (r2 >= rs2 || r2 <= 0.0) continue;
@@ -247,31 +191,22 @@ inline void near_bead_portable_single(const double* x, const double* y, const do
                                       const Box& box, double& fx, double& fy, double& fz) {
   const double xi = x[i], yi = y[i], zi = z[i];
   const double ilx = 1.0 / box.lx, ily = 1.0 / box.ly;
-  const float k = static_cast<float>(law.k), rin = static_cast<float>(sp.r_in), iw = static_cast<float>(sp.inv_w);
   float ax = 0.0f, ay = 0.0f, az = 0.0f;
   for (int q = b; q < e; ++q) {
     const int j = idx[q];
     double ddx = x[j] - xi, ddy = y[j] - yi;
     if constexpr (Periodic) {
-      ddx -= box.lx * std::nearbyint(ddx * ilx);
-      ddy -= box.ly * std::nearbyint(ddy * ily);
+      ddx = lanes::min_image(ddx, box.lx, ilx);
+      ddy = lanes::min_image(ddy, box.ly, ily);
     }
     const float dx = static_cast<float>(ddx), dy = static_cast<float>(ddy), dz = static_cast<float>(z[j] - zi);
     const float r2 = dx * dx + dy * dy + dz * dz;
     if (!(r2 < static_cast<float>(rs2)) || r2 <= 0.0f) continue;
-    // split_dipole_force<false> (forces.hpp) in float.
-    const float inv_r2 = 1.0f / r2, inv_r = std::sqrt(inv_r2);
-    const float sv = k * inv_r2 * inv_r2 * inv_r;
-    const float c = sv * (1.0f - 5.0f * dz * dz * inv_r2);
-    const float uu = k / 3.0f * (1.0f - 3.0f * dz * dz * inv_r2) * inv_r2 * inv_r;
-    float u = (r2 * inv_r - rin) * iw;
-    u = u < 0.0f ? 0.0f : (u > 1.0f ? 1.0f : u);
-    const float S = 1.0f - u * u * u * (10.0f + u * (6.0f * u - 15.0f));
-    const float dS = -30.0f * u * u * (1.0f - u) * (1.0f - u) * iw;
-    const float h = -uu * dS * inv_r;
-    ax -= (S * c + h) * dx;
-    ay -= (S * c + h) * dy;
-    az -= (S * c + h) * dz + 2.0f * S * sv * dz;
+    float gx, gy, gz;
+    split_dipole_force<false>(law, sp, dx, dy, dz, r2, gx, gy, gz);
+    ax -= gx;
+    ay -= gy;
+    az -= gz;
   }
   fx = ax;
   fy = ay;

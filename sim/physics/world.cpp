@@ -472,8 +472,8 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
       // (minimum image: the near lists' rebuilds wrap positions into the box)
       double ex = x[i] - frx[i], ey = y[i] - fry[i];
       if (periodic) {
-        ex -= lx * std::nearbyint(ex * (1.0 / lx));
-        ey -= ly * std::nearbyint(ey * (1.0 / ly));
+        ex = lanes::min_image(ex, lx, 1.0 / lx);
+        ey = lanes::min_image(ey, ly, 1.0 / ly);
       }
       m |= (ex * ex + ey * ey > lim2_far) << 1;
     }

@@ -32,6 +32,7 @@
 #include "sim/physics/near.hpp"
 #include "sim/physics/parallel.hpp"
 #include "sim/physics/forces.hpp"
+#include "sim/physics/kick.hpp"
 #include "sim/physics/neighbour.hpp"
 #include "sim/model/params.hpp"
 #include "sim/model/state.hpp"
