@@ -52,11 +52,12 @@ if(MAGBEADS_OPENMP)
   target_link_libraries(magbeads_physics PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(magbeads_physics PUBLIC MAGBEADS_HAVE_OPENMP=1)
 endif()
-# GCC 12 warns inside its own AVX-512 gather intrinsics (a known false positive), and about the
+# GCC 12 warns inside its own AVX-512 gather and reduction intrinsics (known false positives:
+# the headers' deliberately undefined registers, GCC PR 105593), and about the
 # register types' may_alias attribute, which a template argument drops: the laws take lanes
 # by value (physics/lanes.hpp), never through a pointer, so nothing aliases through them.
 set_source_files_properties(physics/forces.cpp physics/cluster.cpp physics/near.cpp
-                            PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-ignored-attributes")
+                            PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized;-Wno-ignored-attributes")
 
 add_library(magbeads_sim INTERFACE)
 target_link_libraries(magbeads_sim INTERFACE magbeads_run)

@@ -222,7 +222,7 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
     yi[l] = ys[c * W + l];
     zi[l] = zs[c * W + l];
   }
-  const double lx = box.lx, ly = box.ly, ilx = 1.0 / lx, ily = 1.0 / ly;
+  const lanes::Sides<double> sides(box.lx, box.ly);
   for (int q = L.offset[c]; q < L.offset[c + 1]; ++q) {
     {
       const int k = L.jslot[q];
@@ -231,10 +231,7 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
       for (int l = 0; l < W; ++l) {
         double dx = xj - xi[l], dy = yj - yi[l];
         const double dz = zj - zi[l];
-        if constexpr (Periodic) {
-          dx = lanes::min_image(dx, lx, ilx);
-          dy = lanes::min_image(dy, ly, ily);
-        }
+        if constexpr (Periodic) sides.wrap(dx, dy);
         const double r2 = dx * dx + dy * dy + dz * dz;
         const bool in = r2 < law.rc2 && r2 > 0.0;  // r2 = 0 only for the bead itself
         const double r2s = in ? r2 : 1.0;
@@ -266,11 +263,10 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
   const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
   const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
   const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
-  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+  const __m512d zero = _mm512_setzero_pd();
   const __m512d rc2 = _mm512_set1_pd(law.rc2);
   const law::Dipole<__m512d> dl(law);
-  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
-  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  const lanes::Sides<__m512d> sides(box.lx, box.ly);
   // Far part only (DipoleSplit): the switch.
   const law::Switch<__m512d> sw(sp);
   const __m512d rout2 = _mm512_set1_pd(sp.r_out * sp.r_out);
@@ -281,27 +277,20 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
       __m512d dx = _mm512_sub_pd(_mm512_set1_pd(L.xs[k]), xi);
       __m512d dy = _mm512_sub_pd(_mm512_set1_pd(L.ys[k]), yi);
       const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(L.zs[k]), zi);
-      if constexpr (Periodic) {
-        dx = lanes::min_image(dx, vlx, vilx);
-        dy = lanes::min_image(dy, vly, vily);
-      }
-      __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
-      const __mmask8 in = _mm512_cmp_pd_mask(r2, rc2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
-      r2 = _mm512_mask_blend_pd(in, one, r2);
-      __m512d ir, ir2;
-      lanes::inverse_root(r2, ir, ir2);
+      if constexpr (Periodic) sides.wrap(dx, dy);
+      const lanes::PairsD p = lanes::pairs_within(dx, dy, dz, 0xFF, rc2);
       // Eq. 2 (laws.hpp): force on j, on i the opposite.
-      const law::Eq2<__m512d> e(dl.k, dz, ir, ir2);
+      const law::Eq2<__m512d> e(dl.k, dz, p.ir, p.ir2);
       // The whole force; for the far part also beyond r_s, where u = 1 makes 1 - S = 1 and
       // S' = 0 exactly (the switch would give the same bits): most j-beads of a far list are
       // beyond r_s from all eight i-lanes and skip the switch (kernel_bench
       // BM_DipoleFarClustered/threads:1: 499 -> 285 us, the full kernel 250).
       bool plain = true;
-      if constexpr (P != Part::full) plain = _mm512_mask_cmp_pd_mask(in, r2, rout2, _CMP_LT_OQ) == 0;
-      const law::PairCoef<__m512d> f = plain ? law::full(e) : law::split<true>(e, dl, sw, r2, ir, ir2);
-      ax = _mm512_mask3_fnmadd_pd(f.xy, dx, ax, in);
-      ay = _mm512_mask3_fnmadd_pd(f.xy, dy, ay, in);
-      az = _mm512_mask3_fnmadd_pd(f.z, dz, az, in);
+      if constexpr (P != Part::full) plain = _mm512_mask_cmp_pd_mask(p.in, p.r2, rout2, _CMP_LT_OQ) == 0;
+      const law::PairCoef<__m512d> f = plain ? law::full(e) : law::split<true>(e, dl, sw, p.r2, p.ir, p.ir2);
+      ax = lanes::fnmadd_in(p.in, f.xy, dx, ax);
+      ay = lanes::fnmadd_in(p.in, f.xy, dy, ay);
+      az = lanes::fnmadd_in(p.in, f.z, dz, az);
     }
   }
   _mm512_storeu_pd(fx, ax);
@@ -323,9 +312,8 @@ void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law
   const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
   const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
   const __m512d zi = _mm512_loadu_pd(L.zs.data() + c * W);
-  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
-  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
+  const lanes::Sides<__m512d> sides(box.lx, box.ly);
+  const __m512 zero = _mm512_setzero_ps();
   const __m512 rc2 = _mm512_set1_ps(static_cast<float>(law.rc2));
   const law::Dipole<__m512> dl(law);
   const law::Switch<__m512> sw(sp);
@@ -343,21 +331,17 @@ void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law
   for (int q = q0; q < q1; q += 2) {
     const int ka = L.jslot[q], kb = L.jslot[q + 1 < q1 ? q + 1 : q];
     const __mmask16 lanes = q + 1 < q1 ? 0xFFFF : 0x00FF;
-    const __m512 dx = join(sep(L.xs[ka], xi, vlx, vilx), sep(L.xs[kb], xi, vlx, vilx));
-    const __m512 dy = join(sep(L.ys[ka], yi, vly, vily), sep(L.ys[kb], yi, vly, vily));
-    const __m512 dz = join(sep(L.zs[ka], zi, vlx, vilx), sep(L.zs[kb], zi, vlx, vilx));
-    __m512 r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
-    const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, rc2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
-    r2 = _mm512_mask_blend_ps(in, one, r2);
-    __m512 ir, ir2;
-    lanes::inverse_root(r2, ir, ir2);
+    const __m512 dx = join(sep(L.xs[ka], xi, sides.lx, sides.ilx), sep(L.xs[kb], xi, sides.lx, sides.ilx));
+    const __m512 dy = join(sep(L.ys[ka], yi, sides.ly, sides.ily), sep(L.ys[kb], yi, sides.ly, sides.ily));
+    const __m512 dz = join(sep(L.zs[ka], zi, sides.lx, sides.ilx), sep(L.zs[kb], zi, sides.lx, sides.ilx));
+    const lanes::PairsF p = lanes::pairs_within(dx, dy, dz, lanes, rc2);
     // Eq. 2 and the far part (laws.hpp) in float, as cluster_avx512.
-    const law::Eq2<__m512> e(dl.k, dz, ir, ir2);
-    const bool plain = _mm512_mask_cmp_ps_mask(in, r2, rout2, _CMP_LT_OQ) == 0;
-    const law::PairCoef<__m512> f = plain ? law::full(e) : law::split<true>(e, dl, sw, r2, ir, ir2);
-    ax = _mm512_mask3_fnmadd_ps(f.xy, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_ps(f.xy, dy, ay, in);
-    az = _mm512_mask3_fnmadd_ps(f.z, dz, az, in);
+    const law::Eq2<__m512> e(dl.k, dz, p.ir, p.ir2);
+    const bool plain = _mm512_mask_cmp_ps_mask(p.in, p.r2, rout2, _CMP_LT_OQ) == 0;
+    const law::PairCoef<__m512> f = plain ? law::full(e) : law::split<true>(e, dl, sw, p.r2, p.ir, p.ir2);
+    ax = lanes::fnmadd_in(p.in, f.xy, dx, ax);
+    ay = lanes::fnmadd_in(p.in, f.xy, dy, ay);
+    az = lanes::fnmadd_in(p.in, f.z, dz, az);
   }
   const auto fold = [](__m512 a) {
     return _mm512_cvtps_pd(_mm256_add_ps(_mm512_castps512_ps256(a), _mm512_extractf32x8_ps(a, 1)));

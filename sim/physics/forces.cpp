@@ -314,6 +314,15 @@ struct WallPass {
   int* contacts;
 
   Kinematics kinematics(int i) const { return {vx[i], vy[i], vz[i] - vw, wx[i], wy[i], wz[i]}; }
+  // A bead's gaps to the sandpaper's and the lid's contact planes [m]; < 0 is an overlap.
+  double floor_gap(int i) const { return (z[i] - z_floor) - radius; }
+  double lid_gap(int i) const { return (z_lid - z[i]) - radius; }
+  // Gravity along -z (Sec. II A), where a bead's wall sums start.
+  WallSum gravity() const {
+    WallSum w;
+    w.fz = -weight;
+    return w;
+  }
 
   // Bead i's plate contacts and gravity into its forces (set, or added to) and its tallies.
   template <bool Overwrite>
@@ -335,17 +344,15 @@ struct WallPass {
   template <bool Overwrite, int D>
   inline void floor_and_lid(int i) const {
     const Kinematics k = kinematics(i);
-    WallSum w;
-    w.fz = -weight;  // gravity along -z (Sec. II A)
+    WallSum w = gravity();
     // The overlap with the sandpaper is measured from the flat plane; the force acts along the
     // tilted normal, which redirects part of the vertical speed sideways.
     // (in contact exactly when the bead's floor_contact flag is set, which the detection loop
     // did from the same comparison; taken from z, so that the loop reads only doubles: with the byte flag GCC
     // vectorised it 64 beads wide, eight registers per double, spilled to the stack)
-    const double df = (z[i] - z_floor) - radius;
+    const double df = floor_gap(i), dl = lid_gap(i);
     wall_contact<D>(floor, df < 0.0, nx[i], ny[i], nz[i], df, k, radius, kn, w);
     // Smooth lid: normal -e_z.
-    const double dl = (z_lid - z[i]) - radius;
     wall_contact(lid, dl < 0.0, 0.0, 0.0, -1.0, dl, k, radius, kn, w);
     put<Overwrite>(i, w);
   }
@@ -357,10 +364,8 @@ struct WallPass {
   template <bool Overwrite, int D>
   inline void floor_or_lid(int i) const {
     const Kinematics k = kinematics(i);
-    WallSum w;
-    w.fz = -weight;  // gravity along -z (Sec. II A)
-    const double df = (z[i] - z_floor) - radius;
-    const double dl = (z_lid - z[i]) - radius;
+    WallSum w = gravity();
+    const double df = floor_gap(i), dl = lid_gap(i);
     const bool f = df < dl;  // nearer the sandpaper
     const ContactLaw law{f ? floor.k_n : lid.k_n, f ? floor.gamma : lid.gamma, f ? floor.mu : lid.mu,
                          f ? floor.kt_eff : lid.kt_eff};

@@ -15,6 +15,7 @@
 //                         double, ~1e-16; one for float, ~23 bits)
 //   min_image(d, len, ilen)     d - len round(d / len), ilen = 1/len: the minimum image on
 //                         periodic sides of length len [m]
+//   pairs_within(dx, dy, dz, live, reach2)   (registers) r^2, the lanes in range, 1/r, 1/r^2
 #pragma once
 
 #include <cmath>
@@ -81,10 +82,53 @@ inline void inverse_root(__m512 r2, __m512& ir, __m512& ir2) {
   ir2 = _mm512_mul_ps(ir, ir);
 }
 
+/// c - a b in the lanes of mask m, c elsewhere: a force subtracted from a bead's sums.
+inline __m512d fnmadd_in(__mmask8 m, __m512d a, __m512d b, __m512d c) { return _mm512_mask3_fnmadd_pd(a, b, c, m); }
+inline __m512 fnmadd_in(__mmask16 m, __m512 a, __m512 b, __m512 c) { return _mm512_mask3_fnmadd_ps(a, b, c, m); }
+
 inline __m512d min_image(__m512d d, __m512d len, __m512d ilen) {
   constexpr int rn = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
   return _mm512_fnmadd_pd(len, _mm512_roundscale_pd(_mm512_mul_pd(d, ilen), rn), d);
 }
+
+/// A register of pairs at separations (dx, dy, dz) [m]: r^2, the lanes of `live` with
+/// 0 < r^2 < reach2 (`in`: r^2 = 0 is a bead with itself, or padding), and 1/r, 1/r^2 with r^2
+/// taken as 1 outside `in` so that they stay finite there.
+struct PairsD {
+  __m512d r2, ir, ir2;
+  __mmask8 in;
+};
+inline PairsD pairs_within(__m512d dx, __m512d dy, __m512d dz, __mmask8 live, __m512d reach2) {
+  PairsD p;
+  p.r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+  p.in = _mm512_mask_cmp_pd_mask(live, p.r2, reach2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(p.r2, _mm512_setzero_pd(), _CMP_GT_OQ);
+  p.r2 = _mm512_mask_blend_pd(p.in, _mm512_set1_pd(1.0), p.r2);
+  inverse_root(p.r2, p.ir, p.ir2);
+  return p;
+}
+struct PairsF {
+  __m512 r2, ir, ir2;
+  __mmask16 in;
+};
+inline PairsF pairs_within(__m512 dx, __m512 dy, __m512 dz, __mmask16 live, __m512 reach2) {
+  PairsF p;
+  p.r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
+  p.in = _mm512_mask_cmp_ps_mask(live, p.r2, reach2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(p.r2, _mm512_setzero_ps(), _CMP_GT_OQ);
+  p.r2 = _mm512_mask_blend_ps(p.in, _mm512_set1_ps(1.0f), p.r2);
+  inverse_root(p.r2, p.ir, p.ir2);
+  return p;
+}
 #endif
+
+/// Periodic sides of lengths lx, ly [m] in lanes: the minimum image of a separation.
+template <class V>
+struct Sides {
+  V lx, ly, ilx, ily;
+  Sides(double x, double y) : lx(splat<V>(x)), ly(splat<V>(y)), ilx(splat<V>(1.0 / x)), ily(splat<V>(1.0 / y)) {}
+  void wrap(V& dx, V& dy) const {
+    dx = min_image(dx, lx, ilx);
+    dy = min_image(dy, ly, ily);
+  }
+};
 
 }  // namespace magbeads::sim::lanes

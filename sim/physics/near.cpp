@@ -15,6 +15,17 @@ namespace magbeads::sim {
 namespace {
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
+// The near part of Eq. 2 (laws.hpp) for a register of pairs p at separations r = r_j - r_i,
+// subtracted from the sums (ax, ay, az) of the beads i in the lanes of p.in.
+template <class V, class Pairs>
+inline void near_pairs(const Pairs& p, const law::Dipole<V>& dl, const law::Switch<V>& sw, V dx, V dy, V dz, V& ax,
+                       V& ay, V& az) {
+  const law::PairCoef<V> f = law::split<false>(law::Eq2<V>(dl.k, dz, p.ir, p.ir2), dl, sw, p.r2, p.ir, p.ir2);
+  ax = lanes::fnmadd_in(p.in, f.xy, dx, ax);
+  ay = lanes::fnmadd_in(p.in, f.xy, dy, ay);
+  az = lanes::fnmadd_in(p.in, f.z, dz, az);
+}
+
 // Near force on bead i from its list neighbours idx[b..e), eight at a time: coordinates
 // gathered, 1/r from vrsqrt14pd refined by two Newton steps (error ~1e-16), the same
 // arithmetic as the cluster kernel's near part (cluster.cpp).
@@ -23,11 +34,10 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
                              int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2, const Box& box,
                              double& fx, double& fy, double& fz) {
   const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
-  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
+  const __m512d zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
   const law::Dipole<__m512d> dl(law);
   const law::Switch<__m512d> sw(sp);
-  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
-  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  const lanes::Sides<__m512d> sides(box.lx, box.ly);
   __m512d ax = zero, ay = zero, az = zero;
   for (int k = b; k < e; k += 8) {
     const __mmask8 lanes = static_cast<__mmask8>(e - k >= 8 ? 0xFF : (1u << (e - k)) - 1u);
@@ -35,22 +45,10 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
     __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(xi, lanes, j, x, 8), xi);
     __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(yi, lanes, j, y, 8), yi);
     const __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zi, lanes, j, z, 8), zi);
-    if constexpr (Periodic) {
-      dx = lanes::min_image(dx, vlx, vilx);
-      dy = lanes::min_image(dy, vly, vily);
-    }
-    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    if constexpr (Periodic) sides.wrap(dx, dy);
     // Lanes past the list's end gathered bead i itself: r2 = 0, masked out with the far pairs.
-    const __mmask8 in = _mm512_mask_cmp_pd_mask(lanes, r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
     // (no early exit for empty lanes: the branch mispredicts more than the arithmetic costs)
-    r2 = _mm512_mask_blend_pd(in, one, r2);
-    __m512d ir, ir2;
-    lanes::inverse_root(r2, ir, ir2);
-    // Eq. 2 and the DipoleSplit near part (laws.hpp).
-    const law::PairCoef<__m512d> f = law::split<false>(law::Eq2<__m512d>(dl.k, dz, ir, ir2), dl, sw, r2, ir, ir2);
-    ax = _mm512_mask3_fnmadd_pd(f.xy, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_pd(f.xy, dy, ay, in);
-    az = _mm512_mask3_fnmadd_pd(f.z, dz, az, in);
+    near_pairs(lanes::pairs_within(dx, dy, dz, lanes, vrs2), dl, sw, dx, dy, dz, ax, ay, az);
   }
   fx = _mm512_reduce_add_pd(ax);
   fy = _mm512_reduce_add_pd(ay);
@@ -65,32 +63,19 @@ inline void near_block_avx512(const double* x, const double* y, const double* z,
                               int width, int a0, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                               const Box& box, double* fx, double* fy, double* fz) {
   const __m512d xi = _mm512_loadu_pd(x + a0), yi = _mm512_loadu_pd(y + a0), zi = _mm512_loadu_pd(z + a0);
-  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
+  const __m512d zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
   const law::Dipole<__m512d> dl(law);
   const law::Switch<__m512d> sw(sp);
-  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
-  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
+  const lanes::Sides<__m512d> sides(box.lx, box.ly);
   __m512d ax = zero, ay = zero, az = zero;
   for (int k = 0; k < width; ++k) {
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ell + 8 * k));
     __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(j, x, 8), xi);
     __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(j, y, 8), yi);
     const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(j, z, 8), zi);
-    if constexpr (Periodic) {
-      dx = lanes::min_image(dx, vlx, vilx);
-      dy = lanes::min_image(dy, vly, vily);
-    }
-    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    if constexpr (Periodic) sides.wrap(dx, dy);
     // Padding entries are the row itself: r2 = 0, masked out with the far pairs.
-    const __mmask8 in = _mm512_cmp_pd_mask(r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
-    r2 = _mm512_mask_blend_pd(in, one, r2);
-    __m512d ir, ir2;
-    lanes::inverse_root(r2, ir, ir2);
-    // Eq. 2 and the DipoleSplit near part (laws.hpp).
-    const law::PairCoef<__m512d> f = law::split<false>(law::Eq2<__m512d>(dl.k, dz, ir, ir2), dl, sw, r2, ir, ir2);
-    ax = _mm512_mask3_fnmadd_pd(f.xy, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_pd(f.xy, dy, ay, in);
-    az = _mm512_mask3_fnmadd_pd(f.z, dz, az, in);
+    near_pairs(lanes::pairs_within(dx, dy, dz, 0xFF, vrs2), dl, sw, dx, dy, dz, ax, ay, az);
   }
   _mm512_storeu_pd(fx, ax);
   _mm512_storeu_pd(fy, ay);
@@ -107,9 +92,8 @@ inline void near_bead_avx512_single(const double* x, const double* y, const doub
                                     int b, int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                                     const Box& box, double& fx, double& fy, double& fz) {
   const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
-  const __m512d vlx = _mm512_set1_pd(box.lx), vly = _mm512_set1_pd(box.ly);
-  const __m512d vilx = _mm512_set1_pd(1.0 / box.lx), vily = _mm512_set1_pd(1.0 / box.ly);
-  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
+  const lanes::Sides<__m512d> sides(box.lx, box.ly);
+  const __m512 zero = _mm512_setzero_ps();
   const __m512 vrs2 = _mm512_set1_ps(static_cast<float>(rs2));
   const law::Dipole<__m512> dl(law);
   const law::Switch<__m512> sw(sp);
@@ -129,27 +113,18 @@ inline void near_bead_avx512_single(const double* x, const double* y, const doub
     const __m512i j = _mm512_maskz_loadu_epi32(lanes, idx + k);
     const __mmask8 mlo = static_cast<__mmask8>(lanes & 0xFF), mhi = static_cast<__mmask8>(lanes >> 8);
     const __m256i jlo = _mm512_castsi512_si256(j), jhi = _mm512_extracti32x8_epi32(j, 1);
-    const __m512d dxl = sep(x, xi, mlo, jlo, vlx, vilx), dyl = sep(y, yi, mlo, jlo, vly, vily);
-    const __m512d dzl = sep(z, zi, mlo, jlo, vlx, vilx);
+    const __m512d dxl = sep(x, xi, mlo, jlo, sides.lx, sides.ilx), dyl = sep(y, yi, mlo, jlo, sides.ly, sides.ily);
+    const __m512d dzl = sep(z, zi, mlo, jlo, sides.lx, sides.ilx);
     __m512d dxh = dzero, dyh = dzero, dzh = dzero;
     if (mhi) {
-      dxh = sep(x, xi, mhi, jhi, vlx, vilx);
-      dyh = sep(y, yi, mhi, jhi, vly, vily);
-      dzh = sep(z, zi, mhi, jhi, vlx, vilx);
+      dxh = sep(x, xi, mhi, jhi, sides.lx, sides.ilx);
+      dyh = sep(y, yi, mhi, jhi, sides.ly, sides.ily);
+      dzh = sep(z, zi, mhi, jhi, sides.lx, sides.ilx);
     }
     // (dz is not wrapped: sep wraps it only on periodic sides, where |dz| < h << L leaves it as is.)
     const __m512 dx = join(dxl, dxh), dy = join(dyl, dyh), dz = join(dzl, dzh);
-    __m512 r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
     // Lanes past the list's end gathered bead i itself: r2 = 0, masked out with the far pairs.
-    const __mmask16 in = _mm512_mask_cmp_ps_mask(lanes, r2, vrs2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(r2, zero, _CMP_GT_OQ);
-    r2 = _mm512_mask_blend_ps(in, one, r2);
-    __m512 ir, ir2;
-    lanes::inverse_root(r2, ir, ir2);
-    // Eq. 2 and the DipoleSplit near part (laws.hpp), in float.
-    const law::PairCoef<__m512> f = law::split<false>(law::Eq2<__m512>(dl.k, dz, ir, ir2), dl, sw, r2, ir, ir2);
-    ax = _mm512_mask3_fnmadd_ps(f.xy, dx, ax, in);
-    ay = _mm512_mask3_fnmadd_ps(f.xy, dy, ay, in);
-    az = _mm512_mask3_fnmadd_ps(f.z, dz, az, in);
+    near_pairs(lanes::pairs_within(dx, dy, dz, lanes, vrs2), dl, sw, dx, dy, dz, ax, ay, az);
   }
   fx = static_cast<double>(_mm512_reduce_add_ps(ax));
   fy = static_cast<double>(_mm512_reduce_add_ps(ay));
@@ -164,16 +139,13 @@ inline void near_bead_portable(const double* x, const double* y, const double* z
                                int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                                const Box& box, double& fx, double& fy, double& fz) {
   const double xi = x[i], yi = y[i], zi = z[i];
-  const double ilx = 1.0 / box.lx, ily = 1.0 / box.ly;
+  const lanes::Sides<double> sides(box.lx, box.ly);
   fx = fy = fz = 0.0;
   for (int k = b; k < e; ++k) {
     const int j = idx[k];
     double dx = x[j] - xi, dy = y[j] - yi;
     const double dz = z[j] - zi;
-    if constexpr (Periodic) {
-      dx = lanes::min_image(dx, box.lx, ilx);
-      dy = lanes::min_image(dy, box.ly, ily);
-    }
+    if constexpr (Periodic) sides.wrap(dx, dy);
     const double r2 = dx * dx + dy * dy + dz * dz;
     if (r2 >= rs2 || r2 <= 0.0) continue;
     double gx, gy, gz;
@@ -190,15 +162,12 @@ inline void near_bead_portable_single(const double* x, const double* y, const do
                                       int b, int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                                       const Box& box, double& fx, double& fy, double& fz) {
   const double xi = x[i], yi = y[i], zi = z[i];
-  const double ilx = 1.0 / box.lx, ily = 1.0 / box.ly;
+  const lanes::Sides<double> sides(box.lx, box.ly);
   float ax = 0.0f, ay = 0.0f, az = 0.0f;
   for (int q = b; q < e; ++q) {
     const int j = idx[q];
     double ddx = x[j] - xi, ddy = y[j] - yi;
-    if constexpr (Periodic) {
-      ddx = lanes::min_image(ddx, box.lx, ilx);
-      ddy = lanes::min_image(ddy, box.ly, ily);
-    }
+    if constexpr (Periodic) sides.wrap(ddx, ddy);
     const float dx = static_cast<float>(ddx), dy = static_cast<float>(ddy), dz = static_cast<float>(z[j] - zi);
     const float r2 = dx * dx + dy * dy + dz * dz;
     if (!(r2 < static_cast<float>(rs2)) || r2 <= 0.0f) continue;
