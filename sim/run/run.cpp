@@ -595,7 +595,7 @@ void Run::finish_outputs() {
 // summary.json (and the analysis files); a finished run's checkpoint goes.
 void Run::write_summary() {
   const Derived& d = w_.derived();
-  const TimeAverage avg = average_tail(rows_, 2.0);
+  const TimeAverage avg = average_tail(rows_, last_window);
   nlohmann::json j;
   j["scene"] = opt_.scene_path;
   j["status"] = code_ == exit_ok ? "ok" : code_ == exit_numerical ? "numerical failure" : "interrupted";

@@ -27,6 +27,11 @@ enum ExitCode : int {
   exit_interrupted = 4,  ///< SIGINT/SIGTERM: the run stopped after a step, outputs finalised
 };
 
+/// The trailing window [s] of summary.json's "last_2s" averages of E_k, E_m and epsilon, and of
+/// the sweep table's epsilon columns: the paper's last 2 s (Eq. 7-8), fixed by the key's name.
+/// The scene's analysis.window (2 s by default) sets only the `analysis:` observables' window.
+inline constexpr double last_window = 2.0;
+
 /// What the caller films (the renderer lives outside the simulation library).
 struct RunHooks {
   /// Simulated time of the next frame any view wants [s]; +inf for none.

@@ -218,7 +218,7 @@ SweepRow measure_variant(const Sweep& sw, std::size_t index, const std::string& 
     r.e_m_J = number(avg.value("E_m_J", nlohmann::json()));
     r.epsilon_samples = number(avg.value("samples", nlohmann::json()));
   }
-  r.epsilon_err = epsilon_block_error((d / "observables.csv").string(), 2.0);
+  r.epsilon_err = epsilon_block_error((d / "observables.csv").string(), last_window);
   try {
     Snapshot s = read_xyz((d / "snapshots" / "final.xyz").string());
     const Structure st = annotate(s);
