@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/exit_code.hpp"
 
 namespace magbeads::app {
 
@@ -12,11 +13,11 @@ sim::RunHooks make_film_hooks(const sim::Params&, const std::string&) {
 int cmd_render(const std::string&, const std::string&, const std::string&,
                const std::vector<std::pair<std::string, std::string>>&, std::ostream& err) {
   err << "magbeads render: built without the renderer (-DMAGBEADS_RENDER=OFF)\n";
-  return sim::exit_bad_input;
+  return app::exit_bad_input;
 }
 int cmd_panel(const std::string&, std::ostream& err) {
   err << "magbeads panel: built without the renderer (-DMAGBEADS_RENDER=OFF)\n";
-  return sim::exit_bad_input;
+  return app::exit_bad_input;
 }
 
 }  // namespace magbeads::app

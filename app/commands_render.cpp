@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "app/exit_code.hpp"
 #include "render/filmer.hpp"
 #include "render/panel.hpp"
 #include "sim/io/scene.hpp"
@@ -27,7 +28,7 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
                const std::vector<std::pair<std::string, std::string>>& options, std::ostream& err) {
   if (xyz.empty()) {
     err << "magbeads render: no snapshot given (magbeads render SNAPSHOT.xyz -o out.png)\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   // The view: the scene's first view when --scene is given, else a default top view; the
   // command-line options then override single fields through the scene loader, so they are
@@ -44,7 +45,7 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
     else if (k == "gl") sets.push_back("output.gl=" + v);
     else {
       err << "magbeads render: unknown option --" << k << "\n";
-      return sim::exit_bad_input;
+      return app::exit_bad_input;
     }
   }
   sim::Params p;
@@ -61,7 +62,7 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
     }
   } catch (const sim::SceneError& e) {
     err << e.what() << "\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   gl = p.output.gl;
   const std::string out = out_png.empty() ? xyz.substr(0, xyz.rfind('.')) + ".png" : out_png;
@@ -71,7 +72,7 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
 int cmd_panel(const std::string& spec, std::ostream& err) {
   if (spec.empty()) {
     err << "magbeads panel: no panel spec given\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   return render::run_panel(spec, err);
 }

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "app/check.hpp"
 #include "app/commands.hpp"
+#include "app/exit_code.hpp"
+#include "app/progress.hpp"
 #include "app/sweep.hpp"
 #include "sim/analysis/analysis.hpp"
 #include "sim/io/snapshot.hpp"
@@ -158,7 +161,7 @@ void on_signal(int) { sim::request_stop(); }
 int cmd_run(const Args& a) {
   if (a.input.empty()) {
     std::cerr << "magbeads run: no scene file given\n" << kUsage;
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   sim::Params p;
   try {
@@ -166,49 +169,50 @@ int cmd_run(const Args& a) {
   } catch (const sim::SceneError& e) {
     std::cerr << e.what() << "\nmagbeads: " << e.diagnostics.size()
               << " problem(s) in the scene; nothing was written\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   sim::RunOptions opt;
   if (a.resume && a.outdir.empty()) {
     std::cerr << "magbeads run --resume: name the run's folder with -o\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   opt.outdir = a.outdir.empty() ? default_outdir(a.input) : a.outdir;
   opt.resume = a.resume;
   opt.force = a.force;
   opt.scene_path = a.input;
   opt.make_hooks = [&p](const std::string& outdir) { return app::make_film_hooks(p, outdir); };
+  opt.progress = app::progress_bar(std::cerr);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  return sim::run_scene(p, opt, std::cerr);
+  return app::exit_code(sim::run_scene(p, opt, std::cerr));
 }
 
 int cmd_check(const Args& a) {
   if (a.input.empty()) {
     std::cerr << "magbeads check: no scene file given\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   try {
     if (sim::is_sweep_scene(a.input)) {
       const sim::Sweep sw = sim::load_sweep(a.input, a.sets, {.allow_unstable = a.allow_unstable});
       std::cout << a.input << ": valid sweep of " << sw.variants.size() << " variant(s):\n";
       for (const auto& v : sw.variants) std::cout << "  " << v.name << "\n";
-      return sim::exit_ok;
+      return app::exit_ok;
     }
     const sim::Params p = sim::load_scene(a.input, a.sets, {.allow_unstable = a.allow_unstable});
     std::cout << a.input << ": valid scene\n";
-    sim::print_check(p, std::cout);
-    return sim::exit_ok;
+    app::print_check(p, std::cout);
+    return app::exit_ok;
   } catch (const sim::SceneError& e) {
     std::cerr << e.what() << "\nmagbeads: " << e.diagnostics.size() << " problem(s) in the scene\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
 }
 
 int cmd_analyze(const Args& a) {
   if (a.input.empty()) {
     std::cerr << "magbeads analyze: no snapshot given\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   // --contact-tol T: first neighbours are pairs with |r_ij| < a (1 + T) (default 0.02, as a
   // scene's analysis.contact_tol); T = 0 counts only beads that overlap.
@@ -216,13 +220,13 @@ int cmd_analyze(const Args& a) {
   for (const auto& [k, v] : a.options) {
     if (k != "contact-tol") {
       std::cerr << "magbeads analyze: unknown option --" << k << "\n";
-      return sim::exit_bad_input;
+      return app::exit_bad_input;
     }
     char* end = nullptr;
     tol = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !(tol >= 0.0 && tol < 1.0)) {
       std::cerr << "magbeads analyze: --contact-tol wants a number in [0, 1), got '" << v << "'\n";
-      return sim::exit_bad_input;
+      return app::exit_bad_input;
     }
   }
   sim::Snapshot s;
@@ -230,7 +234,7 @@ int cmd_analyze(const Args& a) {
     s = sim::read_xyz(a.input);
   } catch (const sim::XyzError& e) {
     std::cerr << "magbeads analyze: " << e.what() << "\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   // The sandpaper thickness xi places the lid threshold (sim::lid_threshold); a snapshot does
   // not carry it, so it comes from --scene or is the calibrated 85 um (Sec. II B).
@@ -242,7 +246,7 @@ int cmd_analyze(const Args& a) {
       xi_source = a.scene;
     } catch (const sim::SceneError& e) {
       std::cerr << e.what() << "\nmagbeads analyze: --scene " << a.scene << " is not a valid scene\n";
-      return sim::exit_bad_input;
+      return app::exit_bad_input;
     }
   }
   const sim::Structure st = sim::annotate(s, tol);
@@ -313,10 +317,10 @@ int cmd_analyze(const Args& a) {
       sim::write_xyz(a.outdir, s);
     } catch (const std::exception& e) {
       std::cerr << "magbeads analyze: cannot write " << a.outdir << ": " << e.what() << "\n";
-      return sim::exit_bad_input;
+      return app::exit_bad_input;
     }
   }
-  return sim::exit_ok;
+  return app::exit_ok;
 }
 
 }  // namespace
@@ -344,7 +348,7 @@ int main(int argc, char** argv) {
   }
   if (!parse_args(argc, argv, a, err)) {
     std::cerr << "magbeads: " << err << "\n" << kUsage;
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   try {
     if (a.command == "run") return cmd_run(a);
@@ -359,9 +363,9 @@ int main(int argc, char** argv) {
                              }},
                             std::cerr);
     std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << "magbeads: internal error: " << e.what() << "\n";
-    return sim::exit_internal;
+    return app::exit_internal;
   }
 }

@@ -18,6 +18,8 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/exit_code.hpp"
+#include "app/progress.hpp"
 #include "sim/run/run.hpp"
 #include "sim/run/sweep.hpp"
 
@@ -121,7 +123,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
   if (launcher_size() > 1) {
     err << "magbeads sweep: started by mpirun, but this magbeads was built without MPI (-DMAGBEADS_MPI=OFF); "
            "every process would run every variant. Run it without mpirun, or build with libopenmpi-dev\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
 #endif
   Ranks ranks;
@@ -132,7 +134,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
   };
   if (a.scene.empty() || a.outdir.empty()) {
     if (lead) err << "magbeads sweep: usage: magbeads sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
 
   // Every variant is validated before anything is written.
@@ -142,7 +144,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
   } catch (const sim::SceneError& e) {
     if (lead)
       err << e.what() << "\nmagbeads: " << e.diagnostics.size() << " problem(s) in the sweep; nothing was written\n";
-    return sim::exit_bad_input;
+    return app::exit_bad_input;
   }
   sim::SweepOptions opt;
   opt.outdir = a.outdir;
@@ -150,6 +152,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
   opt.force = a.force;
   opt.resume = a.resume;
   opt.make_hooks = [](const sim::Params& p, const std::string& out) { return make_film_hooks(p, out); };
+  opt.make_progress = [](std::ostream& run_log) { return progress_bar(run_log); };
 
   // Rank 0 checks and makes the folder; the others wait for its verdict.
   int ok = 1;
@@ -166,7 +169,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
       }
     }
   }
-  if (!ranks.broadcast(ok)) return sim::exit_bad_input;
+  if (!ranks.broadcast(ok)) return app::exit_bad_input;
   ranks.barrier();
 
   std::signal(SIGINT, on_signal);
@@ -189,7 +192,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
     const sim::SweepRow r = sim::run_variant(sw, v, opt, log);
     std::ostringstream m;
     m << "magbeads sweep: [" << v + 1 << "/" << n << "] " << name << ": " << r.status;
-    if (r.status != "ok") m << " (exit " << r.exit_code << (r.error.empty() ? "" : ": " + r.error) << ")";
+    if (r.status != "ok") m << " (exit " << (r.outcome ? exit_code(*r.outcome) : -1) << (r.error.empty() ? "" : ": " + r.error) << ")";
     m << std::fixed << std::setprecision(1) << ", " << r.wall_s << " s\n";
     say(m.str());
     rows[v] = r;
@@ -200,7 +203,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
 
   // Rank 0 gathers every rank's rows and writes the table.
   const std::vector<std::string> parts = ranks.gather(mine);
-  int code = sim::exit_ok;
+  int code = app::exit_ok;
   if (lead) {
     for (const auto& part : parts) {
       std::istringstream in(part);
@@ -212,7 +215,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
         }
     }
     sim::write_sweep_table(sw, rows, opt, ranks.size());
-    code = sim::sweep_exit_code(rows);
+    code = exit_code(sim::sweep_outcome(rows));
     int good = 0, failed = 0, left = 0;
     for (const auto& r : rows) (r.status == "ok" ? good : (r.status == "failed" ? failed : left))++;
     err << "magbeads sweep: " << good << " ok, " << failed << " failed, " << left << " not finished; table in "

@@ -23,7 +23,7 @@ struct SweepArgs {
 
 /// Runs the sweep.  Initialises MPI only when this process was started by mpirun (and the
 /// build has MPI); then variant v belongs to rank v mod size and rank 0 writes the table.
-/// Returns the exit code (sim::sweep_exit_code, or 2 for bad input).
+/// Returns the exit code (that of sim::sweep_outcome, or 2 for bad input).
 int cmd_sweep(const SweepArgs& a, std::ostream& err);
 
 }  // namespace magbeads::app

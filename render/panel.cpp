@@ -40,7 +40,7 @@ double parse_si_quantity(const std::string& text) {
 namespace {
 
 // Exit code of a bad spec (file, key or value; a snapshot that cannot be read), as every
-// command's for bad input (sim::exit_bad_input).
+// command's for bad input (app::exit_bad_input).
 constexpr int kBadSpec = 2;
 
 // A spec error located in the YAML file.

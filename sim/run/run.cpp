@@ -30,50 +30,6 @@ namespace fs = std::filesystem;
 namespace {
 std::atomic<bool> g_stop{false};
 
-std::string fmt_duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--";
-  const long t = std::lround(s);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  return buf;
-}
-
-// Progress: a bar redrawn in place on a terminal, a plain line every 5 s otherwise.
-class Progress {
- public:
-  Progress(std::ostream& out, double t_end) : out_(out), t_end_(t_end), tty_(isatty(2) == 1) {}
-  void update(double t, std::int64_t step, bool final = false) {
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (!final && since < (tty_ ? 0.25 : 5.0)) return;
-    const double el = std::chrono::duration<double>(now - start_).count();
-    const double rate = el > 0 ? static_cast<double>(step) / el : 0.0;
-    const double frac = t_end_ > 0 ? std::min(1.0, t / t_end_) : 1.0;
-    const double eta = frac > 0 ? el * (1.0 - frac) / frac : INFINITY;
-    std::ostringstream line;
-    line << std::fixed << std::setprecision(3) << "t = " << t << " / " << t_end_ << " s  "
-         << std::setprecision(0) << rate << " steps/s  ETA " << fmt_duration(eta);
-    if (tty_) {
-      const int width = 30, fill = static_cast<int>(frac * width);
-      out_ << "\r[" << std::string(fill, '#') << std::string(width - fill, '.') << "] "
-           << line.str() << "   " << (final ? "\n" : "") << std::flush;
-    } else {
-      out_ << line.str() << "\n" << std::flush;
-    }
-    last_ = now;
-  }
-  double elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::ostream& out_;
-  double t_end_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_ = start_;
-};
-
 nlohmann::json observables_json(const Observables& o) {
   return {{"t_s", o.t},           {"B_T", o.b},
           {"E_k_J", o.e_k},       {"E_m_J", o.e_m},
@@ -147,34 +103,6 @@ std::string check_outdir(const std::string& outdir, bool force) {
     return "output folder " + outdir +
            " already holds files (an earlier run?); choose another -o, or pass --force to write into it";
   return "";
-}
-
-void print_check(const Params& p, std::ostream& out) {
-  const Derived d = derive(p);
-  const double dt = p.run.dt;
-  const double a = p.bead.diameter;
-  const DipoleLaw law = DipoleLaw::make(d.b_max, d.moment_per_tesla, p.magnetic.cutoff);
-  const double fmax = 2.0 * law.k / std::pow(a, 4);
-  out << std::setprecision(6);
-  out << "beads                 N = " << p.init.n << " (init." << (p.init.kind == InitParams::Kind::random ? "random" : p.init.kind == InitParams::Kind::lattice ? "lattice" : p.init.kind == InitParams::Kind::file ? "file" : "idealized") << ")\n";
-  out << "area fraction         phi = N pi a^2 / (4 Lx Ly) = "
-      << p.init.n * constants::pi * a * a / (4.0 * p.cell.lx * p.cell.ly) << "\n";
-  out << "bead mass             m = " << d.mass << " kg, I = " << d.inertia << " kg m^2\n";
-  out << "drive                 A = " << d.amplitude << " m (Gamma = " << p.cell.gamma << ", f = " << p.cell.frequency << " Hz)\n";
-  out << "effective gap         h - xi = " << p.cell.h - p.cell.sandpaper_thickness << " m = "
-      << (p.cell.h - p.cell.sandpaper_thickness) / a << " a\n";
-  out << "gamma_n               bead-bead " << d.gamma_bead << " kg/s, floor " << d.gamma_floor
-      << ", lid " << d.gamma_lid << ", side " << d.gamma_side << " kg/s (Eq. 4)\n";
-  out << "contact time          bead-bead " << d.contact_time_bead << " s, bead-wall " << d.contact_time_wall << " s\n";
-  out << "dipole moment         m(B_max = " << d.b_max * 1e4 << " G) = " << d.moment_per_tesla * d.b_max << " A m^2 (Eq. 1)\n";
-  out << "stacked-pair force    2K/a^4 = " << fmax << " N at B_max (Eq. 2); static overlap "
-      << (fmax + d.mass * p.run.gravity) / p.contact.k_n / a << " a\n";
-  const Margins mg = stability_margins(p);
-  out << "stability margins (dt = " << dt << " s; sim/physics/stability.hpp, docs/stability.md):\n" << format_margins(mg);
-  out << "energy bound          " << kinetic_energy_bound(p) << " J per bead (100 x the plausible "
-      << plausible_kinetic_energy(p) << " J): a run stops beyond it (exit 3)\n";
-  if (!mg.stable()) out << "UNSTABLE              the margins above marked TOO are not met (--allow-unstable)\n";
-  out << "steps                 " << std::llround(p.run.duration / dt) << " for " << p.run.duration << " s\n";
 }
 
 namespace {
@@ -350,9 +278,9 @@ class Run {
         ckpt_every_(steps_every(p.output.checkpoint_interval, dt_)),
         margins_(stability_margins(p)) {}
 
-  // The whole run; returns its ExitCode.
-  int execute() {
-    if (!resume_analysis() || !open_folder()) return exit_bad_input;
+  // The whole run.
+  RunOutcome execute() {
+    if (!resume_analysis() || !open_folder()) return RunOutcome::bad_input;
     open_observables();
     announce();
     if (!opt_.resume) first_outputs();
@@ -360,7 +288,7 @@ class Run {
     finish_outputs();
     write_summary();
     report();
-    return code_;
+    return outcome_;
   }
 
  private:
@@ -373,6 +301,8 @@ class Run {
   void step_loop();
   void outputs_after(std::int64_t k);
   bool checkpoint_due(std::int64_t k, std::chrono::steady_clock::time_point last) const;
+  double elapsed() const;
+  void progress(std::int64_t steps, bool final);
   void observe();
   void snapshot(const std::string& name);
   void film();
@@ -398,8 +328,9 @@ class Run {
   int snap_index_ = 0;              // the next snapshot's number
   std::int64_t first_step_ = 0;     // the step this session started from
   StepStatus status_;
-  int code_ = exit_ok;
+  RunOutcome outcome_ = RunOutcome::ok;
   double wall_ = 0.0;               // wall-clock time of the steps [s]
+  std::chrono::steady_clock::time_point start_;  // when the steps began
 };
 
 // On --resume, the samples taken before the checkpoint, so that histograms and PDFs continue
@@ -506,13 +437,13 @@ std::int64_t Run::next_event(std::int64_t k) {
 void Run::step_loop() {
   first_step_ = w_.steps();
   auto last_ckpt = std::chrono::steady_clock::now();
-  Progress progress(log_, p_.run.duration);
+  start_ = std::chrono::steady_clock::now();
   g_stop = false;
   for (std::int64_t k = w_.steps(); k < nsteps_;) {
     status_ = w_.advance(next_event(k) - k);
     k = w_.steps();
     if (!status_.ok()) {
-      code_ = exit_numerical;
+      outcome_ = RunOutcome::numerical;
       break;
     }
     outputs_after(k);
@@ -520,15 +451,15 @@ void Run::step_loop() {
       checkpoint();
       last_ckpt = std::chrono::steady_clock::now();
     }
-    progress.update(w_.time(), k - first_step_);
+    progress(k - first_step_, false);
     if (g_stop) {
-      code_ = exit_interrupted;
+      outcome_ = RunOutcome::interrupted;
       if (ckpt_every_ || p_.output.checkpoint_wall_interval > 0) checkpoint();  // `--resume` continues from here
       break;
     }
   }
-  progress.update(w_.time(), w_.steps() - first_step_, true);
-  wall_ = progress.elapsed();
+  progress(w_.steps() - first_step_, true);
+  wall_ = elapsed();
 }
 
 // The outputs due after step k.
@@ -546,6 +477,16 @@ bool Run::checkpoint_due(std::int64_t k, std::chrono::steady_clock::time_point l
                         std::chrono::steady_clock::now() - last >=
                             std::chrono::duration<double>(p_.output.checkpoint_wall_interval);
   return (ckpt_every_ && k % ckpt_every_ == 0) || wall_due;
+}
+
+// Wall-clock seconds since the steps began.
+double Run::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+// Where the run stands, to opt.progress.
+void Run::progress(std::int64_t steps, bool final) {
+  if (opt_.progress) opt_.progress({w_.time(), p_.run.duration, steps, elapsed(), final});
 }
 
 void Run::observe() {
@@ -583,13 +524,13 @@ void Run::checkpoint() {
 // Final outputs, also after a failure or an interruption: nothing is lost.
 void Run::finish_outputs() {
   // Movie segments stay next to a checkpoint that stays (failed or interrupted runs), for --resume.
-  const bool ckpt_stays = code_ != exit_ok && fs::exists(files_.ckpt);
+  const bool ckpt_stays = outcome_ != RunOutcome::ok && fs::exists(files_.ckpt);
   if (hooks_.finish) hooks_.finish(ckpt_stays);
-  if (code_ == exit_ok && (rows_.empty() || rows_.back().t < w_.time())) observe();
+  if (outcome_ == RunOutcome::ok && (rows_.empty() || rows_.back().t < w_.time())) observe();
   csv_.close();
   std::error_code ec;
   fs::rename(files_.csv_part, files_.csv_final, ec);
-  snapshot(code_ == exit_numerical ? "failed.xyz" : "final.xyz");
+  snapshot(outcome_ == RunOutcome::numerical ? "failed.xyz" : "final.xyz");
 }
 
 // summary.json (and the analysis files); a finished run's checkpoint goes.
@@ -598,7 +539,7 @@ void Run::write_summary() {
   const TimeAverage avg = average_tail(rows_, last_window);
   nlohmann::json j;
   j["scene"] = opt_.scene_path;
-  j["status"] = code_ == exit_ok ? "ok" : code_ == exit_numerical ? "numerical failure" : "interrupted";
+  j["status"] = outcome_ == RunOutcome::ok ? "ok" : outcome_ == RunOutcome::numerical ? "numerical failure" : "interrupted";
   if (!status_.ok()) j["error"] = status_.message;
   j["parameters"] = parameters_json(p_, d, w_.size());
   j["derived"] = derived_json(d, dt_);
@@ -623,16 +564,16 @@ void Run::write_summary() {
   write_file_atomic((files_.out / "summary.json").string(), j.dump(2) + "\n");
   // A finished run needs no checkpoint; a failed or interrupted one keeps its last good one.
   std::error_code ec;
-  if (code_ == exit_ok) fs::remove(files_.ckpt, ec);
+  if (outcome_ == RunOutcome::ok) fs::remove(files_.ckpt, ec);
 }
 
 // How the run ended, and where its outputs are.
 void Run::report() {
-  if (code_ == exit_numerical) {
+  if (outcome_ == RunOutcome::numerical) {
     log_ << "magbeads: numerical failure: " << status_.message << "\n"
          << "magbeads: outputs up to t = " << w_.time() << " s are in " << opt_.outdir
          << " (snapshots/failed.xyz holds the failing state)\n";
-  } else if (code_ == exit_interrupted) {
+  } else if (outcome_ == RunOutcome::interrupted) {
     log_ << "magbeads: interrupted at t = " << w_.time() << " s; outputs so far are in " << opt_.outdir << "\n";
   } else {
     std::string films;
@@ -648,10 +589,10 @@ void Run::report() {
 
 }  // namespace
 
-int run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
+RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   // Everything that can fail on bad input happens before a file is written.
   Start start;
-  if (!(opt.resume ? resume_start(p, opt, log, start) : fresh_start(p, opt, log, start))) return exit_bad_input;
+  if (!(opt.resume ? resume_start(p, opt, log, start) : fresh_start(p, opt, log, start))) return RunOutcome::bad_input;
   Run run(p, opt, log, std::move(start));
   return run.execute();
 }

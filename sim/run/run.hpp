@@ -8,6 +8,7 @@
 // a folder that already holds files is never written into without `force`.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -18,13 +19,22 @@
 
 namespace magbeads::sim {
 
-/// Exit codes of the `magbeads` command.
-enum ExitCode : int {
-  exit_ok = 0,           ///< success
-  exit_internal = 1,     ///< a bug or an unexpected system error
-  exit_bad_input = 2,    ///< bad scene, bad file, bad option: nothing was written
-  exit_numerical = 3,    ///< the run became unstable: outputs up to that moment are kept
-  exit_interrupted = 4,  ///< SIGINT/SIGTERM: the run stopped after a step, outputs finalised
+/// How a run ended (the command turns it into its exit code, app/exit_code.hpp).
+enum class RunOutcome {
+  ok,           ///< the run finished
+  internal,     ///< a bug or an unexpected system error
+  bad_input,    ///< bad scene, bad file, bad output folder: nothing was written
+  numerical,    ///< the run became unstable: outputs up to that moment are kept
+  interrupted,  ///< request_stop(): the run stopped after a step, outputs finalised
+};
+
+/// Where a run stands, for a progress display (RunOptions::progress).
+struct RunProgress {
+  double t = 0.0;          ///< simulated time [s]
+  double t_end = 0.0;      ///< simulated time at the end of the run, run.duration [s]
+  std::int64_t steps = 0;  ///< steps taken in this session (since the start or the resume)
+  double elapsed = 0.0;    ///< wall-clock time since the session's first step [s]
+  bool final = false;      ///< the last report of the run: its steps have stopped
 };
 
 /// The trailing window [s] of summary.json's "last_2s" averages of E_k, E_m and epsilon, and of
@@ -57,6 +67,8 @@ struct RunOptions {
   RunHooks hooks;           ///< filming, if any
   /// Makes the hooks once the output folder exists (called only when views exist).
   std::function<RunHooks(const std::string& outdir)> make_hooks;
+  /// Progress, if any: called after every stretch of steps, and once more (final) when they stop.
+  std::function<void(const RunProgress&)> progress;
 };
 
 /// A plain copy of the world's beads (lab frame), with forces if asked.
@@ -65,11 +77,8 @@ Snapshot take_snapshot(const World& w, bool with_forces);
 /// Checks that outdir can be used: absent, empty, or force.  Returns an error message or "".
 std::string check_outdir(const std::string& outdir, bool force);
 
-/// Runs p into opt.outdir; reports progress and problems on log.  Returns an ExitCode.
-int run_scene(const Params& p, const RunOptions& opt, std::ostream& log);
-
-/// Prints the derived quantities and stability margins of p (`magbeads check`).
-void print_check(const Params& p, std::ostream& out);
+/// Runs p into opt.outdir; reports what runs and problems on log, progress to opt.progress.
+RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log);
 
 /// Writes text to path atomically: path.tmp, fsync, rename.
 void write_file_atomic(const std::string& path, const std::string& text);

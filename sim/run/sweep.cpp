@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "sim/analysis/analysis.hpp"
 #include "sim/io/snapshot.hpp"
@@ -61,6 +62,22 @@ const std::vector<Column>& columns() {
       {"measures_samples", &SweepRow::measures_samples},
   };
   return c;
+}
+
+// The outcomes with the numbers the table records for them (recorded_exit_code()).
+constexpr std::array<std::pair<RunOutcome, int>, 5> kRecordedCodes = {{
+    {RunOutcome::ok, 0},
+    {RunOutcome::internal, 1},
+    {RunOutcome::bad_input, 2},
+    {RunOutcome::numerical, 3},
+    {RunOutcome::interrupted, 4},
+}};
+
+// The outcome of a recorded exit code; none for -1 (not run).
+std::optional<RunOutcome> recorded_outcome(int code) {
+  for (const auto& [o, c] : kRecordedCodes)
+    if (c == code) return o;
+  return std::nullopt;
 }
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
@@ -195,13 +212,15 @@ SweepRow measure_variant(const Sweep& sw, std::size_t index, const std::string& 
     j = nlohmann::json::parse(slurp(d / "summary.json"));
   } catch (const std::exception& e) {
     r.status = "failed";
-    r.exit_code = exit_internal;
+    r.outcome = RunOutcome::internal;
     r.error = "no readable summary.json in " + dir;
     return r;
   }
   const std::string status = j.value("status", "");
   r.status = status == "ok" ? "ok" : status == "interrupted" ? "interrupted" : "failed";
-  r.exit_code = status == "ok" ? exit_ok : status == "interrupted" ? exit_interrupted : exit_numerical;
+  r.outcome = status == "ok"            ? RunOutcome::ok
+              : status == "interrupted" ? RunOutcome::interrupted
+                                        : RunOutcome::numerical;
   if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
   if (j.contains("performance")) r.wall_s = number(j["performance"].value("wall_time_s", nlohmann::json()));
   if (j.contains("parameters")) r.beads = number(j["parameters"].value("N", nlohmann::json()));
@@ -281,6 +300,7 @@ SweepRow run_variant(const Sweep& sw, std::size_t index, const SweepOptions& opt
   ro.force = opt.force;
   ro.scene_path = opt.scene_path;
   if (opt.make_hooks) ro.make_hooks = [&](const std::string& out) { return opt.make_hooks(v.params, out); };
+  if (opt.make_progress) ro.progress = opt.make_progress(run_log);
   std::error_code ec;
   if (opt.resume) {
     const std::string status = summary_status(dir);
@@ -293,25 +313,25 @@ SweepRow run_variant(const Sweep& sw, std::size_t index, const SweepOptions& opt
     }
   }
   const auto start = std::chrono::steady_clock::now();
-  int code = exit_internal;
+  RunOutcome outcome = RunOutcome::internal;
   std::string error;
   try {
-    code = run_scene(v.params, ro, run_log);
+    outcome = run_scene(v.params, ro, run_log);
   } catch (const std::exception& e) {
     error = e.what();
     run_log << "magbeads: internal error: " << e.what() << "\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   SweepRow r;
-  if (code == exit_ok || code == exit_numerical || code == exit_interrupted) {
+  if (outcome == RunOutcome::ok || outcome == RunOutcome::numerical || outcome == RunOutcome::interrupted) {
     r = measure_variant(sw, index, dir.string());
   } else {
     r = blank_row(sw, index);
     r.status = "failed";
     r.error = error.empty() ? "the run refused to start (see logs/" + v.name + ".log)" : error;
   }
-  r.exit_code = code;
-  if (code != exit_ok && r.status == "ok") r.status = "failed";
+  r.outcome = outcome;
+  if (outcome != RunOutcome::ok && r.status == "ok") r.status = "failed";
   r.wall_s = wall;
   return r;
 }
@@ -325,7 +345,7 @@ std::string row_to_json(const SweepRow& r) {
   for (const double x : r.si) si.push_back(number(x));
   j["si"] = si;
   j["status"] = r.status;
-  j["exit_code"] = r.exit_code;
+  j["exit_code"] = recorded_exit_code(r.outcome);
   j["error"] = r.error;
   for (const auto& c : columns()) j[c.name] = number(r.*c.field);
   return j.dump();
@@ -339,7 +359,7 @@ SweepRow row_from_json(const std::string& text) {
   r.values = j.at("values").get<std::vector<std::string>>();
   for (const auto& x : j.at("si")) r.si.push_back(number(x));
   r.status = j.at("status").get<std::string>();
-  r.exit_code = j.at("exit_code").get<int>();
+  r.outcome = recorded_outcome(j.at("exit_code").get<int>());
   r.error = j.at("error").get<std::string>();
   for (const auto& c : columns()) r.*c.field = number(j.at(c.name));
   return r;
@@ -367,7 +387,7 @@ void write_sweep_table(const Sweep& sw, const std::vector<SweepRow>& rows, const
       csv += ',';
       csv += std::isfinite(si) ? exact(si) : csv_field(k < r.values.size() ? r.values[k] : "");
     }
-    for (const std::string& cell : {r.status, std::to_string(r.exit_code), csv_field(r.error)}) {
+    for (const std::string& cell : {r.status, std::to_string(recorded_exit_code(r.outcome)), csv_field(r.error)}) {
       csv += ',';
       csv += cell;
     }
@@ -390,13 +410,20 @@ void write_sweep_table(const Sweep& sw, const std::vector<SweepRow>& rows, const
   write_file_atomic((out / "sweep.json").string(), j.dump(2) + "\n");
 }
 
-int sweep_exit_code(const std::vector<SweepRow>& rows) {
+int recorded_exit_code(const std::optional<RunOutcome>& outcome) {
+  if (outcome)
+    for (const auto& [o, c] : kRecordedCodes)
+      if (o == *outcome) return c;
+  return -1;
+}
+
+RunOutcome sweep_outcome(const std::vector<SweepRow>& rows) {
   bool failed = false, unfinished = false;
   for (const auto& r : rows) {
     if (r.status == "interrupted" || r.status == "pending") unfinished = true;
     else if (r.status != "ok") failed = true;
   }
-  return unfinished ? exit_interrupted : failed ? exit_numerical : exit_ok;
+  return unfinished ? RunOutcome::interrupted : failed ? RunOutcome::numerical : RunOutcome::ok;
 }
 
 }  // namespace magbeads::sim

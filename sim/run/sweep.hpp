@@ -15,6 +15,7 @@
 #include <functional>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,7 @@ struct SweepRow {
   std::vector<std::string> values;  ///< swept values as written ("1.2 mm")
   std::vector<double> si;           ///< swept values in SI units, NaN when not one number
   std::string status = "pending";   ///< ok | failed | interrupted | pending (not run)
-  int exit_code = -1;               ///< the run's exit code (ExitCode), -1 when not run
+  std::optional<RunOutcome> outcome;  ///< how the run ended; none when it was not run
   std::string error;                ///< why it failed
   double wall_s = nan;              ///< wall-clock time of the run that finished the variant [s]
   double beads = nan;               ///< N [1]
@@ -74,6 +75,8 @@ struct SweepOptions {
   bool resume = false;      ///< continue unfinished variants, skip finished ones
   /// Makes a variant's filming hooks (its views), as RunOptions::make_hooks.
   std::function<RunHooks(const Params& p, const std::string& outdir)> make_hooks;
+  /// Makes a variant's progress report on its run log, as RunOptions::progress.
+  std::function<std::function<void(const RunProgress&)>(std::ostream& run_log)> make_progress;
 };
 
 /// Checks, before anything is written, that the sweep can use opt.outdir: as check_outdir()
@@ -100,8 +103,13 @@ std::vector<SweepRow> pending_rows(const Sweep& sw);
 /// Writes opt.outdir/sweep.csv and sweep.json (each to a temporary name, then renamed).
 void write_sweep_table(const Sweep& sw, const std::vector<SweepRow>& rows, const SweepOptions& opt, int ranks);
 
-/// The sweep's exit code: 0 when every variant is ok, 4 when one was interrupted or not run,
-/// else 3 (some variant failed).
-int sweep_exit_code(const std::vector<SweepRow>& rows);
+/// The sweep's outcome: ok when every variant is ok, interrupted when one was interrupted or
+/// not run, else numerical (some variant failed).
+RunOutcome sweep_outcome(const std::vector<SweepRow>& rows);
+
+/// The number sweep.csv and sweep.json record in a row's exit_code column: the exit code of
+/// `magbeads run` for the outcome (app/exit_code.hpp: 0 ok, 1 internal, 2 bad input,
+/// 3 numerical, 4 interrupted), -1 for a variant not run.
+int recorded_exit_code(const std::optional<RunOutcome>& outcome);
 
 }  // namespace magbeads::sim

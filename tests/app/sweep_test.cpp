@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "app/exit_code.hpp"
+#include "sim/run/sweep.hpp"
 #include "tests/command_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -148,6 +150,15 @@ TEST(Sweep, StarsAndChainsColumnsAreTheWindowMeansWhenTheRunsHaveThem) {
     ASSERT_TRUE(g.at("g_peak1_over_a").is_number()) << g.dump();
     EXPECT_DOUBLE_EQ(std::stod(row[column(t, "g_peak1_over_a")]), g.at("g_peak1_over_a").get<double>());
   }
+}
+
+// The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it.
+TEST(Sweep, TheTableRecordsTheCommandsExitCodes) {
+  using magbeads::sim::RunOutcome;
+  for (const RunOutcome o : {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical,
+                             RunOutcome::interrupted})
+    EXPECT_EQ(magbeads::sim::recorded_exit_code(o), magbeads::app::exit_code(o));
+  EXPECT_EQ(magbeads::sim::recorded_exit_code(std::nullopt), -1) << "not run";
 }
 
 TEST(Sweep, AFailingVariantIsReportedAndTheOthersComplete) {

@@ -311,7 +311,7 @@ TEST(RunAnalysis, RunWritesTheFilesAskedForAndSummarises) {
   RunOptions opt;
   opt.outdir = dir.string();
   std::ostringstream log;
-  ASSERT_EQ(run_scene(p, opt, log), exit_ok) << log.str();
+  ASSERT_EQ(run_scene(p, opt, log), RunOutcome::ok) << log.str();
   EXPECT_TRUE(fs::exists(dir / "g_rho.csv"));
   EXPECT_TRUE(fs::exists(dir / "theta.csv"));
   EXPECT_TRUE(fs::exists(dir / "wedges.csv"));
