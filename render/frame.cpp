@@ -93,9 +93,9 @@ std::string length_label(double metres) {
   return buf;
 }
 
-}  // namespace
-
-Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
+// Throws view_error unless the view's sizes, crop, slab, colour range, side axis and colour map
+// are usable.
+void check_view(const sim::ViewSpec& view) {
   if (view.width <= 0 || view.height <= 0) throw view_error(view, "width and height must be positive");
   if (!view.crop.empty() && (view.crop.size() != 4 || !(view.crop[2] > view.crop[0]) || !(view.crop[3] > view.crop[1])))
     throw view_error(view, "crop must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
@@ -108,8 +108,27 @@ Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
   if ((view.color_by == ColorBy::height || view.color_by == ColorBy::speed || view.color_by == ColorBy::field) &&
       !has_colormap(view.colormap))
     throw view_error(view, "unknown colormap '" + view.colormap + "' (viridis, magma, gray)");
+}
 
-  Frame f;
+// What the camera looks at: the crop window (the whole cell without one) and the cell.
+struct ViewGeometry {
+  const sim::Snapshot& s;
+  double r;            // bead radius [m]
+  double zc;           // height of the cell bottom [m]
+  double x0, y0;       // crop window, lower corner [m]
+  double x1, y1;       // crop window, upper corner [m]
+  glm::vec4 outline;   // colour of the cell outline
+  float line_px;       // width of the cell outline [px]
+  static constexpr double margin = 0.01;  // camera distance outside the cell [m]
+};
+
+// The selection box of bead centres: lo, hi per axis.
+struct Box {
+  glm::dvec3 lo{-1e30}, hi{1e30};
+};
+
+// The background, the ink and cell outline that contrast with it, and the crop window.
+ViewGeometry background_and_window(const sim::Snapshot& s, const sim::ViewSpec& view, Frame& f) {
   try {
     f.background = parse_color(view.background);
   } catch (const std::invalid_argument& e) {
@@ -120,133 +139,139 @@ Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
   f.overlays.ink = dark ? glm::vec4(1.0f) : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
   const glm::vec4 outline = dark ? glm::vec4(0.75f, 0.75f, 0.75f, 1.0f) : glm::vec4(0.3f, 0.3f, 0.3f, 1.0f);
   const float line_px = std::max(1.0f, static_cast<float>(view.height) / 500.0f);
+  const bool crop = !view.crop.empty();
+  return {s,
+          0.5 * s.diameter,
+          s.z_cell,
+          crop ? view.crop[0] : 0.0,
+          crop ? view.crop[1] : 0.0,
+          crop ? view.crop[2] : s.lx,
+          crop ? view.crop[3] : s.ly,
+          outline,
+          line_px};
+}
 
-  const double r = 0.5 * s.diameter;
-  const double zc = s.z_cell;
-  const double x0 = view.crop.empty() ? 0.0 : view.crop[0], y0 = view.crop.empty() ? 0.0 : view.crop[1];
-  const double x1 = view.crop.empty() ? s.lx : view.crop[2], y1 = view.crop.empty() ? s.ly : view.crop[3];
-  const double margin = 0.01;  // camera distance outside the cell [m]
+// The four sides of a quadrilateral, as outline lines.
+void outline_loop(const ViewGeometry& sc, const glm::vec3 (&c)[4], Frame& f) {
+  for (int i = 0; i < 4; ++i) f.lines.push_back({c[i], c[(i + 1) % 4], sc.outline, sc.line_px});
+}
 
-  // Camera, and the selection box of bead centres (lo, hi per axis).
+// Top view: orthographic from above, the cell bottom's outline.
+Box top_camera(const ViewGeometry& sc, const sim::ViewSpec& view, Frame& f) {
+  const sim::Snapshot& s = sc.s;
+  const double margin = ViewGeometry::margin;
   Camera& cam = f.camera;
-  glm::dvec3 lo(-1e30), hi(1e30);
-  const bool side = view.view == Projection::side;
-  const char axis = side ? view.side_axis : 'z';
-  if (view.view == Projection::top) {
-    cam.projection = Camera::Projection::orthographic;
-    cam.half_width = static_cast<float>(0.5 * (x1 - x0));
-    cam.half_height = static_cast<float>(0.5 * (y1 - y0));
-    const glm::vec2 e = cam.window_half_extent(view.width, view.height);
-    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
-    cam.eye = glm::vec3(cx, cy, zc + s.h + margin);
-    cam.target = glm::vec3(cx, cy, zc);
-    cam.up = glm::vec3(0, 1, 0);
-    cam.near_dist = static_cast<float>(0.1 * margin);
-    cam.far_dist = static_cast<float>(s.h + 2.0 * margin);
-    lo = {cx - e.x - r, cy - e.y - r, -1e30};
-    hi = {cx + e.x + r, cy + e.y + r, 1e30};
-    const glm::vec3 c[4] = {{0, 0, zc}, {s.lx, 0, zc}, {s.lx, s.ly, zc}, {0, s.ly, zc}};
-    for (int i = 0; i < 4; ++i) f.lines.push_back({c[i], c[(i + 1) % 4], outline, line_px});
-  } else if (side) {
-    // Along y: x right, z up, looking +y.  Along x: y right, z up, looking -x.
-    const bool along_y = view.side_axis == 'y';
-    const double h0 = along_y ? x0 : y0, h1 = along_y ? x1 : y1;  // horizontal range
-    const double d0 = along_y ? y0 : x0, d1 = along_y ? y1 : x1;  // depth range
-    const double zpad = 0.05 * s.h + 0.1 * r;
-    cam.projection = Camera::Projection::orthographic;
-    cam.half_width = static_cast<float>(0.5 * (h1 - h0));
-    cam.half_height = static_cast<float>(0.5 * s.h + zpad);
-    const glm::vec2 e = cam.window_half_extent(view.width, view.height);
-    const double ch = 0.5 * (h0 + h1), cz = zc + 0.5 * s.h;
-    if (along_y) {
-      cam.eye = glm::vec3(ch, d0 - margin, cz);
-      cam.target = glm::vec3(ch, d1, cz);
-      lo = {ch - e.x - r, d0, -1e30};
-      hi = {ch + e.x + r, d1, 1e30};
-    } else {
-      cam.eye = glm::vec3(d1 + margin, ch, cz);
-      cam.target = glm::vec3(d0, ch, cz);
-      lo = {d0, ch - e.x - r, -1e30};
-      hi = {d1, ch + e.x + r, 1e30};
-    }
-    cam.up = glm::vec3(0, 0, 1);
-    cam.near_dist = static_cast<float>(0.1 * margin);
-    cam.far_dist = static_cast<float>((d1 - d0) + 2.0 * margin + 2.0 * r);
-    // Outline of the cell cross-section, behind the beads.
-    const double back = along_y ? d1 + r : d0 - r;
-    auto pt = [&](double hcoord, double z) {
-      return along_y ? glm::vec3(hcoord, back, z) : glm::vec3(back, hcoord, z);
-    };
-    const double len = along_y ? s.lx : s.ly;
-    const glm::vec3 c[4] = {pt(0, zc), pt(len, zc), pt(len, zc + s.h), pt(0, zc + s.h)};
-    for (int i = 0; i < 4; ++i) f.lines.push_back({c[i], c[(i + 1) % 4], outline, line_px});
+  cam.projection = Camera::Projection::orthographic;
+  cam.half_width = static_cast<float>(0.5 * (sc.x1 - sc.x0));
+  cam.half_height = static_cast<float>(0.5 * (sc.y1 - sc.y0));
+  const glm::vec2 e = cam.window_half_extent(view.width, view.height);
+  const double cx = 0.5 * (sc.x0 + sc.x1), cy = 0.5 * (sc.y0 + sc.y1);
+  cam.eye = glm::vec3(cx, cy, sc.zc + s.h + margin);
+  cam.target = glm::vec3(cx, cy, sc.zc);
+  cam.up = glm::vec3(0, 1, 0);
+  cam.near_dist = static_cast<float>(0.1 * margin);
+  cam.far_dist = static_cast<float>(s.h + 2.0 * margin);
+  const glm::vec3 c[4] = {{0, 0, sc.zc}, {s.lx, 0, sc.zc}, {s.lx, s.ly, sc.zc}, {0, s.ly, sc.zc}};
+  outline_loop(sc, c, f);
+  return {{cx - e.x - sc.r, cy - e.y - sc.r, -1e30}, {cx + e.x + sc.r, cy + e.y + sc.r, 1e30}};
+}
+
+// Side view: orthographic along y (x right, z up, looking +y) or along x (y right, z up,
+// looking -x); the outline of the cell cross-section, behind the beads.
+Box side_camera(const ViewGeometry& sc, const sim::ViewSpec& view, Frame& f) {
+  const sim::Snapshot& s = sc.s;
+  const double margin = ViewGeometry::margin, r = sc.r, zc = sc.zc;
+  const bool along_y = view.side_axis == 'y';
+  const double h0 = along_y ? sc.x0 : sc.y0, h1 = along_y ? sc.x1 : sc.y1;  // horizontal range
+  const double d0 = along_y ? sc.y0 : sc.x0, d1 = along_y ? sc.y1 : sc.x1;  // depth range
+  const double zpad = 0.05 * s.h + 0.1 * r;
+  Camera& cam = f.camera;
+  cam.projection = Camera::Projection::orthographic;
+  cam.half_width = static_cast<float>(0.5 * (h1 - h0));
+  cam.half_height = static_cast<float>(0.5 * s.h + zpad);
+  const glm::vec2 e = cam.window_half_extent(view.width, view.height);
+  const double ch = 0.5 * (h0 + h1), cz = zc + 0.5 * s.h;
+  Box box;
+  if (along_y) {
+    cam.eye = glm::vec3(ch, d0 - margin, cz);
+    cam.target = glm::vec3(ch, d1, cz);
+    box = {{ch - e.x - r, d0, -1e30}, {ch + e.x + r, d1, 1e30}};
   } else {
-    // Perspective: from the front (-y), above, looking at the centre of the crop window.
-    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), cz = zc + 0.5 * s.h;
-    const double size = std::max(x1 - x0, y1 - y0);
-    cam.projection = Camera::Projection::perspective;
-    cam.fovy = 0.6f;
-    cam.target = glm::vec3(cx, cy, cz);
-    cam.eye = glm::vec3(cx, cy - 1.0 * size, cz + 0.9 * size);
-    cam.up = glm::vec3(0, 0, 1);
-    cam.near_dist = static_cast<float>(0.05 * size);
-    cam.far_dist = static_cast<float>(4.0 * size);
-    lo = {x0 - r, y0 - r, -1e30};
-    hi = {x1 + r, y1 + r, 1e30};
-    for (int k = 0; k < 2; ++k) {
-      const double z = zc + k * s.h;
-      const glm::vec3 c[4] = {{0, 0, z}, {s.lx, 0, z}, {s.lx, s.ly, z}, {0, s.ly, z}};
-      for (int i = 0; i < 4; ++i) f.lines.push_back({c[i], c[(i + 1) % 4], outline, line_px});
+    cam.eye = glm::vec3(d1 + margin, ch, cz);
+    cam.target = glm::vec3(d0, ch, cz);
+    box = {{d0, ch - e.x - r, -1e30}, {d1, ch + e.x + r, 1e30}};
+  }
+  cam.up = glm::vec3(0, 0, 1);
+  cam.near_dist = static_cast<float>(0.1 * margin);
+  cam.far_dist = static_cast<float>((d1 - d0) + 2.0 * margin + 2.0 * r);
+  const double back = along_y ? d1 + r : d0 - r;
+  auto pt = [&](double hcoord, double z) {
+    return along_y ? glm::vec3(hcoord, back, z) : glm::vec3(back, hcoord, z);
+  };
+  const double len = along_y ? s.lx : s.ly;
+  const glm::vec3 c[4] = {pt(0, zc), pt(len, zc), pt(len, zc + s.h), pt(0, zc + s.h)};
+  outline_loop(sc, c, f);
+  return box;
+}
+
+// Perspective: from the front (-y), above, looking at the centre of the crop window; the
+// outline of the cell's bottom, lid and corners.
+Box perspective_camera(const ViewGeometry& sc, Frame& f) {
+  const sim::Snapshot& s = sc.s;
+  const double zc = sc.zc;
+  const double cx = 0.5 * (sc.x0 + sc.x1), cy = 0.5 * (sc.y0 + sc.y1), cz = zc + 0.5 * s.h;
+  const double size = std::max(sc.x1 - sc.x0, sc.y1 - sc.y0);
+  Camera& cam = f.camera;
+  cam.projection = Camera::Projection::perspective;
+  cam.fovy = 0.6f;
+  cam.target = glm::vec3(cx, cy, cz);
+  cam.eye = glm::vec3(cx, cy - 1.0 * size, cz + 0.9 * size);
+  cam.up = glm::vec3(0, 0, 1);
+  cam.near_dist = static_cast<float>(0.05 * size);
+  cam.far_dist = static_cast<float>(4.0 * size);
+  for (int k = 0; k < 2; ++k) {
+    const double z = zc + k * s.h;
+    const glm::vec3 c[4] = {{0, 0, z}, {s.lx, 0, z}, {s.lx, s.ly, z}, {0, s.ly, z}};
+    outline_loop(sc, c, f);
+  }
+  for (const glm::vec3 c : {glm::vec3(0, 0, 0), glm::vec3(s.lx, 0, 0), glm::vec3(s.lx, s.ly, 0), glm::vec3(0, s.ly, 0)})
+    f.lines.push_back({glm::vec3(c.x, c.y, zc), glm::vec3(c.x, c.y, zc + s.h), sc.outline, sc.line_px});
+  return {{sc.x0 - sc.r, sc.y0 - sc.r, -1e30}, {sc.x1 + sc.r, sc.y1 + sc.r, 1e30}};
+}
+
+// The colour of each bead: what view.color_by takes from the snapshot, mapped.
+class BeadColors {
+ public:
+  BeadColors(const sim::Snapshot& s, const sim::ViewSpec& view)
+      : s_(s), view_(view), range_(default_color_range(s, view)) {
+    switch (view.color_by) {
+      case ColorBy::domain: values_ = find_field("domain"); break;
+      case ColorBy::chain: values_ = find_field("chain"); break;
+      case ColorBy::field:
+        values_ = find_field(view.field);
+        if (!values_) throw view_error(view, "snapshot has no per-bead field '" + view.field + "'");
+        break;
+      case ColorBy::fixed:
+        try {
+          fixed_ = parse_color(view.color);
+        } catch (const std::invalid_argument& e) {
+          throw view_error(view, std::string("color: ") + e.what());
+        }
+        break;
+      default: break;
     }
-    for (const glm::vec3 c : {glm::vec3(0, 0, 0), glm::vec3(s.lx, 0, 0), glm::vec3(s.lx, s.ly, 0), glm::vec3(0, s.ly, 0)})
-      f.lines.push_back({glm::vec3(c.x, c.y, zc), glm::vec3(c.x, c.y, zc + s.h), outline, line_px});
   }
 
-  // Colour source.
-  const glm::dvec2 range = default_color_range(s, view);
-  auto find_field = [&](const std::string& name) -> const std::vector<double>* {
-    auto it = s.fields.find(name);
-    if (it == s.fields.end()) return nullptr;
-    if (it->second.size() != s.size()) throw view_error(view, "field '" + name + "' has the wrong length");
-    return &it->second;
-  };
-  const std::vector<double>* values = nullptr;
-  glm::vec4 fixed(0.7f, 0.7f, 0.7f, 1.0f);
-  switch (view.color_by) {
-    case ColorBy::domain: values = find_field("domain"); break;
-    case ColorBy::chain: values = find_field("chain"); break;
-    case ColorBy::field:
-      values = find_field(view.field);
-      if (!values) throw view_error(view, "snapshot has no per-bead field '" + view.field + "'");
-      break;
-    case ColorBy::fixed:
-      try {
-        fixed = parse_color(view.color);
-      } catch (const std::invalid_argument& e) {
-        throw view_error(view, std::string("color: ") + e.what());
-      }
-      break;
-    default: break;
-  }
-  auto mapped = [&](double v) {
-    return colormap(view.colormap, static_cast<float>((v - range.x) / (range.y - range.x)));
-  };
-
-  // Beads: select, colour.
-  f.spheres.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const auto& p = s.pos[i];
-    if (p[0] < lo.x || p[0] > hi.x || p[1] < lo.y || p[1] > hi.y) continue;
-    if (view.slab.size() == 2) {
-      const double along = axis == 'x' ? p[0] : axis == 'y' ? p[1] : p[2] - zc;
-      if (along < view.slab[0] || along > view.slab[1]) continue;
-    }
+  // Bead i's colour, RGBA.
+  glm::vec4 operator()(std::size_t i) const {
+    const auto& p = s_.pos[i];
+    const std::vector<double>* values = values_;
     glm::vec3 rgb;
     float alpha = 1.0f;
-    switch (view.color_by) {
-      case ColorBy::height: rgb = mapped(p[2] - zc); break;
+    switch (view_.color_by) {
+      case ColorBy::height: rgb = mapped(p[2] - s_.z_cell); break;
       case ColorBy::speed:
-        if (i < s.vel.size()) rgb = mapped(std::sqrt(s.vel[i][0] * s.vel[i][0] + s.vel[i][1] * s.vel[i][1] + s.vel[i][2] * s.vel[i][2]));
+        if (i < s_.vel.size()) rgb = mapped(std::sqrt(s_.vel[i][0] * s_.vel[i][0] + s_.vel[i][1] * s_.vel[i][1] + s_.vel[i][2] * s_.vel[i][2]));
         else rgb = missing_color();
         break;
       case ColorBy::field: rgb = mapped((*values)[i]); break;
@@ -256,12 +281,50 @@ Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
         rgb = id >= 0 ? categorical_color(id) : missing_color();
         break;
       }
-      case ColorBy::fixed: rgb = glm::vec3(fixed); alpha = fixed.a; break;
+      case ColorBy::fixed: rgb = glm::vec3(fixed_); alpha = fixed_.a; break;
     }
-    f.spheres.push_back({glm::vec3(p[0], p[1], p[2]), static_cast<float>(r), glm::vec4(rgb, alpha)});
+    return glm::vec4(rgb, alpha);
   }
 
-  // Overlays.
+  glm::dvec2 range() const { return range_; }
+
+ private:
+  const std::vector<double>* find_field(const std::string& name) const {
+    auto it = s_.fields.find(name);
+    if (it == s_.fields.end()) return nullptr;
+    if (it->second.size() != s_.size()) throw view_error(view_, "field '" + name + "' has the wrong length");
+    return &it->second;
+  }
+  glm::vec3 mapped(double v) const {
+    return colormap(view_.colormap, static_cast<float>((v - range_.x) / (range_.y - range_.x)));
+  }
+
+  const sim::Snapshot& s_;
+  const sim::ViewSpec& view_;
+  glm::dvec2 range_;
+  const std::vector<double>* values_ = nullptr;
+  glm::vec4 fixed_{0.7f, 0.7f, 0.7f, 1.0f};
+};
+
+// The beads inside the selection box (and the slab, when the view has one), coloured.
+void add_beads(const sim::Snapshot& s, const sim::ViewSpec& view, const Box& box, const BeadColors& color,
+               Frame& f) {
+  const double r = 0.5 * s.diameter, zc = s.z_cell;
+  const char axis = view.view == Projection::side ? view.side_axis : 'z';
+  f.spheres.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto& p = s.pos[i];
+    if (p[0] < box.lo.x || p[0] > box.hi.x || p[1] < box.lo.y || p[1] > box.hi.y) continue;
+    if (view.slab.size() == 2) {
+      const double along = axis == 'x' ? p[0] : axis == 'y' ? p[1] : p[2] - zc;
+      if (along < view.slab[0] || along > view.slab[1]) continue;
+    }
+    f.spheres.push_back({glm::vec3(p[0], p[1], p[2]), static_cast<float>(r), color(i)});
+  }
+}
+
+// The colour bar, the scale bar and the overlay text.
+void add_overlays(const sim::Snapshot& s, const sim::ViewSpec& view, glm::dvec2 range, Frame& f) {
   if (view.colorbar && (view.color_by == ColorBy::height || view.color_by == ColorBy::speed || view.color_by == ColorBy::field)) {
     ColorBar bar;
     bar.colormap = view.colormap;
@@ -271,13 +334,27 @@ Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
     bar.label = view.color_by == ColorBy::height ? "z - z_cell [mm]" : view.color_by == ColorBy::speed ? "|v| [mm/s]" : view.field;
     f.overlays.colorbar = bar;
   }
-  if (view.scalebar && cam.projection == Camera::Projection::orthographic) {
+  if (view.scalebar && f.camera.projection == Camera::Projection::orthographic) {
     // A fifth of the window's width: with a scale bar the cell image keeps the window's aspect.
-    const double visible = 2.0 * cam.half_width;
+    const double visible = 2.0 * f.camera.half_width;
     const double len = nice_length(visible / 5.0);
     f.overlays.scalebar = ScaleBar{static_cast<float>(len), length_label(len)};
   }
   f.overlays.text = format_overlay(view.overlay, s.time, s.b);
+}
+
+}  // namespace
+
+Frame build_frame(const sim::Snapshot& s, const sim::ViewSpec& view) {
+  check_view(view);
+  Frame f;
+  const ViewGeometry sc = background_and_window(s, view, f);
+  const Box box = view.view == Projection::top    ? top_camera(sc, view, f)
+                  : view.view == Projection::side ? side_camera(sc, view, f)
+                                                  : perspective_camera(sc, f);
+  const BeadColors color(s, view);
+  add_beads(s, view, box, color, f);
+  add_overlays(s, view, color.range(), f);
   return f;
 }
 
