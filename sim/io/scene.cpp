@@ -1,9 +1,10 @@
 // Scene loader.  The only file of sim/ that sees yaml-cpp.
 //
-// One table per struct (params_table() for Params, view_table() for ViewSpec) lists every
-// key once: its dotted name, its dimension, its allowed range and an accessor to the field.
-// Parsing, defaults (the fields' own initialisers), range checks, did-you-mean suggestions,
-// same_params() and resolved_yaml() all walk these tables.
+// One table per struct (params_table() for Params, view_table() for ViewSpec, panel_table()
+// and panel_item_table() for panel specs) lists every key once: its dotted name, its
+// dimension, its allowed range and an accessor to the field.  Parsing, defaults (the fields'
+// own initialisers), range checks, did-you-mean suggestions, same_params() and
+// resolved_yaml() all walk these tables.
 //
 // Loading runs in three stages, and collects every problem before throwing:
 //   1. collect: the YAML file (and then the --set overrides) become a flat list of
@@ -312,6 +313,30 @@ const std::vector<Key<ViewSpec>>& view_table() {
   return t;
 }
 
+// A panel spec's own keys (load_panel_spec()); its panels: list holds maps of
+// panel_item_table() keys plus view:, a map of view_table() keys.
+const std::vector<Key<PanelSpec>>& panel_table() {
+  using S = PanelSpec;
+  static const std::vector<Key<PanelSpec>> t = {
+      {"output", Dim::none, any(), MB_REF(output), {}, Flag::path},
+      {"columns", Dim::none, ge(1), MB_REF(columns)},
+      {"padding", Dim::none, within(0, 1000, false, false), MB_REF(padding)},
+      {"font_size", Dim::none, within(4, 400, false, false), MB_REF(font_size)},
+      {"background", Dim::none, any(), MB_REF(background), {}, Flag::color},
+      {"gl", Dim::none, any(), MB_CHOICE(gl, "osmesa", "egl")},
+  };
+  return t;
+}
+
+const std::vector<Key<PanelItem>>& panel_item_table() {
+  using S = PanelItem;
+  static const std::vector<Key<PanelItem>> t = {
+      {"snapshot", Dim::none, any(), MB_REF(snapshot), {}, Flag::path},
+      {"label", Dim::none, any(), MB_REF(label)},
+  };
+  return t;
+}
+
 #undef MB_REF
 #undef MB_CHOICE
 
@@ -450,6 +475,7 @@ struct Assign {
 
 struct Loader {
   std::string name;                 // scene name for diagnostics
+  std::string doc = "a scene";      // what the file is, for messages
   std::filesystem::path base_dir;   // directory that relative paths of the file resolve against
   std::vector<Diagnostic> diags;
   std::map<std::string, Origin> origins;  // dotted key -> where its value came from
@@ -744,35 +770,45 @@ void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const st
   if (!ok) L.failed.insert(dotted);
 }
 
+// Reads one view, a map of view_table() keys, into vs (scenes' output.views[i], panels'
+// view); false, with a diagnostic at key, when it is not a map.  where locates keys that
+// have no mark of their own.
+bool read_view(Loader& L, const YAML::Node& e, const std::string& key, const Origin& where, bool from_set,
+               ViewSpec& vs) {
+  const Origin eo = L.at(e, where, from_set);
+  if (!e.IsMap()) {
+    L.error(eo, key, "expected a map of view keys such as {name: top, view: top}, got " + kind_of(e));
+    return false;
+  }
+  std::vector<std::string> names;
+  for (const auto& k : view_table()) names.push_back(k.name);
+  L.origins[key] = eo;
+  for_each_pair(L, e, key + ".", where, from_set,
+                [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                  const auto* k = find_key(view_table(), field);
+                  if (!k) {
+                    L.error(ko, key + "." + field, unknown_word_message("view key", field, names, key + "."));
+                    return;
+                  }
+                  // A field that fails is reported and keeps its default (its key is in
+                  // L.failed, so validate() does not blame it again); the others still count.
+                  apply_value(L, *k, vs, val, key + "." + field, vo, from_set, {});
+                });
+  return true;
+}
+
 std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
                                  bool from_set, bool& ok) {
   std::vector<ViewSpec> out;
   if (n.IsNull()) return out;
   if (!n.IsSequence()) throw ValueError{"expected a list of views (maps such as {name: top, view: top}), got " + kind_of(n), n};
-  std::vector<std::string> names;
-  for (const auto& k : view_table()) names.push_back(k.name);
   std::size_t i = 0;
   for (const auto& e : n) {
-    const std::string prefix = key + "[" + std::to_string(i++) + "]";
-    const Origin eo = L.at(e, where, from_set);
     ViewSpec vs;
-    if (!e.IsMap()) {
-      L.error(eo, prefix, "expected a map of view keys such as {name: top, view: top}, got " + kind_of(e));
+    if (!read_view(L, e, key + "[" + std::to_string(i++) + "]", where, from_set, vs)) {
       ok = false;
       continue;
     }
-    L.origins[prefix] = eo;
-    for_each_pair(L, e, prefix + ".", where, from_set,
-                  [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                    const auto* k = find_key(view_table(), field);
-                    if (!k) {
-                      L.error(ko, prefix + "." + field, unknown_word_message("view key", field, names, prefix + "."));
-                      return;
-                    }
-                    // A field that fails is reported and keeps its default (its key is in
-                    // L.failed, so validate() does not blame it again); the others still count.
-                    apply_value(L, *k, vs, val, prefix + "." + field, vo, from_set, {});
-                  });
     out.push_back(vs);
   }
   return out;
@@ -952,7 +988,7 @@ bool parse_document(Loader& L, const std::string& text, const Origin& file_origi
       o.line = second;
       o.col = 1;
     }
-    L.error(o, key, "more than one YAML document (--- or ...); a scene is one document");
+    L.error(o, key, "more than one YAML document (--- or ...); " + L.doc + " is one document");
     return false;
   }
   try {
@@ -994,6 +1030,44 @@ std::string strip_index(const std::string& key) {
   if (br != std::string::npos && (dot == std::string::npos || br > dot)) return key.substr(0, br);
   if (dot != std::string::npos && br != std::string::npos && dot > br) return key.substr(0, dot);
   return "";
+}
+
+// Adds the problems that validation found to L, each at the origin of the key it names (or
+// of the nearest enclosing key: output.views[0].width -> output.views[0] -> output.views);
+// problems of a key whose value did not convert are left out, as that value kept its
+// default and was reported already.
+void place_diagnostics(Loader& L, std::vector<Diagnostic> found) {
+  for (Diagnostic& d : found) {
+    bool skip = false;
+    for (std::string k = d.key; !k.empty(); k = strip_index(k))
+      if (L.failed.count(k)) skip = true;
+    if (skip) continue;
+    Origin o{L.name, 0, 0};
+    for (std::string k = d.key; !k.empty(); k = strip_index(k)) {
+      if (auto it = L.origins.find(k); it != L.origins.end()) {
+        o = it->second;
+        break;
+      }
+    }
+    d.file = o.file;
+    d.line = o.line;
+    d.col = o.col;
+    L.diags.push_back(std::move(d));
+  }
+}
+
+// Orders diagnostics for the reader: the file name's first, in line order (those without a
+// line after them); then --set; then the rest, each group in the order found.
+void sort_diagnostics(std::vector<Diagnostic>& diags, const std::string& name) {
+  auto rank = [&](const Diagnostic& d) { return d.file == name ? 0 : d.file == "--set" ? 1 : 2; };
+  std::stable_sort(diags.begin(), diags.end(), [&](const Diagnostic& a, const Diagnostic& b) {
+    const int ra = rank(a), rb = rank(b);
+    if (ra != rb) return ra < rb;
+    if (ra != 0) return false;
+    const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
+    const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
+    return std::tie(la, a.col) < std::tie(lb, b.col);
+  });
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1220,35 +1294,10 @@ Params load(const std::string& text, const std::string& name, const std::vector<
   }
 
   // 3. Validate, placing each problem at the key it names.
-  for (Diagnostic d : validate(p, opt)) {
-    bool skip = false;
-    for (std::string k = d.key; !k.empty(); k = strip_index(k))
-      if (L.failed.count(k)) skip = true;
-    if (skip) continue;  // a value that did not parse keeps its default; don't blame it twice
-    Origin o{name, 0, 0};
-    for (std::string k = d.key; !k.empty(); k = strip_index(k)) {
-      if (auto it = L.origins.find(k); it != L.origins.end()) {
-        o = it->second;
-        break;
-      }
-    }
-    d.file = o.file;
-    d.line = o.line;
-    d.col = o.col;
-    L.diags.push_back(d);
-  }
+  place_diagnostics(L, validate(p, opt));
 
   if (!L.diags.empty()) {
-    // Scene file first, in line order; then --set; then the rest, each group stable.
-    auto rank = [&](const Diagnostic& d) { return d.file == name ? 0 : d.file == "--set" ? 1 : 2; };
-    std::stable_sort(L.diags.begin(), L.diags.end(), [&](const Diagnostic& a, const Diagnostic& b) {
-      const int ra = rank(a), rb = rank(b);
-      if (ra != rb) return ra < rb;
-      if (ra != 0) return false;
-      const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
-      const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
-      return std::tie(la, a.col) < std::tie(lb, b.col);
-    });
+    sort_diagnostics(L.diags, name);
     throw SceneError(std::move(L.diags));
   }
   return p;
@@ -1391,9 +1440,11 @@ bool is_color(const std::string& text) {
          std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
 }
 
+// The range and value rules of every key of table; file_stems: also that Flag::filename
+// values can name a file (views name their movies, panels' views name nothing).
 template <class S>
 void check_table(const std::vector<Key<S>>& table, const S& cs, const std::string& prefix,
-                 std::vector<Diagnostic>& out) {
+                 std::vector<Diagnostic>& out, bool file_stems = true) {
   S& s = const_cast<S&>(cs);
   auto add = [&](const Key<S>& k, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, prefix + k.name, msg}); };
   for (const auto& k : table) {
@@ -1432,7 +1483,7 @@ void check_table(const std::vector<Key<S>>& table, const S& cs, const std::strin
                 if (auto best = closest(v, maps)) msg += "; did you mean `" + *best + "`?";
                 add(k, msg);
               }
-            } else if (k.flag == Flag::filename) {
+            } else if (k.flag == Flag::filename && file_stems) {
               const bool good = !v.empty() && v[0] != '.' &&
                                 std::all_of(v.begin(), v.end(), [](char c) {
                                   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
@@ -1443,6 +1494,25 @@ void check_table(const std::vector<Key<S>>& table, const S& cs, const std::strin
         },
         k.ref);
   }
+}
+
+// The rules of one view with its keys' prefix ("output.views[0]."): each key's range, and
+// the windows well ordered; films: also the rules of a filmed view (even sizes for H.264,
+// something written, names usable as file stems, an increasing color_range).
+void check_view(const ViewSpec& v, const std::string& pre, bool films, std::vector<Diagnostic>& out) {
+  auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };
+  check_table(view_table(), v, pre, out, films);
+  if (films && v.mp4) {
+    if (v.width > 0 && v.width % 2) add(pre + "width", std::to_string(v.width) + " is odd; H.264 (mp4) needs an even width");
+    if (v.height > 0 && v.height % 2) add(pre + "height", std::to_string(v.height) + " is odd; H.264 (mp4) needs an even height");
+  }
+  if (films && !v.png && !v.mp4) add(pre + "mp4", "the view writes nothing: set png or mp4 to true");
+  if (v.crop.size() == 4 && !(v.crop[0] < v.crop[2] && v.crop[1] < v.crop[3]))
+    add(pre + "crop", "expected [x0, y0, x1, y1] with x0 < x1 and y0 < y1");
+  if (v.slab.size() == 2 && !(v.slab[0] < v.slab[1])) add(pre + "slab", "expected [lo, hi] with lo < hi");
+  if (films && v.color_range.size() == 2 && !(v.color_range[0] < v.color_range[1]))
+    add(pre + "color_range", "expected [lo, hi] with lo < hi");
+  if (v.color_by == ViewSpec::ColorBy::field && v.field.empty()) add(pre + "field", "color_by is field but no field is named");
 }
 
 }  // namespace
@@ -1689,19 +1759,7 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   for (std::size_t i = 0; i < p.output.views.size(); ++i) {
     const ViewSpec& v = p.output.views[i];
     const std::string pre = "output.views[" + std::to_string(i) + "].";
-    check_table(view_table(), v, pre, out);
-    if (v.mp4) {
-      if (v.width > 0 && v.width % 2) add(pre + "width", std::to_string(v.width) + " is odd; H.264 (mp4) needs an even width");
-      if (v.height > 0 && v.height % 2) add(pre + "height", std::to_string(v.height) + " is odd; H.264 (mp4) needs an even height");
-    }
-    if (!v.png && !v.mp4) add(pre + "mp4", "the view writes nothing: set png or mp4 to true");
-    if (v.crop.size() == 4 && !(v.crop[0] < v.crop[2] && v.crop[1] < v.crop[3]))
-      add(pre + "crop", "expected [x0, y0, x1, y1] with x0 < x1 and y0 < y1");
-    if (v.slab.size() == 2 && !(v.slab[0] < v.slab[1])) add(pre + "slab", "expected [lo, hi] with lo < hi");
-    if (v.color_range.size() == 2 && !(v.color_range[0] < v.color_range[1]))
-      add(pre + "color_range", "expected [lo, hi] with lo < hi");
-    if (v.color_by == ViewSpec::ColorBy::field && v.field.empty())
-      add(pre + "field", "color_by is field but no field is named");
+    check_view(v, pre, true, out);
     if (!v.name.empty()) {
       auto [it, fresh] = names.emplace(v.name, i);
       if (!fresh)
@@ -1745,15 +1803,16 @@ Params load_scene(const std::string& path, const std::vector<std::string>& overr
 
 namespace {
 
-std::string read_scene_file(const std::string& path) {
+// The bytes of an input file; what names it in messages ("scene file", "panel spec").
+std::string read_scene_file(const std::string& path, const std::string& what = "scene file") {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a scene file"}});
+    throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a " + what}});
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({Diagnostic{path, 0, 0, "", std::string("cannot open the scene file: ") + std::strerror(errno)}});
+  if (!in) throw SceneError({Diagnostic{path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno)}});
   std::ostringstream ss;
   ss << in.rdbuf();
-  if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
+  if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the " + what}});
   return ss.str();
 }
 
@@ -1994,18 +2053,145 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
         }
       }
     }
-    auto rank = [&](const Diagnostic& d) { return d.file == path ? 0 : d.file == "--set" ? 1 : 2; };
-    std::stable_sort(diags.begin(), diags.end(), [&](const Diagnostic& a, const Diagnostic& b) {
-      const int ra = rank(a), rb = rank(b);
-      if (ra != rb) return ra < rb;
-      if (ra != 0) return false;
-      const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
-      const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
-      return std::tie(la, a.col) < std::tie(lb, b.col);
-    });
+    sort_diagnostics(diags, path);
     throw SceneError(std::move(diags));
   }
   return sw;
+}
+
+// ---------------------------------------------------------------------------------------
+// Panel specs
+//
+// A panel spec is read by the scene's machinery: its own keys by panel_table() and
+// panel_item_table(), each panel's view by read_view() and view_table(), the checks by
+// check_table() and check_view(), every problem collected before anything is thrown.
+
+namespace {
+
+std::vector<std::string> key_names(const auto& table, std::initializer_list<const char*> more) {
+  std::vector<std::string> names;
+  for (const auto& k : table) names.push_back(k.name);
+  for (const char* m : more) names.emplace_back(m);
+  return names;
+}
+
+Diagnostic place_of(const Origin& o, const std::string& key) { return Diagnostic{o.file, o.line, o.col, key, ""}; }
+
+// One entry of panels: a map of panel_item_table() keys and view:.  Appends a PanelItem
+// even when the entry is wrong, so that spec.panels[i] is always the spec's panels[i].
+void read_panel_item(Loader& L, const YAML::Node& e, const std::string& prefix, const Origin& where, PanelSpec& spec) {
+  PanelItem& item = spec.panels.emplace_back();
+  const Origin eo = L.at(e, where, false);
+  item.view_at = place_of(eo, prefix + ".view");
+  if (!e.IsMap()) {
+    L.error(eo, prefix, "expected a map with snapshot, view, label, got " + kind_of(e));
+    L.failed.insert(prefix);
+    return;
+  }
+  L.origins[prefix] = eo;
+  const auto names = key_names(panel_item_table(), {"view"});
+  for_each_pair(L, e, prefix + ".", where, false,
+                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                  const std::string dotted = prefix + "." + key;
+                  if (key == "view") {
+                    item.view_at = place_of(vo, dotted);
+                    if (!read_view(L, val, dotted, vo, false, item.view)) L.failed.insert(dotted);
+                    return;
+                  }
+                  const auto* k = find_key(panel_item_table(), key);
+                  if (!k) {
+                    L.error(ko, dotted, unknown_word_message("panel key (" + one_of(names) + ")", key, names, prefix + "."));
+                    return;
+                  }
+                  apply_value(L, *k, item, val, dotted, vo, false, L.base_dir);
+                  if (key == "snapshot") item.snapshot_at = place_of(vo, dotted);
+                });
+  if (!L.origins.count(prefix + ".snapshot")) L.error(eo, prefix + ".snapshot", "missing (the snapshot file to draw)");
+  else if (item.snapshot.empty() && !L.failed.count(prefix + ".snapshot"))
+    L.error(L.origins[prefix + ".snapshot"], prefix + ".snapshot", "is empty (the snapshot file to draw)");
+}
+
+// The top-level map: panel_table() keys and panels:.
+void read_panel_root(Loader& L, const YAML::Node& root, const Origin& file_origin, PanelSpec& spec) {
+  const auto names = key_names(panel_table(), {"panels"});
+  bool has_panels = false;
+  for_each_pair(L, root, "", file_origin, false,
+                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+                  if (key == "panels") {
+                    has_panels = true;
+                    L.origins["panels"] = vo;
+                    if (!val.IsSequence() || val.size() == 0) {
+                      L.error(vo, "panels",
+                              "expected a non-empty list of panels such as [{snapshot: final.xyz, view: {view: top}, "
+                              "label: \"(a)\"}], got " + (val.IsSequence() ? std::string("an empty list") : kind_of(val)));
+                      return;
+                    }
+                    std::size_t i = 0;
+                    for (const auto& e : val) read_panel_item(L, e, "panels[" + std::to_string(i++) + "]", vo, spec);
+                    return;
+                  }
+                  const auto* k = find_key(panel_table(), key);
+                  if (!k) {
+                    L.error(ko, key, unknown_word_message("key (" + one_of(names) + ")", key, names, ""));
+                    return;
+                  }
+                  apply_value(L, *k, spec, val, key, vo, false, L.base_dir);
+                });
+  const Origin top = L.at(root, Origin{L.name, 1, 1}, false);
+  if (!L.origins.count("output")) L.error(top, "output", "missing (the PNG to write)");
+  else if (spec.output.empty() && !L.failed.count("output")) L.error(L.origins["output"], "output", "is empty (the PNG to write)");
+  if (!has_panels) L.error(top, "panels", "missing (a list of panels such as [{snapshot: final.xyz, view: {view: top}}])");
+}
+
+PanelSpec load_panel(const std::string& text, const std::string& name) {
+  Loader L;
+  L.name = name;
+  L.doc = "a panel spec";
+  L.base_dir = std::filesystem::path(name).parent_path();
+  const Origin file_origin{name, 0, 0};
+  PanelSpec spec;
+  if (const auto bad = first_binary_byte(text); bad != std::string::npos) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(text[bad]));
+    L.error(origin_of_offset(name, text, bad), "",
+            std::string("not a UTF-8 text file (byte ") + hex + "); a panel spec is a YAML text file");
+  } else {
+    YAML::Node root;
+    if (parse_document(L, text, file_origin, "", false, root)) {
+      if (root.IsMap()) read_panel_root(L, root, file_origin, spec);
+      else
+        L.error(L.at(root, Origin{name, 1, 1}, false), "",
+                "the top level of a panel spec must be a map of " + one_of(key_names(panel_table(), {"panels"})) +
+                    ", got " + kind_of(root));
+    }
+  }
+  if (!L.origins.count("columns")) spec.columns = std::max<int>(1, static_cast<int>(spec.panels.size()));
+  std::vector<Diagnostic> found;
+  check_table(panel_table(), spec, "", found);
+  for (std::size_t i = 0; i < spec.panels.size(); ++i)
+    check_view(spec.panels[i].view, "panels[" + std::to_string(i) + "].view.", false, found);
+  place_diagnostics(L, std::move(found));
+  if (!L.diags.empty()) {
+    sort_diagnostics(L.diags, name);
+    throw SceneError(std::move(L.diags));
+  }
+  return spec;
+}
+
+}  // namespace
+
+PanelSpec load_panel_spec_text(const std::string& text, const std::string& name) { return load_panel(text, name); }
+
+PanelSpec load_panel_spec(const std::string& path) {
+  return load_panel(read_scene_file(path, "panel spec"), path);
+}
+
+std::vector<std::string> panel_spec_keys() {
+  std::vector<std::string> out;
+  for (const auto& k : panel_table()) out.push_back(k.name);
+  for (const auto& k : panel_item_table()) out.push_back("panels[]." + k.name);
+  for (const auto& k : view_table()) out.push_back("panels[].view." + k.name);
+  return out;
 }
 
 }  // namespace magbeads::sim

@@ -12,8 +12,10 @@
 //                                                        from defaults to 0)
 // output.views is a list of maps with ViewSpec's field names.  One table in scene.cpp
 // drives parsing, range checks, did-you-mean suggestions, same_params() and
-// resolved_yaml(); the defaults are Params' own initialisers.  yaml-cpp stays private to
-// scene.cpp.  Loading never writes a file.
+// resolved_yaml(); the defaults are Params' own initialisers.  Figure panel specs
+// (load_panel_spec, `magbeads panel`) are read by the same machinery: their views by the
+// same view table, so a view key is one table entry for scenes and panels alike.  yaml-cpp
+// stays private to scene.cpp.  Loading never writes a file.
 #pragma once
 
 #include <stdexcept>
@@ -25,7 +27,7 @@
 
 namespace magbeads::sim {
 
-/// Thrown by load_scene*: every problem found; what() is every Diagnostic::str(), one a line.
+/// Thrown by load_scene*, load_sweep and load_panel_spec*: every problem found; what() is every Diagnostic::str(), one a line.
 struct SceneError : std::runtime_error {
   explicit SceneError(std::vector<Diagnostic> diags);
   std::vector<Diagnostic> diagnostics;
@@ -116,5 +118,45 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
 
 /// True when the file is a YAML map with a top-level sweep: key (false on any problem).
 bool is_sweep_scene(const std::string& path);
+
+/// One panel of a figure (`magbeads panel`): a snapshot drawn with a view, under a label.
+struct PanelItem {
+  std::string snapshot;  ///< the snapshot file, absolute (relative paths resolve against the spec's directory)
+  ViewSpec view;         ///< the view, with the keys and checks of a scene's output.views[i]
+  std::string label;     ///< text above the panel; empty = none
+  Diagnostic snapshot_at;  ///< file, line, column and key of the snapshot value (message empty), for later errors
+  Diagnostic view_at;      ///< the same for the view (the panel itself when it has no view)
+};
+
+/// A figure panel spec: several snapshots, each with its view and label, laid out in one PNG.
+///   output: fig5.png      # the PNG to write (required; relative to the spec's directory)
+///   columns: 3            # panels per row (default: all in one row)
+///   padding: 8            # [px] between and around panels, 0..1000
+///   font_size: 18         # [px] of the labels, 4..400
+///   background: "#ffffff" # page colour
+///   gl: osmesa            # or egl
+///   panels:               # a non-empty list of {snapshot, view, label}
+///     - {snapshot: final.xyz, view: {view: top, width: 400, height: 400}, label: "h/a = 1.2"}
+/// A view takes the keys of a scene's views (view_table() in scene.cpp), read and range-checked
+/// by the same table entries; the rules that only concern filming (even sizes for H.264, png or
+/// mp4 set, distinct names, names usable as file stems, color_range increasing) do not apply.
+struct PanelSpec {
+  std::string output;  ///< the PNG, absolute
+  int columns = 0;     ///< panels per row; the number of panels when the spec does not say
+  int padding = 8;     ///< [px]
+  int font_size = 18;  ///< [px]
+  std::string background = "#ffffff";
+  GlBackend gl = GlBackend::osmesa;
+  std::vector<PanelItem> panels;
+};
+
+/// Loads a panel spec file; throws SceneError listing every problem (unknown keys with
+/// did-you-mean suggestions, bad values, values out of range), each at its line and column.
+PanelSpec load_panel_spec(const std::string& path);
+/// As load_panel_spec, from text; name is used in diagnostics and its directory resolves paths.
+PanelSpec load_panel_spec_text(const std::string& text, const std::string& name);
+
+/// Every panel spec key, dotted, in table order ("panels[].snapshot", "panels[].view.width", ...).
+std::vector<std::string> panel_spec_keys();
 
 }  // namespace magbeads::sim

@@ -702,5 +702,96 @@ TEST(ShippedScenes, EveryFileUnderScenesLoads) {
   EXPECT_GE(sweeps, 4);
 }
 
+// ---------------------------------------------------------------------------------------
+// Panel specs (magbeads panel): read by the scene's tables.
+
+// A panel spec loads into PanelSpec: defaults, paths against the spec's directory, views with
+// units and the view table's keys, the place of each panel's snapshot and view.
+TEST(PanelSpec, LoadsKeysDefaultsAndViews) {
+  const PanelSpec s = load_panel_spec_text(R"Y(output: figs/fig.png
+panels:
+  - snapshot: a.xyz
+    view: {view: side, side_axis: x, crop: [1 mm, 2 mm, 1.5 cm, 16 mm], slab: [0.5 mm, 1 mm], width: 320,
+           color_range: [0, 20 mm/s], color_by: speed, colorbar: yes}
+    label: "(a)"
+  - {snapshot: /abs/b.xyz}
+)Y",
+                                           "/data/spec/panel.yaml");
+  EXPECT_EQ(s.output, "/data/spec/figs/fig.png");
+  EXPECT_EQ(s.columns, 2) << "the number of panels when not given";
+  EXPECT_EQ(s.padding, 8);
+  EXPECT_EQ(s.font_size, 18);
+  EXPECT_EQ(s.background, "#ffffff");
+  EXPECT_EQ(s.gl, GlBackend::osmesa);
+  ASSERT_EQ(s.panels.size(), 2u);
+  const PanelItem& a = s.panels[0];
+  EXPECT_EQ(a.snapshot, "/data/spec/a.xyz");
+  EXPECT_EQ(a.label, "(a)");
+  EXPECT_EQ(a.view.view, ViewSpec::Projection::side);
+  EXPECT_EQ(a.view.side_axis, 'x');
+  EXPECT_EQ(a.view.crop, (std::vector<double>{1e-3, 2e-3, 1.5e-2, 16e-3}));
+  EXPECT_EQ(a.view.slab, (std::vector<double>{0.5e-3, 1e-3}));
+  EXPECT_EQ(a.view.color_range, (std::vector<double>{0, 20e-3}));
+  EXPECT_EQ(a.view.width, 320);
+  EXPECT_EQ(a.view.height, ViewSpec{}.height);
+  EXPECT_EQ(a.view.color_by, ViewSpec::ColorBy::speed);
+  EXPECT_TRUE(a.view.colorbar);
+  EXPECT_EQ(a.snapshot_at.str(), "/data/spec/panel.yaml:3:15: panels[0].snapshot: ");
+  EXPECT_EQ(a.view_at.str(), "/data/spec/panel.yaml:4:11: panels[0].view: ");
+  EXPECT_EQ(s.panels[1].snapshot, "/abs/b.xyz");
+  EXPECT_EQ(s.panels[1].view_at.str(), "/data/spec/panel.yaml:7:5: panels[1].view: ") << "the panel, as it has no view";
+}
+
+std::vector<Diagnostic> panel_errors(const std::string& text) {
+  try {
+    load_panel_spec_text(text, "panel.yaml");
+  } catch (const SceneError& e) {
+    return e.diagnostics;
+  }
+  return {};
+}
+
+// Every problem at once, in line order: unknown keys with suggestions, bad values, ranges
+// (a view's with the scene's message for that key), missing keys.
+TEST(PanelSpec, ReportsEveryProblemAtItsLine) {
+  const auto d = panel_errors(R"(font_sise: 16
+padding: -1
+panels:
+  - view: {width: 0, crop: [1 mm, 2 furlong, 3 mm, 4 mm], colorbar: maybe}
+  - 3
+  - {snapshot: b.xyz, view: [1]}
+)");
+  EXPECT_TRUE(has(d, "font_sise", "did you mean `font_size`?", 1)) << all(d);
+  EXPECT_TRUE(has(d, "output", "missing (the PNG to write)", 1)) << all(d);
+  EXPECT_TRUE(has(d, "padding", "must be in [0, 1000], got -1", 2)) << all(d);
+  EXPECT_TRUE(has(d, "panels[0].snapshot", "missing", 4)) << all(d);
+  EXPECT_TRUE(has(d, "panels[0].view.width", "must be in [1, 16384], got 0", 4)) << all(d);
+  EXPECT_TRUE(has(d, "panels[0].view.crop[1]", "unknown unit \"furlong\"", 4)) << all(d);
+  EXPECT_TRUE(has(d, "panels[0].view.colorbar", "expected true or false", 4)) << all(d);
+  EXPECT_TRUE(has(d, "panels[1]", "expected a map with snapshot, view, label, got a scalar", 5)) << all(d);
+  EXPECT_TRUE(has(d, "panels[2].view", "expected a map of view keys", 6)) << all(d);
+  EXPECT_EQ(d.size(), 9u) << all(d);
+  for (std::size_t i = 1; i < d.size(); ++i) EXPECT_LE(d[i - 1].line, d[i].line) << all(d);
+  // The scene's message for the same view key.
+  EXPECT_TRUE(has(errors_of("output:\n  views:\n    - {width: 0}\n"), "output.views[0].width", "must be in [1, 16384], got 0"));
+
+  EXPECT_TRUE(has(panel_errors("output: a.png\npanels: []\n"), "panels", "got an empty list", 2));
+  EXPECT_TRUE(has(panel_errors("output: a.png\n"), "panels", "missing", 1));
+  EXPECT_TRUE(has(panel_errors("[1, 2]\n"), "", "the top level of a panel spec must be a map", 1));
+  EXPECT_TRUE(has(panel_errors("output: a.png\n---\npanels: []\n"), "", "a panel spec is one document", 2));
+}
+
+// A view key is one entry of the view table, for scenes and panels alike.
+TEST(PanelSpec, TakesEveryViewKeyOfScenes) {
+  const auto panel = panel_spec_keys();
+  for (const std::string& key : scene_keys()) {
+    if (key.rfind("output.views[].", 0) != 0) continue;
+    const std::string field = key.substr(std::string("output.views[].").size());
+    EXPECT_NE(std::find(panel.begin(), panel.end(), "panels[].view." + field), panel.end()) << field;
+  }
+  EXPECT_NE(std::find(panel.begin(), panel.end(), "font_size"), panel.end());
+  EXPECT_NE(std::find(panel.begin(), panel.end(), "panels[].snapshot"), panel.end());
+}
+
 }  // namespace
 }  // namespace magbeads::sim
