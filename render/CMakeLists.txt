@@ -54,7 +54,7 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${render_root}/render SYMBOLIC)
 target_include_directories(magbeads_render PUBLIC $<BUILD_INTERFACE:${render_root}>)
 target_link_libraries(magbeads_render
   PUBLIC magbeads_io glm::glm
-  PRIVATE magbeads_flags yaml-cpp PkgConfig::MAGBEADS_FREETYPE PkgConfig::MAGBEADS_PNG PkgConfig::MAGBEADS_AV)
+  PRIVATE magbeads_flags PkgConfig::MAGBEADS_FREETYPE PkgConfig::MAGBEADS_PNG PkgConfig::MAGBEADS_AV)
 if(MAGBEADS_OSMESA_FOUND)
   target_link_libraries(magbeads_render PRIVATE PkgConfig::MAGBEADS_OSMESA)
   target_compile_definitions(magbeads_render PRIVATE MAGBEADS_HAVE_OSMESA=1)

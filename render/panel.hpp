@@ -11,9 +11,9 @@
 //       view: {view: top, crop: [15 mm, 15 mm, 45 mm, 45 mm], width: 400, height: 400}
 //       label: "h/a = 1.2"
 //
-// view takes the keys of sim::ViewSpec (view, side_axis, width, height, crop, slab, color_by,
-// field, color, color_range, colormap, background, antialias, colorbar, scalebar, overlay);
-// lengths may carry units (m, cm, mm, um), speeds m/s or mm/s, fields T, mT or G.
+// The spec is read by the scene loader (sim::load_panel_spec, sim/io/scene.hpp): view takes
+// the keys of a scene's views (sim::ViewSpec), with the same units (sim/io/units.hpp), range
+// checks and messages, and every problem is reported at once.
 #pragma once
 
 #include "render/gl_context.hpp"
@@ -35,8 +35,9 @@ using SnapshotLoader = std::function<sim::Snapshot(const std::string& path)>;
 
 /// Renders the panel figure described by the YAML file spec_yaml_path.  Returns 0 on success;
 /// on a bad spec (unreadable or malformed file, unknown key, bad value, a snapshot that cannot
-/// be read) writes "file:line:col: key: message" to err and returns 2, the exit code of bad
-/// input; on any other failure (GL, writing the PNG) writes the message and returns 1.
+/// be read) writes every problem as "file:line:col: key: message", one a line, to err and
+/// returns 2, the exit code of bad input, having written nothing; on any other failure (GL,
+/// writing the PNG) writes the message and returns 1.
 int run_panel(const std::string& spec_yaml_path, std::ostream& err);
 /// Same, with a custom snapshot loader.
 int run_panel(const std::string& spec_yaml_path, std::ostream& err, const SnapshotLoader& load);
@@ -45,8 +46,5 @@ int run_panel(const std::string& spec_yaml_path, std::ostream& err, const Snapsh
 /// Returns 0, or 1 with a message on err (unreadable snapshot, bad view, GL failure).
 int render_snapshot_command(const std::string& xyz, const std::string& out_png, const sim::ViewSpec& view,
                             sim::GlBackend backend, std::ostream& err);
-
-/// Parses "15 mm", "0.5 cm", "2e-3", "10 mm/s", "300 G" into SI; throws std::invalid_argument.
-double parse_si_quantity(const std::string& text);
 
 }  // namespace magbeads::render

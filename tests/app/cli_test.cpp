@@ -354,7 +354,8 @@ TEST(Cli, PanelExampleRendersAndABadSpecExitsTwo) {
   std::ofstream(d / "bad.yaml") << spec;
   EXPECT_EQ(sh(kBin + " panel " + (d / "bad.yaml").string(), &log), 2) << log;
   EXPECT_NE(log.find((d / "bad.yaml").string() + ":" + std::to_string(line) + ":"), std::string::npos) << log;
-  EXPECT_NE(log.find("font_sise"), std::string::npos) << log;
+  EXPECT_NE(log.find("font_sise: unknown key"), std::string::npos) << log;
+  EXPECT_NE(log.find("did you mean `font_size`?"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(d / "bad.png"));
   EXPECT_EQ(sh(kBin + " panel " + (d / "missing.yaml").string(), &log), 2) << log;
 }

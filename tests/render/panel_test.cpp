@@ -2,6 +2,7 @@
 #include "render/image.hpp"
 #include "render/panel.hpp"
 #include "render_test_util.hpp"
+#include "sim/io/scene.hpp"
 #include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
@@ -89,6 +90,109 @@ panels:
   EXPECT_NE(err3.str().find("no such snapshot"), std::string::npos) << err3.str();
 }
 
+// Every problem of a spec comes out at once, each at its own line, and nothing is written.
+TEST(PanelTest, ReportsEveryBadKeyWithItsLine) {
+  PanelDir d;
+  const std::string spec = d.write(R"(output: fig.png
+font_sise: 16
+panels:
+  - snapshot: a.xyz
+    view: {view: top, widht: 100}
+)");
+  std::ostringstream err;
+  EXPECT_EQ(run_panel(spec, err, stub_loader), 2);
+  EXPECT_NE(err.str().find(spec + ":2:1: font_sise: unknown key"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find(spec + ":5:23: panels[0].view.widht: unknown view key"), std::string::npos) << err.str();
+  EXPECT_FALSE(fs::exists(d.dir / "fig.png"));
+
+  // Snapshots that cannot be read, and views that cannot be drawn, are all reported too.
+  const std::string spec2 = d.write(R"(output: fig.png
+panels:
+  - {snapshot: missing_a.xyz}
+  - {snapshot: b.xyz, view: {color_by: field, field: nosuch}}
+  - {snapshot: missing_c.xyz}
+)");
+  std::ostringstream err2;
+  EXPECT_EQ(run_panel(spec2, err2, stub_loader), 2);
+  EXPECT_NE(err2.str().find(spec2 + ":3:16: panels[0].snapshot: no such snapshot"), std::string::npos) << err2.str();
+  EXPECT_NE(err2.str().find(spec2 + ":4:29: panels[1].view: view 'top': snapshot has no per-bead field 'nosuch'"),
+            std::string::npos)
+      << err2.str();
+  EXPECT_NE(err2.str().find(spec2 + ":5:16: panels[2].snapshot: no such snapshot"), std::string::npos) << err2.str();
+  EXPECT_FALSE(fs::exists(d.dir / "fig.png"));
+}
+
+// A view key out of range gets the message a scene's view gets for it.
+TEST(PanelTest, ViewRangesAreTheScenes) {
+  for (const std::string& kv : {std::string("width: 0"), std::string("antialias: 65"), std::string("colormap: virdis"),
+                                std::string("crop: [2 mm, 0, 1 mm, 5 mm]"), std::string("color: purple")}) {
+    std::string scene_message;
+    try {
+      sim::load_scene_text("output:\n  views:\n    - {" + kv + "}\n", "scene.yaml");
+    } catch (const sim::SceneError& e) {
+      for (const sim::Diagnostic& x : e.diagnostics)
+        if (x.key == "output.views[0]." + kv.substr(0, kv.find(':'))) scene_message = x.message;
+    }
+    ASSERT_FALSE(scene_message.empty()) << kv;
+    PanelDir d;
+    const std::string spec = d.write("output: fig.png\npanels:\n  - snapshot: a.xyz\n    view: {" + kv + "}\n");
+    std::ostringstream err;
+    EXPECT_EQ(run_panel(spec, err, stub_loader), 2) << kv;
+    EXPECT_NE(err.str().find(": panels[0].view." + kv.substr(0, kv.find(':')) + ": " + scene_message + "\n"),
+              std::string::npos)
+        << kv << "\n" << err.str() << "scene: " << scene_message;
+    EXPECT_EQ(err.str().rfind(spec + ":4:", 0), 0u) << err.str();
+  }
+}
+
+// The panel's own keys are range-checked too, and a filming rule of scenes (H.264 needs even
+// sizes) does not apply to a picture.
+TEST(PanelTest, ChecksItsOwnKeysAndNotTheFilmingRules) {
+  PanelDir d;
+  const std::string spec = d.write("output: fig.png\npadding: 2000\ncolumns: 0\ngl: osmeza\nbackground: bluish\n"
+                                   "panels:\n  - {snapshot: a.xyz, view: {width: 101, height: 51}}\n");
+  std::ostringstream err;
+  EXPECT_EQ(run_panel(spec, err, stub_loader), 2);
+  const std::string e = err.str();
+  EXPECT_NE(e.find(spec + ":2:10: padding: must be in [0, 1000], got 2000"), std::string::npos) << e;
+  EXPECT_NE(e.find(spec + ":3:10: columns: must be >= 1, got 0"), std::string::npos) << e;
+  EXPECT_NE(e.find(spec + ":4:5: gl: unknown value \"osmeza\", expected one of osmesa, egl; did you mean `osmesa`?"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find(spec + ":5:13: background: expected a colour"), std::string::npos) << e;
+  EXPECT_EQ(e.find("is odd"), std::string::npos) << e;
+
+  const std::string ok = d.write("output: fig.png\npanels:\n  - {snapshot: a.xyz, view: {width: 101, height: 51, name: \"top view\"}}\n");
+  std::ostringstream err2;
+  EXPECT_EQ(run_panel(ok, err2, stub_loader), 0) << err2.str();
+  EXPECT_EQ(read_png((d.dir / "fig.png").string()).width, 8 + 101 + 8);
+}
+
+// Unknown keys get a did-you-mean suggestion at every level, as in scenes.
+TEST(PanelTest, UnknownKeysGetSuggestions) {
+  PanelDir d;
+  const std::string spec = d.write(R"Y(outptu: fig.png
+panels:
+  - snapshot: a.xyz
+    labl: "(a)"
+    view: {veiw: top}
+)Y");
+  std::ostringstream err;
+  EXPECT_EQ(run_panel(spec, err, stub_loader), 2);
+  const std::string e = err.str();
+  EXPECT_NE(e.find(spec + ":1:1: outptu: unknown key (output, columns, padding, font_size, background, gl, panels); "
+                          "did you mean `output`?"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find(spec + ":1:1: output: missing (the PNG to write)"), std::string::npos) << e;
+  EXPECT_NE(e.find(spec + ":4:5: panels[0].labl: unknown panel key (snapshot, label, view); did you mean `panels[0].label`?"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find(spec + ":5:12: panels[0].view.veiw: unknown view key; did you mean `panels[0].view.view`?"),
+            std::string::npos)
+      << e;
+}
+
 TEST(PanelTest, RenderCommandWritesAPngFromAnXyzSnapshot) {
   PanelDir d;
   const std::string xyz = (d.dir / "snap.xyz").string();
@@ -104,16 +208,6 @@ TEST(PanelTest, RenderCommandWritesAPngFromAnXyzSnapshot) {
   std::ostringstream err2;
   EXPECT_EQ(render_snapshot_command((d.dir / "none.xyz").string(), (d.dir / "x.png").string(), v, sim::GlBackend::osmesa, err2), 2) << "a missing snapshot is bad input";
   EXPECT_NE(err2.str().find("none.xyz"), std::string::npos) << err2.str();
-}
-
-TEST(PanelTest, ParsesQuantitiesWithUnits) {
-  EXPECT_DOUBLE_EQ(parse_si_quantity("15 mm"), 15e-3);
-  EXPECT_DOUBLE_EQ(parse_si_quantity("1.5cm"), 1.5e-2);
-  EXPECT_DOUBLE_EQ(parse_si_quantity("2e-3"), 2e-3);
-  EXPECT_DOUBLE_EQ(parse_si_quantity("10 mm/s"), 1e-2);
-  EXPECT_DOUBLE_EQ(parse_si_quantity("300 G"), 0.03);
-  EXPECT_THROW(parse_si_quantity("mm"), std::invalid_argument);
-  EXPECT_THROW(parse_si_quantity("3 parsecs"), std::invalid_argument);
 }
 
 }  // namespace
