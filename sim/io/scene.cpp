@@ -1073,75 +1073,99 @@ void sort_diagnostics(std::vector<Diagnostic>& diags, const std::string& name) {
 // ---------------------------------------------------------------------------------------
 // The loader
 
-// sweep: the swept values of one variant of a sweep (load_sweep()), or null for a plain
-// scene, which must not have a sweep: section.
-Params load(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
-            const std::vector<Assign>* sweep = nullptr, const LoadOptions& opt = {}) {
-  Loader L;
-  L.name = name;
-  L.sweep_mode = sweep != nullptr;
-  L.base_dir = std::filesystem::path(name).parent_path();
-  const Origin file_origin{name, 0, 0};
-  std::vector<Assign> assigns;
+// True, with a diagnostic at the first bad byte, when text cannot be a YAML text file.
+bool binary_text(Loader& L, const std::string& text) {
+  const auto bad = first_binary_byte(text);
+  if (bad == std::string::npos) return false;
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(text[bad]));
+  L.error(origin_of_offset(L.name, text, bad), "",
+          std::string("not a UTF-8 text file (byte ") + hex + "); " + L.doc + " is a YAML text file");
+  return true;
+}
 
-  // 1. Collect: the file.
-  if (const auto bad = first_binary_byte(text); bad != std::string::npos) {
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(text[bad]));
-    L.error(origin_of_offset(name, text, bad), "",
-            std::string("not a UTF-8 text file (byte ") + hex + "); a scene is a YAML text file");
-  } else {
-    YAML::Node root;
-    if (parse_document(L, text, file_origin, "", false, root)) {
-      if (root.IsMap()) {
-        collect_root(L, root, file_origin, false, assigns);
-      } else if (!root.IsNull() && root.IsDefined()) {
-        L.error(L.at(root, Origin{name, 1, 1}, false), "",
-                "the top level of a scene must be a map of sections (" + one_of(section_names()) + "), got " + kind_of(root));
-      }
-    }
+// 1. Collect: the assignments of the scene file.
+void collect_file(Loader& L, const std::string& text, std::vector<Assign>& assigns) {
+  const Origin file_origin{L.name, 0, 0};
+  if (binary_text(L, text)) return;
+  YAML::Node root;
+  if (!parse_document(L, text, file_origin, "", false, root)) return;
+  if (root.IsMap()) {
+    collect_root(L, root, file_origin, false, assigns);
+  } else if (!root.IsNull() && root.IsDefined()) {
+    L.error(L.at(root, Origin{L.name, 1, 1}, false), "",
+            "the top level of a scene must be a map of sections (" + one_of(section_names()) + "), got " + kind_of(root));
   }
-  // A key given twice in the file in different forms (cell: {h:} and cell.h:).
-  {
-    std::map<std::string, const Assign*> first;
-    for (const auto& a : assigns) {
-      auto [it, fresh] = first.emplace(a.key, &a);
-      if (!fresh)
-        L.error(a.key_at, a.key, "duplicate key (first given on line " + std::to_string(it->second->key_at.line) + ")");
-    }
-  }
+}
 
-  // 1a. A sweep variant: its values count as the file's; a swept key (any form of the field)
-  // must not also be given outside sweep:.
-  if (sweep) {
-    const std::size_t n_plain = assigns.size();
-    std::vector<bool> dropped(n_plain, false);
-    for (const Assign& sw : *sweep) {
-      const bool field = sw.key.rfind("field.", 0) == 0;
-      for (std::size_t i = 0; i < n_plain; ++i)
-        if (assigns[i].key == sw.key || (field && assigns[i].key.rfind("field.", 0) == 0)) {
-          L.error(assigns[i].key_at, assigns[i].key,
-                  "also swept (sweep: " + sw.key +
-                      (sw.key_at.line > 0 ? " on line " + std::to_string(sw.key_at.line) : std::string()) +
-                      "); give it in one place");
-          dropped[i] = true;  // the swept value is the one checked
-        }
-    }
-    std::vector<Assign> kept;
+// A key given twice in the file in different forms (cell: {h:} and cell.h:).
+void report_duplicate_forms(Loader& L, const std::vector<Assign>& assigns) {
+  std::map<std::string, const Assign*> first;
+  for (const auto& a : assigns) {
+    auto [it, fresh] = first.emplace(a.key, &a);
+    if (!fresh)
+      L.error(a.key_at, a.key, "duplicate key (first given on line " + std::to_string(it->second->key_at.line) + ")");
+  }
+}
+
+// 1a. A sweep variant: its values count as the file's; a swept key (any form of the field)
+// must not also be given outside sweep:.
+void add_swept_values(Loader& L, const std::vector<Assign>& sweep, std::vector<Assign>& assigns) {
+  const std::size_t n_plain = assigns.size();
+  std::vector<bool> dropped(n_plain, false);
+  for (const Assign& sw : sweep) {
+    const bool field = sw.key.rfind("field.", 0) == 0;
     for (std::size_t i = 0; i < n_plain; ++i)
-      if (!dropped[i]) kept.push_back(assigns[i]);
-    kept.insert(kept.end(), sweep->begin(), sweep->end());
-    assigns = std::move(kept);
+      if (assigns[i].key == sw.key || (field && assigns[i].key.rfind("field.", 0) == 0)) {
+        L.error(assigns[i].key_at, assigns[i].key,
+                "also swept (sweep: " + sw.key +
+                    (sw.key_at.line > 0 ? " on line " + std::to_string(sw.key_at.line) : std::string()) +
+                    "); give it in one place");
+        dropped[i] = true;  // the swept value is the one checked
+      }
   }
+  std::vector<Assign> kept;
+  for (std::size_t i = 0; i < n_plain; ++i)
+    if (!dropped[i]) kept.push_back(assigns[i]);
+  kept.insert(kept.end(), sweep.begin(), sweep.end());
+  assigns = std::move(kept);
+}
 
-  // 1b. Collect: the overrides, which replace what the file says.
-  struct ViewOverride {
-    std::size_t index;
-    std::string field;
-    Assign a;
-  };
-  std::vector<ViewOverride> view_overrides;
-  const std::size_t n_file = assigns.size();
+// An override of one field of one view, output.views[index].field, applied once the views are read.
+struct ViewOverride {
+  std::size_t index;
+  std::string field;
+  Assign a;
+};
+
+// --set output.views[i].field=value; false (with a diagnostic) when the key is malformed or
+// names no view key.
+bool collect_view_override(Loader& L, const std::string& key, const YAML::Node& node, const Origin& so,
+                           std::vector<ViewOverride>& view_overrides) {
+  static const std::string vp = "output.views[";
+  const auto close = key.find("].", vp.size());
+  std::size_t idx = 0;
+  const char* b = key.data() + vp.size();
+  const char* e = key.data() + (close == std::string::npos ? key.size() : close);
+  auto [ptr, ec] = std::from_chars(b, e, idx);
+  if (close == std::string::npos || ec != std::errc() || ptr != e) {
+    L.error(so, key, "expected output.views[<index>].<view key>, e.g. output.views[0].width=1280");
+    return false;
+  }
+  const std::string field = key.substr(close + 2);
+  if (!find_key(view_table(), field)) {
+    std::vector<std::string> names;
+    for (const auto& k : view_table()) names.push_back(k.name);
+    L.error(so, key, unknown_word_message("view key", field, names, key.substr(0, close + 2)));
+    return false;
+  }
+  view_overrides.push_back(ViewOverride{idx, field, Assign{key, node, so, so, true}});
+  return true;
+}
+
+// 1b. Collect: the overrides, which replace what the file says.
+void collect_overrides(Loader& L, const std::vector<std::string>& overrides, std::vector<Assign>& assigns,
+                       std::vector<ViewOverride>& view_overrides) {
   for (const auto& o : overrides) {
     const Origin so{"--set", 0, 0};
     const auto eq = o.find('=');
@@ -1164,26 +1188,8 @@ Params load(const std::string& text, const std::string& name, const std::vector<
       collect_section(L, key, node, so, true, assigns);  // --set 'cell={h: 2 mm, lx: 30 mm}'
       continue;
     }
-    // output.views[i].field
-    static const std::string vp = "output.views[";
-    if (key.rfind(vp, 0) == 0) {
-      const auto close = key.find("].", vp.size());
-      std::size_t idx = 0;
-      const char* b = key.data() + vp.size();
-      const char* e = key.data() + (close == std::string::npos ? key.size() : close);
-      auto [ptr, ec] = std::from_chars(b, e, idx);
-      if (close == std::string::npos || ec != std::errc() || ptr != e) {
-        L.error(so, key, "expected output.views[<index>].<view key>, e.g. output.views[0].width=1280");
-        continue;
-      }
-      const std::string field = key.substr(close + 2);
-      if (!find_key(view_table(), field)) {
-        std::vector<std::string> names;
-        for (const auto& k : view_table()) names.push_back(k.name);
-        L.error(so, key, unknown_word_message("view key", field, names, key.substr(0, close + 2)));
-        continue;
-      }
-      view_overrides.push_back(ViewOverride{idx, field, Assign{key, node, so, so, true}});
+    if (key.rfind("output.views[", 0) == 0) {
+      collect_view_override(L, key, node, so, view_overrides);
       continue;
     }
     if (!is_known_dotted(key)) {
@@ -1192,9 +1198,11 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     }
     assigns.push_back(Assign{key, node, so, so, true});
   }
+}
 
-  // Final value of each key: the last assignment wins; an override of any form of the
-  // field replaces every form the file gave.
+// Final value of each key: the last assignment wins; an override of any form of the
+// field replaces every form the file gave.  The first n_file assignments are the file's.
+std::map<std::string, const Assign*> final_values(const std::vector<Assign>& assigns, std::size_t n_file) {
   std::map<std::string, const Assign*> final_of;
   bool field_overridden = false;
   for (std::size_t i = n_file; i < assigns.size(); ++i)
@@ -1205,8 +1213,39 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     if (i < n_file && final_of.count(a.key)) continue;  // file duplicate: already reported, keep the first
     final_of[a.key] = &a;
   }
+  return final_of;
+}
 
-  // 2. Apply.
+// The field: exactly one of points, b, ramp.
+void apply_field(Loader& L, const std::map<std::string, const Assign*>& final_of, Params& p) {
+  std::vector<const Assign*> forms;
+  for (const char* f : {"field.points", "field.b", "field.ramp"})
+    if (auto it = final_of.find(f); it != final_of.end()) forms.push_back(it->second);
+  std::sort(forms.begin(), forms.end(), [&](const Assign* x, const Assign* y) {
+    return std::tie(x->key_at.line, x->key_at.col) < std::tie(y->key_at.line, y->key_at.col);
+  });
+  if (forms.size() > 1) {
+    for (std::size_t i = 1; i < forms.size(); ++i)
+      L.error(forms[i]->key_at, forms[i]->key,
+              "give exactly one of field.points, field.b, field.ramp (" + forms[0]->key + " is also given)");
+    L.failed.insert("field.points");
+  } else if (forms.size() == 1) {
+    const Assign& a = *forms[0];
+    if (a.key == "field.points") {
+      apply_value(L, *find_key(params_table(), "field.points"), p, a.value, a.key, a.value_at, a.from_set, {});
+    } else {
+      bool ok = true;
+      auto pts = a.key == "field.b" ? field_from_b(L, a, ok) : field_from_ramp(L, a, ok);
+      L.origins["field.points"] = a.value_at;
+      if (ok) p.field.points = pts;
+      else L.failed.insert("field.points");
+    }
+  }
+}
+
+// 2. Apply: every final value to its field, the field's form, then the views' overrides.
+Params apply_all(Loader& L, const std::map<std::string, const Assign*>& final_of,
+                 const std::vector<ViewOverride>& view_overrides) {
   Params p;
   for (const auto& k : params_table()) {
     auto it = final_of.find(k.name);
@@ -1215,32 +1254,7 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     const std::filesystem::path base = a.from_set ? std::filesystem::path() : L.base_dir;
     apply_value(L, k, p, a.value, a.key, a.value_at, a.from_set, base);
   }
-  {
-    // The field: exactly one of points, b, ramp.
-    std::vector<const Assign*> forms;
-    for (const char* f : {"field.points", "field.b", "field.ramp"})
-      if (auto it = final_of.find(f); it != final_of.end()) forms.push_back(it->second);
-    std::sort(forms.begin(), forms.end(), [&](const Assign* x, const Assign* y) {
-      return std::tie(x->key_at.line, x->key_at.col) < std::tie(y->key_at.line, y->key_at.col);
-    });
-    if (forms.size() > 1) {
-      for (std::size_t i = 1; i < forms.size(); ++i)
-        L.error(forms[i]->key_at, forms[i]->key,
-                "give exactly one of field.points, field.b, field.ramp (" + forms[0]->key + " is also given)");
-      L.failed.insert("field.points");
-    } else if (forms.size() == 1) {
-      const Assign& a = *forms[0];
-      if (a.key == "field.points") {
-        apply_value(L, *find_key(params_table(), "field.points"), p, a.value, a.key, a.value_at, a.from_set, {});
-      } else {
-        bool ok = true;
-        auto pts = a.key == "field.b" ? field_from_b(L, a, ok) : field_from_ramp(L, a, ok);
-        L.origins["field.points"] = a.value_at;
-        if (ok) p.field.points = pts;
-        else L.failed.insert("field.points");
-      }
-    }
-  }
+  apply_field(L, final_of, p);
   for (const auto& vo : view_overrides) {
     if (L.failed.count("output.views")) break;
     if (vo.index >= p.output.views.size()) {
@@ -1251,10 +1265,13 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     apply_value(L, *find_key(view_table(), vo.field), p.output.views[vo.index], vo.a.value, vo.a.key,
                 vo.a.value_at, true, {});
   }
+  return p;
+}
 
-  // 2b. The idealized system (Sec. V) derives its cell from the lattice: L_x = n_x s,
-  //     L_y = n_y sqrt(3) s (s from Eq. 10), N from Eq. 11, periodic sides.  Keys the scene
-  //     sets anyway are kept, and validate() requires them to agree with the lattice.
+// 2b. The idealized system (Sec. V) derives its cell from the lattice: L_x = n_x s,
+//     L_y = n_y sqrt(3) s (s from Eq. 10), N from Eq. 11, periodic sides.  Keys the scene
+//     sets anyway are kept, and validate() requires them to agree with the lattice.
+void derive_idealized_cell(const std::map<std::string, const Assign*>& final_of, Params& p) {
   if (p.init.kind == InitParams::Kind::idealized && p.init.n_x >= 1 && p.init.n_y >= 1 && p.init.phi > 0 &&
       p.init.phi < 1 && p.bead.diameter > 0 && std::isfinite(p.bead.diameter)) {
     const IdealizedCell c = idealized_cell(p.init.n_x, p.init.n_y, p.init.phi, p.bead.diameter);
@@ -1263,39 +1280,59 @@ Params load(const std::string& text, const std::string& name, const std::vector<
     if (!final_of.count("init.n")) p.init.n = c.n;
     if (!final_of.count("cell.periodic")) p.cell.periodic = true;
   }
+}
 
-  // 2c. A file initial state sets N: the loader reads the file's bead count into init.n, so
-  //     that validation (capacity, area fraction) and the outputs see the beads the run will
-  //     have.  A scene may still state init.n, but it must be the file's count.
-  if (p.init.kind == InitParams::Kind::file && !p.init.file.empty() && !L.failed.count("init.file") &&
-      !L.failed.count("init.n")) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(p.init.file, ec)) {
-      const auto where = [&](const std::string& key) {
-        auto it = L.origins.find(key);
-        return it != L.origins.end() ? it->second : Origin{name, 0, 0};
-      };
-      try {
-        const Snapshot from = read_xyz(p.init.file);
-        const int file_beads = static_cast<int>(from.size());
-        if (!final_of.count("init.n")) {
-          p.init.n = file_beads;
-        } else if (p.init.n != file_beads) {
-          L.error(where("init.n"), "init.n",
-                  "is " + std::to_string(p.init.n) + " but init.file \"" + p.init.file + "\" holds " +
-                      std::to_string(file_beads) + " beads; init.kind file takes N from the file: leave init.n out");
-          L.failed.insert("init.n");
-        }
-      } catch (const std::exception& e) {
-        L.error(where("init.file"), "init.file", e.what());
-        L.failed.insert("init.file");
-      }
+// 2c. A file initial state sets N: the loader reads the file's bead count into init.n, so
+//     that validation (capacity, area fraction) and the outputs see the beads the run will
+//     have.  A scene may still state init.n, but it must be the file's count.
+void count_file_beads(Loader& L, const std::map<std::string, const Assign*>& final_of, Params& p) {
+  if (p.init.kind != InitParams::Kind::file || p.init.file.empty() || L.failed.count("init.file") ||
+      L.failed.count("init.n"))
+    return;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p.init.file, ec)) return;
+  const auto where = [&](const std::string& key) {
+    auto it = L.origins.find(key);
+    return it != L.origins.end() ? it->second : Origin{L.name, 0, 0};
+  };
+  try {
+    const Snapshot from = read_xyz(p.init.file);
+    const int file_beads = static_cast<int>(from.size());
+    if (!final_of.count("init.n")) {
+      p.init.n = file_beads;
+    } else if (p.init.n != file_beads) {
+      L.error(where("init.n"), "init.n",
+              "is " + std::to_string(p.init.n) + " but init.file \"" + p.init.file + "\" holds " +
+                  std::to_string(file_beads) + " beads; init.kind file takes N from the file: leave init.n out");
+      L.failed.insert("init.n");
     }
+  } catch (const std::exception& e) {
+    L.error(where("init.file"), "init.file", e.what());
+    L.failed.insert("init.file");
   }
+}
 
+// sweep: the swept values of one variant of a sweep (load_sweep()), or null for a plain
+// scene, which must not have a sweep: section.
+Params load(const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
+            const std::vector<Assign>* sweep = nullptr, const LoadOptions& opt = {}) {
+  Loader L;
+  L.name = name;
+  L.sweep_mode = sweep != nullptr;
+  L.base_dir = std::filesystem::path(name).parent_path();
+  std::vector<Assign> assigns;
+  collect_file(L, text, assigns);
+  report_duplicate_forms(L, assigns);
+  if (sweep) add_swept_values(L, *sweep, assigns);
+  std::vector<ViewOverride> view_overrides;
+  const std::size_t n_file = assigns.size();
+  collect_overrides(L, overrides, assigns, view_overrides);
+  const auto final_of = final_values(assigns, n_file);
+  Params p = apply_all(L, final_of, view_overrides);
+  derive_idealized_cell(final_of, p);
+  count_file_beads(L, final_of, p);
   // 3. Validate, placing each problem at the key it names.
   place_diagnostics(L, validate(p, opt));
-
   if (!L.diags.empty()) {
     sort_diagnostics(L.diags, name);
     throw SceneError(std::move(L.diags));
@@ -2150,12 +2187,7 @@ PanelSpec load_panel(const std::string& text, const std::string& name) {
   L.base_dir = std::filesystem::path(name).parent_path();
   const Origin file_origin{name, 0, 0};
   PanelSpec spec;
-  if (const auto bad = first_binary_byte(text); bad != std::string::npos) {
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(text[bad]));
-    L.error(origin_of_offset(name, text, bad), "",
-            std::string("not a UTF-8 text file (byte ") + hex + "); a panel spec is a YAML text file");
-  } else {
+  if (!binary_text(L, text)) {
     YAML::Node root;
     if (parse_document(L, text, file_origin, "", false, root)) {
       if (root.IsMap()) read_panel_root(L, root, file_origin, spec);
