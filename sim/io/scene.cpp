@@ -1534,8 +1534,8 @@ void check_table(const std::vector<Key<S>>& table, const S& cs, const std::strin
 }
 
 // The rules of one view with its keys' prefix ("output.views[0]."): each key's range, and
-// the windows well ordered; films: also the rules of a filmed view (even sizes for H.264,
-// something written, names usable as file stems, an increasing color_range).
+// the windows well ordered; films: also the rules a scene's filmed views add (even sizes
+// for H.264, something written, names usable as file stems, an increasing color_range).
 void check_view(const ViewSpec& v, const std::string& pre, bool films, std::vector<Diagnostic>& out) {
   auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };
   check_table(view_table(), v, pre, out, films);
@@ -1648,11 +1648,16 @@ std::vector<ResolvedDifference> resolved_differences(const std::string& a, const
   return out;
 }
 
-std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
-  std::vector<Diagnostic> out;
-  auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };
-  check_table(params_table(), p, "", out);
+namespace {
 
+// Collects validate()'s problems, each with its key; the loader places them in the file.
+struct Report {
+  std::vector<Diagnostic>& out;
+  void operator()(const std::string& key, const std::string& msg) const { out.push_back(Diagnostic{"", 0, 0, key, msg}); }
+};
+
+// The cell: the gap holds a bead, the beads fit, periodic sides hold the list ranges.
+void check_cell(const Params& p, const Report& add) {
   const double a = p.bead.diameter;
   const double gap = p.cell.h - p.cell.sandpaper_thickness;
   const bool a_ok = std::isfinite(a) && a > 0;
@@ -1687,8 +1692,10 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
                                " must be below half the smaller side, " + show(half, Dim::length) +
                                "; use a smaller magnetic.cutoff or a larger cell");
   }
+}
 
-  // Field schedule.
+// The field schedule: at least one point, finite, times increasing.
+void check_field(const Params& p, const Report& add) {
   const auto& pts = p.field.points;
   if (pts.empty()) add("field.points", "needs at least one [t, B] point");
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -1700,7 +1707,11 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
                               ") does not come after point " + std::to_string(i - 1) + " (t = " + show(pts[i - 1].t, Dim::time) + ")");
     }
   }
+}
 
+// The dipole interaction: the tail, the near/far split and its impulses.
+void check_magnetic(const Params& p, const Report& add) {
+  const double a = p.bead.diameter;
   // The mean-field tail (sim/physics/tail.hpp) treats the beads beyond r_c as a uniform layer: that
   // needs r_c of a bead diameter at least (at r_c -> 0 its integrals diverge).
   if (p.magnetic.tail == MagneticParams::Tail::mean_field && p.field.max_abs() > 0 && !(p.magnetic.cutoff >= a))
@@ -1733,15 +1744,22 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
                                      std::to_string(dd.far_every) + "; near blocks must tile the far block (try " +
                                      std::to_string(std::gcd(dd.far_every, p.magnetic.near_every)) + ")");
   }
+}
 
-  // Time step and overlap: the stability margins (sim/physics/stability.hpp), unless --allow-unstable.
+// Time step and overlap: the stability margins (sim/physics/stability.hpp), unless
+// --allow-unstable, and a step within the run.
+void check_time_step(const Params& p, const LoadOptions& opt, const Report& add) {
   if (!opt.allow_unstable)
-    for (Diagnostic& d : stability_diagnostics(p)) out.push_back(std::move(d));
+    for (Diagnostic& d : stability_diagnostics(p)) add.out.push_back(std::move(d));
   if (std::isfinite(p.run.dt) && p.run.dt > 0 && std::isfinite(p.run.duration) && p.run.duration > 0 &&
       p.run.dt > p.run.duration)
     add("run.dt", "is longer than run.duration = " + show(p.run.duration, Dim::time));
+}
 
-  // Initial state.
+// The initial state: a file that exists, or the idealized system's own cell.
+void check_initial_state(const Params& p, const Report& add) {
+  const double a = p.bead.diameter;
+  const bool a_ok = std::isfinite(a) && a > 0;
   if (p.init.kind == InitParams::Kind::file) {
     if (p.init.file.empty()) {
       add("init.kind", "is file but init.file is not given");
@@ -1776,8 +1794,10 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
       add("cell.h", "init.kind idealized needs h >= xi + (1 + sqrt(3)/2) a = " + show(need, Dim::length, 4) +
                         " for upright triangles, got " + show(p.cell.h, Dim::length, 4));
   }
+}
 
-  // Analysis.
+// The analysis: bins that are not too many or too wide, intervals no shorter than a step.
+void check_analysis(const Params& p, const Report& add) {
   if (p.analysis.velocity_pdf && p.analysis.velocity_bin > 0 && p.analysis.velocity_max > 0 &&
       p.analysis.velocity_max / p.analysis.velocity_bin > 1e6)
     add("analysis.velocity_bin", "gives more than 10^6 bins over [-velocity_max, velocity_max]; use a wider bin");
@@ -1790,13 +1810,15 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   if (std::isfinite(p.analysis.velocity_interval) && std::isfinite(p.run.dt) && p.run.dt > 0 && p.analysis.velocity_pdf &&
       p.analysis.velocity_interval < p.run.dt)
     add("analysis.velocity_interval", "is shorter than run.dt = " + show(p.run.dt, Dim::time));
+}
 
-  // Views.
+// The filmed views: each by check_view(), and names that differ.
+void check_views(const Params& p, const Report& add) {
   std::map<std::string, std::size_t> names;
   for (std::size_t i = 0; i < p.output.views.size(); ++i) {
     const ViewSpec& v = p.output.views[i];
     const std::string pre = "output.views[" + std::to_string(i) + "].";
-    check_view(v, pre, true, out);
+    check_view(v, pre, true, add.out);
     if (!v.name.empty()) {
       auto [it, fresh] = names.emplace(v.name, i);
       if (!fresh)
@@ -1804,6 +1826,21 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
                               "]; views write <name>.mp4, so names must differ");
     }
   }
+}
+
+}  // namespace
+
+std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
+  std::vector<Diagnostic> out;
+  const Report add{out};
+  check_table(params_table(), p, "", out);
+  check_cell(p, add);
+  check_field(p, add);
+  check_magnetic(p, add);
+  check_time_step(p, opt, add);
+  check_initial_state(p, add);
+  check_analysis(p, add);
+  check_views(p, add);
   return out;
 }
 
