@@ -32,8 +32,8 @@ void print_check(const sim::Params& p, std::ostream& out) {
       << (fmax + d.mass * p.run.gravity) / p.contact.k_n / a << " a\n";
   const Margins mg = stability_margins(p);
   out << "stability margins (dt = " << dt << " s; sim/physics/stability.hpp, docs/stability.md):\n" << format_margins(mg);
-  out << "energy bound          " << kinetic_energy_bound(p) << " J per bead (100 x the plausible "
-      << plausible_kinetic_energy(p) << " J): a run stops beyond it (exit 3)\n";
+  out << "energy bound          " << kinetic_energy_bound(p, p.init.speed) << " J per bead (100 x the plausible "
+      << plausible_kinetic_energy(p, p.init.speed) << " J): a run stops beyond it (exit 3)\n";
   if (!mg.stable()) out << "UNSTABLE              the margins above marked TOO are not met (--allow-unstable)\n";
   out << "steps                 " << std::llround(p.run.duration / dt) << " for " << p.run.duration << " s\n";
 }

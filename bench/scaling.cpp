@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
   const int rows = 3;
   const auto t2 = std::chrono::steady_clock::now();
   for (int k = 0; k < rows; ++k) {
-    const Observables o = measure(w);
+    const Observables o = measure(w, p.output.central_fraction);
     if (!std::isfinite(o.e_m)) return 3;
   }
   const double meas_s = seconds_since(t2) / rows;

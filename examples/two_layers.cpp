@@ -31,7 +31,7 @@ int main() {
         return 3;
       }
     }
-    const Observables o = measure(world);
+    const Observables o = measure(world, p.output.central_fraction);
     // Beads within 5% of a diameter of the lid's contact height.
     const State& s = world.state();
     const double z_top = world.cell(s.t).z + p.cell.h - p.bead.radius();

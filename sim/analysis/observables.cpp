@@ -92,8 +92,8 @@ std::vector<double> nearest_rho2(const State& s, const Box& box, const std::vect
   return out;
 }
 
-Observables measure(const World& w) {
-  const Params& p = w.params();
+Observables measure(const World& w, double central_fraction) {
+  const Model& p = w.model();
   const Derived& d = w.derived();
   const State& s = w.state();
   Observables o;
@@ -109,7 +109,7 @@ Observables measure(const World& w) {
   o.max_overlap = w.stats().max_overlap / p.bead.diameter;
 
   // Central region: a centred square window of side central_fraction * (Lx, Ly).
-  const double f = p.output.central_fraction;
+  const double f = central_fraction;
   const double x0 = 0.5 * (1 - f) * p.cell.lx, x1 = 0.5 * (1 + f) * p.cell.lx;
   const double y0 = 0.5 * (1 - f) * p.cell.ly, y1 = 0.5 * (1 + f) * p.cell.ly;
   const std::size_t n = s.size();

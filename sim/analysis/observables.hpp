@@ -29,9 +29,10 @@ struct Observables {
   double max_overlap = 0.0;    ///< largest overlap / a [1]
 };
 
-/// Measures the observables of the world's current state.  O(N): nearest neighbours come from
-/// nearest_rho2(), a grid search.
-Observables measure(const World& w);
+/// Measures the observables of the world's current state, those of Eq. 7-8 over the central
+/// region, a centred square of side central_fraction (Lx, Ly) (output.central_fraction).  O(N):
+/// nearest neighbours come from nearest_rho2(), a grid search.
+Observables measure(const World& w, double central_fraction);
 
 /// Squared horizontal distance rho^2 = r_x^2 + r_y^2 [m^2] from bead beads[k] to its nearest other
 /// bead (minimum image on periodic sides), for each k; infinity when the state has no other bead.

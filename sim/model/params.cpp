@@ -56,7 +56,7 @@ double contact_duration(double k, double m_eff, double gamma) {
   return wd2 > 0 ? constants::pi / std::sqrt(wd2) : INFINITY;
 }
 
-Derived derive(const Params& p) {
+Derived derive(const Model& p) {
   Derived d;
   d.mass = p.bead.mass();
   d.inertia = p.bead.inertia();

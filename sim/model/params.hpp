@@ -284,15 +284,16 @@ struct OutputParams {
   double snapshot_interval = 1.0;      ///< [s] between extended-XYZ snapshots; 0 = only the final one.
   bool snapshot_forces = false;        ///< write per-bead forces in snapshots.
   double central_fraction = 0.5;       ///< side of the central region used for Eq. 7-8, as a fraction of Lx, Ly.
-  double max_overlap = 0.1;            ///< stop the run (exit 3) when an overlap exceeds this fraction of a.
   double checkpoint_interval = 0.1;    ///< [s] of simulated time between checkpoints (checkpoint.bin); 0 = none.
   double checkpoint_wall_interval = 0; ///< [s] of wall-clock time between checkpoints as well; 0 = none.
   GlBackend gl = GlBackend::osmesa;    ///< off-screen GL backend for views.
   std::vector<ViewSpec> views;         ///< filmed views; none = no GL context is ever created.
 };
 
-/// The whole constant model of a run: f(const Params&, State&).
-struct Params {
+/// The model a World steps, f(const Model&, State&): the paper's physics (beads, cell, contacts,
+/// field, dipoles) and the step's numerics (time step, lists), with the bound beyond which a
+/// step fails.  Nothing here says what a run writes or measures.
+struct Model {
   BeadParams bead;
   CellParams cell;
   ContactParams contact;
@@ -300,6 +301,14 @@ struct Params {
   MagneticParams magnetic;
   RunParams run;
   NeighbourParams neighbour;
+  /// A step fails (the run stops, exit 3) when an overlap exceeds this fraction of a [1]
+  /// (scene key output.max_overlap).
+  double max_overlap = 0.1;
+};
+
+/// A whole scene: the model, and beside it how the first state is made and what the run
+/// writes and measures.
+struct Params : Model {
   InitParams init;
   OutputParams output;
   AnalysisParams analysis;
@@ -338,7 +347,7 @@ double damping_for_restitution(double k, double m_eff, double e);
 /// Duration [s] of a linear spring-dashpot contact, pi / sqrt(k/m_eff - (gamma/2 m_eff)^2).
 double contact_duration(double k, double m_eff, double gamma);
 
-/// Computes the derived quantities of p.
-Derived derive(const Params& p);
+/// Computes the derived quantities of the model.
+Derived derive(const Model& p);
 
 }  // namespace magbeads::sim

@@ -403,7 +403,7 @@ struct WallPass {
 };
 
 WallPass wall_pass(const ForceContext& ctx, double t, State& s, Tally& walls) {
-  const Params& p = *ctx.p;
+  const Model& p = *ctx.p;
   const Derived& d = *ctx.d;
   const double dt = p.run.dt, kt = p.contact.k_t, mu = p.contact.mu, kn = p.contact.k_n;
   const CellMotion cm = cell_motion(p.cell, d, t);
@@ -447,7 +447,7 @@ double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const Neighb
 
 namespace {
 ContactEval contact_eval(const ForceContext& ctx, State& s, Tally& tally) {
-  const Params& p = *ctx.p;
+  const Model& p = *ctx.p;
   const Derived& d = *ctx.d;
   const double a = p.bead.diameter;
   return ContactEval{ContactLaw::make(p.contact.k_n, d.gamma_bead, p.contact.mu, p.contact.k_t, p.run.dt, d.mt_bead),
@@ -654,7 +654,7 @@ void plate_loop(const WallPass wp, Share mine, bool overwrite) {
 }  // namespace
 
 void add_wall_forces(const ForceContext& ctx, double t, State& s, Tally& walls, bool overwrite, bool both_plates) {
-  const Params& p = *ctx.p;
+  const Model& p = *ctx.p;
   WallPass pass = wall_pass(ctx, t, s, walls);
   if (both_plates) pass.one_plate = false;
   // contact.lid_friction: false makes the lid frictionless (a reading of Sec. II).

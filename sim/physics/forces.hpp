@@ -51,7 +51,7 @@ struct ForceStats {
 
 /// Everything the force evaluation needs that does not change during a step.
 struct ForceContext {
-  const Params* p = nullptr;
+  const Model* p = nullptr;
   const Derived* d = nullptr;
   Box box;
   int threads = 1;

@@ -53,7 +53,7 @@ Margin dt_margin(const char* name, const std::string& what, double tau, double d
 }
 
 // K = 3 mu0 m^2 / (4 pi) at the largest field (Eq. 1-2).
-double dipole_k(const Params& p, const Derived& d) {
+double dipole_k(const Model& p, const Derived& d) {
   return DipoleLaw::make(d.b_max, d.moment_per_tesla, p.magnetic.cutoff).k;
 }
 
@@ -69,7 +69,7 @@ const Margin* Margins::find(const std::string& name) const {
   return nullptr;
 }
 
-Margins stability_margins(const Params& p) {
+Margins stability_margins(const Model& p) {
   Margins out;
   const double dt = p.run.dt;
   out.dt = dt;
@@ -167,7 +167,7 @@ Margins stability_margins(const Params& p) {
     const double pred = std::max({d_static, d_fall, d_impact}) / a;
     // A tighter output.max_overlap than the default is a request to stop the run there,
     // not to refuse it: the margin uses the looser of the two.
-    const double bound = std::max(p.output.max_overlap, OutputParams{}.max_overlap);
+    const double bound = std::max(p.max_overlap, Model{}.max_overlap);
     if (std::isfinite(pred) && pred > 0 && pos_finite(bound)) {
       Margin o;
       o.name = "overlap";
@@ -194,7 +194,7 @@ Margins stability_margins(const Params& p) {
   return out;
 }
 
-std::vector<Diagnostic> stability_diagnostics(const Params& p) {
+std::vector<Diagnostic> stability_diagnostics(const Model& p) {
   std::vector<Diagnostic> out;
   const Margins ms = stability_margins(p);
   const std::string dt = num(ms.dt);
@@ -204,7 +204,7 @@ std::vector<Diagnostic> stability_diagnostics(const Params& p) {
     std::string msg;
     if (m.name == "overlap") {
       msg = "contact.k_n = " + num(p.contact.k_n) + " N/m gives a predicted overlap of " + num(m.tau, 2) + " a (" + m.what +
-            "), beyond half of " + num(std::max(p.output.max_overlap, OutputParams{}.max_overlap)) +
+            "), beyond half of " + num(std::max(p.max_overlap, Model{}.max_overlap)) +
             " a, where the run would stop (output.max_overlap); use contact.k_n >= " +
             num(m.suggest, 2) + " N/m (and a run.dt its contact time allows), or a lower field or drive" + escape;
     } else if (m.name == "contact") {
@@ -227,11 +227,11 @@ std::vector<Diagnostic> stability_diagnostics(const Params& p) {
   return out;
 }
 
-double plausible_kinetic_energy(const Params& p) {
+double plausible_kinetic_energy(const Model& p, double init_speed) {
   const Derived d = derive(p);
   const double m = d.mass;
   const double v_drive = 4.0 * d.amplitude * d.omega;
-  const double speed = std::isfinite(p.init.speed) ? p.init.speed : 0.0;
+  const double speed = std::isfinite(init_speed) ? init_speed : 0.0;
   const double g = std::isfinite(p.run.gravity) ? p.run.gravity : 0.0;
   const double a = p.bead.diameter;
   double u_stack = 0.0;
@@ -240,7 +240,7 @@ double plausible_kinetic_energy(const Params& p) {
   return e;
 }
 
-double kinetic_energy_bound(const Params& p) { return 100.0 * plausible_kinetic_energy(p); }
+double kinetic_energy_bound(const Model& p, double init_speed) { return 100.0 * plausible_kinetic_energy(p, init_speed); }
 
 std::string format_margins(const Margins& ms) {
   std::string out;

@@ -68,23 +68,25 @@ struct Margins {
 
 /// Computes the margins of p.  Inputs that validate() rejects (non-finite, non-positive)
 /// leave the margins they feed out.
-Margins stability_margins(const Params& p);
+Margins stability_margins(const Model& p);
 
 /// One Diagnostic (key run.dt or contact.k_n, no file or line) per margin that is not met,
 /// each saying what to change; empty when p is stable.
-std::vector<Diagnostic> stability_diagnostics(const Params& p);
+std::vector<Diagnostic> stability_diagnostics(const Model& p);
 
 /// Largest plausible kinetic energy of one bead [J] (translation plus rotation):
 ///   E_ref = (m/2) [(4 A omega)^2 + 3 speed^2] + m g h + 12 |U_stack(B_max)|,
 /// the bead launched at twice the cell's peak speed A omega by a wall, falling the cell
 /// height, and the dipolar energy |U_stack| = 2K/(3 a^3) (Eq. 2 integrated) of twelve
-/// stacked touching neighbours released into it; speed is init.speed.
-double plausible_kinetic_energy(const Params& p);
+/// stacked touching neighbours released into it; speed is the initial states' rms speed per
+/// component [m/s] (init.speed; 0 for a World, which sees the state's own speeds instead).
+double plausible_kinetic_energy(const Model& p, double init_speed = 0.0);
 
 /// Kinetic energy per bead beyond which a run is stopped as a numerical blow-up [J]:
-/// 100 E_ref (plausible_kinetic_energy).  Physics cannot give a bead that much.  World raises
-/// it to 100 times the largest kinetic energy of a bead of the state it starts from.
-double kinetic_energy_bound(const Params& p);
+/// 100 E_ref (plausible_kinetic_energy).  Physics cannot give a bead that much.  World takes
+/// it without the initial speeds and raises it to 100 times the largest kinetic energy of a bead
+/// of the state it starts from, which holds them.
+double kinetic_energy_bound(const Model& p, double init_speed = 0.0);
 
 /// The margins as the indented table `check` prints.
 std::string format_margins(const Margins& m);

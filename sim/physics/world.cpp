@@ -14,7 +14,7 @@
 
 namespace magbeads::sim {
 
-World::World(const Params& p, State s)
+World::World(const Model& p, State s)
     : p_(p), d_(derive(p)), s_(std::move(s)), ke_bound_(kinetic_energy_bound(p)) {
   // A state handed in with faster beads than the drive explains (a test, a file) raises
   // the bound to 100 times its own largest kinetic energy.
@@ -544,7 +544,7 @@ StepStatus World::advance(std::int64_t nsteps) {
 
 StepError World::failure(bool finite, double max_overlap, double ke_max) const {
   if (!finite) return StepError::non_finite;
-  if (max_overlap > p_.output.max_overlap * p_.bead.diameter) return StepError::overlap;
+  if (max_overlap > p_.max_overlap * p_.bead.diameter) return StepError::overlap;
   // Energy blow-up: no bead can hold 100 times the largest energy the drive, gravity and
   // the field could give it (kinetic_energy_bound(), sim/physics/stability.hpp).
   if (ke_bound_ > 0.0 && ke_max > ke_bound_) return StepError::energy;
@@ -575,7 +575,7 @@ StepStatus World::check(bool finite, double ke_max) const {
   if (e == StepError::overlap) {
     std::ostringstream m;
     m << "bead " << stats_.max_overlap_bead << " overlaps by " << stats_.max_overlap / a
-      << " a at t = " << s_.t << " s (bound output.max_overlap = " << p_.output.max_overlap
+      << " a at t = " << s_.t << " s (bound output.max_overlap = " << p_.max_overlap
       << " a): the contacts are too soft for the impacts; raise contact.k_n or reduce run.dt,"
       << " or lower the drive (cell.gamma) or field";
     st.error = StepError::overlap;

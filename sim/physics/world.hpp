@@ -1,6 +1,6 @@
 // Design note: the time step.
 //
-// World owns the constant Params (with their Derived quantities), the mutable
+// World owns the constant Model (with its Derived quantities), the mutable
 // State and the neighbour lists, and advances them with a constant-step
 // leapfrog in velocity-Verlet (kick-drift-kick) form (Sec. II A):
 //   1. half kick  v += F dt / 2m, omega += T dt / 2I   (forces of the last step)
@@ -67,13 +67,14 @@ struct Energies {
   double total() const { return translational + rotational + spring + magnetic + gravity; }
 };
 
-/// A running simulation: f(const Params&, State&).
+/// A running simulation: f(const Model&, State&).  It keeps the Model only: what a run writes
+/// and measures (Params::output, analysis) stays with the run.
 class World {
  public:
   /// Takes the model and a state, builds the lists and evaluates the forces.  A state
   /// taken from a running World (has_reference) keeps its list-build positions, so the
   /// new World continues exactly where the old one was.
-  World(const Params& p, State s);
+  World(const Model& p, State s);
   World(const World&) = delete;             // holds pointers into itself (ctx_)
   World& operator=(const World&) = delete;
 
@@ -82,7 +83,7 @@ class World {
   /// Advances up to n steps, stopping at the first failure.
   StepStatus advance(std::int64_t n);
 
-  const Params& params() const { return p_; }
+  const Model& model() const { return p_; }
   const Derived& derived() const { return d_; }
   /// The state with bead i the bead of id i (the order the World was given).  With
   /// neighbour.sort the World keeps its beads in its own order (internal_state()) and this is
@@ -167,7 +168,7 @@ class World {
   StepError failure(bool finite, double max_overlap, double ke_max) const;
   StepStatus check(bool finite, double ke_max) const;
 
-  Params p_;
+  Model p_;
   Derived d_;
   State s_;  // in the World's own order: bead k has id id_[k] (neighbour.sort)
   std::vector<std::int32_t> id_;  // empty without neighbour.sort

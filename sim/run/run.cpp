@@ -61,7 +61,7 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 }
 
 Snapshot take_snapshot(const World& w, bool with_forces) {
-  const Params& p = w.params();
+  const Model& p = w.model();
   const State& s = w.state();
   Snapshot snap;
   snap.time = s.t;
@@ -256,7 +256,7 @@ nlohmann::json stability_json(const Margins& margins, const Params& p) {
   for (const auto& m : margins.items)
     j[m.name] = {{"tau", m.tau}, {"steps", m.steps}, {"need", m.need}, {"ok", m.ok()}};
   j["max_stable_dt_s"] = margins.max_stable_dt;
-  j["kinetic_energy_bound_J"] = kinetic_energy_bound(p);
+  j["kinetic_energy_bound_J"] = kinetic_energy_bound(p, p.init.speed);
   return j;
 }
 
@@ -490,7 +490,7 @@ void Run::progress(std::int64_t steps, bool final) {
 }
 
 void Run::observe() {
-  rows_.push_back(measure(w_));
+  rows_.push_back(measure(w_, p_.output.central_fraction));
   csv_ << csv_row(rows_.back()) << "\n";
 }
 

@@ -151,7 +151,7 @@ TEST(Measure, MagneticEnergyUsesTheExactNearestNeighbours) {
   p.run.threads = 1;
   World w(p, make_initial_state(p));
   ASSERT_TRUE(w.advance(300).ok());
-  const Observables o = measure(w);
+  const Observables o = measure(w, p.output.central_fraction);
   const State& s = w.state();
   const double f = p.output.central_fraction;
   std::vector<int> central;

@@ -98,7 +98,7 @@ Params everything_changed() {
   p.output.snapshot_interval = 0.0;
   p.output.snapshot_forces = true;
   p.output.central_fraction = 0.6;
-  p.output.max_overlap = 0.05;
+  p.max_overlap = 0.05;
   p.output.gl = GlBackend::egl;
   ViewSpec a;
   a.name = "side_y";

@@ -92,7 +92,7 @@ inline MatrixResult run_case(const MatrixCase& c) {
   const Margins mg = stability_margins(p);
   if (const Margin* o = mg.find("overlap")) r.predicted_overlap = o->tau;
   r.dt = p.run.dt;
-  r.ke_bound = kinetic_energy_bound(p);
+  r.ke_bound = kinetic_energy_bound(p, p.init.speed);
   World w(p, make_initial_state(p));
   r.n = static_cast<int>(w.state().size());
   const double a = p.bead.diameter;

@@ -114,7 +114,7 @@ TEST(Stability, AllowUnstableLoadsWhatValidationRefuses) {
 TEST(Stability, EnergyBoundIsAboveThePlausibleEnergy) {
   Params p;
   EXPECT_GT(plausible_kinetic_energy(p), 0.0);
-  EXPECT_DOUBLE_EQ(kinetic_energy_bound(p), 100.0 * plausible_kinetic_energy(p));
+  EXPECT_DOUBLE_EQ(kinetic_energy_bound(p, p.init.speed), 100.0 * plausible_kinetic_energy(p, p.init.speed));
   p.cell.gamma = 10.0;
   Params q;
   EXPECT_GT(plausible_kinetic_energy(p), plausible_kinetic_energy(q)) << "a stronger drive allows more";

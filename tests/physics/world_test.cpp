@@ -41,7 +41,7 @@ TEST(World, InfiniteVelocityIsCaughtToo) {
 
 TEST(World, OverlapBeyondTheBoundStopsTheRun) {
   Params p = small();
-  p.output.max_overlap = 0.01;
+  p.max_overlap = 0.01;
   World w(p, make_initial_state(p));
   // Push two beads into each other by 2% of a diameter.
   State& s = w.mutable_state();
@@ -64,7 +64,7 @@ TEST(World, TeamStopsAtTheFirstFailingStepAsOneThreadDoes) {
     for (const int threads : {1, 2}) {
       Params p = small();
       p.run.threads = threads;
-      if (overlap) p.output.max_overlap = 0.01;
+      if (overlap) p.max_overlap = 0.01;
       World w(p, make_initial_state(p));
       ASSERT_EQ(w.threads(), threads);
       ASSERT_TRUE(w.advance(40).ok());
