@@ -5,6 +5,8 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "sim/model/params.hpp"
+
 namespace magbeads::render {
 namespace {
 
@@ -79,10 +81,7 @@ glm::vec3 hex_rgb(std::uint32_t v) {
 
 }  // namespace
 
-const std::vector<std::string>& colormap_names() {
-  static const std::vector<std::string> names{"viridis", "magma", "gray", "grey"};
-  return names;
-}
+const std::vector<std::string>& colormap_names() { return sim::colormap_names(); }
 
 bool has_colormap(const std::string& name) {
   const auto& n = colormap_names();

@@ -1558,10 +1558,7 @@ void check_view(const ViewSpec& v, const std::string& pre, bool films, std::vect
 // Public API
 
 const std::vector<std::string>& known_colormaps() {
-  // The maps render/colormap.cpp draws (render::colormap_names()); sim cannot link render,
-  // so the two lists must be kept equal.
-  static const std::vector<std::string> maps = {"viridis", "magma", "gray", "grey"};
-  return maps;
+  return colormap_names();  // sim/model/params.hpp, the list the renderer draws
 }
 
 std::vector<std::string> scene_keys() {

@@ -246,6 +246,13 @@ struct AnalysisParams {
   double contact_tol = 0.02;       ///< [1] first neighbours: |r_ij| < a (1 + contact_tol) (Fig. 6).
 };
 
+/// The colour maps a view may name (ViewSpec::colormap), the one list the scene loader checks
+/// against and the renderer draws (render/colormap.cpp): "grey" is "gray".
+inline const std::vector<std::string>& colormap_names() {
+  static const std::vector<std::string> names{"viridis", "magma", "gray", "grey"};
+  return names;
+}
+
 /// One filmed view : what to draw, how, and how often.
 /// The renderer turns (Snapshot, ViewSpec) into pixels; nothing here knows GL.
 struct ViewSpec {
