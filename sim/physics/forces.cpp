@@ -66,7 +66,7 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
   const double* __restrict z = s.z.data();
   const std::int32_t* __restrict idx = list.index.data();
   const std::int32_t* __restrict off = list.offset.data();
-  const double lx = ctx.box.lx, ly = ctx.box.ly, ilx = 1.0 / lx, ily = 1.0 / ly;
+  const lanes::Sides<double> sides(ctx.box.lx, ctx.box.ly);
   const double reach2 = ev.reach2();
 #pragma omp parallel for schedule(static) num_threads(ctx.threads)
   for (int i = 0; i < n; ++i) {
@@ -78,10 +78,7 @@ void pair_loop(const ForceContext& ctx, const NeighbourList& list, const Ev& ev,
       const int j = idx[k];
       double dx = x[j] - xi, dy = y[j] - yi;
       const double dz = z[j] - zi;
-      if constexpr (Periodic) {
-        dx = lanes::min_image(dx, lx, ilx);
-        dy = lanes::min_image(dy, ly, ily);
-      }
+      if constexpr (Periodic) sides.wrap(dx, dy);
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (r2 >= reach2) continue;
       const PairForce pf = ev(i, j, dx, dy, dz, r2, loc);
@@ -533,7 +530,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   const double* __restrict z = s.z.data();
   const std::int32_t* __restrict idx = full.index.data();
   const std::int32_t* __restrict off = full.offset.data();
-  const double lx = ctx.box.lx, ly = ctx.box.ly;
+  const lanes::Sides<double> sides(ctx.box.lx, ctx.box.ly);
   const bool periodic = ctx.box.periodic;
   std::uint8_t* __restrict touch = cp.touch.data();
   std::int32_t* __restrict slot = cp.slot.data();
@@ -560,10 +557,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
       const int i = hi[e], j = hj[e];
       double dx = x[j] - x[i], dy = y[j] - y[i];
       const double dz = z[j] - z[i];
-      if (periodic) {
-        dx = lanes::min_image(dx, lx, 1.0 / lx);
-        dy = lanes::min_image(dy, ly, 1.0 / ly);
-      }
+      if (periodic) sides.wrap(dx, dy);
       touch[e] = dx * dx + dy * dy + dz * dz < ev.a2;
     }
     int count = 0;
@@ -583,10 +577,7 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
         const int i = ci[c], j = cj[c];
         double dx = x[j] - x[i], dy = y[j] - y[i];
         const double dz = z[j] - z[i];
-        if (periodic) {
-          dx = lanes::min_image(dx, lx, 1.0 / lx);
-          dy = lanes::min_image(dy, ly, 1.0 / ly);
-        }
+        if (periodic) sides.wrap(dx, dy);
         const double r2 = dx * dx + dy * dy + dz * dz;
         contact_pair(ev.law, ev.a, ev.radius, dx, dy, dz, r2, vx[j] - vx[i], vy[j] - vy[i], vz[j] - vz[i],
                      wx[i] + wx[j], wy[i] + wy[j], wz[i] + wz[j], cfx[c], cfy[c], cfz[c], ctqx[c], ctqy[c], ctqz[c],

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "sim/model/state.hpp"
+#include "sim/physics/lanes.hpp"
 
 namespace magbeads::sim {
 
@@ -34,8 +35,8 @@ struct Box {
 /// Separation r_j - r_i [m] with the minimum-image convention on periodic sides.
 inline void displacement(const Box& b, double& dx, double& dy) {
   if (b.periodic) {
-    dx -= b.lx * std::nearbyint(dx / b.lx);
-    dy -= b.ly * std::nearbyint(dy / b.ly);
+    dx = lanes::min_image(dx, b.lx, 1.0 / b.lx);
+    dy = lanes::min_image(dy, b.ly, 1.0 / b.ly);
   }
 }
 

@@ -166,14 +166,11 @@ void World::rebuild(bool far) {
 bool World::far_list_stale(const State& s) const {
   if (!far_own_skin_) return false;
   const double lim2 = 0.25 * d_.far_skin * d_.far_skin;
-  const double lx = ctx_.box.lx, ly = ctx_.box.ly;
+  const lanes::Sides<double> sides(ctx_.box.lx, ctx_.box.ly);
   bool stale = false;
   for (std::size_t i = 0; i < s.size(); ++i) {
     double dx = s.x[i] - s.far_ref_x[i], dy = s.y[i] - s.far_ref_y[i];
-    if (ctx_.box.periodic) {
-      dx -= lx * std::nearbyint(dx / lx);
-      dy -= ly * std::nearbyint(dy / ly);
-    }
+    if (ctx_.box.periodic) sides.wrap(dx, dy);
     stale |= dx * dx + dy * dy > lim2;
   }
   return stale;
