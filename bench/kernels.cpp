@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "sim/physics/cluster.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
 #include "sim/physics/near.hpp"
@@ -134,7 +135,7 @@ void BM_DipoleVerlet(benchmark::State& st) {
   const ForceContext ctx = m.ctx(static_cast<int>(st.range(0)));
   State s = m.s;
   for (auto _ : st) {
-    add_dipole_forces(ctx, m.law, m.verlet, s);
+    reference::add_dipole_forces(ctx, m.law, m.verlet, s);
     benchmark::DoNotOptimize(s.fx.data());
     benchmark::ClobberMemory();
   }
@@ -149,7 +150,7 @@ void BM_Contacts(benchmark::State& st) {
   Tally tally;
   for (auto _ : st) {
     tally.reset(s.size());  // as World does before each pass
-    add_contact_forces(ctx, m.contact, s, tally);
+    reference::add_contact_forces(ctx, m.contact, s, tally);
     benchmark::DoNotOptimize(s.fx.data());
     benchmark::ClobberMemory();
   }

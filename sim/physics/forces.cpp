@@ -1,5 +1,6 @@
 #include "sim/physics/forces.hpp"
 #include "sim/physics/kick.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/parallel.hpp"
 
 #include <Eigen/Core>
@@ -420,6 +421,8 @@ WallPass wall_pass(const ForceContext& ctx, double t, State& s, Tally& walls) {
 
 }  // namespace
 
+namespace reference {
+
 void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
                        State& s) {
   run_pair_loop(ctx, full, DipoleEval{law}, s);
@@ -442,6 +445,8 @@ double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const Neighb
   return u;
 }
 
+}  // namespace reference
+
 namespace {
 ContactEval contact_eval(const ForceContext& ctx, State& s, Tally& tally) {
   const Model& p = *ctx.p;
@@ -452,9 +457,13 @@ ContactEval contact_eval(const ForceContext& ctx, State& s, Tally& tally) {
 }
 }  // namespace
 
+namespace reference {
+
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally) {
   run_pair_loop(ctx, full, contact_eval(ctx, s, tally), s);
 }
+
+}  // namespace reference
 
 void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads) {
   if (full.half) throw std::invalid_argument("index_contact_pairs: needs a full list");
@@ -616,11 +625,15 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
   });
 }
 
+namespace reference {
+
 void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
                                         const DipoleSplit& split, State& s, Tally& tally) {
   const NearDipoleEval near{law, split, split.r_out * split.r_out};
   run_pair_loop(ctx, full, BothEval<ContactEval, NearDipoleEval>{contact_eval(ctx, s, tally), near}, s);
 }
+
+}  // namespace reference
 
 namespace {
 // Gravity, floor and lid of one thread's beads, vectorised (`simd`: bead i reads and writes

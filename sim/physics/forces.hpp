@@ -72,18 +72,6 @@ struct Tally {
   }
 };
 
-/// Dipole forces (Eq. 2) from a full Verlet list, added to s.f*; runs on ctx.threads threads,
-/// bit-identical for every thread count.  The plain reference implementation: World uses
-/// the cluster-pair layout (cluster.hpp), which tests compare against this.
-void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
-                       State& s);
-/// Total dipolar potential energy [J] of the pairs in the full list (each pair once).
-double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
-                     const State& s);
-/// Bead-bead contact forces and torques (Eq. 3-5) from the full contact-range list;
-/// adds each contact to both beads' tallies.  Evaluates each contact from both beads: the
-/// plain reference of the one-sided pass below.
-void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, State& s, Tally& tally);
 
 /// What the one-sided contact pass keeps for a full contact list: its pairs (i, j), i < j, once
 /// each ("half" entries, in the order of i's row), and for every entry of the full list the
@@ -102,18 +90,13 @@ struct ContactPairs {
 };
 /// Indexes a full, symmetric list for the one-sided pass (after every list build).
 void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int threads = 1);
-/// The same forces, torques and tallies as add_contact_forces, bit for bit, evaluating each
+/// The same forces, torques and tallies as reference::add_contact_forces (reference.hpp), bit for bit, evaluating each
 /// contact once (from its lower-numbered bead) and handing it to the other bead negated.
 /// kick: when the contacts are the step's last forces, the step's closing kick (sim/physics/kick.hpp),
 /// run on each block of beads as soon as its sums are in; each thread's checks go to
 /// kick->checks[team_rank()].
 void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
                         Tally& tally, const FusedKick* kick = nullptr);
-/// The same, plus the near part of the dipole forces (DipoleSplit) of the pairs in the same
-/// list, in the same pass (the list must reach r_s + skin): the plain reference of the near
-/// per-bead list kernel (add_near_dipole_forces_listed, near.hpp), which World uses.
-void add_contact_and_near_dipole_forces(const ForceContext& ctx, const NeighbourList& full, const DipoleLaw& law,
-                                        const DipoleSplit& split, State& s, Tally& tally);
 /// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts
 /// and ends floor contacts first; new ones draw their tilted normals serially, in bead order.
 /// Called inside a parallel region (sim/physics/parallel.hpp) it ends without a barrier: the caller

@@ -1,4 +1,5 @@
 #include "sim/physics/neighbour.hpp"
+#include "sim/physics/reference.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -229,6 +230,8 @@ void filter_list(const State& s, const Box& box, const NeighbourList& from, Neig
   }
 }
 
+namespace reference {
+
 std::vector<std::pair<int, int>> brute_force_pairs(const State& s, const Box& box, double cutoff) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(s.size());
@@ -240,6 +243,8 @@ std::vector<std::pair<int, int>> brute_force_pairs(const State& s, const Box& bo
     }
   return out;
 }
+
+}  // namespace reference
 
 bool needs_rebuild(const State& s, double skin) {
   const double lim2 = 0.25 * skin * skin;

@@ -78,8 +78,6 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
 /// must equal from.half and list.cutoff must not exceed from.cutoff (std::invalid_argument).
 void filter_list(const State& s, const Box& box, const NeighbourList& from, NeighbourList& list, int threads = 1);
 
-/// The same pairs by brute force, as (i, j) with i < j, sorted; for tests.
-std::vector<std::pair<int, int>> brute_force_pairs(const State& s, const Box& box, double cutoff);
 
 /// True when some bead moved more than skin/2 horizontally from its reference position.
 bool needs_rebuild(const State& s, double skin);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/physics/cluster.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
 
@@ -50,7 +51,7 @@ TEST_P(ClusterVsVerlet, SameForcesAndEnergy) {
   full.cutoff = p.magnetic.cutoff + skin;
   build_list(s, ctx.box, full, 2);
   State a = s;
-  add_dipole_forces(ctx, law, full, a);
+  reference::add_dipole_forces(ctx, law, full, a);
 
   ClusterList cl;
   cl.cutoff = p.magnetic.cutoff + skin;
@@ -66,7 +67,7 @@ TEST_P(ClusterVsVerlet, SameForcesAndEnergy) {
     EXPECT_NEAR(a.fy[i], b.fy[i], 1e-12 * fmax) << "bead " << i;
     EXPECT_NEAR(a.fz[i], b.fz[i], 1e-12 * fmax) << "bead " << i;
   }
-  const double ua = dipole_energy(ctx, law, full, s);
+  const double ua = reference::dipole_energy(ctx, law, full, s);
   const double ub = dipole_energy_clustered(ctx, law, cl, s);
   EXPECT_NEAR(ua, ub, 1e-11 * std::abs(ua));
 

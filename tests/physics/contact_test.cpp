@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/physics/forces.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/init/init.hpp"
 #include "sim/physics/neighbour.hpp"
 #include "tests/world_test_util.hpp"
@@ -428,7 +429,7 @@ TEST(ContactPass, OneSidedEqualsTwoSidedBitForBit) {
     State two = s;
     Tally t_two;
     t_two.reset(n);
-    add_contact_forces(ForceContext{&p, &d, box, 2}, nl, two, t_two);
+    reference::add_contact_forces(ForceContext{&p, &d, box, 2}, nl, two, t_two);
     int contacts = 0;
     for (const int c : t_two.contacts) contacts += c;
     ASSERT_GT(contacts / 2, 30) << "the pack has contacts";

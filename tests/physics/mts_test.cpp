@@ -14,6 +14,7 @@
 
 #include "sim/io/checkpoint.hpp"
 #include "sim/physics/cluster.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/near.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
@@ -115,8 +116,8 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
   Tally t0, t1;
   t0.reset(s.size());
   t1.reset(s.size());
-  add_contact_forces(ctx, nl, c0, t0);
-  add_contact_and_near_dipole_forces(ctx, nl, law, kSplit, c1, t1);
+  reference::add_contact_forces(ctx, nl, c0, t0);
+  reference::add_contact_and_near_dipole_forces(ctx, nl, law, kSplit, c1, t1);
 
   double fmax = 0.0, near_max = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {

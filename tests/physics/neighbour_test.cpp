@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/physics/cluster.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/neighbour.hpp"
 #include "tests/world_test_util.hpp"
 
@@ -105,7 +106,7 @@ State random_state(std::size_t n, double lx, double ly, std::uint64_t seed, doub
 void check_all(const State& s, const Box& b, double cut) {
   const Pairs want = reference_pairs(s, b, cut);
   // The library's own brute force.
-  const auto bf = brute_force_pairs(s, b, cut);
+  const auto bf = reference::brute_force_pairs(s, b, cut);
   EXPECT_EQ(Pairs(bf.begin(), bf.end()), want);
   EXPECT_TRUE(std::is_sorted(bf.begin(), bf.end()));
   for (const bool half : {true, false})
