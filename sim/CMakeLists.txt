@@ -27,8 +27,7 @@ function(magbeads_layer name)
 endfunction()
 
 magbeads_layer(model
-  SOURCES model/params.cpp model/state.cpp model/diagnostic.cpp model/idealized.cpp
-  LINK Eigen3::Eigen)
+  SOURCES model/params.cpp model/state.cpp model/diagnostic.cpp model/idealized.cpp)
 magbeads_layer(physics
   SOURCES physics/neighbour.cpp physics/cluster.cpp physics/tail.cpp physics/near.cpp
           physics/forces.cpp physics/world.cpp physics/stability.cpp

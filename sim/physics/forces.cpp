@@ -3,15 +3,12 @@
 #include "sim/physics/reference.hpp"
 #include "sim/physics/parallel.hpp"
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
 namespace magbeads::sim {
-
-using Vec3 = Eigen::Vector3d;
 
 CellMotion cell_motion(const CellParams& c, const Derived& d, double t) {
   // z_cell(t) = A sin(omega t + phi0), omega = 2 pi f, A = Gamma g / omega^2 (Sec. II).
