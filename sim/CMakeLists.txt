@@ -45,7 +45,7 @@ magbeads_layer(analysis
 magbeads_layer(run
   SOURCES run/run.cpp run/run_analysis.cpp run/sweep.cpp
   LINK magbeads_init magbeads_analysis
-  PRIVATE_LINK nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE_LINK Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 if(MAGBEADS_OPENMP)
   target_link_libraries(magbeads_physics PUBLIC OpenMP::OpenMP_CXX)

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+
 #include "sim/io/checkpoint.hpp"
 #include "sim/run/run.hpp"
 
@@ -82,38 +84,27 @@ GaussianFit fit_gaussian(const VelocityHistogram& h) {
     f.moment_std = std::sqrt(var);
     f.kurtosis = var > 0 ? c4 / (var * var) : kNaN;
   }
-  // Weighted least squares of y = ln(count) on (1, x, x^2), weight w = count; x in units of
-  // the bin width so that the normal equations stay well conditioned.
-  double A[3][3] = {}, r[3] = {};
+  // Weighted least squares of y = ln(count) on phi = (1, x, x^2), weight w = count: the normal
+  // equations (sum w phi phi^T) beta = sum w y phi, solved by Cholesky (the matrix is positive
+  // definite for >= 3 distinct bins); x in units of the bin width keeps them well conditioned.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < h.counts.size(); ++k) {
     const double c = h.counts[k];
     if (c <= 0) continue;
     ++f.bins_used;
-    const double x = h.centre(k) / h.bin, y = std::log(c);
-    const double phi[3] = {1.0, x, x * x};
-    for (int i = 0; i < 3; ++i) {
-      r[i] += c * phi[i] * y;
-      for (int j = 0; j < 3; ++j) A[i][j] += c * phi[i] * phi[j];
-    }
+    const double x = h.centre(k) / h.bin;
+    const Eigen::Vector3d phi(1.0, x, x * x);
+    A += c * phi * phi.transpose();
+    r += c * std::log(c) * phi;
   }
   if (f.bins_used < 3) return f;
-  // Solve A beta = r by Cramer's rule (3 x 3, positive definite for >= 3 distinct bins).
-  auto det3 = [](const double M[3][3]) {
-    return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-           M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
-  };
-  const double D = det3(A);
-  if (!(std::fabs(D) > 0)) return f;
-  double beta[3];
-  for (int c = 0; c < 3; ++c) {
-    double M[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) M[i][j] = j == c ? r[i] : A[i][j];
-    beta[c] = det3(M) / D;
-  }
-  if (!(beta[2] < 0)) return f;
-  f.mean = -beta[1] / (2.0 * beta[2]) * h.bin;
-  f.sigma = std::sqrt(-1.0 / (2.0 * beta[2])) * h.bin;
+  const Eigen::LLT<Eigen::Matrix3d> llt(A);
+  if (llt.info() != Eigen::Success) return f;
+  const Eigen::Vector3d beta = llt.solve(r);
+  if (!(beta(2) < 0)) return f;
+  f.mean = -beta(1) / (2.0 * beta(2)) * h.bin;
+  f.sigma = std::sqrt(-1.0 / (2.0 * beta(2))) * h.bin;
   f.ok = std::isfinite(f.mean) && std::isfinite(f.sigma);
   return f;
 }
