@@ -4,6 +4,8 @@
 #include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
 
+#include <glm/gtc/type_ptr.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -271,7 +273,7 @@ class BeadColors {
     switch (view_.color_by) {
       case ColorBy::height: rgb = mapped(p[2] - s_.z_cell); break;
       case ColorBy::speed:
-        if (i < s_.vel.size()) rgb = mapped(std::sqrt(s_.vel[i][0] * s_.vel[i][0] + s_.vel[i][1] * s_.vel[i][1] + s_.vel[i][2] * s_.vel[i][2]));
+        if (i < s_.vel.size()) rgb = mapped(glm::length(glm::make_vec3(s_.vel[i].data())));
         else rgb = missing_color();
         break;
       case ColorBy::field: rgb = mapped((*values)[i]); break;
