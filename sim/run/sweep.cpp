@@ -176,6 +176,103 @@ std::string summary_status(const fs::path& dir) {
   }
 }
 
+// How the run ended, from its summary.json: status and outcome, its error, wall time, N and
+// the time reached.
+void record_run_end(SweepRow& r, const nlohmann::json& j) {
+  const std::string status = j.value("status", "");
+  r.status = status == "ok" ? "ok" : status == "interrupted" ? "interrupted" : "failed";
+  r.outcome = status == "ok"            ? RunOutcome::ok
+              : status == "interrupted" ? RunOutcome::interrupted
+                                        : RunOutcome::numerical;
+  if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
+  if (j.contains("performance")) r.wall_s = number(j["performance"].value("wall_time_s", nlohmann::json()));
+  if (j.contains("parameters")) r.beads = number(j["parameters"].value("N", nlohmann::json()));
+  if (j.contains("final") && j["final"].is_object()) r.t_end_s = number(j["final"].value("t_s", nlohmann::json()));
+}
+
+// The final state's contacts and the last window's energies.  j is not const: "final" is
+// looked up with the operator[] that adds a missing key (a null, whose value() throws).
+void record_energies(SweepRow& r, nlohmann::json& j) {
+  const auto& fin = j["final"];
+  r.contacts = number(fin.value("contacts", nlohmann::json()));
+  r.wall_contacts = number(fin.value("wall_contacts", nlohmann::json()));
+  if (j.contains("last_2s")) {
+    const auto& avg = j["last_2s"];
+    r.epsilon = number(avg.value("epsilon", nlohmann::json()));
+    r.e_k_J = number(avg.value("E_k_J", nlohmann::json()));
+    r.e_m_J = number(avg.value("E_m_J", nlohmann::json()));
+    r.epsilon_samples = number(avg.value("samples", nlohmann::json()));
+  }
+}
+
+// First-neighbour distances (none without a pair) and chains of the final snapshot; a is
+// the bead diameter.
+void record_structure(SweepRow& r, const Structure& st, double a) {
+  r.contact_pairs = static_cast<double>(st.neighbours.pairs.size());
+  if (st.distances.pairs > 0) {
+    r.d_z_over_a = st.distances.dz / a;
+    r.d_z_std_over_a = st.distances.dz_std / a;
+    r.d_rho_over_a = st.distances.drho / a;
+    r.d_rho_std_over_a = st.distances.drho_std / a;
+  }
+  r.chains = static_cast<double>(st.chain.count());
+  r.n_c = st.chain.mean;
+  r.n_c_std = st.chain.std_dev;
+}
+
+// The lid, stars and upright triangles: the run's window means (an, its summary's
+// "analysis") when it has them, else snapshot s with sandpaper thickness xi.
+void record_buckled(SweepRow& r, const nlohmann::json& an, const Snapshot& s, const Structure& st, double xi) {
+  if (an.contains("structure") && an["structure"].is_object()) {
+    const auto& w = an["structure"];
+    r.lid_fraction = number(w.value("lid_fraction", nlohmann::json()));
+    r.stars = number(w.value("stars", nlohmann::json()));
+    r.star_bead_fraction = number(w.value("star_bead_fraction", nlohmann::json()));
+    r.upright_fraction = number(w.value("upright_fraction", nlohmann::json()));
+    r.measures_samples = number(w.value("samples", nlohmann::json()));
+  } else {
+    const BuckledMeasures m = buckled_measures(s, st.neighbours, st.chain, st.triangles, xi);
+    r.lid_fraction = m.lid_fraction;
+    r.stars = m.stars;
+    r.star_bead_fraction = m.star_bead_fraction;
+    r.upright_fraction = m.upright_fraction;
+    r.measures_samples = 0.0;
+  }
+}
+
+// The peaks of g(rho): the run's window means when it has them, else snapshot s.
+void record_g_peaks(SweepRow& r, const nlohmann::json& an, const Snapshot& s, const Structure& st) {
+  if (an.contains("g_rho") && an["g_rho"].is_object()) {
+    const auto& w = an["g_rho"];
+    r.g_peak1_over_a = number(w.value("g_peak1_over_a", nlohmann::json()));
+    r.g_peak2_over_a = number(w.value("g_peak2_over_a", nlohmann::json()));
+    r.g_peak2_over_drho = number(w.value("g_peak2_over_drho", nlohmann::json()));
+    r.g_peak_ratio = number(w.value("g_peak_ratio", nlohmann::json()));
+  } else {
+    const GPeaks pk = g_peaks(pair_correlation(s), st.distances.pairs > 0 ? st.distances.drho : 0.0);
+    const double a = s.diameter;
+    r.g_peak1_over_a = pk.rho1 / a;
+    r.g_peak2_over_a = pk.rho2 / a;
+    r.g_peak2_over_drho = pk.rho2_over_drho();
+    r.g_peak_ratio = pk.ratio();
+  }
+}
+
+// The structure of the run's final snapshot in dir; r.error says why when it has none.
+void record_final_snapshot(SweepRow& r, const nlohmann::json& j, const fs::path& dir, double xi) {
+  try {
+    Snapshot s = read_xyz((dir / "snapshots" / "final.xyz").string());
+    const Structure st = annotate(s);
+    record_structure(r, st, s.diameter);
+    const nlohmann::json none;
+    const nlohmann::json& an = j.contains("analysis") && j["analysis"].is_object() ? j["analysis"] : none;
+    record_buckled(r, an, s, st, xi);
+    record_g_peaks(r, an, s, st);
+  } catch (const std::exception& e) {
+    r.error = std::string("final snapshot: ") + e.what();
+  }
+}
+
 }  // namespace
 
 std::vector<SweepRow> pending_rows(const Sweep& sw) {
@@ -216,79 +313,11 @@ SweepRow measure_variant(const Sweep& sw, std::size_t index, const std::string& 
     r.error = "no readable summary.json in " + dir;
     return r;
   }
-  const std::string status = j.value("status", "");
-  r.status = status == "ok" ? "ok" : status == "interrupted" ? "interrupted" : "failed";
-  r.outcome = status == "ok"            ? RunOutcome::ok
-              : status == "interrupted" ? RunOutcome::interrupted
-                                        : RunOutcome::numerical;
-  if (j.contains("error") && j["error"].is_string()) r.error = j["error"].get<std::string>();
-  if (j.contains("performance")) r.wall_s = number(j["performance"].value("wall_time_s", nlohmann::json()));
-  if (j.contains("parameters")) r.beads = number(j["parameters"].value("N", nlohmann::json()));
-  if (j.contains("final") && j["final"].is_object()) r.t_end_s = number(j["final"].value("t_s", nlohmann::json()));
+  record_run_end(r, j);
   if (r.status != "ok") return r;  // a failed state's observables would mislead
-
-  const auto& fin = j["final"];
-  r.contacts = number(fin.value("contacts", nlohmann::json()));
-  r.wall_contacts = number(fin.value("wall_contacts", nlohmann::json()));
-  if (j.contains("last_2s")) {
-    const auto& avg = j["last_2s"];
-    r.epsilon = number(avg.value("epsilon", nlohmann::json()));
-    r.e_k_J = number(avg.value("E_k_J", nlohmann::json()));
-    r.e_m_J = number(avg.value("E_m_J", nlohmann::json()));
-    r.epsilon_samples = number(avg.value("samples", nlohmann::json()));
-  }
+  record_energies(r, j);
   r.epsilon_err = epsilon_block_error((d / "observables.csv").string(), last_window);
-  try {
-    Snapshot s = read_xyz((d / "snapshots" / "final.xyz").string());
-    const Structure st = annotate(s);
-    const double a = s.diameter;
-    r.contact_pairs = static_cast<double>(st.neighbours.pairs.size());
-    if (st.distances.pairs > 0) {
-      r.d_z_over_a = st.distances.dz / a;
-      r.d_z_std_over_a = st.distances.dz_std / a;
-      r.d_rho_over_a = st.distances.drho / a;
-      r.d_rho_std_over_a = st.distances.drho_std / a;
-    }
-    r.chains = static_cast<double>(st.chain.count());
-    r.n_c = st.chain.mean;
-    r.n_c_std = st.chain.std_dev;
-    // Stars and chains: the run's window means when it has them, else this snapshot.
-    const nlohmann::json none;
-    const nlohmann::json& an = j.contains("analysis") && j["analysis"].is_object() ? j["analysis"] : none;
-    const bool window_structure = an.contains("structure") && an["structure"].is_object();
-    const bool window_g = an.contains("g_rho") && an["g_rho"].is_object();
-    if (window_structure) {
-      const auto& w = an["structure"];
-      r.lid_fraction = number(w.value("lid_fraction", nlohmann::json()));
-      r.stars = number(w.value("stars", nlohmann::json()));
-      r.star_bead_fraction = number(w.value("star_bead_fraction", nlohmann::json()));
-      r.upright_fraction = number(w.value("upright_fraction", nlohmann::json()));
-      r.measures_samples = number(w.value("samples", nlohmann::json()));
-    } else {
-      const double xi = sw.variants.at(index).params.cell.sandpaper_thickness;
-      const BuckledMeasures m = buckled_measures(s, st.neighbours, st.chain, st.triangles, xi);
-      r.lid_fraction = m.lid_fraction;
-      r.stars = m.stars;
-      r.star_bead_fraction = m.star_bead_fraction;
-      r.upright_fraction = m.upright_fraction;
-      r.measures_samples = 0.0;
-    }
-    if (window_g) {
-      const auto& w = an["g_rho"];
-      r.g_peak1_over_a = number(w.value("g_peak1_over_a", nlohmann::json()));
-      r.g_peak2_over_a = number(w.value("g_peak2_over_a", nlohmann::json()));
-      r.g_peak2_over_drho = number(w.value("g_peak2_over_drho", nlohmann::json()));
-      r.g_peak_ratio = number(w.value("g_peak_ratio", nlohmann::json()));
-    } else {
-      const GPeaks pk = g_peaks(pair_correlation(s), st.distances.pairs > 0 ? st.distances.drho : 0.0);
-      r.g_peak1_over_a = pk.rho1 / a;
-      r.g_peak2_over_a = pk.rho2 / a;
-      r.g_peak2_over_drho = pk.rho2_over_drho();
-      r.g_peak_ratio = pk.ratio();
-    }
-  } catch (const std::exception& e) {
-    r.error = std::string("final snapshot: ") + e.what();
-  }
+  record_final_snapshot(r, j, d, sw.variants.at(index).params.cell.sandpaper_thickness);
   return r;
 }
 
