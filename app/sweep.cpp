@@ -116,36 +116,21 @@ class Ranks {
   bool mpi_ = false;
 };
 
-}  // namespace
-
-int cmd_sweep(const SweepArgs& a, std::ostream& err) {
+// Without MPI, a launch by mpirun would run every variant in every process: refused, with
+// the message printed.
+bool refuse_launch_without_mpi([[maybe_unused]] std::ostream& err) {
 #ifndef MAGBEADS_HAVE_MPI
   if (launcher_size() > 1) {
     err << "magbeads sweep: started by mpirun, but this magbeads was built without MPI (-DMAGBEADS_MPI=OFF); "
            "every process would run every variant. Run it without mpirun, or build with libopenmpi-dev\n";
-    return app::exit_bad_input;
+    return true;
   }
 #endif
-  Ranks ranks;
-  const bool lead = ranks.rank() == 0;
-  auto say = [&](const std::string& line) {
-    if (ranks.size() > 1) err << "[rank " << ranks.rank() << "] ";
-    err << line << std::flush;
-  };
-  if (a.scene.empty() || a.outdir.empty()) {
-    if (lead) err << "magbeads sweep: usage: magbeads sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n";
-    return app::exit_bad_input;
-  }
+  return false;
+}
 
-  // Every variant is validated before anything is written.
-  sim::Sweep sw;
-  try {
-    sw = a.load ? a.load(a.scene, a.sets) : sim::load_sweep(a.scene, a.sets);
-  } catch (const sim::SceneError& e) {
-    if (lead)
-      err << e.what() << "\nmagbeads: " << e.diagnostics.size() << " problem(s) in the sweep; nothing was written\n";
-    return app::exit_bad_input;
-  }
+// What every variant's run is given.
+sim::SweepOptions sweep_options(const SweepArgs& a) {
   sim::SweepOptions opt;
   opt.outdir = a.outdir;
   opt.scene_path = a.scene;
@@ -153,76 +138,160 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
   opt.resume = a.resume;
   opt.make_hooks = [](const sim::Params& p, const std::string& out) { return make_film_hooks(p, out); };
   opt.make_progress = [](std::ostream& run_log) { return progress_bar(run_log); };
+  return opt;
+}
 
-  // Rank 0 checks and makes the folder; the others wait for its verdict.
-  int ok = 1;
-  if (lead) {
-    if (const std::string e = sim::check_sweep_outdir(sw, opt); !e.empty()) {
-      err << "magbeads sweep: " << e << "\n";
-      ok = 0;
-    } else {
-      std::error_code ec;
-      fs::create_directories(fs::path(a.outdir) / "logs", ec);
-      if (ec) {
-        err << "magbeads sweep: cannot create " << a.outdir << ": " << ec.message() << "\n";
-        ok = 0;
-      }
+// The line that says how variant v of n ended.
+std::string variant_ended(std::size_t v, std::size_t n, const std::string& name, const sim::SweepRow& r) {
+  std::ostringstream m;
+  m << "magbeads sweep: [" << v + 1 << "/" << n << "] " << name << ": " << r.status;
+  if (r.status != "ok") m << " (exit " << (r.outcome ? exit_code(*r.outcome) : -1) << (r.error.empty() ? "" : ": " + r.error) << ")";
+  m << std::fixed << std::setprecision(1) << ", " << r.wall_s << " s\n";
+  return m.str();
+}
+
+// One process's part of a sweep, step by step; rank 0 (the lead) speaks for all of them.
+class SweepCommand {
+ public:
+  SweepCommand(const SweepArgs& a, std::ostream& err, const Ranks& ranks)
+      : a_(a), err_(err), ranks_(ranks), lead_(ranks.rank() == 0), opt_(sweep_options(a)) {}
+
+  bool lead() const { return lead_; }
+
+  // The scene and the folder are both given; false, with the usage printed, when not.
+  bool has_scene_and_outdir() const {
+    if (!a_.scene.empty() && !a_.outdir.empty()) return true;
+    if (lead_) err_ << "magbeads sweep: usage: magbeads sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n";
+    return false;
+  }
+
+  // Every variant is validated before anything is written.
+  bool load() {
+    try {
+      sw_ = a_.load ? a_.load(a_.scene, a_.sets) : sim::load_sweep(a_.scene, a_.sets);
+    } catch (const sim::SceneError& e) {
+      if (lead_)
+        err_ << e.what() << "\nmagbeads: " << e.diagnostics.size() << " problem(s) in the sweep; nothing was written\n";
+      return false;
     }
+    return true;
   }
-  if (!ranks.broadcast(ok)) return app::exit_bad_input;
-  ranks.barrier();
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  const std::size_t n = sw.variants.size();
-  if (lead) {
-    std::ostringstream m;
-    m << "magbeads sweep: " << n << " variant(s) of " << a.scene << " into " << a.outdir;
-    if (ranks.size() > 1) m << " on " << ranks.size() << " MPI ranks";
-    m << "; each run's log is in " << (fs::path(a.outdir) / "logs").string() << "/\n";
-    err << m.str() << std::flush;
+  // On rank 0, checks the folder and makes it and its logs/: 1 done, 0 refused (said why).
+  // The other ranks answer 1 and wait for rank 0's verdict.
+  int prepare_outdir() const {
+    if (!lead_) return 1;
+    if (const std::string e = sim::check_sweep_outdir(sw_, opt_); !e.empty()) {
+      err_ << "magbeads sweep: " << e << "\n";
+      return 0;
+    }
+    std::error_code ec;
+    fs::create_directories(fs::path(a_.outdir) / "logs", ec);
+    if (ec) {
+      err_ << "magbeads sweep: cannot create " << a_.outdir << ": " << ec.message() << "\n";
+      return 0;
+    }
+    return 1;
   }
-  std::vector<sim::SweepRow> rows = sim::pending_rows(sw);
-  std::string mine;  // this rank's rows, one JSON line each
-  for (std::size_t v = static_cast<std::size_t>(ranks.rank()); v < n; v += static_cast<std::size_t>(ranks.size())) {
-    if (g_interrupted) break;
-    const std::string name = sw.variants[v].name;
+
+  // Rank 0 says what is about to run, and where.
+  void announce() const {
+    if (!lead_) return;
+    std::ostringstream m;
+    m << "magbeads sweep: " << sw_.variants.size() << " variant(s) of " << a_.scene << " into " << a_.outdir;
+    if (ranks_.size() > 1) m << " on " << ranks_.size() << " MPI ranks";
+    m << "; each run's log is in " << (fs::path(a_.outdir) / "logs").string() << "/\n";
+    err_ << m.str() << std::flush;
+  }
+
+  // Runs this rank's variants (v mod size == rank) until done or interrupted; returns their
+  // rows, one JSON line each.
+  std::string run_my_variants() {
+    rows_ = sim::pending_rows(sw_);
+    std::string mine;
+    const std::size_t n = sw_.variants.size();
+    for (std::size_t v = static_cast<std::size_t>(ranks_.rank()); v < n; v += static_cast<std::size_t>(ranks_.size())) {
+      if (g_interrupted) break;
+      mine += run_variant(v);
+    }
+    return mine;
+  }
+
+  // Rank 0: every rank's rows into the table, and the last word; returns the exit code.
+  int finish(const std::vector<std::string>& parts) {
+    collect_rows(parts);
+    sim::write_sweep_table(sw_, rows_, opt_, ranks_.size());
+    const int code = exit_code(sim::sweep_outcome(rows_));
+    print_totals();
+    return code;
+  }
+
+ private:
+  void say(const std::string& line) const {
+    if (ranks_.size() > 1) err_ << "[rank " << ranks_.rank() << "] ";
+    err_ << line << std::flush;
+  }
+
+  // Variant v into its folder and its log into logs/<name>.log; returns its row as JSON.
+  std::string run_variant(std::size_t v) {
+    const std::size_t n = sw_.variants.size();
+    const std::string name = sw_.variants[v].name;
     say("magbeads sweep: [" + std::to_string(v + 1) + "/" + std::to_string(n) + "] " + name + " ...\n");
-    std::ofstream log(fs::path(a.outdir) / "logs" / (name + ".log"), a.resume ? std::ios::app : std::ios::trunc);
-    const sim::SweepRow r = sim::run_variant(sw, v, opt, log);
-    std::ostringstream m;
-    m << "magbeads sweep: [" << v + 1 << "/" << n << "] " << name << ": " << r.status;
-    if (r.status != "ok") m << " (exit " << (r.outcome ? exit_code(*r.outcome) : -1) << (r.error.empty() ? "" : ": " + r.error) << ")";
-    m << std::fixed << std::setprecision(1) << ", " << r.wall_s << " s\n";
-    say(m.str());
-    rows[v] = r;
-    mine += sim::row_to_json(r) + "\n";
+    std::ofstream log(fs::path(a_.outdir) / "logs" / (name + ".log"), a_.resume ? std::ios::app : std::ios::trunc);
+    const sim::SweepRow r = sim::run_variant(sw_, v, opt_, log);
+    say(variant_ended(v, n, name, r));
+    rows_[v] = r;
     // One process keeps the table current after each variant (not yet run: pending).
-    if (ranks.size() == 1) sim::write_sweep_table(sw, rows, opt, 1);
+    if (ranks_.size() == 1) sim::write_sweep_table(sw_, rows_, opt_, 1);
+    return sim::row_to_json(r) + "\n";
   }
 
-  // Rank 0 gathers every rank's rows and writes the table.
-  const std::vector<std::string> parts = ranks.gather(mine);
-  int code = app::exit_ok;
-  if (lead) {
+  // The rows that every rank sent, each in its place.
+  void collect_rows(const std::vector<std::string>& parts) {
     for (const auto& part : parts) {
       std::istringstream in(part);
       std::string line;
       while (std::getline(in, line))
         if (!line.empty()) {
           sim::SweepRow r = sim::row_from_json(line);
-          rows.at(static_cast<std::size_t>(r.index)) = std::move(r);
+          rows_.at(static_cast<std::size_t>(r.index)) = std::move(r);
         }
     }
-    sim::write_sweep_table(sw, rows, opt, ranks.size());
-    code = exit_code(sim::sweep_outcome(rows));
-    int good = 0, failed = 0, left = 0;
-    for (const auto& r : rows) (r.status == "ok" ? good : (r.status == "failed" ? failed : left))++;
-    err << "magbeads sweep: " << good << " ok, " << failed << " failed, " << left << " not finished; table in "
-        << (fs::path(a.outdir) / "sweep.csv").string() << " and sweep.json"
-        << (left ? "; continue with --resume" : "") << "\n";
   }
-  return ranks.broadcast(code);
+
+  // How many variants ended well, failed or are left, and where the table is.
+  void print_totals() const {
+    int good = 0, failed = 0, left = 0;
+    for (const auto& r : rows_) (r.status == "ok" ? good : (r.status == "failed" ? failed : left))++;
+    err_ << "magbeads sweep: " << good << " ok, " << failed << " failed, " << left << " not finished; table in "
+         << (fs::path(a_.outdir) / "sweep.csv").string() << " and sweep.json"
+         << (left ? "; continue with --resume" : "") << "\n";
+  }
+
+  const SweepArgs& a_;
+  std::ostream& err_;
+  const Ranks& ranks_;
+  const bool lead_;
+  const sim::SweepOptions opt_;
+  sim::Sweep sw_;
+  std::vector<sim::SweepRow> rows_;
+};
+
+}  // namespace
+
+int cmd_sweep(const SweepArgs& a, std::ostream& err) {
+  if (refuse_launch_without_mpi(err)) return app::exit_bad_input;
+  Ranks ranks;
+  SweepCommand sweep(a, err, ranks);
+  if (!sweep.has_scene_and_outdir() || !sweep.load()) return app::exit_bad_input;
+  if (!ranks.broadcast(sweep.prepare_outdir())) return app::exit_bad_input;
+  ranks.barrier();
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  sweep.announce();
+  const std::vector<std::string> parts = ranks.gather(sweep.run_my_variants());
+  return ranks.broadcast(sweep.lead() ? sweep.finish(parts) : app::exit_ok);
 }
 
 }  // namespace magbeads::app
