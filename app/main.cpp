@@ -209,117 +209,189 @@ int cmd_check(const Args& a) {
   }
 }
 
-int cmd_analyze(const Args& a) {
-  if (a.input.empty()) {
-    std::cerr << "magbeads analyze: no snapshot given\n";
-    return app::exit_bad_input;
-  }
-  // --contact-tol T: first neighbours are pairs with |r_ij| < a (1 + T) (default 0.02, as a
-  // scene's analysis.contact_tol); T = 0 counts only beads that overlap.
-  double tol = sim::default_contact_tol;
+// --contact-tol T: first neighbours are pairs with |r_ij| < a (1 + T) (default 0.02, as a
+// scene's analysis.contact_tol); T = 0 counts only beads that overlap.  False, with the
+// message printed, on another option or a T outside [0, 1).
+bool analyze_contact_tol(const Args& a, double& tol) {
+  tol = sim::default_contact_tol;
   for (const auto& [k, v] : a.options) {
     if (k != "contact-tol") {
       std::cerr << "magbeads analyze: unknown option --" << k << "\n";
-      return app::exit_bad_input;
+      return false;
     }
     char* end = nullptr;
     tol = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !(tol >= 0.0 && tol < 1.0)) {
       std::cerr << "magbeads analyze: --contact-tol wants a number in [0, 1), got '" << v << "'\n";
-      return app::exit_bad_input;
+      return false;
     }
   }
-  sim::Snapshot s;
+  return true;
+}
+
+// The snapshot to analyse; false, with the message printed, when it cannot be read.
+bool analyze_read_snapshot(const std::string& path, sim::Snapshot& s) {
   try {
-    s = sim::read_xyz(a.input);
+    s = sim::read_xyz(path);
   } catch (const sim::XyzError& e) {
     std::cerr << "magbeads analyze: " << e.what() << "\n";
-    return app::exit_bad_input;
+    return false;
   }
-  // The sandpaper thickness xi places the lid threshold (sim::lid_threshold); a snapshot does
-  // not carry it, so it comes from --scene or is the calibrated 85 um (Sec. II B).
+  return true;
+}
+
+// The sandpaper thickness xi places the lid threshold (sim::lid_threshold); a snapshot does
+// not carry it, so it comes from --scene or is the calibrated 85 um (Sec. II B).
+struct Sandpaper {
   double xi = sim::default_sandpaper_thickness;
-  std::string xi_source = "default";
-  if (!a.scene.empty()) {
-    try {
-      xi = sim::load_scene(a.scene, {}, {.allow_unstable = true}).cell.sandpaper_thickness;
-      xi_source = a.scene;
-    } catch (const sim::SceneError& e) {
-      std::cerr << e.what() << "\nmagbeads analyze: --scene " << a.scene << " is not a valid scene\n";
-      return app::exit_bad_input;
-    }
+  std::string from = "default";
+};
+
+// The sandpaper of --scene (the default without it); false, with the message printed, when
+// that scene is not valid.
+bool analyze_sandpaper(const std::string& scene, Sandpaper& sp) {
+  if (scene.empty()) return true;
+  try {
+    sp.xi = sim::load_scene(scene, {}, {.allow_unstable = true}).cell.sandpaper_thickness;
+    sp.from = scene;
+  } catch (const sim::SceneError& e) {
+    std::cerr << e.what() << "\nmagbeads analyze: --scene " << scene << " is not a valid scene\n";
+    return false;
   }
-  const sim::Structure st = sim::annotate(s, tol);
-  const double a_m = s.diameter;
+  return true;
+}
+
+// What analyze measures in a snapshot.
+struct SnapshotMeasures {
+  sim::Structure st;
   int in_domain = 0;
-  for (const int d : st.domain) in_domain += d >= 0;
-  const sim::BuckledMeasures bm = sim::buckled_measures(s, st.neighbours, st.chain, st.triangles, xi);
-  const sim::GPeaks pk = sim::g_peaks(sim::pair_correlation(s), st.distances.pairs > 0 ? st.distances.drho : 0.0);
-  // JSON has no NaN: a number not found is null.
-  auto num = [](double v) {
-    std::ostringstream o;
-    o.precision(10);
-    if (std::isfinite(v)) o << v;
-    else o << "null";
-    return o.str();
-  };
+  sim::BuckledMeasures bm;
+  sim::GPeaks pk;
+};
+
+// Annotates s (its chain and domain fields) and measures it.
+SnapshotMeasures measure_snapshot(sim::Snapshot& s, double tol, double xi) {
+  SnapshotMeasures m;
+  m.st = sim::annotate(s, tol);
+  for (const int d : m.st.domain) m.in_domain += d >= 0;
+  m.bm = sim::buckled_measures(s, m.st.neighbours, m.st.chain, m.st.triangles, xi);
+  m.pk = sim::g_peaks(sim::pair_correlation(s), m.st.distances.pairs > 0 ? m.st.distances.drho : 0.0);
+  return m;
+}
+
+// JSON has no NaN: a number not found is null.
+std::string json_number(double v) {
+  std::ostringstream o;
+  o.precision(10);
+  if (std::isfinite(v)) o << v;
+  else o << "null";
+  return o.str();
+}
+
+// d_z, d_rho and their spreads are averages over first-neighbour pairs: without a pair there
+// is no value, and JSON says so with null (as the sweep tables do), not with a 0 that reads
+// as a measurement.
+std::string json_per_pair(const sim::Structure& st, double v) {
+  if (st.distances.pairs == 0) return std::string("null");
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+// The text of a JSON string, quotes and backslashes escaped.
+std::string json_escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+  return out;
+}
+
+// The snapshot, the contact tolerance and the first-neighbour distances.
+void print_distances(std::ostream& o, const std::string& path, const sim::Snapshot& s, double tol,
+                     const sim::Structure& st) {
+  const double a_m = s.diameter;
+  o << "  \"snapshot\": \"" << path << "\",\n"
+    << "  \"beads\": " << s.size() << ",\n"
+    << "  \"contact_tol\": " << tol << ",\n"
+    << "  \"time_s\": " << s.time << ",\n"
+    << "  \"contact_pairs\": " << st.neighbours.pairs.size() << ",\n"
+    << "  \"d_z_over_a\": " << json_per_pair(st, st.distances.dz / a_m) << ",\n"
+    << "  \"d_z_std_over_a\": " << json_per_pair(st, st.distances.dz_std / a_m) << ",\n"
+    << "  \"d_rho_over_a\": " << json_per_pair(st, st.distances.drho / a_m) << ",\n"
+    << "  \"d_rho_std_over_a\": " << json_per_pair(st, st.distances.drho_std / a_m) << ",\n";
+}
+
+// Chains, triangles, domains, the lid and stars.
+void print_structure(std::ostream& o, const sim::Snapshot& s, const Sandpaper& sp, const SnapshotMeasures& m) {
+  const sim::BuckledMeasures& bm = m.bm;
   std::string sizes;
   for (const int c : bm.chain_sizes) sizes += (sizes.empty() ? "" : ", ") + std::to_string(c);
-  std::string xi_json;
-  for (const char c : xi_source) xi_json += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
-  // d_z, d_rho and their spreads are averages over first-neighbour pairs: without a pair there
-  // is no value, and JSON says so with null (as the sweep tables do), not with a 0 that reads
-  // as a measurement.
-  auto per_pair = [&](double v) {
-    if (st.distances.pairs == 0) return std::string("null");
-    std::ostringstream o;
-    o.precision(10);
-    o << v;
-    return o.str();
-  };
+  o << "  \"chains\": " << m.st.chain.count() << ",\n"
+    << "  \"N_c\": " << m.st.chain.mean << ",\n"
+    << "  \"N_c_std\": " << m.st.chain.std_dev << ",\n"
+    << "  \"upright_triangles\": " << m.st.triangles.size() << ",\n"
+    << "  \"wedges\": " << m.st.wedge.size() << ",\n"
+    << "  \"beads_in_domains\": " << m.in_domain << ",\n"
+    << "  \"sandpaper_thickness_m\": " << sp.xi << ",\n"
+    << "  \"sandpaper_thickness_from\": \"" << json_escaped(sp.from) << "\",\n"
+    << "  \"lid_threshold_over_a\": " << json_number(sim::lid_threshold(s.h, sp.xi) / s.diameter) << ",\n"
+    << "  \"lid_beads\": " << bm.lid_beads << ",\n"
+    << "  \"lid_fraction\": " << json_number(bm.lid_fraction) << ",\n"
+    << "  \"stars\": " << bm.stars << ",\n"
+    << "  \"star_beads\": " << bm.star_beads << ",\n"
+    << "  \"star_bead_fraction\": " << json_number(bm.star_bead_fraction) << ",\n"
+    << "  \"upright_fraction\": " << json_number(bm.upright_fraction) << ",\n"
+    << "  \"chain_size_counts\": [" << sizes << "],\n"
+    << "  \"long_chain_beads\": " << bm.long_chain_beads << ",\n";
+}
+
+// The first two peaks of g(rho), the object's last fields.
+void print_g_peaks(std::ostream& o, const sim::Snapshot& s, const sim::GPeaks& pk) {
+  const double a_m = s.diameter;
+  o << "  \"g_peak1_over_a\": " << json_number(pk.rho1 / a_m) << ",\n"
+    << "  \"g_peak1_height\": " << json_number(pk.g1) << ",\n"
+    << "  \"g_peak2_over_a\": " << json_number(pk.rho2 / a_m) << ",\n"
+    << "  \"g_peak2_height\": " << json_number(pk.g2) << ",\n"
+    << "  \"g_peak2_over_drho\": " << json_number(pk.rho2_over_drho()) << ",\n"
+    << "  \"g_peak_ratio\": " << json_number(pk.ratio()) << "\n";
+}
+
+// The whole analysis as one JSON object on stdout.
+void print_analysis(const std::string& path, const sim::Snapshot& s, double tol, const Sandpaper& sp,
+                    const SnapshotMeasures& m) {
   std::cout.precision(10);
-  std::cout << "{\n"
-            << "  \"snapshot\": \"" << a.input << "\",\n"
-            << "  \"beads\": " << s.size() << ",\n"
-            << "  \"contact_tol\": " << tol << ",\n"
-            << "  \"time_s\": " << s.time << ",\n"
-            << "  \"contact_pairs\": " << st.neighbours.pairs.size() << ",\n"
-            << "  \"d_z_over_a\": " << per_pair(st.distances.dz / a_m) << ",\n"
-            << "  \"d_z_std_over_a\": " << per_pair(st.distances.dz_std / a_m) << ",\n"
-            << "  \"d_rho_over_a\": " << per_pair(st.distances.drho / a_m) << ",\n"
-            << "  \"d_rho_std_over_a\": " << per_pair(st.distances.drho_std / a_m) << ",\n"
-            << "  \"chains\": " << st.chain.count() << ",\n"
-            << "  \"N_c\": " << st.chain.mean << ",\n"
-            << "  \"N_c_std\": " << st.chain.std_dev << ",\n"
-            << "  \"upright_triangles\": " << st.triangles.size() << ",\n"
-            << "  \"wedges\": " << st.wedge.size() << ",\n"
-            << "  \"beads_in_domains\": " << in_domain << ",\n"
-            << "  \"sandpaper_thickness_m\": " << xi << ",\n"
-            << "  \"sandpaper_thickness_from\": \"" << xi_json << "\",\n"
-            << "  \"lid_threshold_over_a\": " << num(sim::lid_threshold(s.h, xi) / a_m) << ",\n"
-            << "  \"lid_beads\": " << bm.lid_beads << ",\n"
-            << "  \"lid_fraction\": " << num(bm.lid_fraction) << ",\n"
-            << "  \"stars\": " << bm.stars << ",\n"
-            << "  \"star_beads\": " << bm.star_beads << ",\n"
-            << "  \"star_bead_fraction\": " << num(bm.star_bead_fraction) << ",\n"
-            << "  \"upright_fraction\": " << num(bm.upright_fraction) << ",\n"
-            << "  \"chain_size_counts\": [" << sizes << "],\n"
-            << "  \"long_chain_beads\": " << bm.long_chain_beads << ",\n"
-            << "  \"g_peak1_over_a\": " << num(pk.rho1 / a_m) << ",\n"
-            << "  \"g_peak1_height\": " << num(pk.g1) << ",\n"
-            << "  \"g_peak2_over_a\": " << num(pk.rho2 / a_m) << ",\n"
-            << "  \"g_peak2_height\": " << num(pk.g2) << ",\n"
-            << "  \"g_peak2_over_drho\": " << num(pk.rho2_over_drho()) << ",\n"
-            << "  \"g_peak_ratio\": " << num(pk.ratio()) << "\n"
-            << "}\n";
-  if (!a.outdir.empty()) {
-    try {
-      sim::write_xyz(a.outdir, s);
-    } catch (const std::exception& e) {
-      std::cerr << "magbeads analyze: cannot write " << a.outdir << ": " << e.what() << "\n";
-      return app::exit_bad_input;
-    }
+  std::cout << "{\n";
+  print_distances(std::cout, path, s, tol, m.st);
+  print_structure(std::cout, s, sp, m);
+  print_g_peaks(std::cout, s, m.pk);
+  std::cout << "}\n";
+}
+
+// -o: the snapshot with its chain and domain fields; false, with the message printed, when it
+// cannot be written.
+bool write_annotated(const std::string& path, const sim::Snapshot& s) {
+  try {
+    sim::write_xyz(path, s);
+  } catch (const std::exception& e) {
+    std::cerr << "magbeads analyze: cannot write " << path << ": " << e.what() << "\n";
+    return false;
   }
+  return true;
+}
+
+int cmd_analyze(const Args& a) {
+  if (a.input.empty()) {
+    std::cerr << "magbeads analyze: no snapshot given\n";
+    return app::exit_bad_input;
+  }
+  double tol = 0.0;
+  sim::Snapshot s;
+  Sandpaper sp;
+  if (!analyze_contact_tol(a, tol) || !analyze_read_snapshot(a.input, s) || !analyze_sandpaper(a.scene, sp))
+    return app::exit_bad_input;
+  const SnapshotMeasures m = measure_snapshot(s, tol, sp.xi);
+  print_analysis(a.input, s, tol, sp, m);
+  if (!a.outdir.empty() && !write_annotated(a.outdir, s)) return app::exit_bad_input;
   return app::exit_ok;
 }
 
