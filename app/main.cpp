@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -93,6 +94,69 @@ struct Args {
   bool allow_unstable = false;  // --allow-unstable: run/check a scene whose stability margins are short
 };
 
+// The words after the command, one at a time; an option's value is the word after it.
+struct ArgWords {
+  int argc;
+  char** argv;
+  int i = 2;
+
+  bool done() const { return i >= argc; }
+  std::string next() { return argv[i++]; }
+  // The value of option `opt`; false with a message when the line ends before it.
+  bool value(const std::string& opt, std::string& out, std::string& err) {
+    if (i >= argc) {
+      err = "option " + opt + " needs a value";
+      return false;
+    }
+    out = argv[i++];
+    return true;
+  }
+};
+
+// A switch without a value (--force, --resume, --allow-unstable); false when s is none.
+bool read_switch(const std::string& s, Args& a) {
+  if (s == "--force") {
+    a.force = true;
+  } else if (s == "--resume") {
+    a.resume = true;
+  } else if (s == "--allow-unstable") {
+    a.allow_unstable = true;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// An option, or else the input file; false with a message on a malformed one.
+bool read_word(ArgWords& w, const std::string& s, Args& a, std::string& err) {
+  if (read_switch(s, a)) return true;
+  if (s == "-o" || s == "--output") return w.value(s, a.outdir, err);
+  if (s == "--scene") return w.value(s, a.scene, err);
+  std::string v;
+  if (s.rfind("--set=", 0) == 0) {
+    a.sets.push_back(s.substr(6));
+  } else if (s == "--set") {
+    if (!w.value(s, v, err)) return false;
+    a.sets.push_back(v);
+  } else if (s == "--threads") {
+    if (!w.value(s, v, err)) return false;
+    a.sets.push_back("run.threads=" + v);
+  } else if (s == "--gl") {
+    if (!w.value(s, v, err)) return false;
+    a.sets.push_back("output.gl=" + v);
+    a.options.emplace_back("gl", v);
+  } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
+    if (!w.value(s, v, err)) return false;
+    a.options.emplace_back(s.substr(2), v);
+  } else if (a.input.empty()) {
+    a.input = s;
+  } else {
+    err = "unexpected argument '" + s + "'";
+    return false;
+  }
+  return true;
+}
+
 // Parses argv; returns false with a message on a malformed command line.
 bool parse_args(int argc, char** argv, Args& a, std::string& err) {
   if (argc < 2) {
@@ -100,50 +164,9 @@ bool parse_args(int argc, char** argv, Args& a, std::string& err) {
     return false;
   }
   a.command = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= argc) {
-        err = "option " + s + " needs a value";
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (s == "-o" || s == "--output") {
-      if (!value(a.outdir)) return false;
-    } else if (s == "--set") {
-      if (!value(v)) return false;
-      a.sets.push_back(v);
-    } else if (s.rfind("--set=", 0) == 0) {
-      a.sets.push_back(s.substr(6));
-    } else if (s == "--threads") {
-      if (!value(v)) return false;
-      a.sets.push_back("run.threads=" + v);
-    } else if (s == "--gl") {
-      if (!value(v)) return false;
-      a.sets.push_back("output.gl=" + v);
-      a.options.emplace_back("gl", v);
-    } else if (s == "--force") {
-      a.force = true;
-    } else if (s == "--resume") {
-      a.resume = true;
-    } else if (s == "--allow-unstable") {
-      a.allow_unstable = true;
-
-    } else if (s == "--scene") {
-      if (!value(a.scene)) return false;
-    } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
-      if (!value(v)) return false;
-      a.options.emplace_back(s.substr(2), v);
-    } else if (a.input.empty()) {
-      a.input = s;
-    } else {
-      err = "unexpected argument '" + s + "'";
-      return false;
-    }
-  }
+  ArgWords w{argc, argv};
+  while (!w.done())
+    if (!read_word(w, w.next(), a, err)) return false;
   return true;
 }
 
@@ -395,49 +418,57 @@ int cmd_analyze(const Args& a) {
   return app::exit_ok;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Args a;
-  std::string err;
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
-                    std::string(argv[1]) == "help")) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (argc >= 2 && std::string(argv[1]) == "--version") {
-    std::cout << "magbeads " << MAGBEADS_VERSION << "\n";
-    return 0;
-  }
+// `magbeads --help`, `magbeads --version` and `magbeads COMMAND --help`: the text asked for,
+// if the command line asks for one.
+std::optional<std::string> asked_text(int argc, char** argv) {
+  if (argc < 2) return std::nullopt;
+  const std::string first = argv[1];
+  if (first == "--help" || first == "-h" || first == "help") return kUsage;
+  if (first == "--version") return std::string("magbeads ") + MAGBEADS_VERSION + "\n";
   // `magbeads COMMAND --help` prints that command's usage, whatever else the line holds.
-  if (argc >= 2) {
-    const std::string usage = command_usage(argv[1]);
-    for (int i = 2; i < argc && !usage.empty(); ++i)
-      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-        std::cout << usage;
-        return 0;
-      }
-  }
-  if (!parse_args(argc, argv, a, err)) {
-    std::cerr << "magbeads: " << err << "\n" << kUsage;
-    return app::exit_bad_input;
-  }
+  const std::string usage = command_usage(first);
+  for (int i = 2; i < argc && !usage.empty(); ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") return usage;
+  return std::nullopt;
+}
+
+int cmd_sweep(const Args& a) {
+  return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume,
+                         [&a](const std::string& s, const std::vector<std::string>& sets) {
+                           return sim::load_sweep(s, sets, {.allow_unstable = a.allow_unstable});
+                         }},
+                        std::cerr);
+}
+
+// Runs the command a names; an exception that escapes it is an internal error.
+int dispatch(const Args& a) {
   try {
     if (a.command == "run") return cmd_run(a);
     if (a.command == "check") return cmd_check(a);
     if (a.command == "render") return app::cmd_render(a.input, a.outdir, a.scene, a.options, std::cerr);
     if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
     if (a.command == "analyze") return cmd_analyze(a);
-    if (a.command == "sweep")
-      return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume,
-                             [&a](const std::string& s, const std::vector<std::string>& sets) {
-                               return sim::load_sweep(s, sets, {.allow_unstable = a.allow_unstable});
-                             }},
-                            std::cerr);
+    if (a.command == "sweep") return cmd_sweep(a);
     std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
     return app::exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << "magbeads: internal error: " << e.what() << "\n";
     return app::exit_internal;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (const std::optional<std::string> text = asked_text(argc, argv)) {
+    std::cout << *text;
+    return 0;
+  }
+  Args a;
+  std::string err;
+  if (!parse_args(argc, argv, a, err)) {
+    std::cerr << "magbeads: " << err << "\n" << kUsage;
+    return app::exit_bad_input;
+  }
+  return dispatch(a);
 }
