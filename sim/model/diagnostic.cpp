@@ -7,8 +7,13 @@ std::string Diagnostic::str() const {
   if (!file.empty()) {
     s += file;
     if (line > 0) {
-      s += ":" + std::to_string(line);
-      if (col > 0) s += ":" + std::to_string(col);
+      // (appended piece by piece: GCC 12 warns, wrongly, on ":" + std::to_string(...) here)
+      s += ':';
+      s += std::to_string(line);
+      if (col > 0) {
+        s += ':';
+        s += std::to_string(col);
+      }
     }
     s += ": ";
   }
