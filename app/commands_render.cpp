@@ -36,13 +36,20 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
   std::vector<std::string> sets;
   sim::GlBackend gl = sim::GlBackend::osmesa;
   for (const auto& [k, v] : options) {
-    if (k == "view") sets.push_back("output.views[0].view=" + v);
-    else if (k == "color") sets.push_back("output.views[0].color_by=" + v);
-    else if (k == "width") sets.push_back("output.views[0].width=" + v);
-    else if (k == "height") sets.push_back("output.views[0].height=" + v);
-    else if (k == "crop") sets.push_back("output.views[0].crop=" + v);
-    else if (k == "slab") sets.push_back("output.views[0].slab=" + v);
-    else if (k == "gl") sets.push_back("output.gl=" + v);
+    if (k == "view")
+      sets.push_back("output.views[0].view=" + v);
+    else if (k == "color")
+      sets.push_back("output.views[0].color_by=" + v);
+    else if (k == "width")
+      sets.push_back("output.views[0].width=" + v);
+    else if (k == "height")
+      sets.push_back("output.views[0].height=" + v);
+    else if (k == "crop")
+      sets.push_back("output.views[0].crop=" + v);
+    else if (k == "slab")
+      sets.push_back("output.views[0].slab=" + v);
+    else if (k == "gl")
+      sets.push_back("output.gl=" + v);
     else {
       err << "magbeads render: unknown option --" << k << "\n";
       return app::exit_bad_input;
@@ -54,7 +61,8 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
       p = sim::load_scene_text("output: {views: [{name: render, mp4: false, png: true}]}\n", "--view", sets);
     } else {
       p = sim::load_scene(scene, sets);
-      if (p.output.views.empty()) p = sim::load_scene(scene, [&] {
+      if (p.output.views.empty())
+        p = sim::load_scene(scene, [&] {
           auto s2 = sets;
           s2.insert(s2.begin(), "output.views=[{name: render, mp4: false, png: true}]");
           return s2;

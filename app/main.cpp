@@ -2,8 +2,8 @@
 //
 // Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
 // 3 numerical failure (outputs up to the failure kept), 4 interrupted.
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -19,9 +19,9 @@
 #include "app/progress.hpp"
 #include "app/sweep.hpp"
 #include "sim/analysis/analysis.hpp"
+#include "sim/io/scene.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/run/run.hpp"
-#include "sim/io/scene.hpp"
 
 namespace {
 
@@ -81,7 +81,8 @@ const std::string kUsage = [] {
 // The usage of one command (`magbeads COMMAND --help`); empty for an unknown command.
 std::string command_usage(const std::string& command) {
   for (const CommandUsage& c : kCommands)
-    if (command == c.name) return std::string("usage: magbeads ") + c.name + " [options]\n\n" + c.text + "\n" + kExitCodes;
+    if (command == c.name)
+      return std::string("usage: magbeads ") + c.name + " [options]\n\n" + c.text + "\n" + kExitCodes;
   return "";
 }
 
@@ -174,9 +175,7 @@ std::string default_outdir(const std::string& scene) {
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-  return (std::filesystem::path("runs") /
-          (std::filesystem::path(scene).stem().string() + "-" + stamp))
-      .string();
+  return (std::filesystem::path("runs") / (std::filesystem::path(scene).stem().string() + "-" + stamp)).string();
 }
 
 void on_signal(int) { sim::request_stop(); }
@@ -306,8 +305,10 @@ SnapshotMeasures measure_snapshot(sim::Snapshot& s, double tol, double xi) {
 std::string json_number(double v) {
   std::ostringstream o;
   o.precision(10);
-  if (std::isfinite(v)) o << v;
-  else o << "null";
+  if (std::isfinite(v))
+    o << v;
+  else
+    o << "null";
   return o.str();
 }
 

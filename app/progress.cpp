@@ -34,12 +34,12 @@ class ProgressBar {
     const double frac = p.t_end > 0 ? std::min(1.0, p.t / p.t_end) : 1.0;
     const double eta = frac > 0 ? el * (1.0 - frac) / frac : INFINITY;
     std::ostringstream line;
-    line << std::fixed << std::setprecision(3) << "t = " << p.t << " / " << p.t_end << " s  "
-         << std::setprecision(0) << rate << " steps/s  ETA " << fmt_duration(eta);
+    line << std::fixed << std::setprecision(3) << "t = " << p.t << " / " << p.t_end << " s  " << std::setprecision(0)
+         << rate << " steps/s  ETA " << fmt_duration(eta);
     if (tty_) {
       const int width = 30, fill = static_cast<int>(frac * width);
-      out_ << "\r[" << std::string(fill, '#') << std::string(width - fill, '.') << "] "
-           << line.str() << "   " << (p.final ? "\n" : "") << std::flush;
+      out_ << "\r[" << std::string(fill, '#') << std::string(width - fill, '.') << "] " << line.str() << "   "
+           << (p.final ? "\n" : "") << std::flush;
     } else {
       out_ << line.str() << "\n" << std::flush;
     }

@@ -145,7 +145,8 @@ sim::SweepOptions sweep_options(const SweepArgs& a) {
 std::string variant_ended(std::size_t v, std::size_t n, const std::string& name, const sim::SweepRow& r) {
   std::ostringstream m;
   m << "magbeads sweep: [" << v + 1 << "/" << n << "] " << name << ": " << r.status;
-  if (r.status != "ok") m << " (exit " << (r.outcome ? exit_code(*r.outcome) : -1) << (r.error.empty() ? "" : ": " + r.error) << ")";
+  if (r.status != "ok")
+    m << " (exit " << (r.outcome ? exit_code(*r.outcome) : -1) << (r.error.empty() ? "" : ": " + r.error) << ")";
   m << std::fixed << std::setprecision(1) << ", " << r.wall_s << " s\n";
   return m.str();
 }
@@ -161,7 +162,9 @@ class SweepCommand {
   // The scene and the folder are both given; false, with the usage printed, when not.
   bool has_scene_and_outdir() const {
     if (!a_.scene.empty() && !a_.outdir.empty()) return true;
-    if (lead_) err_ << "magbeads sweep: usage: magbeads sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n";
+    if (lead_)
+      err_ << "magbeads sweep: usage: magbeads sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] "
+              "[--resume]\n";
     return false;
   }
 

@@ -12,11 +12,11 @@ namespace magbeads::app {
 
 /// The command line of `magbeads sweep`.
 struct SweepArgs {
-  std::string scene;               ///< the sweep scene
-  std::string outdir;              ///< -o DIR (required)
-  std::vector<std::string> sets;   ///< --set overrides (and --threads as run.threads=N)
-  bool force = false;              ///< --force
-  bool resume = false;             ///< --resume
+  std::string scene;              ///< the sweep scene
+  std::string outdir;             ///< -o DIR (required)
+  std::vector<std::string> sets;  ///< --set overrides (and --threads as run.threads=N)
+  bool force = false;             ///< --force
+  bool resume = false;            ///< --resume
   /// Loads the sweep: sim::load_sweep with the command line's load options.
   std::function<sim::Sweep(const std::string& scene, const std::vector<std::string>& sets)> load;
 };

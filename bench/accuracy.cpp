@@ -29,16 +29,15 @@
 #include <vector>
 
 #include "sim/analysis/analysis.hpp"
+#include "sim/init/init.hpp"
+#include "sim/io/scene.hpp"
 #include "sim/physics/cluster.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/physics/near.hpp"
 #include "sim/physics/neighbour.hpp"
-#include "sim/init/init.hpp"
-#include "sim/physics/near.hpp"
-#include "sim/run/run.hpp"
-#include "sim/io/scene.hpp"
 #include "sim/physics/tail.hpp"
 #include "sim/physics/world.hpp"
+#include "sim/run/run.hpp"
 
 using namespace magbeads::sim;
 
@@ -55,8 +54,10 @@ Setting parse_setting(const std::string& arg) {
   while (true) {
     const std::size_t b = arg.find('|', a);
     const std::string part = arg.substr(a, b == std::string::npos ? std::string::npos : b - a);
-    if (s.name.empty()) s.name = part;
-    else if (!part.empty()) s.sets.push_back(part);
+    if (s.name.empty())
+      s.name = part;
+    else if (!part.empty())
+      s.sets.push_back(part);
     if (b == std::string::npos) break;
     a = b + 1;
   }
@@ -141,11 +142,12 @@ int forces(const std::vector<Setting>& settings) {
     settled.step = 0;
     settled.t = 0.0;  // 0.2 s is 60 drive periods: the cell phase is that of t = 0
   }
-  std::printf("setting,cutoff_m,far_every,near_cutoff_m,switch_width_m,blocks,err_total,err_truncation,err_split,near_every\n");
+  std::printf(
+      "setting,cutoff_m,far_every,near_cutoff_m,switch_width_m,blocks,err_total,err_truncation,err_split,near_every\n");
   for (const Setting& st : settings) {
     const Params p = load(kMainCase, st.sets);
     const Derived d = derive(p);
-    const int k = d.far_every;  // the derived k (0 = auto in the scene)
+    const int k = d.far_every;   // the derived k (0 = auto in the scene)
     const int m = d.near_every;  // near part every step (1) or as an impulse every m steps
     const double dt = p.run.dt;
     const Box box{p.cell.lx, p.cell.ly, p.cell.periodic};
@@ -212,8 +214,10 @@ int forces(const std::vector<Setting>& settings) {
         add_scaled(i_cut, fc, wq);
         // r-RESPA: near part every step (or m dt / 2 at both ends of each m-step near block),
         // far part k dt / 2 at both ends of the block.
-        if (m == 1) add_scaled(i_mts, fn, wq);
-        else if (q % m == 0) add_scaled(i_mts, fn, (q == 0 || q == k ? 0.5 : 1.0) * m * dt);
+        if (m == 1)
+          add_scaled(i_mts, fn, wq);
+        else if (q % m == 0)
+          add_scaled(i_mts, fn, (q == 0 || q == k ? 0.5 : 1.0) * m * dt);
         if (q == 0 || q == k) add_scaled(i_mts, ff, 0.5 * k * dt);
         if (q < k) {
           const StepStatus ss = w.step();

@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
   const long timed = std::atol(pos[4].c_str());
   const long block = std::atol(pos[5].c_str());
   if (threads < 1 || cells < 1 || n < 1 || settle < 0 || timed < 1 || block < 1 || timed % block != 0) {
-    std::fprintf(stderr, "cells_bench: THREADS, CELLS, N_PER_CELL >= 1, SETTLE_STEPS >= 0, BLOCK >= 1 dividing TIMED_STEPS\n");
+    std::fprintf(stderr,
+                 "cells_bench: THREADS, CELLS, N_PER_CELL >= 1, SETTLE_STEPS >= 0, BLOCK >= 1 dividing TIMED_STEPS\n");
     return 2;
   }
 

@@ -36,8 +36,7 @@ int main(int argc, char** argv) {
   std::thread answer([&] {
     pinned &= pin(b);
     for (int i = 1; i <= rounds; ++i) {
-      while (ping.load(std::memory_order_acquire) != i) {
-      }
+      while (ping.load(std::memory_order_acquire) != i) {}
       pong.store(i, std::memory_order_release);
     }
   });
@@ -45,8 +44,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 1; i <= rounds; ++i) {
     ping.store(i, std::memory_order_release);
-    while (pong.load(std::memory_order_acquire) != i) {
-    }
+    while (pong.load(std::memory_order_acquire) != i) {}
   }
   const auto t1 = std::chrono::steady_clock::now();
   answer.join();

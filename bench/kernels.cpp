@@ -20,14 +20,14 @@
 #include <string>
 #include <vector>
 
-#include "sim/physics/cluster.hpp"
-#include "sim/physics/reference.hpp"
-#include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
-#include "sim/physics/near.hpp"
-#include "sim/physics/parallel.hpp"
-#include "sim/physics/neighbour.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/physics/neighbour.hpp"
+#include "sim/physics/parallel.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
@@ -41,12 +41,12 @@ struct MainCase {
   Params p;
   Derived d;
   State s;
-  NeighbourList contact;   // full, a + skin (contacts)
+  NeighbourList contact;       // full, a + skin (contacts)
   ContactPairs contact_pairs;  // its index for the one-sided pass (the run's)
-  NeighbourList near;      // full, r_s + skin (the run's near dipole part)
-  NeighbourList verlet;    // full, r_c + skin (reference dipole sum)
-  ClusterList clusters;    // r_c + skin (the run's dipole sum)
-  NearLayout near_layout;  // `near` in the clusters' Morton order, as the run lays it out
+  NeighbourList near;          // full, r_s + skin (the run's near dipole part)
+  NeighbourList verlet;        // full, r_c + skin (reference dipole sum)
+  ClusterList clusters;        // r_c + skin (the run's dipole sum)
+  NearLayout near_layout;      // `near` in the clusters' Morton order, as the run lays it out
   DipoleLaw law;
   DipoleSplit split;
 
@@ -321,7 +321,8 @@ void BM_KickSerial(benchmark::State& st) {
 }
 
 // Real time: the OpenMP threads' work is invisible to the main thread's CPU clock.
-#define MAGBEADS_KERNEL(fn) BENCHMARK(fn)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond)
+#define MAGBEADS_KERNEL(fn) \
+  BENCHMARK(fn)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond)
 MAGBEADS_KERNEL(BM_DipoleClustered);
 MAGBEADS_KERNEL(BM_DipoleFarClustered);
 MAGBEADS_KERNEL(BM_DipoleNearListed);
@@ -358,7 +359,8 @@ int main(int argc, char** argv) {
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
-  benchmark::AddCustomContext("case", "main case: N = 2291, 60 x 60 mm, h = 1.8 mm, B = 300 G, r_c = 10 mm, skin 0.5 mm");
+  benchmark::AddCustomContext("case",
+                              "main case: N = 2291, 60 x 60 mm, h = 1.8 mm, B = 300 G, r_c = 10 mm, skin 0.5 mm");
   benchmark::AddCustomContext("settle_steps", std::to_string(g_settle));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -46,7 +46,10 @@ int main(int argc, char** argv) {
   }
   World w(p, make_initial_state(p));
   StepStatus st = w.advance(settle);
-  if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
+  if (!st.ok()) {
+    std::fprintf(stderr, "%s\n", st.message.c_str());
+    return 3;
+  }
   const auto r0 = w.rebuilds(), f0 = w.far_rebuilds();
   // CPU time of the process as well: with one thread on a shared machine, steps per CPU
   // second is the cost that other jobs do not change much (wall time they do).
@@ -55,12 +58,15 @@ int main(int argc, char** argv) {
   st = w.advance(timed);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = magbeads::bench::cpu_seconds() - c0;
-  if (!st.ok()) { std::fprintf(stderr, "%s\n", st.message.c_str()); return 3; }
-  std::printf("threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near list pairs %zu)  "
-              "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f  far-list rebuilds %lld  first thread's share %.3f\n",
-              w.threads(), timed, sec, timed / sec, w.magnetic_clusters().evaluated_pairs(),
-              w.near_list().pairs(),
-              static_cast<long long>(w.rebuilds() - r0), w.stats().contacts, cpu, timed / cpu,
-              static_cast<long long>(w.far_rebuilds() - f0), w.team_balance().bound(1));
+  if (!st.ok()) {
+    std::fprintf(stderr, "%s\n", st.message.c_str());
+    return 3;
+  }
+  std::printf(
+      "threads %d  steps %ld  wall %.3f s  steps/s %.1f  cluster-pair evaluations %zu (near list pairs %zu)  "
+      "rebuilds %lld  contacts %d  cpu %.3f s  steps/cpu-s %.1f  far-list rebuilds %lld  first thread's share %.3f\n",
+      w.threads(), timed, sec, timed / sec, w.magnetic_clusters().evaluated_pairs(), w.near_list().pairs(),
+      static_cast<long long>(w.rebuilds() - r0), w.stats().contacts, cpu, timed / cpu,
+      static_cast<long long>(w.far_rebuilds() - f0), w.team_balance().bound(1));
   return 0;
 }

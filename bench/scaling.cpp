@@ -31,8 +31,8 @@
 
 #include "bench/cell.hpp"
 #include "bench/proc.hpp"
-#include "sim/init/init.hpp"
 #include "sim/analysis/observables.hpp"
+#include "sim/init/init.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/physics/world.hpp"
 
@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--header") {
-      std::printf("%7s %7s %8s %7s %9s %8s %8s %8s %3s %8s %8s %9s %9s %8s\n", "threads", "N", "L_mm", "init_s", "steps/s",
-                  "ns/bstep", "cpu_ns", "pairs/b", "k", "rebuilds", "meas_us", "RSS_MiB", "HWM_MiB", "B/bead");
+      std::printf("%7s %7s %8s %7s %9s %8s %8s %8s %3s %8s %8s %9s %9s %8s\n", "threads", "N", "L_mm", "init_s",
+                  "steps/s", "ns/bstep", "cpu_ns", "pairs/b", "k", "rebuilds", "meas_us", "RSS_MiB", "HWM_MiB",
+                  "B/bead");
       return 0;
     }
     if (a.rfind("phi=", 0) == 0)
@@ -123,9 +124,8 @@ int main(int argc, char** argv) {
   std::printf("%7d %7ld %8.2f %7.3f %9.2f %8.1f %8.1f %8.1f %3d %8lld %8.4f %9.1f %9.1f %8.0f\n", w.threads(), n,
               p.cell.lx * 1e3, init_s, timed / sec, sec / timed / static_cast<double>(n) * 1e9,
               cpu / timed / static_cast<double>(n) * 1e9,
-              static_cast<double>(w.magnetic_clusters().evaluated_pairs()) / static_cast<double>(n), w.derived().far_every,
-              static_cast<long long>(rebuilds),
-              meas_s / static_cast<double>(n) * 1e6, rss / 1048576.0, hwm / 1048576.0,
-              (hwm - rss0) / static_cast<double>(n));
+              static_cast<double>(w.magnetic_clusters().evaluated_pairs()) / static_cast<double>(n),
+              w.derived().far_every, static_cast<long long>(rebuilds), meas_s / static_cast<double>(n) * 1e6,
+              rss / 1048576.0, hwm / 1048576.0, (hwm - rss0) / static_cast<double>(n));
   return 0;
 }

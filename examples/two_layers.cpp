@@ -8,17 +8,17 @@
 //   ./build/release/examples/two_layers
 #include <cstdio>
 
-#include "sim/init/init.hpp"
 #include "sim/analysis/observables.hpp"
+#include "sim/init/init.hpp"
 #include "sim/physics/world.hpp"
 
 int main() {
   using namespace magbeads::sim;
-  Params p;                          // the paper's calibrated defaults (Sec. II B)
-  p.cell.lx = p.cell.ly = 20e-3;     // [m]
-  p.cell.h = 1.8e-3;                 // [m]
-  p.init.n = 200;  // phi = N pi a^2 / (4 Lx Ly) = 0.39
-  p.field.points = {{0.0, 0.03}};    // B = 300 G from the start [T]
+  Params p;                        // the paper's calibrated defaults (Sec. II B)
+  p.cell.lx = p.cell.ly = 20e-3;   // [m]
+  p.cell.h = 1.8e-3;               // [m]
+  p.init.n = 200;                  // phi = N pi a^2 / (4 Lx Ly) = 0.39
+  p.field.points = {{0.0, 0.03}};  // B = 300 G from the start [T]
   World world(p, make_initial_state(p));
 
   std::printf("%8s %12s %12s %10s %10s\n", "t [s]", "E_k [J]", "E_m [J]", "epsilon", "at lid");

@@ -11,7 +11,10 @@ glm::mat4 Camera::view_matrix() const { return glm::lookAt(eye, target, up); }
 glm::vec2 Camera::window_half_extent(int w, int h) const {
   const float aspect = static_cast<float>(w) / static_cast<float>(h);
   float hw = half_width, hh = half_height;
-  if (hw / hh < aspect) hw = hh * aspect; else hh = hw / aspect;
+  if (hw / hh < aspect)
+    hw = hh * aspect;
+  else
+    hh = hw / aspect;
   return {hw, hh};
 }
 

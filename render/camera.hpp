@@ -11,14 +11,14 @@ namespace magbeads::render {
 struct Camera {
   enum class Projection { orthographic, perspective };
   Projection projection = Projection::orthographic;  ///< orthographic or perspective
-  glm::vec3 eye{0.0f, 0.0f, 1.0f};     ///< camera position [m]
-  glm::vec3 target{0.0f, 0.0f, 0.0f};  ///< point on the view axis [m]
-  glm::vec3 up{0.0f, 1.0f, 0.0f};      ///< world direction that appears up in the image
-  float half_width = 0.5f;             ///< orthographic: half of the visible width [m]
-  float half_height = 0.5f;            ///< orthographic: half of the visible height [m]
-  float fovy = 0.6f;                   ///< perspective: vertical field of view [rad]
-  float near_dist = 1e-4f;             ///< distance of the near clipping plane from the eye [m]
-  float far_dist = 1.0f;               ///< distance of the far clipping plane from the eye [m]
+  glm::vec3 eye{0.0f, 0.0f, 1.0f};                   ///< camera position [m]
+  glm::vec3 target{0.0f, 0.0f, 0.0f};                ///< point on the view axis [m]
+  glm::vec3 up{0.0f, 1.0f, 0.0f};                    ///< world direction that appears up in the image
+  float half_width = 0.5f;                           ///< orthographic: half of the visible width [m]
+  float half_height = 0.5f;                          ///< orthographic: half of the visible height [m]
+  float fovy = 0.6f;                                 ///< perspective: vertical field of view [rad]
+  float near_dist = 1e-4f;                           ///< distance of the near clipping plane from the eye [m]
+  float far_dist = 1.0f;                             ///< distance of the far clipping plane from the eye [m]
 
   /// World -> view (eye at the origin looking down -z, up = +y).
   glm::mat4 view_matrix() const;

@@ -4,12 +4,12 @@
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/video.hpp"
-#include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/params.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -21,11 +21,11 @@ namespace {
 
 struct ViewState {
   sim::ViewSpec spec;
-  long next_k = 0;       // index of the next frame to write
-  long segments = 0;     // closed movie segments
+  long next_k = 0;                     // index of the next frame to write
+  long segments = 0;                   // closed movie segments
   std::unique_ptr<VideoWriter> movie;  // the open segment, if any
-  std::string png_dir;   // empty = no PNGs
-  Image image;           // pixel buffer reused for every frame of this view
+  std::string png_dir;                 // empty = no PNGs
+  Image image;                         // pixel buffer reused for every frame of this view
 };
 
 }  // namespace
@@ -155,13 +155,15 @@ void Filmer::resume(const std::vector<std::int64_t>& cursor) {
     if (!v.spec.mp4) continue;
     for (long k = 0; k < v.segments; ++k)
       if (!std::filesystem::exists(m.segment(v, k)))
-        throw std::runtime_error("movie segment " + m.segment(v, k).string() + " is missing; the movie cannot be continued");
+        throw std::runtime_error("movie segment " + m.segment(v, k).string() +
+                                 " is missing; the movie cannot be continued");
     // Segments (and half-written ones) filmed after the checkpoint are filmed again.
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(m.segment_dir(v), ec)) {
       const std::string name = e.path().filename().string();
       const long k = std::atol(name.c_str());
-      if (name.size() > 4 && (name.substr(name.size() - 5) == ".part" || k >= v.segments)) std::filesystem::remove(e.path());
+      if (name.size() > 4 && (name.substr(name.size() - 5) == ".part" || k >= v.segments))
+        std::filesystem::remove(e.path());
     }
   }
 }

@@ -1,8 +1,8 @@
 #include "render/frame.hpp"
 
 #include "render/colormap.hpp"
-#include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/params.hpp"
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -90,8 +90,10 @@ double nice_length(double x) {
 
 std::string length_label(double metres) {
   char buf[64];
-  if (metres < 1e-3) std::snprintf(buf, sizeof buf, "%g \xc2\xb5m", metres * 1e6);
-  else std::snprintf(buf, sizeof buf, "%g mm", metres * 1e3);
+  if (metres < 1e-3)
+    std::snprintf(buf, sizeof buf, "%g \xc2\xb5m", metres * 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%g mm", metres * 1e3);
   return buf;
 }
 
@@ -115,12 +117,12 @@ void check_view(const sim::ViewSpec& view) {
 // What the camera looks at: the crop window (the whole cell without one) and the cell.
 struct ViewGeometry {
   const sim::Snapshot& s;
-  double r;            // bead radius [m]
-  double zc;           // height of the cell bottom [m]
-  double x0, y0;       // crop window, lower corner [m]
-  double x1, y1;       // crop window, upper corner [m]
-  glm::vec4 outline;   // colour of the cell outline
-  float line_px;       // width of the cell outline [px]
+  double r;                               // bead radius [m]
+  double zc;                              // height of the cell bottom [m]
+  double x0, y0;                          // crop window, lower corner [m]
+  double x1, y1;                          // crop window, upper corner [m]
+  glm::vec4 outline;                      // colour of the cell outline
+  float line_px;                          // width of the cell outline [px]
   static constexpr double margin = 0.01;  // camera distance outside the cell [m]
 };
 
@@ -207,9 +209,7 @@ Box side_camera(const ViewGeometry& sc, const sim::ViewSpec& view, Frame& f) {
   cam.near_dist = static_cast<float>(0.1 * margin);
   cam.far_dist = static_cast<float>((d1 - d0) + 2.0 * margin + 2.0 * r);
   const double back = along_y ? d1 + r : d0 - r;
-  auto pt = [&](double hcoord, double z) {
-    return along_y ? glm::vec3(hcoord, back, z) : glm::vec3(back, hcoord, z);
-  };
+  auto pt = [&](double hcoord, double z) { return along_y ? glm::vec3(hcoord, back, z) : glm::vec3(back, hcoord, z); };
   const double len = along_y ? s.lx : s.ly;
   const glm::vec3 c[4] = {pt(0, zc), pt(len, zc), pt(len, zc + s.h), pt(0, zc + s.h)};
   outline_loop(sc, c, f);
@@ -253,9 +253,7 @@ class BeadColors {
         values_ = find_field(view.field);
         if (!values_) throw view_error(view, "snapshot has no per-bead field '" + view.field + "'");
         break;
-      case ColorBy::fixed:
-        try {
-          fixed_ = parse_color(view.color);
+      case ColorBy::fixed: try { fixed_ = parse_color(view.color);
         } catch (const std::invalid_argument& e) {
           throw view_error(view, std::string("color: ") + e.what());
         }
@@ -273,17 +271,24 @@ class BeadColors {
     switch (view_.color_by) {
       case ColorBy::height: rgb = mapped(p[2] - s_.z_cell); break;
       case ColorBy::speed:
-        if (i < s_.vel.size()) rgb = mapped(glm::length(glm::make_vec3(s_.vel[i].data())));
-        else rgb = missing_color();
+        if (i < s_.vel.size())
+          rgb = mapped(glm::length(glm::make_vec3(s_.vel[i].data())));
+        else
+          rgb = missing_color();
         break;
       case ColorBy::field: rgb = mapped((*values)[i]); break;
-      case ColorBy::domain: rgb = values ? domain_color(static_cast<int>(std::lround((*values)[i]))) : missing_color(); break;
+      case ColorBy::domain:
+        rgb = values ? domain_color(static_cast<int>(std::lround((*values)[i]))) : missing_color();
+        break;
       case ColorBy::chain: {
         const long id = values ? std::lround((*values)[i]) : -1;
         rgb = id >= 0 ? categorical_color(id) : missing_color();
         break;
       }
-      case ColorBy::fixed: rgb = glm::vec3(fixed_); alpha = fixed_.a; break;
+      case ColorBy::fixed:
+        rgb = glm::vec3(fixed_);
+        alpha = fixed_.a;
+        break;
     }
     return glm::vec4(rgb, alpha);
   }
@@ -309,8 +314,7 @@ class BeadColors {
 };
 
 // The beads inside the selection box (and the slab, when the view has one), coloured.
-void add_beads(const sim::Snapshot& s, const sim::ViewSpec& view, const Box& box, const BeadColors& color,
-               Frame& f) {
+void add_beads(const sim::Snapshot& s, const sim::ViewSpec& view, const Box& box, const BeadColors& color, Frame& f) {
   const double r = 0.5 * s.diameter, zc = s.z_cell;
   const char axis = view.view == Projection::side ? view.side_axis : 'z';
   f.spheres.reserve(s.size());
@@ -327,13 +331,16 @@ void add_beads(const sim::Snapshot& s, const sim::ViewSpec& view, const Box& box
 
 // The colour bar, the scale bar and the overlay text.
 void add_overlays(const sim::Snapshot& s, const sim::ViewSpec& view, glm::dvec2 range, Frame& f) {
-  if (view.colorbar && (view.color_by == ColorBy::height || view.color_by == ColorBy::speed || view.color_by == ColorBy::field)) {
+  if (view.colorbar &&
+      (view.color_by == ColorBy::height || view.color_by == ColorBy::speed || view.color_by == ColorBy::field)) {
     ColorBar bar;
     bar.colormap = view.colormap;
     const double scale = view.color_by == ColorBy::field ? 1.0 : 1e3;
     bar.lo = static_cast<float>(range.x * scale);
     bar.hi = static_cast<float>(range.y * scale);
-    bar.label = view.color_by == ColorBy::height ? "z - z_cell [mm]" : view.color_by == ColorBy::speed ? "|v| [mm/s]" : view.field;
+    bar.label = view.color_by == ColorBy::height  ? "z - z_cell [mm]"
+                : view.color_by == ColorBy::speed ? "|v| [mm/s]"
+                                                  : view.field;
     f.overlays.colorbar = bar;
   }
   if (view.scalebar && f.camera.projection == Camera::Projection::orthographic) {

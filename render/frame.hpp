@@ -32,10 +32,10 @@ struct Sphere {
 
 /// One line segment (cell outline, walls), drawn `width` pixels wide.
 struct Line {
-  glm::vec3 a{0.0f};                  ///< first end [m]
-  glm::vec3 b{0.0f};                  ///< second end [m]
+  glm::vec3 a{0.0f};                     ///< first end [m]
+  glm::vec3 b{0.0f};                     ///< second end [m]
   glm::vec4 color{0.2f, 0.2f, 0.2f, 1};  ///< colour, RGBA in [0, 1]
-  float width = 1.5f;                 ///< width [px]
+  float width = 1.5f;                    ///< width [px]
 };
 
 /// Light and material of the sphere shading: ambient + diffuse (Lambert) + white specular.
@@ -68,11 +68,11 @@ struct ScaleBar {
 /// What is composited on the image after drawing, in margins around the cell image
 /// (render/layout.hpp says where).
 struct Overlays {
-  std::optional<ColorBar> colorbar;   ///< right of the cell, when set
-  std::optional<ScaleBar> scalebar;   ///< below the cell at its left, when set
-  std::string text;                   ///< above the cell, already substituted ("t = 1.23 s  B = 300 G")
-  glm::vec4 ink{0.0f, 0.0f, 0.0f, 1}; ///< text and bar colour
-  float font_px = 0.0f;               ///< font size [px]; 0 = from the image size
+  std::optional<ColorBar> colorbar;    ///< right of the cell, when set
+  std::optional<ScaleBar> scalebar;    ///< below the cell at its left, when set
+  std::string text;                    ///< above the cell, already substituted ("t = 1.23 s  B = 300 G")
+  glm::vec4 ink{0.0f, 0.0f, 0.0f, 1};  ///< text and bar colour
+  float font_px = 0.0f;                ///< font size [px]; 0 = from the image size
 };
 
 /// Everything the renderer draws, in world units [m].

@@ -2,16 +2,16 @@
 
 #include <atomic>
 #include <cstdlib>
-#include <string>
 #include <iostream>
+#include <string>
 
 namespace magbeads::render {
 
 const char* backend_name(Backend b) { return b == Backend::osmesa ? "osmesa" : "egl"; }
 
 void load_gl_api(GlApi& api, GlProcLookup lookup, const std::string& backend) {
-#define MAGBEADS_GL_LOAD(type, name)                                                        \
-  api.name = reinterpret_cast<type>(lookup("gl" #name));                                    \
+#define MAGBEADS_GL_LOAD(type, name)                     \
+  api.name = reinterpret_cast<type>(lookup("gl" #name)); \
   if (!api.name) throw GlError(backend + ": GL entry point gl" #name " not found");
   MAGBEADS_GL_FUNCTIONS(MAGBEADS_GL_LOAD)
 #undef MAGBEADS_GL_LOAD

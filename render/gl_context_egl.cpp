@@ -86,7 +86,8 @@ class EglContext final : public GlContext {
           EGLDisplay d = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
           if (d == EGL_NO_DISPLAY) continue;
           const bool soft = has_extension(exts, "EGL_MESA_device_software");
-          (soft ? software : hardware).push_back({d, std::string("device ") + std::to_string(i) + (soft ? " (software)" : "")});
+          (soft ? software : hardware)
+              .push_back({d, std::string("device ") + std::to_string(i) + (soft ? " (software)" : "")});
         }
       }
     }
@@ -122,7 +123,10 @@ class EglContext final : public GlContext {
   }
   Backend backend() const override { return Backend::egl; }
   std::string description() const override {
-    auto str = [&](GLenum e) { auto s = api_.GetString(e); return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?"); };
+    auto str = [&](GLenum e) {
+      auto s = api_.GetString(e);
+      return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+    };
     return "egl (" + what_ + "): " + str(GL_VERSION) + ", " + str(GL_RENDERER);
   }
 
@@ -144,8 +148,9 @@ class EglContext final : public GlContext {
       EGLint n = 0;
       if (!eglChooseConfig(d, cfg, &config, 1, &n) || n < 1) throw GlError("no EGL config with EGL_OPENGL_BIT");
     }
-    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                              EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    const EGLint attribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     ctx_ = eglCreateContext(d, config, EGL_NO_CONTEXT, attribs);
     if (ctx_ == EGL_NO_CONTEXT) throw GlError("eglCreateContext(3.3 core) failed: " + egl_error_name(eglGetError()));
     if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_))

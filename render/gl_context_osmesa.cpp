@@ -18,13 +18,20 @@ void* osmesa_lookup(const char* name) { return reinterpret_cast<void*>(OSMesaGet
 class OsmesaContext final : public GlContext {
  public:
   OsmesaContext() {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS, 0,
-                           OSMESA_STENCIL_BITS, 0,
-                           OSMESA_ACCUM_BITS, 0,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_ACCUM_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
                            0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) throw GlError("osmesa: OSMesaCreateContextAttribs failed (no 3.3 core profile)");
@@ -49,7 +56,10 @@ class OsmesaContext final : public GlContext {
   }
   Backend backend() const override { return Backend::osmesa; }
   std::string description() const override {
-    auto str = [&](GLenum e) { auto s = api_.GetString(e); return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?"); };
+    auto str = [&](GLenum e) {
+      auto s = api_.GetString(e);
+      return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+    };
     return "osmesa: " + str(GL_VERSION) + ", " + str(GL_RENDERER);
   }
 

@@ -2,12 +2,12 @@
 
 #include <png.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 namespace magbeads::render {
 
@@ -33,8 +33,10 @@ struct PngSink {
 
 void png_write_data(png_structp png, png_bytep data, png_size_t n) {
   auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
-  if (sink->memory) sink->memory->insert(sink->memory->end(), data, data + n);
-  else if (std::fwrite(data, 1, n, sink->file) != n) png_error(png, "write failed");
+  if (sink->memory)
+    sink->memory->insert(sink->memory->end(), data, data + n);
+  else if (std::fwrite(data, 1, n, sink->file) != n)
+    png_error(png, "write failed");
 }
 
 void png_flush_data(png_structp png) {
@@ -62,8 +64,8 @@ std::string png_encode(PngSink* sink, const Image* img, bool keep_alpha, int com
   png_set_compression_level(png, compression);
   png_set_filter(png, 0, compression <= 3 ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
   png_set_IHDR(png, info, static_cast<png_uint_32>(img->width), static_cast<png_uint_32>(img->height), 8,
-               keep_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+               keep_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   if (!keep_alpha) png_set_filler(png, 0, PNG_FILLER_AFTER);  // input has 4 bytes, file has 3
   for (int y = 0; y < img->height; ++y) png_write_row(png, const_cast<png_bytep>(img->at(0, y)));
@@ -129,7 +131,8 @@ ImageDiff compare_images(const Image& a, const Image& b, std::array<std::uint8_t
   std::size_t fa = 0, fb = 0;
   double sum = 0.0;
   auto fg = [&](const std::uint8_t* p) {
-    for (int c = 0; c < 3; ++c) if (std::abs(int(p[c]) - int(bg[c])) > 24) return true;
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(int(p[c]) - int(bg[c])) > 24) return true;
     return false;
   };
   for (std::size_t i = 0; i < n; ++i) {

@@ -11,9 +11,9 @@ namespace magbeads::render {
 
 /// An 8-bit RGBA image, rows stored top to bottom, 4 bytes per pixel, no padding.
 struct Image {
-  int width = 0;                    ///< [px]
-  int height = 0;                   ///< [px]
-  std::vector<std::uint8_t> rgba;   ///< width * height * 4 bytes
+  int width = 0;                   ///< [px]
+  int height = 0;                  ///< [px]
+  std::vector<std::uint8_t> rgba;  ///< width * height * 4 bytes
 
   Image() = default;
   /// A w x h image filled with one colour.

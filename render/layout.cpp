@@ -23,7 +23,7 @@ std::string colorbar_tick(float value) {
 
 namespace {
 
-constexpr int kMinFontPx = 6;          // smallest size the layout shrinks text to
+constexpr int kMinFontPx = 6;            // smallest size the layout shrinks text to
 constexpr double kMaxMarginShare = 0.4;  // margins take at most this share of the width and of the height
 
 // A horizontal line of text with its pen at (x, baseline).
@@ -35,15 +35,15 @@ TextPlacement horizontal(const std::string& text, int px, int x, int baseline) {
 // The sizes that follow from one font size.
 struct Metrics {
   int px = 10;
-  int pad = 4;       // outer padding [px]
-  int gap = 3;       // between the scene (cell + bleed) and an overlay [px]
-  int tgap = 2;      // between the parts of the colour bar [px]
-  int line = 12;     // height of a text line [px]
-  int ascent = 10;   // of a text line [px]
-  int descent = 2;   // of a text line [px]
-  int bar_w = 8;     // width of the colour gradient [px]
-  int thick = 2;     // thickness of the scale bar [px]
-  int tick_w = 0;    // widest colour-bar tick label [px]
+  int pad = 4;                                   // outer padding [px]
+  int gap = 3;                                   // between the scene (cell + bleed) and an overlay [px]
+  int tgap = 2;                                  // between the parts of the colour bar [px]
+  int line = 12;                                 // height of a text line [px]
+  int ascent = 10;                               // of a text line [px]
+  int descent = 2;                               // of a text line [px]
+  int bar_w = 8;                                 // width of the colour gradient [px]
+  int thick = 2;                                 // thickness of the scale bar [px]
+  int tick_w = 0;                                // widest colour-bar tick label [px]
   int left = 0, right = 0, top = 0, bottom = 0;  // margins around the cell [px]
 };
 
@@ -92,8 +92,7 @@ Layout layout_frame(const Frame& f, int width, int height) {
   // Font size: from the smaller image side, shrunk until the margins fit their share.
   int px = o.font_px > 0 ? static_cast<int>(o.font_px) : std::clamp(std::min(width, height) / 28, 10, 40);
   Metrics m = metrics(f, px, L.bleed, text, colorbar, scalebar);
-  while (px > kMinFontPx &&
-         (m.left + m.right > kMaxMarginShare * width || m.top + m.bottom > kMaxMarginShare * height))
+  while (px > kMinFontPx && (m.left + m.right > kMaxMarginShare * width || m.top + m.bottom > kMaxMarginShare * height))
     m = metrics(f, --px, L.bleed, text, colorbar, scalebar);
   L.font_px = px;
 
@@ -103,8 +102,10 @@ Layout layout_frame(const Frame& f, int width, int height) {
   int cw = aw, ch = ah;
   if (ortho) {
     const double aspect = static_cast<double>(cam.half_width) / cam.half_height;
-    if (static_cast<double>(aw) / ah > aspect) cw = std::clamp(static_cast<int>(std::lround(ah * aspect)), 1, aw);
-    else ch = std::clamp(static_cast<int>(std::lround(aw / aspect)), 1, ah);
+    if (static_cast<double>(aw) / ah > aspect)
+      cw = std::clamp(static_cast<int>(std::lround(ah * aspect)), 1, aw);
+    else
+      ch = std::clamp(static_cast<int>(std::lround(aw / aspect)), 1, ah);
   }
   const int gx = (width - (m.left + cw + m.right)) / 2, gy = (height - (m.top + ch + m.bottom)) / 2;
   L.cell = {gx + m.left, gy + m.top, cw, ch};

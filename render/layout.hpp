@@ -70,11 +70,11 @@ struct TextPlacement {
 
 /// Where a frame's cell image and overlays go in a width x height image.
 struct Layout {
-  int width = 0;   ///< image width [px]
-  int height = 0;  ///< image height [px]
-  Rect cell;       ///< where the camera's window is drawn (the whole image without overlays)
-  int bleed = 0;   ///< the scene may draw this many pixels beyond cell on every side (the outline's width)
-  int font_px = 0; ///< base font size [px]
+  int width = 0;    ///< image width [px]
+  int height = 0;   ///< image height [px]
+  Rect cell;        ///< where the camera's window is drawn (the whole image without overlays)
+  int bleed = 0;    ///< the scene may draw this many pixels beyond cell on every side (the outline's width)
+  int font_px = 0;  ///< base font size [px]
 
   /// The colour bar: the gradient, its two tick labels and its title.
   struct ColorBar {

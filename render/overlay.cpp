@@ -31,7 +31,8 @@ struct Font {
     if (FT_Init_FreeType(&lib)) throw std::runtime_error("FreeType initialisation failed");
     if (FT_New_Face(lib, path.c_str(), 0, &face)) {
       FT_Done_FreeType(lib);
-      throw std::runtime_error("cannot load overlay font " + path + " (install fonts-dejavu-core or set MAGBEADS_FONT)");
+      throw std::runtime_error("cannot load overlay font " + path +
+                               " (install fonts-dejavu-core or set MAGBEADS_FONT)");
     }
   }
   ~Font() {
@@ -152,8 +153,10 @@ namespace {
 
 void draw_placed(Image& img, const TextPlacement& t, const glm::vec4& ink) {
   if (t.text.empty()) return;
-  if (t.vertical) draw_text_vertical(img, t.text, t.x, t.y, t.px, ink);
-  else draw_text(img, t.text, t.x, t.y, t.px, ink);
+  if (t.vertical)
+    draw_text_vertical(img, t.text, t.x, t.y, t.px, ink);
+  else
+    draw_text(img, t.text, t.x, t.y, t.px, ink);
 }
 
 }  // namespace

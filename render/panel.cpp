@@ -79,7 +79,8 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
       cell_w = std::max(cell_w, im.width);
       cell_h = std::max(cell_h, im.height);
     }
-    const bool any_label = std::any_of(items.begin(), items.end(), [](const sim::PanelItem& it) { return !it.label.empty(); });
+    const bool any_label =
+        std::any_of(items.begin(), items.end(), [](const sim::PanelItem& it) { return !it.label.empty(); });
     const int strip = any_label ? font * 3 / 2 : 0;
     const int n = static_cast<int>(images.size());
     const int cols = std::min(columns, n);

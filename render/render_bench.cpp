@@ -9,8 +9,8 @@
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/video.hpp"
-#include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/params.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -31,8 +31,15 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct Stats {
   std::vector<double> v;
-  double median() { std::sort(v.begin(), v.end()); return v.empty() ? 0 : v[v.size() / 2]; }
-  double mean() const { double s = 0; for (double x : v) s += x; return v.empty() ? 0 : s / v.size(); }
+  double median() {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : v[v.size() / 2];
+  }
+  double mean() const {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0 : s / v.size();
+  }
 };
 
 }  // namespace
@@ -42,15 +49,26 @@ int main(int argc, char** argv) {
   std::string backend = "osmesa", preset = "veryfast";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--frames") frames = std::stoi(v);
-    else if (a == "--width") width = std::stoi(v);
-    else if (a == "--height") height = std::stoi(v);
-    else if (a == "--samples") samples = std::stoi(v);
-    else if (a == "--backend") backend = v;
-    else if (a == "--preset") preset = v;
-    else if (a == "--png-level") png_level = std::stoi(v);
-    else if (a == "--beads") beads = std::stoi(v);
-    else { std::fprintf(stderr, "unknown option %s\n", a.c_str()); return 2; }
+    if (a == "--frames")
+      frames = std::stoi(v);
+    else if (a == "--width")
+      width = std::stoi(v);
+    else if (a == "--height")
+      height = std::stoi(v);
+    else if (a == "--samples")
+      samples = std::stoi(v);
+    else if (a == "--backend")
+      backend = v;
+    else if (a == "--preset")
+      preset = v;
+    else if (a == "--png-level")
+      png_level = std::stoi(v);
+    else if (a == "--beads")
+      beads = std::stoi(v);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return 2;
+    }
   }
 
   // 2291 beads at random, non-overlapping in (x, y) where possible, heights across the gap.
@@ -110,8 +128,10 @@ int main(int argc, char** argv) {
     const double flush = ms_since(t0) / frames;  // encoder lookahead drained at close
     std::printf("%-6s %12.1f %12.1f %12.1f %12zu   (median; mean draw %.1f, h264 incl. flush %.1f)\n", name,
                 draw.median(), png.median(), h264.median(), png_bytes / 1024, draw.mean(), h264.mean() + flush);
-    std::printf("%-6s draw = frame %.2f + order/cull %.2f + upload %.2f + raster %.2f + read-back %.2f + overlay %.2f ms (medians)\n",
-                name, build.median(), order.median(), upload.median(), raster.median(), readback.median(), overlay.median());
+    std::printf(
+        "%-6s draw = frame %.2f + order/cull %.2f + upload %.2f + raster %.2f + read-back %.2f + overlay %.2f ms "
+        "(medians)\n",
+        name, build.median(), order.median(), upload.median(), raster.median(), readback.median(), overlay.median());
   }
   std::filesystem::remove(tmp);
   return 0;

@@ -4,8 +4,8 @@
 #include "render/image.hpp"
 #include "render/panel.hpp"
 #include "render/renderer.hpp"
-#include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/params.hpp"
 
 namespace magbeads::render {
 

@@ -28,10 +28,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <regex>
 #include <string>
@@ -69,7 +69,8 @@ std::string with_defines(std::string_view source, std::string_view defines) {
   if (defines.empty()) return std::string(source);
   const std::size_t eol = source.find('\n');
   if (eol == std::string_view::npos) return std::string(source);
-  return std::string(source.substr(0, eol + 1)) + std::string(defines) + "#line 2\n" + std::string(source.substr(eol + 1));
+  return std::string(source.substr(0, eol + 1)) + std::string(defines) + "#line 2\n" +
+         std::string(source.substr(eol + 1));
 }
 
 // Links vert + frag; `defines` ("#define NAME\n" lines) go into the fragment shader.
@@ -167,7 +168,8 @@ std::vector<std::uint32_t> draw_order(const Frame& frame, const glm::mat4& view,
         const float dy = y + 0.5f - cy;
         if (dy * dy >= ro * ro) continue;
         const float hw = std::sqrt(ro * ro - dy * dy);
-        visible = !hidden.all(y, static_cast<int>(std::ceil(cx - hw - 0.5f)), static_cast<int>(std::floor(cx + hw - 0.5f)));
+        visible =
+            !hidden.all(y, static_cast<int>(std::ceil(cx - hw - 0.5f)), static_cast<int>(std::floor(cx + hw - 0.5f)));
       }
       if (!visible) continue;
       kept.push_back(i);
@@ -256,7 +258,8 @@ struct Renderer::Impl {
 
     auto attrib = [&](GLuint loc, int n, int stride, int offset, GLuint divisor) {
       g.EnableVertexAttribArray(loc);
-      g.VertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, stride * 4, reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset * 4)));
+      g.VertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, stride * 4,
+                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset * 4)));
       g.VertexAttribDivisor(loc, divisor);
     };
     // Sphere instances: centre (3), radius (1), colour (4).
@@ -298,11 +301,12 @@ struct Renderer::Impl {
 
   void check(const char* where) const {
     const GLenum e = gl().GetError();
-    if (e != GL_NO_ERROR) throw GlError(std::string(where) + ": GL error 0x" + [&] {
-      char b[16];
-      std::snprintf(b, sizeof b, "%04x", e);
-      return std::string(b);
-    }());
+    if (e != GL_NO_ERROR)
+      throw GlError(std::string(where) + ": GL error 0x" + [&] {
+        char b[16];
+        std::snprintf(b, sizeof b, "%04x", e);
+        return std::string(b);
+      }());
   }
 
   void release(Target& t) {
@@ -327,8 +331,10 @@ struct Renderer::Impl {
     const GlApi& g = gl();
     Target t{w, h, samples};
     auto storage = [&](GLenum format) {
-      if (samples > 1) g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
-      else g.RenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+      if (samples > 1)
+        g.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
+      else
+        g.RenderbufferStorage(GL_RENDERBUFFER, format, w, h);
     };
     g.GenFramebuffers(1, &t.draw_fbo);
     g.BindFramebuffer(GL_FRAMEBUFFER, t.draw_fbo);
@@ -350,7 +356,8 @@ struct Renderer::Impl {
       g.BindRenderbuffer(GL_RENDERBUFFER, t.resolve_rb);
       g.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
       g.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolve_rb);
-      if (g.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw GlError("resolve framebuffer is incomplete");
+      if (g.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw GlError("resolve framebuffer is incomplete");
     }
     check("framebuffer allocation");
     targets.push_back(t);
@@ -374,7 +381,8 @@ struct Renderer::Impl {
     const GlApi& g = gl();
     GLint max_size = 0;
     g.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
-    if (w > max_size || h > max_size) throw GlError("image larger than GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_size));
+    if (w > max_size || h > max_size)
+      throw GlError("image larger than GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_size));
     samples = std::clamp(samples, 1, std::max(1, max_samples));
     const Target& t = target(w, h, samples);
 
@@ -399,7 +407,8 @@ struct Renderer::Impl {
     const Camera& cam = frame.camera;
     // Mirrored in y, and the camera's window (made for the cell) shrunk to its share of the
     // viewport, which is wider by the bleed.
-    const float sx = static_cast<float>(cw) / static_cast<float>(port.w), sy = static_cast<float>(ch) / static_cast<float>(port.h);
+    const float sx = static_cast<float>(cw) / static_cast<float>(port.w),
+                sy = static_cast<float>(ch) / static_cast<float>(port.h);
     const glm::mat4 to_viewport = glm::mat4(sx, 0, 0, 0, 0, -sy, 0, 0, 0, 0, 1.0f, 0, 0, 0, 0, 1.0f);
     const glm::mat4 view = cam.view_matrix();
     const glm::mat4 proj = to_viewport * cam.projection_matrix(cw, ch);
@@ -413,8 +422,14 @@ struct Renderer::Impl {
       float* p = scratch.data();
       for (std::uint32_t i : order) {
         const Sphere& s = frame.spheres[i];
-        *p++ = s.centre.x; *p++ = s.centre.y; *p++ = s.centre.z; *p++ = s.radius;
-        *p++ = s.color.r; *p++ = s.color.g; *p++ = s.color.b; *p++ = s.color.a;
+        *p++ = s.centre.x;
+        *p++ = s.centre.y;
+        *p++ = s.centre.z;
+        *p++ = s.radius;
+        *p++ = s.color.r;
+        *p++ = s.color.g;
+        *p++ = s.color.b;
+        *p++ = s.color.a;
       }
       g.BindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
       g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
@@ -452,8 +467,17 @@ struct Renderer::Impl {
       scratch.resize(frame.lines.size() * 11);
       float* p = scratch.data();
       for (const Line& ln : frame.lines) {
-        *p++ = ln.a.x; *p++ = ln.a.y; *p++ = ln.a.z; *p++ = ln.b.x; *p++ = ln.b.y; *p++ = ln.b.z;
-        *p++ = ln.color.r; *p++ = ln.color.g; *p++ = ln.color.b; *p++ = ln.color.a; *p++ = ln.width;
+        *p++ = ln.a.x;
+        *p++ = ln.a.y;
+        *p++ = ln.a.z;
+        *p++ = ln.b.x;
+        *p++ = ln.b.y;
+        *p++ = ln.b.z;
+        *p++ = ln.color.r;
+        *p++ = ln.color.g;
+        *p++ = ln.color.b;
+        *p++ = ln.color.a;
+        *p++ = ln.width;
       }
       g.BindBuffer(GL_ARRAY_BUFFER, line_vbo);
       g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);

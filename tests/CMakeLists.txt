@@ -77,6 +77,24 @@ set_tests_properties(Layering.IncludeOfAHigherLayerFailsToBuild PROPERTIES
 set_tests_properties(Layering.IncludeOfALowerLayerBuilds Layering.IncludeOfAHigherLayerFailsToBuild
   PROPERTIES LABELS unit RUN_SERIAL TRUE)
 
+# The C++ sources follow .clang-format: clang-format --dry-run --Werror finds nothing to change.
+# Only with Debian 12's clang-format 14 (debian-packages.txt): another version lays out some
+# constructs differently.
+find_program(MAGBEADS_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(MAGBEADS_CLANG_FORMAT)
+  execute_process(COMMAND ${MAGBEADS_CLANG_FORMAT} --version OUTPUT_VARIABLE _clang_format_version)
+  if(_clang_format_version MATCHES "version 14\\.")
+    set(_formatted)
+    foreach(dir sim render app tests bench fuzz examples)
+      file(GLOB_RECURSE _files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp ${PROJECT_SOURCE_DIR}/${dir}/*.hpp)
+      list(APPEND _formatted ${_files})
+    endforeach()
+    add_test(NAME Format.SourcesFollowClangFormat
+             COMMAND ${MAGBEADS_CLANG_FORMAT} --dry-run --Werror --style=file ${_formatted})
+    set_tests_properties(Format.SourcesFollowClangFormat PROPERTIES LABELS unit)
+  endif()
+endif()
+
 # Pinned outputs (regression tier): the SHA-256 of observables.csv and final.xyz of the small
 # scenes in tests/data/pinned, per instruction set of the pair kernels (MAGBEADS_PIN_ISA:
 # avx512 for AVX-512 F/VL/DQ, portable for the x86-64 baseline build without -march=native;

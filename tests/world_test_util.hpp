@@ -56,18 +56,22 @@ inline State make_state(const Params& p, const std::vector<Bead>& beads, double 
   s.resize(beads.size());
   for (std::size_t i = 0; i < beads.size(); ++i) {
     const Bead& b = beads[i];
-    s.x[i] = b.x; s.y[i] = b.y; s.z[i] = b.z;
-    s.vx[i] = b.vx; s.vy[i] = b.vy; s.vz[i] = b.vz;
-    s.wx[i] = b.wx; s.wy[i] = b.wy; s.wz[i] = b.wz;
+    s.x[i] = b.x;
+    s.y[i] = b.y;
+    s.z[i] = b.z;
+    s.vx[i] = b.vx;
+    s.vy[i] = b.vy;
+    s.vz[i] = b.vz;
+    s.wx[i] = b.wx;
+    s.wy[i] = b.wy;
+    s.wz[i] = b.wz;
   }
   s.t = t0;
   return s;
 }
 
 /// World(p, s) with s made of `beads` (forces of the first evaluation are in state().f*).
-inline World make_world(const Params& p, const std::vector<Bead>& beads) {
-  return World(p, make_state(p, beads));
-}
+inline World make_world(const Params& p, const std::vector<Bead>& beads) { return World(p, make_state(p, beads)); }
 
 /// Bitwise equality of two doubles (-0.0 != 0.0).
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

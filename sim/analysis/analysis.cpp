@@ -8,9 +8,9 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "sim/physics/neighbour.hpp"
 #include "sim/model/params.hpp"
 #include "sim/model/state.hpp"
+#include "sim/physics/neighbour.hpp"
 
 namespace magbeads::sim {
 namespace {
@@ -72,8 +72,7 @@ double signed_area(double x, double y, double r) {
 double disc_rect_area(double cx, double cy, double r, double x0, double x1, double y0, double y1) {
   if (r <= 0.0) return 0.0;
   const double a0 = x0 - cx, a1 = x1 - cx, b0 = y0 - cy, b1 = y1 - cy;
-  return signed_area(a1, b1, r) - signed_area(a0, b1, r) - signed_area(a1, b0, r) +
-         signed_area(a0, b0, r);
+  return signed_area(a1, b1, r) - signed_area(a0, b1, r) - signed_area(a1, b0, r) + signed_area(a0, b0, r);
 }
 
 // Uniform grid of the horizontal plane for the pair searches: every pair of items closer
@@ -153,8 +152,8 @@ class PlaneGrid {
 
   bool periodic_;
   int nx_ = 1, ny_ = 1;
-  std::vector<int> cx_, cy_;   // per item, its cell
-  std::vector<int> start_;     // CSR: items of cell c are item_[start_[c] .. start_[c + 1])
+  std::vector<int> cx_, cy_;  // per item, its cell
+  std::vector<int> start_;    // CSR: items of cell c are item_[start_[c] .. start_[c + 1])
   std::vector<int> item_;
 };
 
@@ -171,7 +170,8 @@ Neighbours first_neighbours(const Snapshot& s, double tol) {
   nb.adjacency.assign(n, {});
   const double c2 = nb.cutoff * nb.cutoff;
   // |r_ij| < cutoff needs a horizontal distance below it: cells of the cutoff.
-  const PlaneGrid grid(box, nb.cutoff, n, [&](int p) -> const auto& { return s.pos[p]; });
+  const PlaneGrid grid(
+      box, nb.cutoff, n, [&](int p) -> const auto& { return s.pos[p]; });
   std::vector<int> found;
   for (int i = 0; i < n; ++i) {
     found.clear();
@@ -323,7 +323,8 @@ PairCorrelation pair_correlation_impl(const Snapshot& s, const PairCorrelationOp
     for (int p = 0; p < m; ++p)
       for (int q = p + 1; q < m; ++q) add_pair(hsep(s, box, idx[p], idx[q]));
   } else {
-    const PlaneGrid grid(box, rmax, m, [&](int p) -> const auto& { return s.pos[idx[p]]; });
+    const PlaneGrid grid(
+        box, rmax, m, [&](int p) -> const auto& { return s.pos[idx[p]]; });
     // dx^2 + dy^2 >= rmax^2 (1 + 1e-12) puts hypot (within an ulp) beyond rmax: no hypot needed.
     const double far2 = rmax * rmax * (1.0 + 1e-12);
     for (int p = 0; p < m; ++p)
@@ -374,8 +375,7 @@ PairCorrelation pair_correlation_impl(const Snapshot& s, const PairCorrelationOp
 
 }  // namespace
 
-PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt,
-                                 const std::vector<int>& subset) {
+PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt, const std::vector<int>& subset) {
   return pair_correlation_impl(s, opt, subset, false);
 }
 
@@ -441,8 +441,7 @@ double peak_position(const PairCorrelation& g, double lo, double hi) {
 
 // ---------------------------------------------------------------------------------------
 
-std::vector<Triangle> upright_triangles(const Snapshot& s, const Neighbours& nb, const Chains& c,
-                                        bool require_closed) {
+std::vector<Triangle> upright_triangles(const Snapshot& s, const Neighbours& nb, const Chains& c, bool require_closed) {
   std::vector<std::vector<int>> members(c.count());
   for (int i = 0; i < static_cast<int>(s.size()); ++i)
     if (c.size[c.id[i]] == 3) members[c.id[i]].push_back(i);
@@ -516,7 +515,8 @@ std::vector<Wedge> wedges_impl(const Snapshot& s, const std::vector<Triangle>& t
       for (int q = p + 1; q < m; ++q) add_pair(p, q);
     return out;
   }
-  const PlaneGrid grid(box, cutoff, m, [&](int p) -> const auto& { return s.pos[tris[p].top]; });
+  const PlaneGrid grid(
+      box, cutoff, m, [&](int p) -> const auto& { return s.pos[tris[p].top]; });
   std::vector<int> found;
   for (int p = 0; p < m; ++p) {
     found.clear();
@@ -546,8 +546,7 @@ int domain_of_angle(double theta_deg) {
   return static_cast<int>(std::floor(f / 60.0 + 0.5)) % 3;
 }
 
-std::vector<int> domain_labels(const Snapshot& s, const std::vector<Triangle>& tris,
-                               const std::vector<Wedge>& ws) {
+std::vector<int> domain_labels(const Snapshot& s, const std::vector<Triangle>& tris, const std::vector<Wedge>& ws) {
   std::vector<std::complex<double>> sum(tris.size(), 0.0);
   std::vector<int> seen(tris.size(), 0);
   for (const auto& w : ws) {

@@ -46,10 +46,10 @@ inline constexpr double default_contact_tol = 0.02;
 
 /// The first-neighbour (contact) graph of a snapshot.
 struct Neighbours {
-  double tol = default_contact_tol;          ///< relative tolerance used [1]
-  double cutoff = 0.0;                       ///< contact distance a (1 + tol) [m]
-  std::vector<std::pair<int, int>> pairs;    ///< contact pairs (i, j), i < j, sorted
-  std::vector<std::vector<int>> adjacency;   ///< per bead, its contacts in increasing order
+  double tol = default_contact_tol;         ///< relative tolerance used [1]
+  double cutoff = 0.0;                      ///< contact distance a (1 + tol) [m]
+  std::vector<std::pair<int, int>> pairs;   ///< contact pairs (i, j), i < j, sorted
+  std::vector<std::vector<int>> adjacency;  ///< per bead, its contacts in increasing order
 };
 
 /// First neighbours (Fig. 6): every pair with 3-D centre distance |r_ij| < a (1 + tol),
@@ -193,11 +193,11 @@ struct WedgeOptions {
 /// A wedge: two neighbouring triangles, b and b' oriented to point to one another (Fig. 10a):
 /// b . d > 0 and b' . d < 0 with d the horizontal vector from top bead t0 to top bead t1.
 struct Wedge {
-  int t0 = -1, t1 = -1;            ///< indices into the triangle list, t0 < t1
-  std::array<double, 2> b0{}, b1{};///< oriented b and b' [m]
-  double theta_deg = 0.0;          ///< angle of b + b' to e_x in [0, 360) (Fig. 10b)
-  double opening_deg = 0.0;        ///< angle between oriented b and b' in [0, 180]; the V opening
-  int domain = -1;                 ///< domain_of_angle(theta_deg)
+  int t0 = -1, t1 = -1;              ///< indices into the triangle list, t0 < t1
+  std::array<double, 2> b0{}, b1{};  ///< oriented b and b' [m]
+  double theta_deg = 0.0;            ///< angle of b + b' to e_x in [0, 360) (Fig. 10b)
+  double opening_deg = 0.0;          ///< angle between oriented b and b' in [0, 180]; the V opening
+  int domain = -1;                   ///< domain_of_angle(theta_deg)
 };
 
 /// Every wedge among the triangles (pairs t0 < t1, sorted).
@@ -213,8 +213,7 @@ int domain_of_angle(double theta_deg);
 /// the domain of its director, half the argument of the mean of exp(2 i theta) over its
 /// wedges (a majority vote that also breaks ties and is periodic modulo 180 deg); its three
 /// beads carry it.  Every other bead: -1.
-std::vector<int> domain_labels(const Snapshot& s, const std::vector<Triangle>& tris,
-                               const std::vector<Wedge>& ws);
+std::vector<int> domain_labels(const Snapshot& s, const std::vector<Triangle>& tris, const std::vector<Wedge>& ws);
 
 /// The whole analysis of one snapshot.
 struct Structure {
@@ -264,16 +263,16 @@ inline constexpr int chain_size_bins = 12;
 ///    first-neighbour graph, Fig. 7) of k + 1 beads; the last bin those of chain_size_bins or more.
 ///  * upright_fraction = 3 (upright triangles) / N (Sec. III, Fig. 5: h/a > 1.95).
 struct BuckledMeasures {
-  int beads = 0;                 ///< N [1]
-  int lid_beads = 0;             ///< beads at the lid (lid_beads()) [1]
-  double lid_fraction = 0.0;     ///< lid_beads / N [1] (0.5 for zigzag chains, 0.25 for stars, 0 for N = 0)
-  int stars = 0;                 ///< star centres [1]
-  int star_beads = 0;            ///< distinct beads of stars (centres and their neighbours) [1]
+  int beads = 0;                    ///< N [1]
+  int lid_beads = 0;                ///< beads at the lid (lid_beads()) [1]
+  double lid_fraction = 0.0;        ///< lid_beads / N [1] (0.5 for zigzag chains, 0.25 for stars, 0 for N = 0)
+  int stars = 0;                    ///< star centres [1]
+  int star_beads = 0;               ///< distinct beads of stars (centres and their neighbours) [1]
   double star_bead_fraction = 0.0;  ///< star_beads / N [1]
-  int upright_triangles = 0;     ///< closed upright triangles (upright_triangles()) [1]
-  double upright_fraction = 0.0; ///< 3 upright_triangles / N [1]
+  int upright_triangles = 0;        ///< closed upright triangles (upright_triangles()) [1]
+  double upright_fraction = 0.0;    ///< 3 upright_triangles / N [1]
   std::array<int, chain_size_bins> chain_sizes{};  ///< chains per size bin (see above) [1]
-  int long_chain_beads = 0;      ///< beads in the chains of the last bin (chain_size_bins or more) [1]
+  int long_chain_beads = 0;  ///< beads in the chains of the last bin (chain_size_bins or more) [1]
 };
 
 /// The measures above from a snapshot's first neighbours nb, their chains c and its upright

@@ -144,9 +144,9 @@ std::string csv_header() {
 
 std::string csv_row(const Observables& o) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%d,%d,%.6g",
-                o.t, o.b, o.z_cell, o.e_k, o.e_m, o.epsilon, o.ke_trans, o.ke_rot, o.u_magnetic,
-                o.central, o.contacts, o.wall_contacts, o.max_overlap);
+  std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%d,%d,%.6g", o.t, o.b,
+                o.z_cell, o.e_k, o.e_m, o.epsilon, o.ke_trans, o.ke_rot, o.u_magnetic, o.central, o.contacts,
+                o.wall_contacts, o.max_overlap);
   return buf;
 }
 

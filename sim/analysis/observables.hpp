@@ -10,23 +10,23 @@ namespace magbeads::sim {
 
 /// One row of observables.csv.
 struct Observables {
-  double t = 0.0;              ///< time [s]
-  double b = 0.0;              ///< B(t) [T] (Eq. 1)
-  double z_cell = 0.0;         ///< z_cell(t) [m]
+  double t = 0.0;       ///< time [s]
+  double b = 0.0;       ///< B(t) [T] (Eq. 1)
+  double z_cell = 0.0;  ///< z_cell(t) [m]
   /// E_k [J], Eq. 8 before the time average: (m/2) <v_x^2 + v_y^2> over the beads of the central region.
   double e_k = 0.0;
   /// E_m [J], Eq. 7 before the time average: (pi a^6 / 16 mu0) B^2 <rho^-3>, where for each bead
   /// of the central region rho is the horizontal distance (r_x^2 + r_y^2)^(1/2) to its nearest
   /// neighbour (our reading of the pair vector r in Eq. 7), averaged over those beads.
   double e_m = 0.0;
-  double epsilon = 0.0;        ///< E_m / E_k [1] of this row (the run's epsilon uses 2-s averages, Eq. 7-8)
-  double ke_trans = 0.0;       ///< total translational kinetic energy [J]
-  double ke_rot = 0.0;         ///< total rotational kinetic energy [J]
-  double u_magnetic = 0.0;     ///< dipolar pair energy within r_c [J]
-  int central = 0;             ///< beads in the central region
-  int contacts = 0;            ///< bead-bead contacts
-  int wall_contacts = 0;       ///< bead-wall contacts
-  double max_overlap = 0.0;    ///< largest overlap / a [1]
+  double epsilon = 0.0;      ///< E_m / E_k [1] of this row (the run's epsilon uses 2-s averages, Eq. 7-8)
+  double ke_trans = 0.0;     ///< total translational kinetic energy [J]
+  double ke_rot = 0.0;       ///< total rotational kinetic energy [J]
+  double u_magnetic = 0.0;   ///< dipolar pair energy within r_c [J]
+  int central = 0;           ///< beads in the central region
+  int contacts = 0;          ///< bead-bead contacts
+  int wall_contacts = 0;     ///< bead-wall contacts
+  double max_overlap = 0.0;  ///< largest overlap / a [1]
 };
 
 /// Measures the observables of the world's current state, those of Eq. 7-8 over the central

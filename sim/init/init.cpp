@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "sim/physics/forces.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/physics/forces.hpp"
 
 namespace magbeads::sim {
 
@@ -86,8 +86,12 @@ bool relax_overlaps(const Params& p, const Gap& g, std::size_t n, State& s) {
               d = 1.0;
             }
             const double push = 0.5 * (target - std::sqrt(d2)) / d;
-            s.x[i] -= push * ddx; s.y[i] -= push * ddy; s.z[i] -= push * ddz;
-            s.x[j] += push * ddx; s.y[j] += push * ddy; s.z[j] += push * ddz;
+            s.x[i] -= push * ddx;
+            s.y[i] -= push * ddy;
+            s.z[i] -= push * ddz;
+            s.x[j] += push * ddx;
+            s.y[j] += push * ddy;
+            s.z[j] += push * ddz;
             clamp_bead(i);
             clamp_bead(j);
           }
@@ -245,8 +249,9 @@ State make_initial_state(const Params& p) {
       }
       if (std::fabs(snap.lx - p.cell.lx) > 1e-9 * snap.lx || std::fabs(snap.ly - p.cell.ly) > 1e-9 * snap.ly ||
           !p.cell.periodic)
-        throw InitError("init.kind idealized: the cell must be the lattice's, L_x = n_x s, L_y = n_y sqrt(3) s, "
-                        "with periodic sides (leave cell.lx, cell.ly, cell.periodic out of the scene)");
+        throw InitError(
+            "init.kind idealized: the cell must be the lattice's, L_x = n_x s, L_y = n_y sqrt(3) s, "
+            "with periodic sides (leave cell.lx, cell.ly, cell.periodic out of the scene)");
       // idealized_triangles() builds the lab frame at z_cell = 0; shift to z_cell(0).
       const double zc = cell_motion(p.cell, derive(p), 0.0).z;
       s.resize(snap.size());
@@ -294,8 +299,7 @@ State make_initial_state(const Params& p) {
   return s;
 }
 
-Snapshot idealized_triangles(int n_x, int n_y, double phi, double h, std::uint64_t seed, double a,
-                             double xi) {
+Snapshot idealized_triangles(int n_x, int n_y, double phi, double h, std::uint64_t seed, double a, double xi) {
   if (n_x < 1 || n_y < 1 || !(phi > 0.0))
     throw std::invalid_argument("idealized_triangles: need n_x, n_y >= 1 and phi > 0");
   const double rise = std::sqrt(3.0) / 2.0 * a;

@@ -39,7 +39,7 @@ void place_lattice(const Params& p, std::size_t n, State& s);
 /// with the field on, stays together.  Lab frame with z_cell = 0, t = 0, B = 0; bead order
 /// per site: bottom, bottom, top.  Throws std::invalid_argument if the triangle does not
 /// fit under the lid (h < xi + (1 + sqrt(3)/2) a) or n_x, n_y < 1, phi <= 0.
-Snapshot idealized_triangles(int n_x, int n_y, double phi, double h, std::uint64_t seed,
-                             double a = 1.0e-3, double xi = 85e-6);
+Snapshot idealized_triangles(int n_x, int n_y, double phi, double h, std::uint64_t seed, double a = 1.0e-3,
+                             double xi = 85e-6);
 
 }  // namespace magbeads::sim

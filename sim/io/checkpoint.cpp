@@ -60,8 +60,9 @@ struct Reader {
 
 template <class F>
 void for_each_array(State& s, std::uint32_t version, F f) {
-  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.tx,
-                  &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y, &s.ffx, &s.ffy, &s.ffz})
+  for (auto* v :
+       {&s.x,  &s.y,  &s.z,  &s.vx,       &s.vy,       &s.vz,       &s.wx,    &s.wy,    &s.wz,  &s.fx,  &s.fy, &s.fz,
+        &s.tx, &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y, &s.ffx, &s.ffy, &s.ffz})
     f(*v);
   if (version >= 3)
     for (auto* v : {&s.nfx, &s.nfy, &s.nfz}) f(*v);

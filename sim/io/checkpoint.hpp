@@ -25,13 +25,14 @@ namespace magbeads::sim {
 
 /// Where a run's outputs stood when the checkpoint was taken.
 struct RunCursor {
-  std::int64_t csv_bytes = 0;   ///< bytes of observables.csv(.part) written so far
-  std::int32_t snapshots = 0;   ///< snapshots written so far (the next is snap_<snapshots>.xyz)
-  std::vector<double> row_t;    ///< t [s] of every observables row so far
-  std::vector<double> row_ek;   ///< E_k [J] of every row (Eq. 8), for the 2-s averages
-  std::vector<double> row_em;   ///< E_m [J] of every row (Eq. 7)
+  std::int64_t csv_bytes = 0;      ///< bytes of observables.csv(.part) written so far
+  std::int32_t snapshots = 0;      ///< snapshots written so far (the next is snap_<snapshots>.xyz)
+  std::vector<double> row_t;       ///< t [s] of every observables row so far
+  std::vector<double> row_ek;      ///< E_k [J] of every row (Eq. 8), for the 2-s averages
+  std::vector<double> row_em;      ///< E_m [J] of every row (Eq. 7)
   std::vector<std::int64_t> film;  ///< filming cursor (render::Filmer::checkpoint()); empty without views
-  std::string analysis;  ///< the analysis samples so far (RunAnalysis::save_state()); empty without analysis or before version 5
+  std::string analysis;  ///< the analysis samples so far (RunAnalysis::save_state()); empty without analysis or before
+                         ///< version 5
 };
 
 /// A checkpoint that cannot be used; what() says why.
@@ -48,7 +49,11 @@ struct ByteWriter {
   void operator()(const T& v) {
     if constexpr (std::is_arithmetic_v<T>) {
       out.append(reinterpret_cast<const char*>(&v), sizeof v);
-    } else if constexpr (requires { v.size(); v.data(); typename T::value_type; }) {
+    } else if constexpr (requires {
+                           v.size();
+                           v.data();
+                           typename T::value_type;
+                         }) {
       (*this)(static_cast<std::uint64_t>(v.size()));
       using E = typename T::value_type;
       if constexpr (std::is_arithmetic_v<E>) {
@@ -76,7 +81,11 @@ struct ByteReader {
       if (pos + sizeof v > in.size()) throw CheckpointError(name + ": truncated checkpoint");
       std::memcpy(&v, in.data() + pos, sizeof v);
       pos += sizeof v;
-    } else if constexpr (requires { v.resize(0); v.data(); typename T::value_type; }) {
+    } else if constexpr (requires {
+                           v.resize(0);
+                           v.data();
+                           typename T::value_type;
+                         }) {
       std::uint64_t n = 0;
       (*this)(n);
       using E = typename T::value_type;

@@ -21,27 +21,27 @@
 #include <array>
 #include <cctype>
 #include <cerrno>
-#include <cstring>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <set>
-#include <numeric>
 #include <sstream>
 #include <string_view>
 #include <tuple>
 #include <variant>
 
-#include "sim/model/idealized.hpp"
 #include "sim/io/snapshot.hpp"
-#include "sim/physics/stability.hpp"
 #include "sim/io/units.hpp"
+#include "sim/model/idealized.hpp"
+#include "sim/physics/stability.hpp"
 
 namespace magbeads::sim {
 
@@ -137,8 +137,8 @@ struct Range {
   std::string describe(Dim d) const {
     if (hi == kInf) return std::string("must be ") + (lo_open ? "> " : ">= ") + show(lo, d, 4);
     if (lo == -kInf) return std::string("must be ") + (hi_open ? "< " : "<= ") + show(hi, d, 4);
-    return std::string("must be in ") + (lo_open ? "(" : "[") + num(lo, 4) + ", " + num(hi, 4) +
-           (hi_open ? ")" : "]") + (d == Dim::none ? "" : " " + si_unit(d));
+    return std::string("must be in ") + (lo_open ? "(" : "[") + num(lo, 4) + ", " + num(hi, 4) + (hi_open ? ")" : "]") +
+           (d == Dim::none ? "" : " " + si_unit(d));
   }
 };
 constexpr Range any() { return Range{}; }
@@ -195,11 +195,13 @@ struct Key {
   Flag flag;                      ///< extra rule (path, colour, colour map, file stem, any dimension)
 };
 
-#define MB_REF(expr) acc<S>([](S& s) -> auto& { return s.expr; })
-#define MB_CHOICE(expr, ...)                                                          \
-  Choice<S> {                                                                         \
-    +[](const S& s) { return static_cast<int>(s.expr); },                             \
-        +[](S& s, int v) { s.expr = static_cast<decltype(s.expr)>(v); }, { __VA_ARGS__ } \
+#define MB_REF(expr) acc<S>([](S & s) -> auto& { return s.expr; })
+#define MB_CHOICE(expr, ...)                                               \
+  Choice<S> {                                                              \
+    +[](const S& s) { return static_cast<int>(s.expr); },                  \
+        +[](S& s, int v) { s.expr = static_cast<decltype(s.expr)>(v); }, { \
+      __VA_ARGS__                                                          \
+    }                                                                      \
   }
 
 const std::vector<Key<Params>>& params_table() {
@@ -287,7 +289,9 @@ const std::vector<Key<ViewSpec>>& view_table() {
       {"name", Dim::none, any(), MB_REF(name), {}, Flag::filename},
       {"view", Dim::none, any(), MB_CHOICE(view, "top", "side", "perspective")},
       {"side_axis", Dim::none, any(),
-       Choice<S>{+[](const S& s) { return s.side_axis == 'x' ? 0 : s.side_axis == 'y' ? 1 : -1; },
+       Choice<S>{+[](const S& s) { return s.side_axis == 'x'   ? 0
+                                          : s.side_axis == 'y' ? 1
+                                                               : -1; },
                  +[](S& s, int v) { s.side_axis = v == 0 ? 'x' : 'y'; },
                  {"x", "y"}}},
       {"width", Dim::none, within(1, 16384, false, false), MB_REF(width)},
@@ -364,7 +368,8 @@ std::vector<std::string> section_names() {
 }
 
 bool is_known_dotted(const std::string& key) {
-  return find_key(params_table(), key) || std::find(alias_keys().begin(), alias_keys().end(), key) != alias_keys().end();
+  return find_key(params_table(), key) ||
+         std::find(alias_keys().begin(), alias_keys().end(), key) != alias_keys().end();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -379,7 +384,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -474,9 +480,9 @@ struct Assign {
 };
 
 struct Loader {
-  std::string name;                 // scene name for diagnostics
-  std::string doc = "a scene";      // what the file is, for messages
-  std::filesystem::path base_dir;   // directory that relative paths of the file resolve against
+  std::string name;                // scene name for diagnostics
+  std::string doc = "a scene";     // what the file is, for messages
+  std::filesystem::path base_dir;  // directory that relative paths of the file resolve against
   std::vector<Diagnostic> diags;
   std::map<std::string, Origin> origins;  // dotted key -> where its value came from
   std::set<std::string> failed;           // keys whose value could not be converted
@@ -586,8 +592,8 @@ void for_each_pair(Loader& L, const YAML::Node& map, const std::string& prefix, 
     auto [pos, fresh] = seen.emplace(key, ko.line);
     if (!fresh) {
       L.error(ko, prefix + key,
-              "duplicate key" + (pos->second > 0 ? " (first given on line " + std::to_string(pos->second) + ")"
-                                                 : std::string()) +
+              "duplicate key" +
+                  (pos->second > 0 ? " (first given on line " + std::to_string(pos->second) + ")" : std::string()) +
                   "; YAML keeps only one of them");
       continue;
     }
@@ -597,55 +603,57 @@ void for_each_pair(Loader& L, const YAML::Node& map, const std::string& prefix, 
 }
 
 // Adds the assignments of one section map (cell: {h: ..., lx: ...}).
-void collect_section(Loader& L, const std::string& sec, const YAML::Node& v, const Origin& where,
-                     bool from_set, std::vector<Assign>& out) {
+void collect_section(Loader& L, const std::string& sec, const YAML::Node& v, const Origin& where, bool from_set,
+                     std::vector<Assign>& out) {
   if (v.IsNull()) return;  // "cell:" with nothing under it
   if (!v.IsMap()) {
     L.error(where, sec, "expected a map of " + sec + " keys, got " + kind_of(v));
     return;
   }
-  for_each_pair(L, v, sec + ".", where, from_set,
-                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                  const std::string dotted = sec + "." + key;
-                  if (!is_known_dotted(dotted)) {
-                    L.error(ko, dotted, unknown_key_message(dotted));
-                    return;
-                  }
-                  out.push_back(Assign{dotted, val, ko, vo, from_set});
-                });
+  for_each_pair(
+      L, v, sec + ".", where, from_set,
+      [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        const std::string dotted = sec + "." + key;
+        if (!is_known_dotted(dotted)) {
+          L.error(ko, dotted, unknown_key_message(dotted));
+          return;
+        }
+        out.push_back(Assign{dotted, val, ko, vo, from_set});
+      });
 }
 
 // Adds the assignments of a whole document (the file, or one --set of a section).
 void collect_root(Loader& L, const YAML::Node& root, const Origin& file_origin, bool from_set,
                   std::vector<Assign>& out) {
   const auto sections = section_names();
-  for_each_pair(L, root, "", file_origin, from_set,
-                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                  if (std::find(sections.begin(), sections.end(), key) != sections.end()) {
-                    collect_section(L, key, val, vo, from_set, out);
-                  } else if (key == "sweep") {
-                    // Each variant of a sweep is one scene; only `magbeads sweep` expands them.
-                    if (!L.sweep_mode)
-                      L.error(ko, key,
-                              "this scene is a sweep (a list of values per key); run it with `magbeads sweep " +
-                                  (L.name.empty() ? std::string("SCENE.yaml") : L.name) + " -o DIR`");
-                  } else if (key.find('.') != std::string::npos && is_known_dotted(key)) {
-                    out.push_back(Assign{key, val, ko, vo, from_set});  // "cell.h: 2 mm" at the top
-                  } else if (key.find('.') != std::string::npos) {
-                    L.error(ko, key, unknown_key_message(key));
-                  } else if (closest(key, sections)) {
-                    L.error(ko, key, unknown_word_message("section", key, sections, ""));
-                  } else {
-                    // A field written at the top ("h: 2 mm"): name its section if it has one.
-                    std::string msg = "unknown section";
-                    for (const auto& c : all_dotted())
-                      if (c.substr(c.find('.') + 1) == key) {
-                        msg += "; did you mean `" + c + "`? (keys belong in their section)";
-                        break;
-                      }
-                    L.error(ko, key, msg);
-                  }
-                });
+  for_each_pair(
+      L, root, "", file_origin, from_set,
+      [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        if (std::find(sections.begin(), sections.end(), key) != sections.end()) {
+          collect_section(L, key, val, vo, from_set, out);
+        } else if (key == "sweep") {
+          // Each variant of a sweep is one scene; only `magbeads sweep` expands them.
+          if (!L.sweep_mode)
+            L.error(ko, key,
+                    "this scene is a sweep (a list of values per key); run it with `magbeads sweep " +
+                        (L.name.empty() ? std::string("SCENE.yaml") : L.name) + " -o DIR`");
+        } else if (key.find('.') != std::string::npos && is_known_dotted(key)) {
+          out.push_back(Assign{key, val, ko, vo, from_set});  // "cell.h: 2 mm" at the top
+        } else if (key.find('.') != std::string::npos) {
+          L.error(ko, key, unknown_key_message(key));
+        } else if (closest(key, sections)) {
+          L.error(ko, key, unknown_word_message("section", key, sections, ""));
+        } else {
+          // A field written at the top ("h: 2 mm"): name its section if it has one.
+          std::string msg = "unknown section";
+          for (const auto& c : all_dotted())
+            if (c.substr(c.find('.') + 1) == key) {
+              msg += "; did you mean `" + c + "`? (keys belong in their section)";
+              break;
+            }
+          L.error(ko, key, msg);
+        }
+      });
 }
 
 // ---------------------------------------------------------------------------------------
@@ -666,7 +674,11 @@ std::vector<double> read_reals(Loader& L, const YAML::Node& n, Dim d, bool any_d
                                bool from_set, bool& ok) {
   std::vector<double> out;
   if (n.IsNull()) return out;
-  if (!n.IsSequence()) throw ValueError{"expected a list such as [" + std::string(lens.size() > 1 && lens[1] == 4 ? "0, 0, 10 mm, 10 mm" : "0, 1") + "], got " + kind_of(n), n};
+  if (!n.IsSequence())
+    throw ValueError{"expected a list such as [" +
+                         std::string(lens.size() > 1 && lens[1] == 4 ? "0, 0, 10 mm, 10 mm" : "0, 1") + "], got " +
+                         kind_of(n),
+                     n};
   std::optional<Dim> seen_dim;
   std::size_t i = 0;
   for (const auto& e : n) {
@@ -682,7 +694,8 @@ std::vector<double> read_reals(Loader& L, const YAML::Node& n, Dim d, bool any_d
         }
         if (q.has_unit) {
           if (seen_dim && *seen_dim != q.dim)
-            throw ValueError{"\"" + s + "\" has dimension " + dim_name(q.dim) + ", the other end has " + dim_name(*seen_dim), e};
+            throw ValueError{
+                "\"" + s + "\" has dimension " + dim_name(q.dim) + ", the other end has " + dim_name(*seen_dim), e};
           seen_dim = q.dim;
         }
         out.push_back(q.value);
@@ -710,8 +723,8 @@ std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::stri
 // Converts one value into the field of key k of s.  Errors become diagnostics; ok is
 // cleared when any part fails.  dotted is the full key for diagnostics.
 template <class S>
-void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const std::string& dotted,
-                 const Origin& where, bool from_set, const std::filesystem::path& base) {
+void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const std::string& dotted, const Origin& where,
+                 bool from_set, const std::filesystem::path& base) {
   bool ok = true;
   L.origins[dotted] = where;
   try {
@@ -738,7 +751,8 @@ void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const st
           } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FieldPoint>>>) {
             if (v.IsNull()) throw ValueError{"missing value (expected a list of [t, B] pairs)", {}};
             if (!v.IsSequence())
-              throw ValueError{"expected a list of [t, B] pairs such as [[0 s, 0 G], [10 s, 300 G]], got " + kind_of(v), v};
+              throw ValueError{"expected a list of [t, B] pairs such as [[0 s, 0 G], [10 s, 300 G]], got " + kind_of(v),
+                               v};
             std::vector<FieldPoint> pts;
             std::size_t i = 0;
             for (const auto& e : v) {
@@ -783,17 +797,18 @@ bool read_view(Loader& L, const YAML::Node& e, const std::string& key, const Ori
   std::vector<std::string> names;
   for (const auto& k : view_table()) names.push_back(k.name);
   L.origins[key] = eo;
-  for_each_pair(L, e, key + ".", where, from_set,
-                [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                  const auto* k = find_key(view_table(), field);
-                  if (!k) {
-                    L.error(ko, key + "." + field, unknown_word_message("view key", field, names, key + "."));
-                    return;
-                  }
-                  // A field that fails is reported and keeps its default (its key is in
-                  // L.failed, so validate() does not blame it again); the others still count.
-                  apply_value(L, *k, vs, val, key + "." + field, vo, from_set, {});
-                });
+  for_each_pair(
+      L, e, key + ".", where, from_set,
+      [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        const auto* k = find_key(view_table(), field);
+        if (!k) {
+          L.error(ko, key + "." + field, unknown_word_message("view key", field, names, key + "."));
+          return;
+        }
+        // A field that fails is reported and keeps its default (its key is in
+        // L.failed, so validate() does not blame it again); the others still count.
+        apply_value(L, *k, vs, val, key + "." + field, vo, from_set, {});
+      });
   return true;
 }
 
@@ -801,7 +816,8 @@ std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::stri
                                  bool from_set, bool& ok) {
   std::vector<ViewSpec> out;
   if (n.IsNull()) return out;
-  if (!n.IsSequence()) throw ValueError{"expected a list of views (maps such as {name: top, view: top}), got " + kind_of(n), n};
+  if (!n.IsSequence())
+    throw ValueError{"expected a list of views (maps such as {name: top, view: top}), got " + kind_of(n), n};
   std::size_t i = 0;
   for (const auto& e : n) {
     ViewSpec vs;
@@ -834,25 +850,27 @@ std::vector<FieldPoint> field_from_ramp(Loader& L, const Assign& a, bool& ok) {
     return {};
   }
   std::map<std::string, double> got;
-  for_each_pair(L, v, a.key + ".", a.value_at, a.from_set,
-                [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                  const std::string dotted = a.key + "." + field;
-                  if (std::find(kRampKeys.begin(), kRampKeys.end(), field) == kRampKeys.end()) {
-                    L.error(ko, dotted, unknown_word_message("ramp key (rate, to, start, from)", field, kRampKeys, a.key + "."));
-                    ok = false;
-                    return;
-                  }
-                  const Dim d = field == "rate" ? Dim::field_rate : field == "start" ? Dim::time : Dim::field;
-                  try {
-                    got[field] = read_real(val, d);
-                  } catch (const ValueError& ve) {
-                    L.error(ve.node.IsDefined() ? L.at(ve.node, vo, a.from_set) : vo, dotted, ve.message);
-                    ok = false;
-                  }
-                });
+  for_each_pair(
+      L, v, a.key + ".", a.value_at, a.from_set,
+      [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        const std::string dotted = a.key + "." + field;
+        if (std::find(kRampKeys.begin(), kRampKeys.end(), field) == kRampKeys.end()) {
+          L.error(ko, dotted, unknown_word_message("ramp key (rate, to, start, from)", field, kRampKeys, a.key + "."));
+          ok = false;
+          return;
+        }
+        const Dim d = field == "rate" ? Dim::field_rate : field == "start" ? Dim::time : Dim::field;
+        try {
+          got[field] = read_real(val, d);
+        } catch (const ValueError& ve) {
+          L.error(ve.node.IsDefined() ? L.at(ve.node, vo, a.from_set) : vo, dotted, ve.message);
+          ok = false;
+        }
+      });
   for (const char* req : {"rate", "to"}) {
     if (!got.count(req) && ok) {
-      L.error(a.value_at, a.key, std::string("missing `") + req + "` (a ramp is {rate: 30 G/s, to: 300 G, start: 0 s})");
+      L.error(a.value_at, a.key,
+              std::string("missing `") + req + "` (a ramp is {rate: 30 G/s, to: 300 G, start: 0 s})");
       ok = false;
     }
   }
@@ -861,12 +879,14 @@ std::vector<FieldPoint> field_from_ramp(Loader& L, const Assign& a, bool& ok) {
   const double start = got.count("start") ? got["start"] : 0.0;
   const double from = got.count("from") ? got["from"] : 0.0;
   if (!(rate > 0.0)) {
-    L.error(a.value_at, a.key + ".rate", "must be > 0 (the direction of the ramp is given by from and to), got " + show(rate, Dim::field_rate));
+    L.error(a.value_at, a.key + ".rate",
+            "must be > 0 (the direction of the ramp is given by from and to), got " + show(rate, Dim::field_rate));
     ok = false;
     return {};
   }
   if (to == from) {
-    L.error(a.value_at, a.key + ".to", "equals the starting field " + show(from, Dim::field) + "; use field.b for a constant field");
+    L.error(a.value_at, a.key + ".to",
+            "equals the starting field " + show(from, Dim::field) + "; use field.b for a constant field");
     ok = false;
     return {};
   }
@@ -889,10 +909,14 @@ std::size_t first_binary_byte(const std::string& s) {
       continue;
     }
     std::size_t len = 0;
-    if ((c & 0xE0) == 0xC0 && c >= 0xC2) len = 2;
-    else if ((c & 0xF0) == 0xE0) len = 3;
-    else if ((c & 0xF8) == 0xF0 && c <= 0xF4) len = 4;
-    else return i;
+    if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+      len = 2;
+    else if ((c & 0xF0) == 0xE0)
+      len = 3;
+    else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+      len = 4;
+    else
+      return i;
     if (i + len > s.size()) return i;
     for (std::size_t j = 1; j < len; ++j)
       if ((static_cast<unsigned char>(s[i + j]) & 0xC0) != 0x80) return i;
@@ -1093,8 +1117,9 @@ void collect_file(Loader& L, const std::string& text, std::vector<Assign>& assig
   if (root.IsMap()) {
     collect_root(L, root, file_origin, false, assigns);
   } else if (!root.IsNull() && root.IsDefined()) {
-    L.error(L.at(root, Origin{L.name, 1, 1}, false), "",
-            "the top level of a scene must be a map of sections (" + one_of(section_names()) + "), got " + kind_of(root));
+    L.error(
+        L.at(root, Origin{L.name, 1, 1}, false), "",
+        "the top level of a scene must be a map of sections (" + one_of(section_names()) + "), got " + kind_of(root));
   }
 }
 
@@ -1237,8 +1262,10 @@ void apply_field(Loader& L, const std::map<std::string, const Assign*>& final_of
       bool ok = true;
       auto pts = a.key == "field.b" ? field_from_b(L, a, ok) : field_from_ramp(L, a, ok);
       L.origins["field.points"] = a.value_at;
-      if (ok) p.field.points = pts;
-      else L.failed.insert("field.points");
+      if (ok)
+        p.field.points = pts;
+      else
+        L.failed.insert("field.points");
     }
   }
 }
@@ -1262,8 +1289,8 @@ Params apply_all(Loader& L, const std::map<std::string, const Assign*>& final_of
               "there are only " + std::to_string(p.output.views.size()) + " views (indices start at 0)");
       continue;
     }
-    apply_value(L, *find_key(view_table(), vo.field), p.output.views[vo.index], vo.a.value, vo.a.key,
-                vo.a.value_at, true, {});
+    apply_value(L, *find_key(view_table(), vo.field), p.output.views[vo.index], vo.a.value, vo.a.key, vo.a.value_at,
+                true, {});
   }
   return p;
 }
@@ -1461,8 +1488,8 @@ bool same_by_table(const std::vector<Key<S>>& table, const S& ca, const S& cb) {
 
 // The colour names render::parse_color() knows.
 const std::vector<std::string>& known_color_names() {
-  static const std::vector<std::string> n = {"white", "black", "gray", "grey", "red", "green",
-                                             "blue", "yellow", "orange", "transparent"};
+  static const std::vector<std::string> n = {"white", "black", "gray",   "grey",   "red",
+                                             "green", "blue",  "yellow", "orange", "transparent"};
   return n;
 }
 
@@ -1470,7 +1497,8 @@ const std::vector<std::string>& known_color_names() {
 bool is_color(const std::string& text) {
   std::string s;
   for (char c : text)
-    if (!std::isspace(static_cast<unsigned char>(c))) s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!std::isspace(static_cast<unsigned char>(c)))
+      s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const auto& names = known_color_names();
   if (std::find(names.begin(), names.end(), s) != names.end()) return true;
   return !s.empty() && s[0] == '#' && (s.size() == 4 || s.size() == 7 || s.size() == 9) &&
@@ -1480,18 +1508,22 @@ bool is_color(const std::string& text) {
 // The range and value rules of every key of table; file_stems: also that Flag::filename
 // values can name a file (views name their movies, panels' views name nothing).
 template <class S>
-void check_table(const std::vector<Key<S>>& table, const S& cs, const std::string& prefix,
-                 std::vector<Diagnostic>& out, bool file_stems = true) {
+void check_table(const std::vector<Key<S>>& table, const S& cs, const std::string& prefix, std::vector<Diagnostic>& out,
+                 bool file_stems = true) {
   S& s = const_cast<S&>(cs);
-  auto add = [&](const Key<S>& k, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, prefix + k.name, msg}); };
+  auto add = [&](const Key<S>& k, const std::string& msg) {
+    out.push_back(Diagnostic{"", 0, 0, prefix + k.name, msg});
+  };
   for (const auto& k : table) {
     std::visit(
         [&](auto&& ref) {
           using R = std::decay_t<decltype(ref)>;
           if constexpr (std::is_same_v<R, Acc<S, double>>) {
             const double v = ref(s);
-            if (!std::isfinite(v)) add(k, "is not finite (" + num(v) + ")");
-            else if (!k.range.contains(v)) add(k, k.range.describe(k.dim) + ", got " + show(v, k.dim, 4));
+            if (!std::isfinite(v))
+              add(k, "is not finite (" + num(v) + ")");
+            else if (!k.range.contains(v))
+              add(k, k.range.describe(k.dim) + ", got " + show(v, k.dim, 4));
           } else if constexpr (std::is_same_v<R, Acc<S, int>>) {
             const int v = ref(s);
             if (!k.range.contains(v)) add(k, k.range.describe(Dim::none) + ", got " + std::to_string(v));
@@ -1521,11 +1553,11 @@ void check_table(const std::vector<Key<S>>& table, const S& cs, const std::strin
                 add(k, msg);
               }
             } else if (k.flag == Flag::filename && file_stems) {
-              const bool good = !v.empty() && v[0] != '.' &&
-                                std::all_of(v.begin(), v.end(), [](char c) {
-                                  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-                                });
-              if (!good) add(k, "\"" + v + "\" is not a usable file stem (letters, digits, _ - . only, not starting with .)");
+              const bool good = !v.empty() && v[0] != '.' && std::all_of(v.begin(), v.end(), [](char c) {
+                return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+              });
+              if (!good)
+                add(k, "\"" + v + "\" is not a usable file stem (letters, digits, _ - . only, not starting with .)");
             }
           }
         },
@@ -1540,8 +1572,10 @@ void check_view(const ViewSpec& v, const std::string& pre, bool films, std::vect
   auto add = [&](const std::string& key, const std::string& msg) { out.push_back(Diagnostic{"", 0, 0, key, msg}); };
   check_table(view_table(), v, pre, out, films);
   if (films && v.mp4) {
-    if (v.width > 0 && v.width % 2) add(pre + "width", std::to_string(v.width) + " is odd; H.264 (mp4) needs an even width");
-    if (v.height > 0 && v.height % 2) add(pre + "height", std::to_string(v.height) + " is odd; H.264 (mp4) needs an even height");
+    if (v.width > 0 && v.width % 2)
+      add(pre + "width", std::to_string(v.width) + " is odd; H.264 (mp4) needs an even width");
+    if (v.height > 0 && v.height % 2)
+      add(pre + "height", std::to_string(v.height) + " is odd; H.264 (mp4) needs an even height");
   }
   if (films && !v.png && !v.mp4) add(pre + "mp4", "the view writes nothing: set png or mp4 to true");
   if (v.crop.size() == 4 && !(v.crop[0] < v.crop[2] && v.crop[1] < v.crop[3]))
@@ -1549,7 +1583,8 @@ void check_view(const ViewSpec& v, const std::string& pre, bool films, std::vect
   if (v.slab.size() == 2 && !(v.slab[0] < v.slab[1])) add(pre + "slab", "expected [lo, hi] with lo < hi");
   if (films && v.color_range.size() == 2 && !(v.color_range[0] < v.color_range[1]))
     add(pre + "color_range", "expected [lo, hi] with lo < hi");
-  if (v.color_by == ViewSpec::ColorBy::field && v.field.empty()) add(pre + "field", "color_by is field but no field is named");
+  if (v.color_by == ViewSpec::ColorBy::field && v.field.empty())
+    add(pre + "field", "color_by is field but no field is named");
 }
 
 }  // namespace
@@ -1650,7 +1685,9 @@ namespace {
 // Collects validate()'s problems, each with its key; the loader places them in the file.
 struct Report {
   std::vector<Diagnostic>& out;
-  void operator()(const std::string& key, const std::string& msg) const { out.push_back(Diagnostic{"", 0, 0, key, msg}); }
+  void operator()(const std::string& key, const std::string& msg) const {
+    out.push_back(Diagnostic{"", 0, 0, key, msg});
+  }
 };
 
 // The cell: the gap holds a bead, the beads fit, periodic sides hold the list ranges.
@@ -1662,8 +1699,9 @@ void check_cell(const Params& p, const Report& add) {
 
   // Geometry: the gap above the sandpaper must hold a bead.
   if (a_ok && std::isfinite(gap) && !(gap > a))
-    add("cell.h", "the gap h - xi = " + show(p.cell.h, Dim::length) + " - " + show(p.cell.sandpaper_thickness, Dim::length) +
-                      " = " + show(gap, Dim::length) + " must exceed the bead diameter a = " + show(a, Dim::length));
+    add("cell.h", "the gap h - xi = " + show(p.cell.h, Dim::length) + " - " +
+                      show(p.cell.sandpaper_thickness, Dim::length) + " = " + show(gap, Dim::length) +
+                      " must exceed the bead diameter a = " + show(a, Dim::length));
 
   // Capacity: 90% of hexagonal close packing per layer, close-packed layers in the gap.
   if (gap_ok && p.cell.lx > 0 && p.cell.ly > 0 && std::isfinite(p.cell.lx * p.cell.ly) && p.init.n >= 1) {
@@ -1671,10 +1709,10 @@ void check_cell(const Params& p, const Report& add) {
     const double layers = 1.0 + std::floor((gap - a) / (a * std::sqrt(2.0 / 3.0)));
     const double cap = per_layer * layers;
     if (static_cast<double>(p.init.n) > cap)
-      add("init.n", std::to_string(p.init.n) + " beads do not fit: at most " + num(cap, 12) + " (" + num(per_layer, 12) +
-                        " per layer, 90% of hexagonal close packing of " + show(p.cell.lx, Dim::length) + " x " +
-                        show(p.cell.ly, Dim::length) + ", times " + num(layers, 6) + " layer(s) in the gap h - xi = " +
-                        show(gap, Dim::length) + ")");
+      add("init.n", std::to_string(p.init.n) + " beads do not fit: at most " + num(cap, 12) + " (" +
+                        num(per_layer, 12) + " per layer, 90% of hexagonal close packing of " +
+                        show(p.cell.lx, Dim::length) + " x " + show(p.cell.ly, Dim::length) + ", times " +
+                        num(layers, 6) + " layer(s) in the gap h - xi = " + show(gap, Dim::length) + ")");
   }
 
   // Periodic sides: the minimum image is unique only while every list range fits in
@@ -1701,7 +1739,8 @@ void check_field(const Params& p, const Report& add) {
       add(key, "is not finite");
     } else if (i > 0 && !(pts[i].t > pts[i - 1].t)) {
       add(key, "times must increase strictly: point " + std::to_string(i) + " (t = " + show(pts[i].t, Dim::time) +
-                              ") does not come after point " + std::to_string(i - 1) + " (t = " + show(pts[i - 1].t, Dim::time) + ")");
+                   ") does not come after point " + std::to_string(i - 1) + " (t = " + show(pts[i - 1].t, Dim::time) +
+                   ")");
     }
   }
 }
@@ -1724,7 +1763,8 @@ void check_magnetic(const Params& p, const Report& add) {
       add("magnetic.switch_width", show(w, Dim::length) + " exceeds magnetic.near_cutoff = " + show(rs, Dim::length) +
                                        "; the switch runs from r_s - w to r_s and needs r_s - w >= 0");
     if (std::isfinite(p.magnetic.cutoff) && !(rs <= p.magnetic.cutoff))
-      add("magnetic.near_cutoff", show(rs, Dim::length) + " is beyond magnetic.cutoff = " + show(p.magnetic.cutoff, Dim::length) +
+      add("magnetic.near_cutoff", show(rs, Dim::length) +
+                                      " is beyond magnetic.cutoff = " + show(p.magnetic.cutoff, Dim::length) +
                                       "; the near part must lie within the cutoff");
   }
 
@@ -1763,8 +1803,10 @@ void check_initial_state(const Params& p, const Report& add) {
     } else {
       std::error_code ec;
       const auto st = std::filesystem::status(p.init.file, ec);
-      if (ec || !std::filesystem::exists(st)) add("init.file", "no such file \"" + p.init.file + "\"");
-      else if (std::filesystem::is_directory(st)) add("init.file", "\"" + p.init.file + "\" is a directory, expected an extended-XYZ file");
+      if (ec || !std::filesystem::exists(st))
+        add("init.file", "no such file \"" + p.init.file + "\"");
+      else if (std::filesystem::is_directory(st))
+        add("init.file", "\"" + p.init.file + "\" is a directory, expected an extended-XYZ file");
     }
   }
 
@@ -1785,7 +1827,8 @@ void check_initial_state(const Params& p, const Report& add) {
     if (p.init.n != c.n)
       add("init.n", "init.kind idealized needs N = " + std::to_string(c.n) + " (Eq. 11)" + lattice + ", got " +
                         std::to_string(p.init.n) + "; leave init.n out and it is derived");
-    if (!p.cell.periodic) add("cell.periodic", "init.kind idealized needs periodic sides (Sec. V); leave cell.periodic out");
+    if (!p.cell.periodic)
+      add("cell.periodic", "init.kind idealized needs periodic sides (Sec. V); leave cell.periodic out");
     const double need = p.cell.sandpaper_thickness + (1.0 + std::sqrt(3.0) / 2.0) * a;
     if (std::isfinite(p.cell.h) && p.cell.h < need)
       add("cell.h", "init.kind idealized needs h >= xi + (1 + sqrt(3)/2) a = " + show(need, Dim::length, 4) +
@@ -1804,8 +1847,8 @@ void check_analysis(const Params& p, const Report& add) {
   if (std::isfinite(p.analysis.interval) && std::isfinite(p.run.dt) && p.run.dt > 0 &&
       (p.analysis.structure || p.analysis.g_rho || p.analysis.theta) && p.analysis.interval < p.run.dt)
     add("analysis.interval", "is shorter than run.dt = " + show(p.run.dt, Dim::time));
-  if (std::isfinite(p.analysis.velocity_interval) && std::isfinite(p.run.dt) && p.run.dt > 0 && p.analysis.velocity_pdf &&
-      p.analysis.velocity_interval < p.run.dt)
+  if (std::isfinite(p.analysis.velocity_interval) && std::isfinite(p.run.dt) && p.run.dt > 0 &&
+      p.analysis.velocity_pdf && p.analysis.velocity_interval < p.run.dt)
     add("analysis.velocity_interval", "is shorter than run.dt = " + show(p.run.dt, Dim::time));
 }
 
@@ -1851,7 +1894,8 @@ Params load_scene(const std::string& path, const std::vector<std::string>& overr
   if (std::filesystem::is_directory(path, ec))
     throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a scene file"}});
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({Diagnostic{path, 0, 0, "", std::string("cannot open the scene file: ") + std::strerror(errno)}});
+  if (!in)
+    throw SceneError({Diagnostic{path, 0, 0, "", std::string("cannot open the scene file: ") + std::strerror(errno)}});
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
@@ -1861,7 +1905,6 @@ Params load_scene(const std::string& path, const std::vector<std::string>& overr
     throw SceneError({Diagnostic{path, 0, 0, "", "the scene file is empty; write {} to run every default"}});
   return load(ss.str(), path, overrides, nullptr, opt);
 }
-
 
 // ---------------------------------------------------------------------------------------
 // Sweeps
@@ -1901,8 +1944,10 @@ std::string value_text(const YAML::Node& n) {
 std::string safe_name(const std::string& text) {
   std::string s;
   for (const char c : text) {
-    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-') s += c;
-    else if (!std::isspace(static_cast<unsigned char>(c))) s += '-';
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-')
+      s += c;
+    else if (!std::isspace(static_cast<unsigned char>(c)))
+      s += '-';
   }
   if (s.empty() || s == "." || s == "..") s = "empty";
   return s;
@@ -1943,8 +1988,7 @@ bool is_sweep_scene(const std::string& path) {
     if (!root.IsMap()) return false;
     for (auto it = root.begin(); it != root.end(); ++it)
       if (it->first.IsScalar() && it->first.Scalar() == "sweep") return true;
-  } catch (...) {
-  }
+  } catch (...) {}
   return false;
 }
 
@@ -1974,8 +2018,10 @@ void add_axis(Loader& L, std::vector<Axis>& axes, const std::string& key, const 
     Axis a{key, {}};
     for (const auto& e : v) a.values.push_back(Assign{key, e, ko, L.at(e, vo, from_set), from_set});
     auto same = std::find_if(axes.begin(), axes.end(), [&](const Axis& x) { return x.key == key; });
-    if (same != axes.end()) *same = std::move(a);
-    else axes.push_back(std::move(a));
+    if (same != axes.end())
+      *same = std::move(a);
+    else
+      axes.push_back(std::move(a));
   }
 }
 
@@ -1992,14 +2038,16 @@ void read_file_axes(Loader& L, const YAML::Node& root, std::vector<Axis>& axes, 
                         const Origin& vo) { add_axis(L, axes, key, val, ko, vo, false); });
     } else {
       L.error(L.at(v, sweep_at, false), "sweep",
-              "expected a map of dotted keys to lists of values, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, got " + kind_of(v));
+              "expected a map of dotted keys to lists of values, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, got " +
+                  kind_of(v));
     }
   }
 }
 
 // --set sweep.KEY=[...] (replacing or adding one key) and --set sweep={...} (replacing them
 // all) change the axes; the other overrides are returned, for every variant.
-std::vector<std::string> read_override_axes(Loader& L, const std::vector<std::string>& overrides, std::vector<Axis>& axes) {
+std::vector<std::string> read_override_axes(Loader& L, const std::vector<std::string>& overrides,
+                                            std::vector<Axis>& axes) {
   std::vector<std::string> rest;
   for (const auto& o : overrides) {
     const Origin so{"--set", 0, 0};
@@ -2113,13 +2161,16 @@ Sweep load_variants(const std::string& text, const std::string& path, const std:
     SweepVariant var = variant_values(axes, v, choice);
     try {
       var.params = load(text, path, rest, &choice, opt);
-      for (std::size_t k = 0; k < axes.size(); ++k) var.si.push_back(si_value(axes[k].key, var.params, choice[k].value));
+      for (std::size_t k = 0; k < axes.size(); ++k)
+        var.si.push_back(si_value(axes[k].key, var.params, choice[k].value));
       const std::string resolved = resolved_yaml(var.params);
       if (auto [it, fresh] = by_scene.emplace(resolved, var.name); !fresh)
         found.push_back(Found{Diagnostic{sweep_at.file, sweep_at.line, sweep_at.col, "sweep",
                                          "variants " + it->second + " and " + var.name +
                                              " are the same scene; each value of a key must differ"},
-                              1, true, {}});
+                              1,
+                              true,
+                              {}});
     } catch (const SceneError& e) {
       record_variant_problems(e, var, choice, found);
     }
@@ -2127,7 +2178,9 @@ Sweep load_variants(const std::string& text, const std::string& path, const std:
       found.push_back(Found{Diagnostic{sweep_at.file, sweep_at.line, sweep_at.col, "sweep",
                                        "two variants get the folder name " + var.name +
                                            "; make the values differ in more than blanks and punctuation"},
-                            1, true, {}});
+                            1,
+                            true,
+                            {}});
     sw.variants.push_back(std::move(var));
   }
   return sw;
@@ -2166,8 +2219,9 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
   if (first_binary_byte(text) != std::string::npos || !parse_document(L, text, file_origin, "", false, root) ||
       !root.IsMap()) {
     load(text, path, overrides, &none, opt);  // throws the file's problems
-    throw SceneError({Diagnostic{path, 0, 0, "sweep", "no sweep: section; give one, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, "
-                                                      "or run the scene with `magbeads run`"}});
+    throw SceneError({Diagnostic{path, 0, 0, "sweep",
+                                 "no sweep: section; give one, e.g. sweep: {cell.h: [1.2 mm, 1.6 mm]}, "
+                                 "or run the scene with `magbeads run`"}});
   }
 
   // The axes: the file's sweep: map, then the --set overrides of it.
@@ -2220,23 +2274,25 @@ void read_panel_item(Loader& L, const YAML::Node& e, const std::string& prefix, 
   }
   L.origins[prefix] = eo;
   const auto names = key_names(panel_item_table(), {"view"});
-  for_each_pair(L, e, prefix + ".", where, false,
-                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                  const std::string dotted = prefix + "." + key;
-                  if (key == "view") {
-                    item.view_at = place_of(vo, dotted);
-                    if (!read_view(L, val, dotted, vo, false, item.view)) L.failed.insert(dotted);
-                    return;
-                  }
-                  const auto* k = find_key(panel_item_table(), key);
-                  if (!k) {
-                    L.error(ko, dotted, unknown_word_message("panel key (" + one_of(names) + ")", key, names, prefix + "."));
-                    return;
-                  }
-                  apply_value(L, *k, item, val, dotted, vo, false, L.base_dir);
-                  if (key == "snapshot") item.snapshot_at = place_of(vo, dotted);
-                });
-  if (!L.origins.count(prefix + ".snapshot")) L.error(eo, prefix + ".snapshot", "missing (the snapshot file to draw)");
+  for_each_pair(
+      L, e, prefix + ".", where, false,
+      [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        const std::string dotted = prefix + "." + key;
+        if (key == "view") {
+          item.view_at = place_of(vo, dotted);
+          if (!read_view(L, val, dotted, vo, false, item.view)) L.failed.insert(dotted);
+          return;
+        }
+        const auto* k = find_key(panel_item_table(), key);
+        if (!k) {
+          L.error(ko, dotted, unknown_word_message("panel key (" + one_of(names) + ")", key, names, prefix + "."));
+          return;
+        }
+        apply_value(L, *k, item, val, dotted, vo, false, L.base_dir);
+        if (key == "snapshot") item.snapshot_at = place_of(vo, dotted);
+      });
+  if (!L.origins.count(prefix + ".snapshot"))
+    L.error(eo, prefix + ".snapshot", "missing (the snapshot file to draw)");
   else if (item.snapshot.empty() && !L.failed.count(prefix + ".snapshot"))
     L.error(L.origins[prefix + ".snapshot"], prefix + ".snapshot", "is empty (the snapshot file to draw)");
 }
@@ -2245,32 +2301,37 @@ void read_panel_item(Loader& L, const YAML::Node& e, const std::string& prefix, 
 void read_panel_root(Loader& L, const YAML::Node& root, const Origin& file_origin, PanelSpec& spec) {
   const auto names = key_names(panel_table(), {"panels"});
   bool has_panels = false;
-  for_each_pair(L, root, "", file_origin, false,
-                [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
-                  if (key == "panels") {
-                    has_panels = true;
-                    L.origins["panels"] = vo;
-                    if (!val.IsSequence() || val.size() == 0) {
-                      L.error(vo, "panels",
-                              "expected a non-empty list of panels such as [{snapshot: final.xyz, view: {view: top}, "
-                              "label: \"(a)\"}], got " + (val.IsSequence() ? std::string("an empty list") : kind_of(val)));
-                      return;
-                    }
-                    std::size_t i = 0;
-                    for (const auto& e : val) read_panel_item(L, e, "panels[" + std::to_string(i++) + "]", vo, spec);
-                    return;
-                  }
-                  const auto* k = find_key(panel_table(), key);
-                  if (!k) {
-                    L.error(ko, key, unknown_word_message("key (" + one_of(names) + ")", key, names, ""));
-                    return;
-                  }
-                  apply_value(L, *k, spec, val, key, vo, false, L.base_dir);
-                });
+  for_each_pair(
+      L, root, "", file_origin, false,
+      [&](const std::string& key, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        if (key == "panels") {
+          has_panels = true;
+          L.origins["panels"] = vo;
+          if (!val.IsSequence() || val.size() == 0) {
+            L.error(vo, "panels",
+                    "expected a non-empty list of panels such as [{snapshot: final.xyz, view: {view: top}, "
+                    "label: \"(a)\"}], got " +
+                        (val.IsSequence() ? std::string("an empty list") : kind_of(val)));
+            return;
+          }
+          std::size_t i = 0;
+          for (const auto& e : val) read_panel_item(L, e, "panels[" + std::to_string(i++) + "]", vo, spec);
+          return;
+        }
+        const auto* k = find_key(panel_table(), key);
+        if (!k) {
+          L.error(ko, key, unknown_word_message("key (" + one_of(names) + ")", key, names, ""));
+          return;
+        }
+        apply_value(L, *k, spec, val, key, vo, false, L.base_dir);
+      });
   const Origin top = L.at(root, Origin{L.name, 1, 1}, false);
-  if (!L.origins.count("output")) L.error(top, "output", "missing (the PNG to write)");
-  else if (spec.output.empty() && !L.failed.count("output")) L.error(L.origins["output"], "output", "is empty (the PNG to write)");
-  if (!has_panels) L.error(top, "panels", "missing (a list of panels such as [{snapshot: final.xyz, view: {view: top}}])");
+  if (!L.origins.count("output"))
+    L.error(top, "output", "missing (the PNG to write)");
+  else if (spec.output.empty() && !L.failed.count("output"))
+    L.error(L.origins["output"], "output", "is empty (the PNG to write)");
+  if (!has_panels)
+    L.error(top, "panels", "missing (a list of panels such as [{snapshot: final.xyz, view: {view: top}}])");
 }
 
 PanelSpec load_panel(const std::string& text, const std::string& name) {
@@ -2283,7 +2344,8 @@ PanelSpec load_panel(const std::string& text, const std::string& name) {
   if (!binary_text(L, text)) {
     YAML::Node root;
     if (parse_document(L, text, file_origin, "", false, root)) {
-      if (root.IsMap()) read_panel_root(L, root, file_origin, spec);
+      if (root.IsMap())
+        read_panel_root(L, root, file_origin, spec);
       else
         L.error(L.at(root, Origin{name, 1, 1}, false), "",
                 "the top level of a panel spec must be a map of " + one_of(key_names(panel_table(), {"panels"})) +
@@ -2307,9 +2369,7 @@ PanelSpec load_panel(const std::string& text, const std::string& name) {
 
 PanelSpec load_panel_spec_text(const std::string& text, const std::string& name) { return load_panel(text, name); }
 
-PanelSpec load_panel_spec(const std::string& path) {
-  return load_panel(read_scene_file(path, "panel spec"), path);
-}
+PanelSpec load_panel_spec(const std::string& path) { return load_panel(read_scene_file(path, "panel spec"), path); }
 
 std::vector<std::string> panel_spec_keys() {
   std::vector<std::string> out;

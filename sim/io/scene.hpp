@@ -27,7 +27,8 @@
 
 namespace magbeads::sim {
 
-/// Thrown by load_scene*, load_sweep and load_panel_spec*: every problem found; what() is every Diagnostic::str(), one a line.
+/// Thrown by load_scene*, load_sweep and load_panel_spec*: every problem found; what() is every Diagnostic::str(), one
+/// a line.
 struct SceneError : std::runtime_error {
   explicit SceneError(std::vector<Diagnostic> diags);
   std::vector<Diagnostic> diagnostics;
@@ -47,11 +48,10 @@ struct LoadOptions {
 /// override of any form of the field replaces the file's field.  Relative init.file paths
 /// are resolved against the scene file's directory (against the working directory for
 /// --set) and stored absolute, so a resolved scene can be loaded from anywhere.
-Params load_scene(const std::string& path, const std::vector<std::string>& overrides = {},
-                  const LoadOptions& opt = {});
+Params load_scene(const std::string& path, const std::vector<std::string>& overrides = {}, const LoadOptions& opt = {});
 /// As load_scene, from text; name is used in diagnostics and its directory resolves init.file.
-Params load_scene_text(const std::string& text, const std::string& name,
-                       const std::vector<std::string>& overrides = {}, const LoadOptions& opt = {});
+Params load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& overrides = {},
+                       const LoadOptions& opt = {});
 
 /// Every key with its value (SI numbers in the shortest text that reads back exactly,
 /// std::to_chars, as exact as "%.17g"), one section per struct; the field is
@@ -113,17 +113,16 @@ struct Sweep {
 /// ("sweep={...}" all of them).  Every variant is validated; SceneError lists the problems
 /// of all of them, each value's at its own line and column.  Plain load_scene() refuses a
 /// scene with a sweep: section.
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {},
-                 const LoadOptions& opt = {});
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {}, const LoadOptions& opt = {});
 
 /// True when the file is a YAML map with a top-level sweep: key (false on any problem).
 bool is_sweep_scene(const std::string& path);
 
 /// One panel of a figure (`magbeads panel`): a snapshot drawn with a view, under a label.
 struct PanelItem {
-  std::string snapshot;  ///< the snapshot file, absolute (relative paths resolve against the spec's directory)
-  ViewSpec view;         ///< the view, with the keys and checks of a scene's output.views[i]
-  std::string label;     ///< text above the panel; empty = none
+  std::string snapshot;    ///< the snapshot file, absolute (relative paths resolve against the spec's directory)
+  ViewSpec view;           ///< the view, with the keys and checks of a scene's output.views[i]
+  std::string label;       ///< text above the panel; empty = none
   Diagnostic snapshot_at;  ///< file, line, column and key of the snapshot value (message empty), for later errors
   Diagnostic view_at;      ///< the same for the view (the panel itself when it has no view)
 };

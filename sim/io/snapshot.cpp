@@ -366,7 +366,8 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
       Column c;
       c.name = parts[i];
       if (parts[i + 1].size() != 1 || std::string("SRIL").find(parts[i + 1][0]) == std::string::npos)
-        r.fail(2, "Properties: column " + c.name + " has unknown type \"" + parts[i + 1] + "\" (expected S, R, I or L)");
+        r.fail(2,
+               "Properties: column " + c.name + " has unknown type \"" + parts[i + 1] + "\" (expected S, R, I or L)");
       c.type = parts[i + 1][0];
       int cnt = 0;
       auto [ptr, ec] = std::from_chars(parts[i + 2].data(), parts[i + 2].data() + parts[i + 2].size(), cnt);
@@ -390,10 +391,14 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
       if (c.type != 'R' || c.count != 3) r.fail(2, "Properties: " + c.name + " must be R:3");
       slot = &c;
     };
-    if (c.name == "pos") vec3(pos);
-    else if (c.name == "velo" || c.name == "vel" || c.name == "velocities") vec3(velo);
-    else if (c.name == "omega") vec3(omega);
-    else if (c.name == "force" || c.name == "forces") vec3(force);
+    if (c.name == "pos")
+      vec3(pos);
+    else if (c.name == "velo" || c.name == "vel" || c.name == "velocities")
+      vec3(velo);
+    else if (c.name == "omega")
+      vec3(omega);
+    else if (c.name == "force" || c.name == "forces")
+      vec3(force);
     else if ((c.type == 'R' || c.type == 'I') && c.count == 1 && valid_name(c.name) && !reserved(c.name))
       extra.push_back(&c);
     // Other columns (species, strings, flags, vectors, names format_xyz could not write
@@ -403,8 +408,8 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
   // A count beyond the lines present is a truncated file, found before any allocation
   // (a mistyped "1000000000000" must not ask for terabytes).
   if (n > lines.size() - 2)
-    r.fail(lines.size() + 1, "truncated: expected " + std::to_string(n) + " bead lines, got " +
-                                 std::to_string(lines.size() - 2));
+    r.fail(lines.size() + 1,
+           "truncated: expected " + std::to_string(n) + " bead lines, got " + std::to_string(lines.size() - 2));
 
   s.pos.resize(n);
   if (velo) s.vel.resize(n);
@@ -425,11 +430,13 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
       const std::size_t j = c.first + static_cast<std::size_t>(k);
       double x = 0;
       if (!to_double(tok[j], x))
-        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) + "\" is not a number");
+        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) +
+                       "\" is not a number");
       if (!std::isfinite(x))
         r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + ") is not finite (" + std::string(tok[j]) + ")");
       if (c.type == 'I' && x != std::trunc(x))
-        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) + "\" is not an integer");
+        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) +
+                       "\" is not an integer");
       return x;
     };
     auto get3 = [&](const Column& c, std::array<double, 3>& v) {

@@ -12,14 +12,14 @@ namespace magbeads::sim {
 
 /// A plain copy of the beads at one instant, in the lab frame, ordered by bead id.
 struct Snapshot {
-  double time = 0.0;      ///< t [s]
-  double b = 0.0;         ///< B(t) [T]
-  double z_cell = 0.0;    ///< z_cell(t) [m], height of the cell bottom (floor without sandpaper) in the lab frame
-  double lx = 0.0;        ///< Lx [m]
-  double ly = 0.0;        ///< Ly [m]
-  double h = 0.0;         ///< h [m]
-  double diameter = 1e-3; ///< a [m]
-  bool periodic = false;  ///< periodic sides
+  double time = 0.0;       ///< t [s]
+  double b = 0.0;          ///< B(t) [T]
+  double z_cell = 0.0;     ///< z_cell(t) [m], height of the cell bottom (floor without sandpaper) in the lab frame
+  double lx = 0.0;         ///< Lx [m]
+  double ly = 0.0;         ///< Ly [m]
+  double h = 0.0;          ///< h [m]
+  double diameter = 1e-3;  ///< a [m]
+  bool periodic = false;   ///< periodic sides
   std::vector<std::array<double, 3>> pos;    ///< positions [m], lab frame
   std::vector<std::array<double, 3>> vel;    ///< velocities [m/s] (may be empty)
   std::vector<std::array<double, 3>> omega;  ///< angular velocities [rad/s] (may be empty)

@@ -169,7 +169,8 @@ Quantity parse_impl(const std::string& text, const Dim* expected) {
     if (!expected) throw UnitError(quoted + " is not a number");
     throw UnitError(quoted + " is not a number (expected " +
                     (dim == Dim::none ? std::string("a dimensionless number such as 0.5")
-                                      : "a " + dim_name(dim) + " such as " + dim_example(dim)) + ")");
+                                      : "a " + dim_name(dim) + " such as " + dim_example(dim)) +
+                    ")");
   }
   // from_chars accepts "nan"/"inf" themselves; the word check above catches the usual forms,
   // this catches the rest ("nan(1)").
@@ -187,7 +188,8 @@ Quantity parse_impl(const std::string& text, const Dim* expected) {
   }
   if (!found) {
     if (!expected) throw UnitError("unknown unit \"" + unit + "\" in " + quoted);
-    if (dim == Dim::none) throw UnitError(quoted + ": unknown unit \"" + unit + "\" (a dimensionless quantity takes no unit)");
+    if (dim == Dim::none)
+      throw UnitError(quoted + ": unknown unit \"" + unit + "\" (a dimensionless quantity takes no unit)");
     throw UnitError("unknown unit \"" + unit + "\" in " + quoted + " (expected a " + dim_name(dim) +
                     (si_unit(dim).empty() ? "" : ", SI unit " + si_unit(dim)) + ")");
   }

@@ -46,9 +46,9 @@ double parse_quantity(const std::string& text, Dim dim);
 
 /// A parsed quantity whose dimension was not known in advance.
 struct Quantity {
-  double value = 0.0;   ///< SI value
-  Dim dim = Dim::none;  ///< dimension of the unit given; Dim::none for a plain number
-  bool has_unit = false;///< false for a plain number (whose dimension is then unknown)
+  double value = 0.0;     ///< SI value
+  Dim dim = Dim::none;    ///< dimension of the unit given; Dim::none for a plain number
+  bool has_unit = false;  ///< false for a plain number (whose dimension is then unknown)
 };
 /// Parses "number [unit]" of any dimension (same units and errors as parse_quantity).
 Quantity parse_quantity_any(const std::string& text);

@@ -7,8 +7,8 @@ namespace magbeads::sim {
 
 std::vector<FieldPoint> FieldParams::paper_ramp() {
   std::vector<FieldPoint> v(2);
-  v[1].t = 10.0;   // [s]
-  v[1].b = 0.03;   // [T] = 300 G, reached at 30 G/s (Sec. III)
+  v[1].t = 10.0;  // [s]
+  v[1].b = 0.03;  // [T] = 300 G, reached at 30 G/s (Sec. III)
   return v;
 }
 
@@ -17,8 +17,7 @@ double FieldParams::at(double t) const {
   if (t <= points.front().t) return points.front().b;
   if (t >= points.back().t) return points.back().b;
   // Piecewise-linear interpolation between the bracketing points.
-  auto hi = std::upper_bound(points.begin(), points.end(), t,
-                             [](double tt, const FieldPoint& p) { return tt < p.t; });
+  auto hi = std::upper_bound(points.begin(), points.end(), t, [](double tt, const FieldPoint& p) { return tt < p.t; });
   auto lo = hi - 1;
   const double s = (t - lo->t) / (hi->t - lo->t);
   return lo->b + s * (hi->b - lo->b);
@@ -26,8 +25,7 @@ double FieldParams::at(double t) const {
 
 double FieldParams::rate(double t) const {
   if (points.size() < 2 || t < points.front().t || t >= points.back().t) return 0.0;
-  auto hi = std::upper_bound(points.begin(), points.end(), t,
-                             [](double tt, const FieldPoint& p) { return tt < p.t; });
+  auto hi = std::upper_bound(points.begin(), points.end(), t, [](double tt, const FieldPoint& p) { return tt < p.t; });
   auto lo = hi - 1;
   return (hi->b - lo->b) / (hi->t - lo->t);
 }

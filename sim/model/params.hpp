@@ -36,14 +36,14 @@ struct BeadParams {
 
 /// The vibrated cell: Lx x Ly x h, floor and lid moving together (Sec. II, Fig. 2).
 struct CellParams {
-  double lx = 60.0e-3;               ///< Lx [m], cell length along x (Sec. III).
-  double ly = 60.0e-3;               ///< Ly [m], cell length along y (Sec. III).
-  double h = 1.8e-3;                 ///< h [m], floor-to-lid height of the cell, sandpaper included (Sec. III).
-  double sandpaper_thickness = 85e-6;///< xi [m], the floor contact plane is raised by xi (Sec. II B).
-  bool periodic = false;             ///< Periodic sides (minimum image) instead of side walls ("idealized system", Sec. V).
-  double frequency = 300.0;          ///< f [Hz], vibration frequency (Sec. II B).
-  double gamma = 2.23;               ///< Gamma = A (2 pi f)^2 / g [1], dimensionless acceleration (Sec. II).
-  double phase = 0.0;                ///< phi0 [rad], z_cell(t) = A sin(2 pi f t + phi0).
+  double lx = 60.0e-3;                 ///< Lx [m], cell length along x (Sec. III).
+  double ly = 60.0e-3;                 ///< Ly [m], cell length along y (Sec. III).
+  double h = 1.8e-3;                   ///< h [m], floor-to-lid height of the cell, sandpaper included (Sec. III).
+  double sandpaper_thickness = 85e-6;  ///< xi [m], the floor contact plane is raised by xi (Sec. II B).
+  bool periodic = false;     ///< Periodic sides (minimum image) instead of side walls ("idealized system", Sec. V).
+  double frequency = 300.0;  ///< f [Hz], vibration frequency (Sec. II B).
+  double gamma = 2.23;       ///< Gamma = A (2 pi f)^2 / g [1], dimensionless acceleration (Sec. II).
+  double phase = 0.0;        ///< phi0 [rad], z_cell(t) = A sin(2 pi f t + phi0).
 
   /// Vibration amplitude A = Gamma g / (2 pi f)^2 [m] (Sec. II), given gravity g [m/s^2].
   double amplitude(double g) const {
@@ -54,8 +54,8 @@ struct CellParams {
 
 /// Spring-dashpot contacts with Coulomb-bounded tangential friction (Eq. 3-6, Sec. II B).
 struct ContactParams {
-  double k_n = 200.0;             ///< k_n [N/m], normal stiffness (Eq. 4, Sec. II B).
-  double e_bead = 0.9;            ///< e_g [1], bead-bead restitution (Sec. II B).
+  double k_n = 200.0;   ///< k_n [N/m], normal stiffness (Eq. 4, Sec. II B).
+  double e_bead = 0.9;  ///< e_g [1], bead-bead restitution (Sec. II B).
   /// e_s [1], bead-sandpaper restitution (Sec. II B).  e_s and alpha (floor_tilt_max) are the
   /// paper's calibration on Fig. 3; any pair on the curve of equal Fig. 3 width fits that figure's
   /// width, and the main case's buckled phase depends on which: stars at the paper's (0.7,
@@ -134,7 +134,7 @@ struct FieldParams {
 
 /// Induced dipoles (Eq. 1-2).
 struct MagneticParams {
-  double chi = 2.98;       ///< chi_m [1], volume susceptibility of AISI 52100 steel (Sec. II).
+  double chi = 2.98;  ///< chi_m [1], volume susceptibility of AISI 52100 steel (Sec. II).
   /// r_c [m]: pairs farther apart than r_c feel no pair force (Sec. II A), only the tail below.
   /// The paper's is 10 mm (10 a).  Default 6 mm (docs/accuracy.md): with the mean-field tail its force
   /// error against the uncut sum is 2.6e-3, below the paper's 10 a without a tail (4.3e-3),
@@ -193,7 +193,8 @@ struct RunParams {
 
 /// Neighbour search: cell lists and Verlet lists with a skin.
 struct NeighbourParams {
-  double skin = 0.5e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2 sideways (0.5 mm, as the LAMMPS peer).
+  double skin = 0.5e-3;  ///< Verlet skin [m]; lists are rebuilt when a bead moved more than skin/2 sideways (0.5 mm, as
+                         ///< the LAMMPS peer).
   /// Skin of the far dipole part's cluster list [m] (not in the paper; docs/accuracy.md), used when
   /// magnetic.far_every > 1: that list (r_c + far_skin) is checked only before a far
   /// evaluation (every far_every steps) and rebuilt when a bead has moved more than far_skin/2
@@ -215,10 +216,12 @@ struct NeighbourParams {
 /// How the first State is made.
 struct InitParams {
   enum class Kind { random, lattice, file, idealized };
-  Kind kind = Kind::random;   ///< random non-overlapping, square lattice, extended-XYZ file, or the idealized triangles (Sec. V).
-  int n = 2291;               ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file (the loader reads it; a stated init.n must agree), kind = idealized from Eq. 11.
-  std::string file;           ///< extended-XYZ file for kind = file (positions, velocities if present).
-  double speed = 0.0;         ///< rms initial speed per component [m/s] of random velocities.
+  Kind kind = Kind::random;  ///< random non-overlapping, square lattice, extended-XYZ file, or the idealized triangles
+                             ///< (Sec. V).
+  int n = 2291;  ///< N [1], number of beads (Sec. III, phi = 0.5 in 60 mm x 60 mm); kind = file takes N from the file
+                 ///< (the loader reads it; a stated init.n must agree), kind = idealized from Eq. 11.
+  std::string file;    ///< extended-XYZ file for kind = file (positions, velocities if present).
+  double speed = 0.0;  ///< rms initial speed per component [m/s] of random velocities.
   /// kind = idealized: n_x [1], top-bead lattice sites per row; L_x = n_x s (Sec. V, Eq. 10-11).
   int n_x = 14;
   /// kind = idealized: n_y [1], pairs of rows; L_y = n_y sqrt(3) s (Sec. V, Eq. 10-11).
@@ -230,20 +233,23 @@ struct InitParams {
 /// Observables computed during a run on their own cadence (Figs. 3, 6-8, 10), over a
 /// trailing averaging window; only those switched on are computed.
 struct AnalysisParams {
-  double window = 2.0;             ///< [s] averaging window at the end of the run (Eq. 7-8: the last 2 s); 0 = the whole run.
-  double interval = 0.1;           ///< [s] between structural samples (structure, g_rho, theta).
-  bool velocity_pdf = false;       ///< PDFs of v_x, v_y with a Gaussian fit (Fig. 3) -> velocity_pdf.csv.
-  double velocity_interval = 1e-3; ///< [s] between velocity samples.
-  bool velocity_central = false;   ///< sample only the beads of the central region (output.central_fraction); false = all beads.
-  double velocity_bin = 0.002;     ///< [m/s] histogram bin width of the velocity PDF.
-  double velocity_max = 0.3;       ///< [m/s] histogram range [-velocity_max, velocity_max] (outside: counted, reported).
-  bool structure = false;          ///< d_z, d_rho (Fig. 6), N_c (Fig. 7), contacts, triangles per sample -> structure.csv.
-  bool g_rho = false;              ///< g(rho) averaged over samples with its spread, and the top-bead variant (Fig. 8) -> g_rho.csv.
-  double g_rho_max = 8e-3;         ///< [m] range of g(rho) (Fig. 8: 8 a).
-  double g_rho_bin = 0.04e-3;      ///< [m] bin width of g(rho).
-  bool theta = false;              ///< wedge angle theta (Fig. 10b) and opening-angle distributions -> theta.csv.
-  double theta_bin = 5.0 * constants::pi / 180.0;  ///< [rad] bin width of the theta and opening-angle histograms (5 deg).
-  double contact_tol = 0.02;       ///< [1] first neighbours: |r_ij| < a (1 + contact_tol) (Fig. 6).
+  double window = 2.0;    ///< [s] averaging window at the end of the run (Eq. 7-8: the last 2 s); 0 = the whole run.
+  double interval = 0.1;  ///< [s] between structural samples (structure, g_rho, theta).
+  bool velocity_pdf = false;        ///< PDFs of v_x, v_y with a Gaussian fit (Fig. 3) -> velocity_pdf.csv.
+  double velocity_interval = 1e-3;  ///< [s] between velocity samples.
+  bool velocity_central =
+      false;  ///< sample only the beads of the central region (output.central_fraction); false = all beads.
+  double velocity_bin = 0.002;  ///< [m/s] histogram bin width of the velocity PDF.
+  double velocity_max = 0.3;    ///< [m/s] histogram range [-velocity_max, velocity_max] (outside: counted, reported).
+  bool structure = false;       ///< d_z, d_rho (Fig. 6), N_c (Fig. 7), contacts, triangles per sample -> structure.csv.
+  bool g_rho =
+      false;  ///< g(rho) averaged over samples with its spread, and the top-bead variant (Fig. 8) -> g_rho.csv.
+  double g_rho_max = 8e-3;     ///< [m] range of g(rho) (Fig. 8: 8 a).
+  double g_rho_bin = 0.04e-3;  ///< [m] bin width of g(rho).
+  bool theta = false;          ///< wedge angle theta (Fig. 10b) and opening-angle distributions -> theta.csv.
+  double theta_bin =
+      5.0 * constants::pi / 180.0;  ///< [rad] bin width of the theta and opening-angle histograms (5 deg).
+  double contact_tol = 0.02;        ///< [1] first neighbours: |r_ij| < a (1 + contact_tol) (Fig. 6).
 };
 
 /// The colour maps a view may name (ViewSpec::colormap), the one list the scene loader checks
@@ -258,28 +264,28 @@ inline const std::vector<std::string>& colormap_names() {
 struct ViewSpec {
   enum class Projection { top, side, perspective };
   enum class ColorBy { height, fixed, domain, chain, speed, field };
-  std::string name = "top";             ///< output stem: <name>.mp4, <name>/frame_000000.png
-  Projection view = Projection::top;    ///< top: orthographic looking down -z; side: orthographic along side_axis
-  char side_axis = 'y';                 ///< side views look along this axis ('x' or 'y')
-  int width = 800;                      ///< image width [px]
-  int height = 800;                     ///< image height [px]
-  std::vector<double> crop;             ///< [x0, y0, x1, y1] [m] window in cell coordinates; empty = whole cell
-  std::vector<double> slab;             ///< [lo, hi] [m] along the viewing axis for side views; empty = all
-  ColorBy color_by = ColorBy::height;   ///< bead colouring
-  std::string field;                    ///< per-bead field name for color_by = field
-  std::string color = "#b0b0b0";        ///< bead colour for color_by = fixed
-  std::vector<double> color_range;      ///< [lo, hi] of the colour map (SI of the coloured quantity); empty = default
-  std::string colormap = "viridis";     ///< perceptual colour map
-  std::string background = "#ffffff";   ///< background colour
-  int antialias = 1;                    ///< samples per pixel (MSAA); 1 still gives smooth edges (beads blended back to front)
-  bool colorbar = false;                ///< draw a colour bar
-  bool scalebar = false;                ///< draw a scale bar
-  std::string overlay;                  ///< text overlay; {t} and {B} are replaced by time [s] and field [G]
-  double interval = 1.0 / 30.0;         ///< [s] of simulated time between frames (a camera at fixed rate)
-  bool png = false;                     ///< write a PNG sequence
-  bool mp4 = true;                      ///< write an H.264 MP4
-  double fps = 30.0;                    ///< movie frame rate [1/s of movie time]
-  int quality = 23;                     ///< H.264 CRF (lower is better)
+  std::string name = "top";            ///< output stem: <name>.mp4, <name>/frame_000000.png
+  Projection view = Projection::top;   ///< top: orthographic looking down -z; side: orthographic along side_axis
+  char side_axis = 'y';                ///< side views look along this axis ('x' or 'y')
+  int width = 800;                     ///< image width [px]
+  int height = 800;                    ///< image height [px]
+  std::vector<double> crop;            ///< [x0, y0, x1, y1] [m] window in cell coordinates; empty = whole cell
+  std::vector<double> slab;            ///< [lo, hi] [m] along the viewing axis for side views; empty = all
+  ColorBy color_by = ColorBy::height;  ///< bead colouring
+  std::string field;                   ///< per-bead field name for color_by = field
+  std::string color = "#b0b0b0";       ///< bead colour for color_by = fixed
+  std::vector<double> color_range;     ///< [lo, hi] of the colour map (SI of the coloured quantity); empty = default
+  std::string colormap = "viridis";    ///< perceptual colour map
+  std::string background = "#ffffff";  ///< background colour
+  int antialias = 1;             ///< samples per pixel (MSAA); 1 still gives smooth edges (beads blended back to front)
+  bool colorbar = false;         ///< draw a colour bar
+  bool scalebar = false;         ///< draw a scale bar
+  std::string overlay;           ///< text overlay; {t} and {B} are replaced by time [s] and field [G]
+  double interval = 1.0 / 30.0;  ///< [s] of simulated time between frames (a camera at fixed rate)
+  bool png = false;              ///< write a PNG sequence
+  bool mp4 = true;               ///< write an H.264 MP4
+  double fps = 30.0;             ///< movie frame rate [1/s of movie time]
+  int quality = 23;              ///< H.264 CRF (lower is better)
 };
 
 /// Which off-screen GL backend to use.
@@ -287,14 +293,14 @@ enum class GlBackend { osmesa, egl };
 
 /// Cadence and content of the run's outputs.
 struct OutputParams {
-  double observables_interval = 0.01;  ///< [s] between observables.csv rows.
-  double snapshot_interval = 1.0;      ///< [s] between extended-XYZ snapshots; 0 = only the final one.
-  bool snapshot_forces = false;        ///< write per-bead forces in snapshots.
-  double central_fraction = 0.5;       ///< side of the central region used for Eq. 7-8, as a fraction of Lx, Ly.
-  double checkpoint_interval = 0.1;    ///< [s] of simulated time between checkpoints (checkpoint.bin); 0 = none.
-  double checkpoint_wall_interval = 0; ///< [s] of wall-clock time between checkpoints as well; 0 = none.
-  GlBackend gl = GlBackend::osmesa;    ///< off-screen GL backend for views.
-  std::vector<ViewSpec> views;         ///< filmed views; none = no GL context is ever created.
+  double observables_interval = 0.01;   ///< [s] between observables.csv rows.
+  double snapshot_interval = 1.0;       ///< [s] between extended-XYZ snapshots; 0 = only the final one.
+  bool snapshot_forces = false;         ///< write per-bead forces in snapshots.
+  double central_fraction = 0.5;        ///< side of the central region used for Eq. 7-8, as a fraction of Lx, Ly.
+  double checkpoint_interval = 0.1;     ///< [s] of simulated time between checkpoints (checkpoint.bin); 0 = none.
+  double checkpoint_wall_interval = 0;  ///< [s] of wall-clock time between checkpoints as well; 0 = none.
+  GlBackend gl = GlBackend::osmesa;     ///< off-screen GL backend for views.
+  std::vector<ViewSpec> views;          ///< filmed views; none = no GL context is ever created.
 };
 
 /// The model a World steps, f(const Model&, State&): the paper's physics (beads, cell, contacts,
@@ -323,24 +329,25 @@ struct Params : Model {
 
 /// Quantities derived from Params once, used by the step and reported by `check`.
 struct Derived {
-  double mass = 0;            ///< m [kg]
-  double inertia = 0;         ///< I [kg m^2]
-  double radius = 0;          ///< a/2 [m]
-  double amplitude = 0;       ///< A [m]
-  double omega = 0;           ///< 2 pi f [rad/s]
-  double gamma_bead = 0;      ///< gamma_n [kg/s], bead-bead (Eq. 4, m_eff = m/2)
-  double gamma_floor = 0;     ///< gamma_n [kg/s], bead-floor (m_eff = m)
-  double gamma_lid = 0;       ///< gamma_n [kg/s], bead-lid (m_eff = m)
-  double gamma_side = 0;      ///< gamma_n [kg/s], bead-side (m_eff = m)
+  double mass = 0;               ///< m [kg]
+  double inertia = 0;            ///< I [kg m^2]
+  double radius = 0;             ///< a/2 [m]
+  double amplitude = 0;          ///< A [m]
+  double omega = 0;              ///< 2 pi f [rad/s]
+  double gamma_bead = 0;         ///< gamma_n [kg/s], bead-bead (Eq. 4, m_eff = m/2)
+  double gamma_floor = 0;        ///< gamma_n [kg/s], bead-floor (m_eff = m)
+  double gamma_lid = 0;          ///< gamma_n [kg/s], bead-lid (m_eff = m)
+  double gamma_side = 0;         ///< gamma_n [kg/s], bead-side (m_eff = m)
   double contact_time_bead = 0;  ///< t_c [s], bead-bead contact duration
   double contact_time_wall = 0;  ///< t_c [s], bead-wall contact duration (e = e_lid)
-  double mt_bead = 0;         ///< m_t [kg], effective tangential mass of a bead-bead contact point (m/7)
-  double mt_wall = 0;         ///< m_t [kg], effective tangential mass of a bead-wall contact point (2m/7)
-  double moment_per_tesla = 0;///< m/B = (pi a^3/6) chi/mu0 [A m^2 / T] (Eq. 1)
-  double b_max = 0;           ///< largest |B| of the schedule [T]
-  bool magnetic_on = false;   ///< false when B = 0 throughout: the dipole kernel never runs.
-  int far_every = 1;          ///< k of the far-field impulse split, magnetic.far_every resolved (0 = auto); 1 without a field
-  int near_every = 1;         ///< m of the near-part impulse, magnetic.near_every resolved (0 = auto); divides far_every; 1 without the split
+  double mt_bead = 0;            ///< m_t [kg], effective tangential mass of a bead-bead contact point (m/7)
+  double mt_wall = 0;            ///< m_t [kg], effective tangential mass of a bead-wall contact point (2m/7)
+  double moment_per_tesla = 0;   ///< m/B = (pi a^3/6) chi/mu0 [A m^2 / T] (Eq. 1)
+  double b_max = 0;              ///< largest |B| of the schedule [T]
+  bool magnetic_on = false;      ///< false when B = 0 throughout: the dipole kernel never runs.
+  int far_every = 1;   ///< k of the far-field impulse split, magnetic.far_every resolved (0 = auto); 1 without a field
+  int near_every = 1;  ///< m of the near-part impulse, magnetic.near_every resolved (0 = auto); divides far_every; 1
+                       ///< without the split
   /// Skin of the dipole cluster list [m]: neighbour.far_skin with the near/far split (far_every > 1),
   /// on periodic sides no more than keeps r_c + far_skin within 98% of half the smaller side
   /// (and never below neighbour.skin); neighbour.skin without the split.

@@ -38,8 +38,9 @@ double Rng::normal() {
 }
 
 void State::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &ffx, &ffy, &ffz, &nfx, &nfy, &nfz,
-                  &floor_nx, &floor_ny, &ref_x, &ref_y, &far_ref_x, &far_ref_y})
+  for (auto* v :
+       {&x,  &y,   &z,   &vx,  &vy,  &vz,  &wx,  &wy,       &wz,       &fx,    &fy,    &fz,        &tx,       &ty,
+        &tz, &ffx, &ffy, &ffz, &nfx, &nfy, &nfz, &floor_nx, &floor_ny, &ref_x, &ref_y, &far_ref_x, &far_ref_y})
     v->assign(n, 0.0);
   floor_nz.assign(n, 1.0);
   floor_contact.assign(n, 0);
@@ -58,17 +59,35 @@ void renumber(const State& in, State& out, Put&& put) {
     dst.resize(n);
     put(dst.data(), src.data());
   };
-  each(in.x, out.x); each(in.y, out.y); each(in.z, out.z);
-  each(in.vx, out.vx); each(in.vy, out.vy); each(in.vz, out.vz);
-  each(in.wx, out.wx); each(in.wy, out.wy); each(in.wz, out.wz);
-  each(in.fx, out.fx); each(in.fy, out.fy); each(in.fz, out.fz);
-  each(in.tx, out.tx); each(in.ty, out.ty); each(in.tz, out.tz);
-  each(in.ffx, out.ffx); each(in.ffy, out.ffy); each(in.ffz, out.ffz);
-  each(in.nfx, out.nfx); each(in.nfy, out.nfy); each(in.nfz, out.nfz);
+  each(in.x, out.x);
+  each(in.y, out.y);
+  each(in.z, out.z);
+  each(in.vx, out.vx);
+  each(in.vy, out.vy);
+  each(in.vz, out.vz);
+  each(in.wx, out.wx);
+  each(in.wy, out.wy);
+  each(in.wz, out.wz);
+  each(in.fx, out.fx);
+  each(in.fy, out.fy);
+  each(in.fz, out.fz);
+  each(in.tx, out.tx);
+  each(in.ty, out.ty);
+  each(in.tz, out.tz);
+  each(in.ffx, out.ffx);
+  each(in.ffy, out.ffy);
+  each(in.ffz, out.ffz);
+  each(in.nfx, out.nfx);
+  each(in.nfy, out.nfy);
+  each(in.nfz, out.nfz);
   each(in.floor_contact, out.floor_contact);
-  each(in.floor_nx, out.floor_nx); each(in.floor_ny, out.floor_ny); each(in.floor_nz, out.floor_nz);
-  each(in.ref_x, out.ref_x); each(in.ref_y, out.ref_y);
-  each(in.far_ref_x, out.far_ref_x); each(in.far_ref_y, out.far_ref_y);
+  each(in.floor_nx, out.floor_nx);
+  each(in.floor_ny, out.floor_ny);
+  each(in.floor_nz, out.floor_nz);
+  each(in.ref_x, out.ref_x);
+  each(in.ref_y, out.ref_y);
+  each(in.far_ref_x, out.far_ref_x);
+  each(in.far_ref_y, out.far_ref_y);
   out.has_reference = in.has_reference;
   out.t = in.t;
   out.step = in.step;
@@ -86,9 +105,10 @@ void permute_state(const State& in, const std::vector<std::int32_t>& order, Stat
 void permute_state_in_place(State& s, const std::vector<std::int32_t>& order, std::vector<double>& buf) {
   const std::size_t n = order.size();
   buf.resize(n);
-  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz, &s.tx, &s.ty,
-                  &s.tz, &s.ffx, &s.ffy, &s.ffz, &s.nfx, &s.nfy, &s.nfz, &s.floor_nx, &s.floor_ny, &s.floor_nz,
-                  &s.ref_x, &s.ref_y, &s.far_ref_x, &s.far_ref_y}) {
+  for (auto* v :
+       {&s.x,   &s.y,        &s.z,        &s.vx,       &s.vy,    &s.vz,    &s.wx,        &s.wy,       &s.wz,  &s.fx,
+        &s.fy,  &s.fz,       &s.tx,       &s.ty,       &s.tz,    &s.ffx,   &s.ffy,       &s.ffz,      &s.nfx, &s.nfy,
+        &s.nfz, &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y, &s.far_ref_x, &s.far_ref_y}) {
     if (v->size() != n) continue;  // an optional array left empty
     for (std::size_t k = 0; k < n; ++k) buf[k] = (*v)[order[k]];
     v->swap(buf);  // (buf now holds the old array: the next one's scratch)
@@ -116,9 +136,10 @@ std::uint64_t state_hash(const State& s) {
       h *= 1099511628211ULL;
     }
   };
-  for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
-                        &s.fz, &s.tx, &s.ty, &s.tz, &s.floor_nx, &s.floor_ny, &s.floor_nz,
-                        &s.ref_x, &s.ref_y, &s.far_ref_x, &s.far_ref_y, &s.ffx, &s.ffy, &s.ffz, &s.nfx, &s.nfy, &s.nfz})
+  for (const auto* v :
+       {&s.x,         &s.y,         &s.z,   &s.vx,  &s.vy,  &s.vz,       &s.wx,       &s.wy,       &s.wz,    &s.fx,
+        &s.fy,        &s.fz,        &s.tx,  &s.ty,  &s.tz,  &s.floor_nx, &s.floor_ny, &s.floor_nz, &s.ref_x, &s.ref_y,
+        &s.far_ref_x, &s.far_ref_y, &s.ffx, &s.ffy, &s.ffz, &s.nfx,      &s.nfy,      &s.nfz})
     mix(v->data(), v->size() * sizeof(double));
   mix(s.floor_contact.data(), s.floor_contact.size());
   mix(&s.t, sizeof s.t);

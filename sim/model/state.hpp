@@ -59,9 +59,9 @@ struct State {
   /// state rebuilds its lists from them, so a restart continues bit for bit.
   bool has_reference = false;
 
-  double t = 0.0;           ///< simulated time [s]
-  std::int64_t step = 0;    ///< steps taken
-  Rng rng;                  ///< every random draw of the run comes from here
+  double t = 0.0;         ///< simulated time [s]
+  std::int64_t step = 0;  ///< steps taken
+  Rng rng;                ///< every random draw of the run comes from here
 
   /// Number of beads.
   std::size_t size() const { return x.size(); }

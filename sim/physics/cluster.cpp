@@ -30,9 +30,7 @@ std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
 // Smallest distance along one axis between intervals [a0, a1] and [b0, b1],
 // over the periodic images when period > 0.
 inline double gap(double a0, double a1, double b0, double b1, double period) {
-  auto g = [](double p0, double p1, double q0, double q1) {
-    return std::max(0.0, std::max(q0 - p1, p0 - q1));
-  };
+  auto g = [](double p0, double p1, double q0, double q1) { return std::max(0.0, std::max(q0 - p1, p0 - q1)); };
   double d = g(a0, a1, b0, b1);
   if (period > 0) d = std::min({d, g(a0, a1, b0 + period, b1 + period), g(a0, a1, b0 - period, b1 - period)});
   return d;
@@ -306,8 +304,8 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
 // summed in float: 1/r from vrsqrt14ps and one Newton step (~23 bits).  The two halves are
 // added and widened to double at the end.
 template <bool Periodic>
-void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp,
-                               const Box& box, double* fx, double* fy, double* fz) {
+void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law, const DipoleSplit& sp, const Box& box,
+                               double* fx, double* fy, double* fz) {
   constexpr int W = ClusterList::width;
   const __m512d xi = _mm512_loadu_pd(L.xs.data() + c * W);
   const __m512d yi = _mm512_loadu_pd(L.ys.data() + c * W);
@@ -366,53 +364,52 @@ void clustered(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit&
   // Positions into cluster order; padding slots repeat their cluster's first
   // bead (their lanes are computed and discarded).
 #pragma omp for schedule(static) nowait
-  for (int k = 0; k < nslots; ++k) {
-    const int i = L.order[k] >= 0 ? L.order[k] : L.order[(k / W) * W];
-    L.xs[k] = s.x[i];
-    L.ys[k] = s.y[i];
-    L.zs[k] = s.z[i];
-  }
-  team_sync();
-  // Dynamic schedule: clusters near the walls have shorter lists.  Which thread
-  // takes a cluster does not change any bead's summation order.
+    for (int k = 0; k < nslots; ++k) {
+      const int i = L.order[k] >= 0 ? L.order[k] : L.order[(k / W) * W];
+      L.xs[k] = s.x[i];
+      L.ys[k] = s.y[i];
+      L.zs[k] = s.z[i];
+    }
+    team_sync();
+    // Dynamic schedule: clusters near the walls have shorter lists.  Which thread
+    // takes a cluster does not change any bead's summation order.
 #pragma omp for schedule(dynamic, 4) nowait
-  for (int c = 0; c < nc; ++c) {
-    alignas(64) double fx[W], fy[W], fz[W];
+    for (int c = 0; c < nc; ++c) {
+      alignas(64) double fx[W], fy[W], fz[W];
 #if defined(__AVX512F__)
 #if defined(__AVX512DQ__)
-    if (P == Part::far && single)
-      cluster_far_avx512_single<Periodic>(L, c, law, sp, ctx.box, fx, fy, fz);
-    else
+      if (P == Part::far && single)
+        cluster_far_avx512_single<Periodic>(L, c, law, sp, ctx.box, fx, fy, fz);
+      else
 #endif
-      cluster_avx512<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
+        cluster_avx512<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #else
     cluster_portable<Periodic, P>(L, c, law, sp, ctx.box, fx, fy, fz);
 #endif
-    for (int l = 0; l < W; ++l) {
-      L.fxs[c * W + l] = fx[l];
-      L.fys[c * W + l] = fy[l];
-      L.fzs[c * W + l] = fz[l];
+      for (int l = 0; l < W; ++l) {
+        L.fxs[c * W + l] = fx[l];
+        L.fys[c * W + l] = fy[l];
+        L.fzs[c * W + l] = fz[l];
+      }
     }
-  }
-  team_sync();
-  // To the beads in bead order (the team_sync above: every cluster is done): the
-  // same single addition per bead as a scatter from the clusters, the same bits.
-  const int n = static_cast<int>(L.slot.size());
+    team_sync();
+    // To the beads in bead order (the team_sync above: every cluster is done): the
+    // same single addition per bead as a scatter from the clusters, the same bits.
+    const int n = static_cast<int>(L.slot.size());
 #pragma omp for schedule(static) nowait
-  for (int i = 0; i < n; ++i) {
-    const int k = L.slot[i];
-    ox[i] += L.fxs[k];
-    oy[i] += L.fys[k];
-    oz[i] += L.fzs[k];
-  }
-  team_sync();
+    for (int i = 0; i < n; ++i) {
+      const int k = L.slot[i];
+      ox[i] += L.fxs[k];
+      oy[i] += L.fys[k];
+      oz[i] += L.fzs[k];
+    }
+    team_sync();
   });
 }
 
 }  // namespace
 
-void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list,
-                                 State& s) {
+void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list, State& s) {
   const DipoleSplit none{};
   if (ctx.box.periodic)
     clustered<true, Part::full>(ctx, law, none, list, s);
@@ -428,8 +425,7 @@ void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& l
     clustered<false, Part::far>(ctx, law, split, list, s, single);
 }
 
-double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L,
-                               const State& s) {
+double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& L, const State& s) {
   constexpr int W = ClusterList::width;
   double u = 0.0;
   for (int c = 0; c < L.clusters(); ++c)

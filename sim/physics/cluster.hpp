@@ -21,21 +21,21 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/model/state.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/physics/neighbour.hpp"
-#include "sim/model/state.hpp"
 
 namespace magbeads::sim {
 
 /// Beads in clusters of `width`, and the j-clusters each i-cluster interacts with.
 struct ClusterList {
-  static constexpr int width = 8;         ///< beads per cluster (one AVX-512 register of doubles)
-  double cutoff = 0.0;                    ///< list range [m]: interaction cutoff plus skin
-  std::vector<std::int32_t> order;        ///< slot -> bead index; -1 pads the last cluster
-  std::vector<std::int32_t> offset;       ///< i-cluster -> start in jslot (size clusters + 1)
-  std::vector<std::int32_t> jslot;        ///< slots of the j-beads within reach of the i-cluster's box, increasing
-  std::vector<double> xs, ys, zs;         ///< per-step scratch: positions in slot order [m]
-  std::vector<std::int32_t> slot;         ///< bead index -> slot
+  static constexpr int width = 8;    ///< beads per cluster (one AVX-512 register of doubles)
+  double cutoff = 0.0;               ///< list range [m]: interaction cutoff plus skin
+  std::vector<std::int32_t> order;   ///< slot -> bead index; -1 pads the last cluster
+  std::vector<std::int32_t> offset;  ///< i-cluster -> start in jslot (size clusters + 1)
+  std::vector<std::int32_t> jslot;   ///< slots of the j-beads within reach of the i-cluster's box, increasing
+  std::vector<double> xs, ys, zs;    ///< per-step scratch: positions in slot order [m]
+  std::vector<std::int32_t> slot;    ///< bead index -> slot
   /// Per-step scratch: the i-clusters' forces in slot order [N], handed to the beads in bead
   /// order (each thread then writes only its own beads' cache lines).
   std::vector<double> fxs, fys, fzs;
@@ -57,8 +57,7 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
 
 /// Adds the dipole forces (Eq. 2) of every pair within law's cutoff to s.f*, using the
 /// cluster layout; on ctx.threads threads, bit-identical for every thread count.
-void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list,
-                                 State& s);
+void add_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& law, ClusterList& list, State& s);
 
 /// Adds the far part (DipoleSplit) of the dipole forces of every pair within law's cutoff to
 /// s.ffx, s.ffy, s.ffz; as add_dipole_forces_clustered otherwise.  single: separations in
@@ -68,7 +67,6 @@ void add_far_dipole_forces_clustered(const ForceContext& ctx, const DipoleLaw& l
                                      ClusterList& list, State& s, bool single = false);
 
 /// Dipolar pair energy [J] of every pair within law's cutoff (each pair once), serial.
-double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& list,
-                               const State& s);
+double dipole_energy_clustered(const ForceContext& ctx, const DipoleLaw& law, const ClusterList& list, const State& s);
 
 }  // namespace magbeads::sim

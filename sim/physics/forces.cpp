@@ -1,7 +1,7 @@
 #include "sim/physics/forces.hpp"
 #include "sim/physics/kick.hpp"
-#include "sim/physics/reference.hpp"
 #include "sim/physics/parallel.hpp"
+#include "sim/physics/reference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -49,7 +49,6 @@ struct PairForce {
   double fx = 0.0, fy = 0.0, fz = 0.0;  // [N]
   double tx = 0.0, ty = 0.0, tz = 0.0;  // [N m]
 };
-
 
 // The pair loop, written once.  For each bead i (in parallel), stream its
 // neighbours j in list order, compute r = r_j - r_i with the minimum image,
@@ -147,8 +146,12 @@ struct BothEval {
   inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2, Local& loc) const {
     PairForce p = first(i, j, dx, dy, dz, r2, loc.a);
     const PairForce q = second(i, j, dx, dy, dz, r2, loc.b);
-    p.fx += q.fx; p.fy += q.fy; p.fz += q.fz;
-    p.tx += q.tx; p.ty += q.ty; p.tz += q.tz;
+    p.fx += q.fx;
+    p.fy += q.fy;
+    p.fz += q.fz;
+    p.tx += q.tx;
+    p.ty += q.ty;
+    p.tz += q.tz;
     return p;
   }
   void finish(int i, const Local& loc) const {
@@ -161,10 +164,9 @@ struct BothEval {
 // eight contacts per instruction (its loop gathers the beads' velocities); separation
 // (dx, dy, dz) = r_j - r_i with r2 = |r|^2 < a^2, relative velocity v_j - v_i, spin sum
 // omega_i + omega_j.  Out: the force and torque on i, the overlap delta = |r| - a < 0.
-inline void contact_pair(const ContactLaw& law, double a, double radius, double dx, double dy, double dz,
-                         double r2, double vx, double vy, double vz, double sx, double sy, double sz,
-                         double& fx, double& fy, double& fz, double& tx, double& ty, double& tz,
-                         double& delta) {
+inline void contact_pair(const ContactLaw& law, double a, double radius, double dx, double dy, double dz, double r2,
+                         double vx, double vy, double vz, double sx, double sy, double sz, double& fx, double& fy,
+                         double& fz, double& tx, double& ty, double& tz, double& delta) {
   // Eq. 3-4: overlap delta = |r| - a < 0, unit normal n from i to j.
   const double r = std::sqrt(r2);
   delta = r - a;
@@ -202,8 +204,7 @@ struct ContactEval {
   const State* s;
   Tally* tally;
   double reach2() const { return a2; }
-  inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2,
-                              Local& loc) const {
+  inline PairForce operator()(int i, int j, double dx, double dy, double dz, double r2, Local& loc) const {
     if (r2 >= a2) return {};
     double delta;
     const PairForce f = pair(i, j, dx, dy, dz, r2, delta);
@@ -217,8 +218,8 @@ struct ContactEval {
   inline PairForce pair(int i, int j, double dx, double dy, double dz, double r2, double& delta) const {
     PairForce f;
     contact_pair(law, a, radius, dx, dy, dz, r2, s->vx[j] - s->vx[i], s->vy[j] - s->vy[i], s->vz[j] - s->vz[i],
-                 s->wx[i] + s->wx[j], s->wy[i] + s->wy[j], s->wz[i] + s->wz[j], f.fx, f.fy, f.fz, f.tx, f.ty,
-                 f.tz, delta);
+                 s->wx[i] + s->wx[j], s->wy[i] + s->wy[j], s->wz[i] + s->wz[j], f.fx, f.fy, f.fz, f.tx, f.ty, f.tz,
+                 delta);
     return f;
   }
   inline void count(double delta, Local& loc) const {
@@ -323,11 +324,19 @@ struct WallPass {
   template <bool Overwrite>
   inline void put(int i, const WallSum& w) const {
     if constexpr (Overwrite) {
-      fx[i] = w.fx; fy[i] = w.fy; fz[i] = w.fz;
-      tx[i] = w.tx; ty[i] = w.ty; tz[i] = w.tz;
+      fx[i] = w.fx;
+      fy[i] = w.fy;
+      fz[i] = w.fz;
+      tx[i] = w.tx;
+      ty[i] = w.ty;
+      tz[i] = w.tz;
     } else {
-      fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
-      tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+      fx[i] += w.fx;
+      fy[i] += w.fy;
+      fz[i] += w.fz;
+      tx[i] += w.tx;
+      ty[i] += w.ty;
+      tz[i] += w.tz;
     }
     overlap[i] = w.overlap;
     spring[i] = w.spring;
@@ -389,8 +398,12 @@ struct WallPass {
     if (dxh < 0.0) wall_contact(side, true, -1.0, 0.0, 0.0, dxh, k, radius, kn, w);
     if (dyl < 0.0) wall_contact(side, true, 0.0, 1.0, 0.0, dyl, k, radius, kn, w);
     if (dyh < 0.0) wall_contact(side, true, 0.0, -1.0, 0.0, dyh, k, radius, kn, w);
-    fx[i] += w.fx; fy[i] += w.fy; fz[i] += w.fz;
-    tx[i] += w.tx; ty[i] += w.ty; tz[i] += w.tz;
+    fx[i] += w.fx;
+    fy[i] += w.fy;
+    fz[i] += w.fz;
+    tx[i] += w.tx;
+    ty[i] += w.ty;
+    tz[i] += w.tz;
     overlap[i] = std::max(overlap[i], w.overlap);
     spring[i] += w.spring;
     contacts[i] += w.contacts;
@@ -406,27 +419,48 @@ WallPass wall_pass(const ForceContext& ctx, double t, State& s, Tally& walls) {
   return WallPass{ContactLaw::make(kn, d.gamma_floor, mu, kt, dt, d.mt_wall),
                   ContactLaw::make(kn, d.gamma_lid, mu, kt, dt, d.mt_wall),
                   ContactLaw::make(kn, d.gamma_side, mu, kt, dt, d.mt_wall),
-                  cm.z + p.cell.sandpaper_thickness, cm.z + p.cell.h, cm.v,
-                  p.cell.lx, p.cell.ly, !p.cell.periodic,
+                  cm.z + p.cell.sandpaper_thickness,
+                  cm.z + p.cell.h,
+                  cm.v,
+                  p.cell.lx,
+                  p.cell.ly,
+                  !p.cell.periodic,
                   p.cell.h - p.cell.sandpaper_thickness >= 2.0 * d.radius,
-                  d.radius, kn, d.mass * p.run.gravity,
-                  s.x.data(), s.y.data(), s.z.data(), s.vx.data(), s.vy.data(), s.vz.data(),
-                  s.wx.data(), s.wy.data(), s.wz.data(), s.floor_nx.data(), s.floor_ny.data(), s.floor_nz.data(),
-                  s.fx.data(), s.fy.data(), s.fz.data(), s.tx.data(), s.ty.data(), s.tz.data(),
-                  walls.overlap.data(), walls.spring.data(), walls.contacts.data()};
+                  d.radius,
+                  kn,
+                  d.mass * p.run.gravity,
+                  s.x.data(),
+                  s.y.data(),
+                  s.z.data(),
+                  s.vx.data(),
+                  s.vy.data(),
+                  s.vz.data(),
+                  s.wx.data(),
+                  s.wy.data(),
+                  s.wz.data(),
+                  s.floor_nx.data(),
+                  s.floor_ny.data(),
+                  s.floor_nz.data(),
+                  s.fx.data(),
+                  s.fy.data(),
+                  s.fz.data(),
+                  s.tx.data(),
+                  s.ty.data(),
+                  s.tz.data(),
+                  walls.overlap.data(),
+                  walls.spring.data(),
+                  walls.contacts.data()};
 }
 
 }  // namespace
 
 namespace reference {
 
-void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
-                       State& s) {
+void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full, State& s) {
   run_pair_loop(ctx, full, DipoleEval{law}, s);
 }
 
-double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
-                     const State& s) {
+double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full, const State& s) {
   double u = 0.0;
   const int n = static_cast<int>(s.size());
   for (int i = 0; i < n; ++i)
@@ -450,7 +484,11 @@ ContactEval contact_eval(const ForceContext& ctx, State& s, Tally& tally) {
   const Derived& d = *ctx.d;
   const double a = p.bead.diameter;
   return ContactEval{ContactLaw::make(p.contact.k_n, d.gamma_bead, p.contact.mu, p.contact.k_t, p.run.dt, d.mt_bead),
-                     a * a, a, d.radius, &s, &tally};
+                     a * a,
+                     a,
+                     d.radius,
+                     &s,
+                     &tally};
 }
 }  // namespace
 
@@ -486,32 +524,32 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
 #pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    std::int32_t e = start[i];
-    for (int k = off[i]; k < off[i + 1]; ++k)
-      if (idx[k] > i) {
-        cp.half[k] = e;
-        cp.hi[e] = i;
-        cp.hj[e] = idx[k];
-        ++e;
-      } else {
-        cp.half[k] = -1;  // found below
-      }
-  }
-  // (the loop's barrier: every row's own entries are numbered before they are looked up)
-#pragma omp for schedule(static) reduction(| : asymmetric)
-  for (int i = 0; i < n; ++i)
-    for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
-      const int j = full.index[k];
-      if (j > i) continue;
-      // Entry k is (i, j) with j < i: its pair is the entry (j, i) of j's row.
-      for (int q = full.offset[j]; q < full.offset[j + 1]; ++q)
-        if (full.index[q] == i) {
-          cp.half[k] = cp.half[q];
-          break;
+    for (int i = 0; i < n; ++i) {
+      std::int32_t e = start[i];
+      for (int k = off[i]; k < off[i + 1]; ++k)
+        if (idx[k] > i) {
+          cp.half[k] = e;
+          cp.hi[e] = i;
+          cp.hj[e] = idx[k];
+          ++e;
+        } else {
+          cp.half[k] = -1;  // found below
         }
-      asymmetric |= cp.half[k] < 0;
     }
+    // (the loop's barrier: every row's own entries are numbered before they are looked up)
+#pragma omp for schedule(static) reduction(| : asymmetric)
+    for (int i = 0; i < n; ++i)
+      for (int k = full.offset[i]; k < full.offset[i + 1]; ++k) {
+        const int j = full.index[k];
+        if (j > i) continue;
+        // Entry k is (i, j) with j < i: its pair is the entry (j, i) of j's row.
+        for (int q = full.offset[j]; q < full.offset[j + 1]; ++q)
+          if (full.index[q] == i) {
+            cp.half[k] = cp.half[q];
+            break;
+          }
+        asymmetric |= cp.half[k] < 0;
+      }
   }
   if (asymmetric) throw std::logic_error("index_contact_pairs: the list is not symmetric");
   // Scratch sized, not cleared: every place is written in a step before it is read.
@@ -522,36 +560,48 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
   for (auto* v : {&cp.fx, &cp.fy, &cp.fz, &cp.tx, &cp.ty, &cp.tz, &cp.delta}) v->resize(h);
 }
 
-void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
-                        Tally& tally, const FusedKick* kick) {
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s, Tally& tally,
+                        const FusedKick* kick) {
   const ContactEval ev0 = contact_eval(ctx, s, tally);
   team(ctx.threads, [&] {
-  // Each thread's own copies of the pass's constants and pointers: locals that the byte
-  // stores into `touch` cannot alias, so they stay in registers (captured references were
-  // reloaded after every such store: the pass ran at half speed).
-  const ContactEval ev = ev0;
-  const int n = static_cast<int>(s.size());
-  const double* __restrict x = s.x.data();
-  const double* __restrict y = s.y.data();
-  const double* __restrict z = s.z.data();
-  const std::int32_t* __restrict idx = full.index.data();
-  const std::int32_t* __restrict off = full.offset.data();
-  const lanes::Sides<double> sides(ctx.box.lx, ctx.box.ly);
-  const bool periodic = ctx.box.periodic;
-  std::uint8_t* __restrict touch = cp.touch.data();
-  std::int32_t* __restrict slot = cp.slot.data();
-  const std::int32_t* __restrict half = cp.half.data();
-  const std::int32_t* __restrict hi = cp.hi.data();
-  const std::int32_t* __restrict hj = cp.hj.data();
-  std::int32_t* __restrict ci = cp.ci.data();
-  std::int32_t* __restrict cj = cp.cj.data();
-  double* __restrict cfx = cp.fx.data(); double* __restrict cfy = cp.fy.data(); double* __restrict cfz = cp.fz.data();
-  double* __restrict ctqx = cp.tx.data(); double* __restrict ctqy = cp.ty.data(); double* __restrict ctqz = cp.tz.data();
-  double* __restrict cdl = cp.delta.data();
-  const double* __restrict vx = s.vx.data(); const double* __restrict vy = s.vy.data(); const double* __restrict vz = s.vz.data();
-  const double* __restrict wx = s.wx.data(); const double* __restrict wy = s.wy.data(); const double* __restrict wz = s.wz.data();
-  double* __restrict fxs = s.fx.data(); double* __restrict fys = s.fy.data(); double* __restrict fzs = s.fz.data();
-  double* __restrict txs = s.tx.data(); double* __restrict tys = s.ty.data(); double* __restrict tzs = s.tz.data();
+    // Each thread's own copies of the pass's constants and pointers: locals that the byte
+    // stores into `touch` cannot alias, so they stay in registers (captured references were
+    // reloaded after every such store: the pass ran at half speed).
+    const ContactEval ev = ev0;
+    const int n = static_cast<int>(s.size());
+    const double* __restrict x = s.x.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict z = s.z.data();
+    const std::int32_t* __restrict idx = full.index.data();
+    const std::int32_t* __restrict off = full.offset.data();
+    const lanes::Sides<double> sides(ctx.box.lx, ctx.box.ly);
+    const bool periodic = ctx.box.periodic;
+    std::uint8_t* __restrict touch = cp.touch.data();
+    std::int32_t* __restrict slot = cp.slot.data();
+    const std::int32_t* __restrict half = cp.half.data();
+    const std::int32_t* __restrict hi = cp.hi.data();
+    const std::int32_t* __restrict hj = cp.hj.data();
+    std::int32_t* __restrict ci = cp.ci.data();
+    std::int32_t* __restrict cj = cp.cj.data();
+    double* __restrict cfx = cp.fx.data();
+    double* __restrict cfy = cp.fy.data();
+    double* __restrict cfz = cp.fz.data();
+    double* __restrict ctqx = cp.tx.data();
+    double* __restrict ctqy = cp.ty.data();
+    double* __restrict ctqz = cp.tz.data();
+    double* __restrict cdl = cp.delta.data();
+    const double* __restrict vx = s.vx.data();
+    const double* __restrict vy = s.vy.data();
+    const double* __restrict vz = s.vz.data();
+    const double* __restrict wx = s.wx.data();
+    const double* __restrict wy = s.wy.data();
+    const double* __restrict wz = s.wz.data();
+    double* __restrict fxs = s.fx.data();
+    double* __restrict fys = s.fy.data();
+    double* __restrict fzs = s.fz.data();
+    double* __restrict txs = s.tx.data();
+    double* __restrict tys = s.ty.data();
+    double* __restrict tzs = s.tz.data();
     // 1. Each pair once (its half entry): which touch, eight pairs per instruction.  Each
     // thread takes a contiguous share of the half entries and puts its contacts at the
     // places from its share's first on (its own places).
@@ -606,15 +656,25 @@ void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, Cont
           if (!touch[e]) continue;
           const int c = slot[e];
           if (own) {
-            fx += cfx[c]; fy += cfy[c]; fz += cfz[c];
+            fx += cfx[c];
+            fy += cfy[c];
+            fz += cfz[c];
           } else {
-            fx += -cfx[c]; fy += -cfy[c]; fz += -cfz[c];
+            fx += -cfx[c];
+            fy += -cfy[c];
+            fz += -cfz[c];
           }
-          tx += ctqx[c]; ty += ctqy[c]; tz += ctqz[c];
+          tx += ctqx[c];
+          ty += ctqy[c];
+          tz += ctqz[c];
           ev.count(cdl[c], loc);
         }
-        fxs[i] += fx; fys[i] += fy; fzs[i] += fz;
-        txs[i] += tx; tys[i] += ty; tzs[i] += tz;
+        fxs[i] += fx;
+        fys[i] += fy;
+        fzs[i] += fz;
+        txs[i] += tx;
+        tys[i] += ty;
+        tzs[i] += tz;
         ev.finish(i, loc);
       }
     });

@@ -14,10 +14,10 @@
 #include <cmath>
 #include <cstdint>
 
-#include "sim/physics/laws.hpp"
-#include "sim/physics/neighbour.hpp"
 #include "sim/model/params.hpp"
 #include "sim/model/state.hpp"
+#include "sim/physics/laws.hpp"
+#include "sim/physics/neighbour.hpp"
 
 namespace magbeads::sim {
 
@@ -42,11 +42,11 @@ void sample_tilt_angle(Rng& rng, double alpha, double& nx, double& ny, double& n
 
 /// What a force evaluation measured on the way.
 struct ForceStats {
-  double max_overlap = 0.0;   ///< largest overlap |delta| [m] over all contacts
-  int max_overlap_bead = -1;  ///< a bead of that contact
-  int contacts = 0;           ///< bead-bead contacts
-  int wall_contacts = 0;      ///< bead-wall contacts
-  double spring_energy = 0.0; ///< sum of k_n delta^2 / 2 over contacts [J]
+  double max_overlap = 0.0;    ///< largest overlap |delta| [m] over all contacts
+  int max_overlap_bead = -1;   ///< a bead of that contact
+  int contacts = 0;            ///< bead-bead contacts
+  int wall_contacts = 0;       ///< bead-wall contacts
+  double spring_energy = 0.0;  ///< sum of k_n delta^2 / 2 over contacts [J]
 };
 
 /// Everything the force evaluation needs that does not change during a step.
@@ -60,9 +60,9 @@ struct ForceContext {
 /// Per-bead tallies a force pass writes (bead i only), reduced in bead order
 /// afterwards so that the totals do not depend on the thread count.
 struct Tally {
-  std::vector<double> overlap;   ///< largest overlap |delta| of bead i [m]
-  std::vector<double> spring;    ///< spring energy k delta^2/2 of bead i's contacts [J]
-  std::vector<int> contacts;     ///< contacts of bead i
+  std::vector<double> overlap;        ///< largest overlap |delta| of bead i [m]
+  std::vector<double> spring;         ///< spring energy k delta^2/2 of bead i's contacts [J]
+  std::vector<int> contacts;          ///< contacts of bead i
   std::vector<std::uint8_t> at_side;  ///< the wall pass's scratch: bead i within R of a side wall
   void reset(std::size_t n) {
     overlap.assign(n, 0.0);
@@ -71,7 +71,6 @@ struct Tally {
     at_side.assign(n, 0);
   }
 };
-
 
 /// What the one-sided contact pass keeps for a full contact list: its pairs (i, j), i < j, once
 /// each ("half" entries, in the order of i's row), and for every entry of the full list the
@@ -95,8 +94,8 @@ void index_contact_pairs(const NeighbourList& full, ContactPairs& cp, int thread
 /// kick: when the contacts are the step's last forces, the step's closing kick (sim/physics/kick.hpp),
 /// run on each block of beads as soon as its sums are in; each thread's checks go to
 /// kick->checks[team_rank()].
-void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s,
-                        Tally& tally, const FusedKick* kick = nullptr);
+void add_contact_forces(const ForceContext& ctx, const NeighbourList& full, ContactPairs& cp, State& s, Tally& tally,
+                        const FusedKick* kick = nullptr);
 /// Sandpaper floor (Eq. 6), lid and side walls at time t, and gravity.  Starts
 /// and ends floor contacts first; new ones draw their tilted normals serially, in bead order.
 /// Called inside a parallel region (sim/physics/parallel.hpp) it ends without a barrier: the caller

@@ -12,21 +12,21 @@
 
 #include <algorithm>
 
-#include "sim/physics/parallel.hpp"
 #include "sim/model/state.hpp"
+#include "sim/physics/parallel.hpp"
 
 namespace magbeads::sim {
 
 /// The coefficients of a closing kick: v += hm F, omega += hi T, and the impulses that close the
 /// near and far blocks of the time-step split (0 away from a block's end; sim/physics/world.hpp).
 struct ClosingKick {
-  double hm = 0.0;       ///< dt / 2m [s/kg]
-  double hi = 0.0;       ///< dt / 2I [s/(kg m^2)]
-  double cn = 0.0;       ///< near block's closing impulse, m_near dt / 2m [s/kg] (0 unless it closes)
-  double cf = 0.0;       ///< far block's closing impulse, k dt / 2m [s/kg] (0 unless it closes)
-  bool impulses = false; ///< a block closes: add cn G_near and cf G_far too
-  double mass = 0.0;     ///< bead mass m [kg]
-  double inertia = 0.0;  ///< bead moment of inertia I [kg m^2]
+  double hm = 0.0;        ///< dt / 2m [s/kg]
+  double hi = 0.0;        ///< dt / 2I [s/(kg m^2)]
+  double cn = 0.0;        ///< near block's closing impulse, m_near dt / 2m [s/kg] (0 unless it closes)
+  double cf = 0.0;        ///< far block's closing impulse, k dt / 2m [s/kg] (0 unless it closes)
+  bool impulses = false;  ///< a block closes: add cn G_near and cf G_far too
+  double mass = 0.0;      ///< bead mass m [kg]
+  double inertia = 0.0;   ///< bead moment of inertia I [kg m^2]
 };
 
 /// What the kick's checks found, per thread (one cache line each: threads write their own).
@@ -48,21 +48,43 @@ struct FusedKick {
 template <bool Impulses>
 inline void closing_kick(State& s, const ClosingKick& k, int begin, int end, KickCheck& c) {
   const double hm = k.hm, hi = k.hi, cn = k.cn, cf = k.cf, m = k.mass, inertia = k.inertia;
-  const double* __restrict x = s.x.data(); const double* __restrict y = s.y.data(); const double* __restrict z = s.z.data();
-  double* __restrict vx = s.vx.data(); double* __restrict vy = s.vy.data(); double* __restrict vz = s.vz.data();
-  double* __restrict wx = s.wx.data(); double* __restrict wy = s.wy.data(); double* __restrict wz = s.wz.data();
-  const double* __restrict fx = s.fx.data(); const double* __restrict fy = s.fy.data(); const double* __restrict fz = s.fz.data();
-  const double* __restrict tx = s.tx.data(); const double* __restrict ty = s.ty.data(); const double* __restrict tz = s.tz.data();
-  const double* __restrict gfx = s.ffx.data(); const double* __restrict gfy = s.ffy.data(); const double* __restrict gfz = s.ffz.data();
-  const double* __restrict gnx = s.nfx.data(); const double* __restrict gny = s.nfy.data(); const double* __restrict gnz = s.nfz.data();
+  const double* __restrict x = s.x.data();
+  const double* __restrict y = s.y.data();
+  const double* __restrict z = s.z.data();
+  double* __restrict vx = s.vx.data();
+  double* __restrict vy = s.vy.data();
+  double* __restrict vz = s.vz.data();
+  double* __restrict wx = s.wx.data();
+  double* __restrict wy = s.wy.data();
+  double* __restrict wz = s.wz.data();
+  const double* __restrict fx = s.fx.data();
+  const double* __restrict fy = s.fy.data();
+  const double* __restrict fz = s.fz.data();
+  const double* __restrict tx = s.tx.data();
+  const double* __restrict ty = s.ty.data();
+  const double* __restrict tz = s.tz.data();
+  const double* __restrict gfx = s.ffx.data();
+  const double* __restrict gfy = s.ffy.data();
+  const double* __restrict gfz = s.ffz.data();
+  const double* __restrict gnx = s.nfx.data();
+  const double* __restrict gny = s.nfy.data();
+  const double* __restrict gnz = s.nfz.data();
   double p = 0.0, e = 0.0;
 #pragma omp simd reduction(+ : p) reduction(max : e)
   for (int i = begin; i < end; ++i) {
-    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
+    vx[i] += hm * fx[i];
+    vy[i] += hm * fy[i];
+    vz[i] += hm * fz[i];
+    wx[i] += hi * tx[i];
+    wy[i] += hi * ty[i];
+    wz[i] += hi * tz[i];
     if constexpr (Impulses) {
-      vx[i] += cn * gnx[i]; vy[i] += cn * gny[i]; vz[i] += cn * gnz[i];
-      vx[i] += cf * gfx[i]; vy[i] += cf * gfy[i]; vz[i] += cf * gfz[i];
+      vx[i] += cn * gnx[i];
+      vy[i] += cn * gny[i];
+      vz[i] += cn * gnz[i];
+      vx[i] += cf * gfx[i];
+      vy[i] += cf * gfy[i];
+      vz[i] += cf * gfz[i];
     }
     p += (x[i] + y[i] + z[i] + vx[i] + vy[i] + vz[i] + wx[i] + wy[i] + wz[i]) * 0.0;
     e = std::max(e, m * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +

@@ -29,9 +29,13 @@ namespace magbeads::sim::lanes {
 template <class V>
 inline V splat(double x);
 template <>
-inline double splat<double>(double x) { return x; }
+inline double splat<double>(double x) {
+  return x;
+}
 template <>
-inline float splat<float>(double x) { return static_cast<float>(x); }
+inline float splat<float>(double x) {
+  return static_cast<float>(x);
+}
 
 inline double fmadd(double a, double b, double c) { return a * b + c; }
 inline double fnmadd(double a, double b, double c) { return c - a * b; }
@@ -55,9 +59,13 @@ inline double min_image(double d, double len, double ilen) { return d - len * st
 
 #if defined(__AVX512F__)
 template <>
-inline __m512d splat<__m512d>(double x) { return _mm512_set1_pd(x); }
+inline __m512d splat<__m512d>(double x) {
+  return _mm512_set1_pd(x);
+}
 template <>
-inline __m512 splat<__m512>(double x) { return _mm512_set1_ps(static_cast<float>(x)); }
+inline __m512 splat<__m512>(double x) {
+  return _mm512_set1_ps(static_cast<float>(x));
+}
 
 inline __m512d fmadd(__m512d a, __m512d b, __m512d c) { return _mm512_fmadd_pd(a, b, c); }
 inline __m512d fnmadd(__m512d a, __m512d b, __m512d c) { return _mm512_fnmadd_pd(a, b, c); }
@@ -77,8 +85,8 @@ inline void inverse_root(__m512d r2, __m512d& ir, __m512d& ir2) {
 }
 inline void inverse_root(__m512 r2, __m512& ir, __m512& ir2) {
   ir = _mm512_rsqrt14_ps(r2);
-  ir = _mm512_mul_ps(ir, _mm512_fnmadd_ps(_mm512_mul_ps(_mm512_set1_ps(0.5f), r2), _mm512_mul_ps(ir, ir),
-                                          _mm512_set1_ps(1.5f)));
+  ir = _mm512_mul_ps(
+      ir, _mm512_fnmadd_ps(_mm512_mul_ps(_mm512_set1_ps(0.5f), r2), _mm512_mul_ps(ir, ir), _mm512_set1_ps(1.5f)));
   ir2 = _mm512_mul_ps(ir, ir);
 }
 
@@ -101,7 +109,8 @@ struct PairsD {
 inline PairsD pairs_within(__m512d dx, __m512d dy, __m512d dz, __mmask8 live, __m512d reach2) {
   PairsD p;
   p.r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
-  p.in = _mm512_mask_cmp_pd_mask(live, p.r2, reach2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(p.r2, _mm512_setzero_pd(), _CMP_GT_OQ);
+  p.in = _mm512_mask_cmp_pd_mask(live, p.r2, reach2, _CMP_LT_OQ) &
+         _mm512_cmp_pd_mask(p.r2, _mm512_setzero_pd(), _CMP_GT_OQ);
   p.r2 = _mm512_mask_blend_pd(p.in, _mm512_set1_pd(1.0), p.r2);
   inverse_root(p.r2, p.ir, p.ir2);
   return p;
@@ -113,7 +122,8 @@ struct PairsF {
 inline PairsF pairs_within(__m512 dx, __m512 dy, __m512 dz, __mmask16 live, __m512 reach2) {
   PairsF p;
   p.r2 = _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz)));
-  p.in = _mm512_mask_cmp_ps_mask(live, p.r2, reach2, _CMP_LT_OQ) & _mm512_cmp_ps_mask(p.r2, _mm512_setzero_ps(), _CMP_GT_OQ);
+  p.in = _mm512_mask_cmp_ps_mask(live, p.r2, reach2, _CMP_LT_OQ) &
+         _mm512_cmp_ps_mask(p.r2, _mm512_setzero_ps(), _CMP_GT_OQ);
   p.r2 = _mm512_mask_blend_ps(p.in, _mm512_set1_ps(1.0f), p.r2);
   inverse_root(p.r2, p.ir, p.ir2);
   return p;

@@ -49,9 +49,7 @@ struct DipoleSplit {
   double r_out = 0.0;  ///< r_s [m]: pairs farther are wholly far
   double inv_w = 0.0;  ///< 1/w [1/m]
 
-  static DipoleSplit make(double near_cutoff, double width) {
-    return {near_cutoff - width, near_cutoff, 1.0 / width};
-  }
+  static DipoleSplit make(double near_cutoff, double width) { return {near_cutoff - width, near_cutoff, 1.0 / width}; }
   /// S(r) [1] and dS/dr [1/m] (clamped outside the switching region).
   inline void at(double r, double& S, double& dS) const;
 };
@@ -101,14 +99,16 @@ template <class V>
 struct Switch {
   V r_in, inv_w, m30_inv_w;
   explicit Switch(const DipoleSplit& sp)
-      : r_in(lanes::splat<V>(sp.r_in)), inv_w(lanes::splat<V>(sp.inv_w)), m30_inv_w(lanes::splat<V>(-30.0 * sp.inv_w)) {}
+      : r_in(lanes::splat<V>(sp.r_in)),
+        inv_w(lanes::splat<V>(sp.inv_w)),
+        m30_inv_w(lanes::splat<V>(-30.0 * sp.inv_w)) {}
   /// 1 - S [1] and S' [1/m] at distance r [m].
   void at(V r, V& one_minus_s, V& ds) const {
     V u = (r - r_in) * inv_w;
     u = lanes::vmin(lanes::vmax(u, lanes::splat<V>(0.0)), lanes::splat<V>(1.0));
     const V u2 = u * u, v = lanes::splat<V>(1.0) - u;
-    one_minus_s = (u2 * u) * lanes::fmadd(lanes::fmadd(lanes::splat<V>(6.0), u, lanes::splat<V>(-15.0)), u,
-                                          lanes::splat<V>(10.0));
+    one_minus_s = (u2 * u) *
+                  lanes::fmadd(lanes::fmadd(lanes::splat<V>(6.0), u, lanes::splat<V>(-15.0)), u, lanes::splat<V>(10.0));
     ds = m30_inv_w * (u2 * (v * v));
   }
 };
@@ -154,8 +154,7 @@ inline void DipoleSplit::at(double r, double& S, double& dS) const {
 /// Near (Far = false) or far (Far = true) part of the Eq. 2 force on bead j from bead i, for
 /// r = r_j - r_i within the cutoff (the caller masks r >= r_c); see DipoleSplit.
 template <bool Far, class V>
-inline void split_dipole_force(const DipoleLaw& l, const DipoleSplit& sp, V dx, V dy, V dz, V r2, V& fx, V& fy,
-                               V& fz) {
+inline void split_dipole_force(const DipoleLaw& l, const DipoleSplit& sp, V dx, V dy, V dz, V r2, V& fx, V& fy, V& fz) {
   V ir, ir2;
   lanes::inverse_root(r2, ir, ir2);
   const law::Dipole<V> d(l);
@@ -184,10 +183,10 @@ inline void split_dipole_force(const DipoleLaw& l, const DipoleSplit& sp, V dx, 
 /// stop a slip within one step but never reverse it.  Coulomb's bound then
 /// caps the magnitude.
 struct ContactLaw {
-  double k_n = 0.0;    ///< k_n [N/m] (Eq. 4)
-  double gamma = 0.0;  ///< gamma_n [kg/s] of this contact kind (Eq. 4)
-  double mu = 0.0;     ///< mu [1] (Eq. 5)
-  double kt_eff = 0.0; ///< k_t / (1 + k_t dt / m_t) [N s/m], the implicit tangential constant (Eq. 5)
+  double k_n = 0.0;     ///< k_n [N/m] (Eq. 4)
+  double gamma = 0.0;   ///< gamma_n [kg/s] of this contact kind (Eq. 4)
+  double mu = 0.0;      ///< mu [1] (Eq. 5)
+  double kt_eff = 0.0;  ///< k_t / (1 + k_t dt / m_t) [N s/m], the implicit tangential constant (Eq. 5)
 
   static ContactLaw make(double kn, double gamma_n, double mu, double kt, double dt, double mt) {
     return {kn, gamma_n, mu, kt / (1.0 + kt * dt / mt)};
@@ -198,8 +197,7 @@ struct ContactLaw {
 
   /// Tangential force [N] on the body whose contact point slips at u_t = (ux, uy, uz) [m/s]
   /// relative to the other, given |F_n| (Eq. 5, implicit, Coulomb-bounded).
-  void tangential(double ux, double uy, double uz, double fn_abs, double& ftx, double& fty,
-                  double& ftz) const {
+  void tangential(double ux, double uy, double uz, double fn_abs, double& ftx, double& fty, double& ftz) const {
     const double sx = -kt_eff * ux, sy = -kt_eff * uy, sz = -kt_eff * uz;
     const double mag2 = sx * sx + sy * sy + sz * sz;
     const double cap = mu * fn_abs;

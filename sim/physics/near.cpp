@@ -30,9 +30,9 @@ inline void near_pairs(const Pairs& p, const law::Dipole<V>& dl, const law::Swit
 // gathered, 1/r from vrsqrt14pd refined by two Newton steps (error ~1e-16), the same
 // arithmetic as the cluster kernel's near part (cluster.cpp).
 template <bool Periodic>
-inline void near_bead_avx512(const double* x, const double* y, const double* z, const std::int32_t* idx, int b,
-                             int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2, const Box& box,
-                             double& fx, double& fy, double& fz) {
+inline void near_bead_avx512(const double* x, const double* y, const double* z, const std::int32_t* idx, int b, int e,
+                             int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2, const Box& box, double& fx,
+                             double& fy, double& fz) {
   const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
   const __m512d zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
   const law::Dipole<__m512d> dl(law);
@@ -59,9 +59,9 @@ inline void near_bead_avx512(const double* x, const double* y, const double* z, 
 // column per iteration; the same arithmetic per pair as near_bead_avx512, summed per lane in
 // the row's order, with no horizontal sums.  Writes the eight rows' forces to fx, fy, fz.
 template <bool Periodic>
-inline void near_block_avx512(const double* x, const double* y, const double* z, const std::int32_t* ell,
-                              int width, int a0, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
-                              const Box& box, double* fx, double* fy, double* fz) {
+inline void near_block_avx512(const double* x, const double* y, const double* z, const std::int32_t* ell, int width,
+                              int a0, const DipoleLaw& law, const DipoleSplit& sp, double rs2, const Box& box,
+                              double* fx, double* fy, double* fz) {
   const __m512d xi = _mm512_loadu_pd(x + a0), yi = _mm512_loadu_pd(y + a0), zi = _mm512_loadu_pd(z + a0);
   const __m512d zero = _mm512_setzero_pd(), vrs2 = _mm512_set1_pd(rs2);
   const law::Dipole<__m512d> dl(law);
@@ -88,8 +88,8 @@ inline void near_block_avx512(const double* x, const double* y, const double* z,
 // position would lose ~4e-9 m of each), then the force is evaluated and summed in float:
 // 1/r from vrsqrt14ps and one Newton step (~23 bits).
 template <bool Periodic>
-inline void near_bead_avx512_single(const double* x, const double* y, const double* z, const std::int32_t* idx,
-                                    int b, int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
+inline void near_bead_avx512_single(const double* x, const double* y, const double* z, const std::int32_t* idx, int b,
+                                    int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                                     const Box& box, double& fx, double& fy, double& fz) {
   const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]), zi = _mm512_set1_pd(z[i]);
   const lanes::Sides<__m512d> sides(box.lx, box.ly);
@@ -135,9 +135,9 @@ inline void near_bead_avx512_single(const double* x, const double* y, const doub
 
 // The same, one neighbour at a time (split_dipole_force, laws.hpp).
 template <bool Periodic>
-inline void near_bead_portable(const double* x, const double* y, const double* z, const std::int32_t* idx, int b,
-                               int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
-                               const Box& box, double& fx, double& fy, double& fz) {
+inline void near_bead_portable(const double* x, const double* y, const double* z, const std::int32_t* idx, int b, int e,
+                               int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2, const Box& box,
+                               double& fx, double& fy, double& fz) {
   const double xi = x[i], yi = y[i], zi = z[i];
   const lanes::Sides<double> sides(box.lx, box.ly);
   fx = fy = fz = 0.0;
@@ -158,8 +158,8 @@ inline void near_bead_portable(const double* x, const double* y, const double* z
 
 // Single precision, one neighbour at a time: the separation in double, the rest in float.
 template <bool Periodic>
-inline void near_bead_portable_single(const double* x, const double* y, const double* z, const std::int32_t* idx,
-                                      int b, int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
+inline void near_bead_portable_single(const double* x, const double* y, const double* z, const std::int32_t* idx, int b,
+                                      int e, int i, const DipoleLaw& law, const DipoleSplit& sp, double rs2,
                                       const Box& box, double& fx, double& fy, double& fz) {
   const double xi = x[i], yi = y[i], zi = z[i];
   const lanes::Sides<double> sides(box.lx, box.ly);
@@ -186,39 +186,37 @@ inline void near_bead_portable_single(const double* x, const double* y, const do
 // bead bead[a] of the arrays ox, oy, oz (bead = nullptr: a itself).
 template <bool Periodic, bool Single>
 void near_rows(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, const double* x, const double* y,
-               const double* z, const NeighbourList& L, const std::int32_t* bead, double* ox, double* oy,
-               double* oz) {
+               const double* z, const NeighbourList& L, const std::int32_t* bead, double* ox, double* oy, double* oz) {
   const int n = static_cast<int>(L.offset.size()) - 1;
   const std::int32_t* __restrict idx = L.index.data();
   const std::int32_t* __restrict off = L.offset.data();
   // The near part vanishes beyond r_s (S = 0 there, and S' = 0 from r_s on).
   const double rs2 = std::min(sp.r_out * sp.r_out, law.rc2);
   team(ctx.threads, [&] {
-  const Share rows = team_share(n);
-  for (int a = rows.begin; a < rows.end; ++a) {
-    double fx, fy, fz;
-    if constexpr (Single) {
+    const Share rows = team_share(n);
+    for (int a = rows.begin; a < rows.end; ++a) {
+      double fx, fy, fz;
+      if constexpr (Single) {
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
-      near_bead_avx512_single<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
+        near_bead_avx512_single<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #else
       near_bead_portable_single<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #endif
-    } else {
+      } else {
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-      near_bead_avx512<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
+        near_bead_avx512<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #else
       near_bead_portable<Periodic>(x, y, z, idx, off[a], off[a + 1], a, law, sp, rs2, ctx.box, fx, fy, fz);
 #endif
+      }
+      const int i = bead ? bead[a] : a;
+      ox[i] += fx;
+      oy[i] += fy;
+      oz[i] += fz;
     }
-    const int i = bead ? bead[a] : a;
-    ox[i] += fx;
-    oy[i] += fy;
-    oz[i] += fz;
-  }
-  team_sync();
+    team_sync();
   });
 }
-
 
 template <bool Periodic, bool Single>
 void near_laid_out(const ForceContext& ctx, const DipoleLaw& law, const DipoleSplit& sp, NearLayout& L, State& s,

@@ -13,9 +13,9 @@
 // every thread count.
 #pragma once
 
+#include "sim/model/state.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/physics/neighbour.hpp"
-#include "sim/model/state.hpp"
 
 #include <cstdint>
 #include <vector>

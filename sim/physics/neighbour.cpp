@@ -15,10 +15,10 @@ namespace {
 // A 2-D grid of square-ish bins covering [0, Lx) x [0, Ly).
 struct Grid {
   int nx = 1, ny = 1;
-  double cx = 1.0, cy = 1.0;         // bin size [m]
-  std::vector<std::int32_t> start;   // nx*ny + 1 bin starts into order
-  std::vector<std::int32_t> order;   // bead indices sorted by bin, increasing within a bin
-  std::vector<double> xs, ys;        // their positions in that order [m] (read bin by bin)
+  double cx = 1.0, cy = 1.0;        // bin size [m]
+  std::vector<std::int32_t> start;  // nx*ny + 1 bin starts into order
+  std::vector<std::int32_t> order;  // bead indices sorted by bin, increasing within a bin
+  std::vector<double> xs, ys;       // their positions in that order [m] (read bin by bin)
   // Neighbour bins of bin b, unique and sorted, as runs r = stencil_start[b] ..
   // stencil_start[b + 1] - 1 of consecutive bins [stencil[2r], stencil[2r + 1])
   // (NeighbourList::Stencil's arrays).
@@ -269,7 +269,6 @@ void set_reference(State& s, const Box& box) {
     }
     s.ref_x[i] = s.x[i];
     s.ref_y[i] = s.y[i];
-
   }
 }
 

@@ -68,8 +68,7 @@ struct NeighbourList {
 /// `list` within inner->cutoff, in list's order (what filter_list would make of it; the
 /// contact list from the near dipole list at every rebuild).  inner->half must equal
 /// list.half and inner->cutoff must not exceed list.cutoff (std::invalid_argument).
-void build_list(const State& s, const Box& box, NeighbourList& list, int threads = 1,
-                NeighbourList* inner = nullptr);
+void build_list(const State& s, const Box& box, NeighbourList& list, int threads = 1, NeighbourList* inner = nullptr);
 
 /// Fills list with the pairs of `from` whose horizontal distance (at s) is below list.cutoff,
 /// in from's order: a shorter-ranged list from a longer one built from the same positions,
@@ -77,7 +76,6 @@ void build_list(const State& s, const Box& box, NeighbourList& list, int threads
 /// the near list's own search; this is the reference that list is tested against.)  list.half
 /// must equal from.half and list.cutoff must not exceed from.cutoff (std::invalid_argument).
 void filter_list(const State& s, const Box& box, const NeighbourList& from, NeighbourList& list, int threads = 1);
-
 
 /// True when some bead moved more than skin/2 horizontally from its reference position.
 bool needs_rebuild(const State& s, double skin);

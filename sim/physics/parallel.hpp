@@ -205,7 +205,8 @@ inline Share team_share(int n) {
     auto at = [&](int q) { return q == t ? n : static_cast<int>(static_cast<double>(n) * b->bound(q)); };
     return {at(r), at(r + 1)};
   }
-  return {static_cast<int>(static_cast<long long>(n) * r / t), static_cast<int>(static_cast<long long>(n) * (r + 1) / t)};
+  return {static_cast<int>(static_cast<long long>(n) * r / t),
+          static_cast<int>(static_cast<long long>(n) * (r + 1) / t)};
 }
 
 /// Runs body() on a team of `threads` threads: the enclosing parallel region's team when

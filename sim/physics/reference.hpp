@@ -17,11 +17,9 @@ namespace magbeads::sim::reference {
 /// Dipole forces (Eq. 2) from a full Verlet list, added to s.f*; runs on ctx.threads threads,
 /// bit-identical for every thread count.  The plain reference implementation: World uses
 /// the cluster-pair layout (cluster.hpp), which tests compare against this.
-void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
-                       State& s);
+void add_dipole_forces(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full, State& s);
 /// Total dipolar potential energy [J] of the pairs in the full list (each pair once).
-double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full,
-                     const State& s);
+double dipole_energy(const ForceContext& ctx, const DipoleLaw& law, const NeighbourList& full, const State& s);
 /// Bead-bead contact forces and torques (Eq. 3-5) from the full contact-range list;
 /// adds each contact to both beads' tallies.  Evaluates each contact from both beads: the
 /// plain reference of the one-sided pass (forces.hpp).

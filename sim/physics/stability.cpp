@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "sim/physics/forces.hpp"
 #include "sim/model/diagnostic.hpp"
+#include "sim/physics/forces.hpp"
 
 namespace magbeads::sim {
 
@@ -88,7 +88,10 @@ Margins stability_margins(const Model& p) {
     if (g > 0) out.items.push_back(dt_margin("dashpot", "bead-bead dashpot m_eff/gamma_n", 0.5 * m / g, dt, 1.0));
   }
   if (kn_ok) {
-    struct Wall { const char* name; double e, gamma; };
+    struct Wall {
+      const char* name;
+      double e, gamma;
+    };
     const Wall walls[] = {{"floor", p.contact.e_floor, d.gamma_floor},
                           {"lid", p.contact.e_lid, d.gamma_lid},
                           {"side", p.contact.e_side, d.gamma_side}};
@@ -203,18 +206,19 @@ std::vector<Diagnostic> stability_diagnostics(const Model& p) {
     if (m.ok()) continue;
     std::string msg;
     if (m.name == "overlap") {
-      msg = "contact.k_n = " + num(p.contact.k_n) + " N/m gives a predicted overlap of " + num(m.tau, 2) + " a (" + m.what +
-            "), beyond half of " + num(std::max(p.max_overlap, Model{}.max_overlap)) +
-            " a, where the run would stop (output.max_overlap); use contact.k_n >= " +
-            num(m.suggest, 2) + " N/m (and a run.dt its contact time allows), or a lower field or drive" + escape;
+      msg = "contact.k_n = " + num(p.contact.k_n) + " N/m gives a predicted overlap of " + num(m.tau, 2) + " a (" +
+            m.what + "), beyond half of " + num(std::max(p.max_overlap, Model{}.max_overlap)) +
+            " a, where the run would stop (output.max_overlap); use contact.k_n >= " + num(m.suggest, 2) +
+            " N/m (and a run.dt its contact time allows), or a lower field or drive" + escape;
     } else if (m.name == "contact") {
       // Keep the historical wording: tests and users search for it.
       msg = dt + " s gives only " + num(m.steps, 2) + " steps per bead-bead contact (t_c = " + num(m.tau, 2) +
             " s); use run.dt <= " + num(m.suggest, 2) + " s, or a softer contact.k_n" + escape;
     } else if (m.name == "far_block") {
       msg = "magnetic.far_every = " + std::to_string(p.magnetic.far_every) + " gives far-field blocks of " +
-            num(derive(p).far_every * ms.dt, 2) + " s, beyond a third of the bead-bead contact period (" + num(m.tau, 2) +
-            " s), where the impulse scheme resonates; use magnetic.far_every <= " + num(m.suggest, 3) + escape;
+            num(derive(p).far_every * ms.dt, 2) + " s, beyond a third of the bead-bead contact period (" +
+            num(m.tau, 2) + " s), where the impulse scheme resonates; use magnetic.far_every <= " + num(m.suggest, 3) +
+            escape;
     } else if (m.name == "vibration") {
       msg = dt + " s gives only " + num(m.steps, 2) + " steps per vibration period (1/f = " + num(m.tau, 2) +
             " s); use run.dt <= " + num(m.suggest, 2) + " s" + escape;
@@ -240,7 +244,9 @@ double plausible_kinetic_energy(const Model& p, double init_speed) {
   return e;
 }
 
-double kinetic_energy_bound(const Model& p, double init_speed) { return 100.0 * plausible_kinetic_energy(p, init_speed); }
+double kinetic_energy_bound(const Model& p, double init_speed) {
+  return 100.0 * plausible_kinetic_energy(p, init_speed);
+}
 
 std::string format_margins(const Margins& ms) {
   std::string out;
@@ -248,9 +254,11 @@ std::string format_margins(const Margins& ms) {
   for (const auto& m : ms.items) {
     const char* verdict = m.implicit ? "implicit: stable at any dt" : m.ok() ? "ok" : "TOO SHORT";
     if (m.name == "overlap") {
-      std::snprintf(line, sizeof line, "  %-13s predicted %.3g a (%s), need <= max(output.max_overlap, 0.1) / 2 = %g a: %s; %s the paper's a/100\n",
-                    m.name.c_str(), m.tau, m.what.c_str(), 0.5 * m.tau * m.steps, m.ok() ? "ok" : "TOO LARGE",
-                    m.tau <= 0.01 ? "within" : "beyond");
+      std::snprintf(
+          line, sizeof line,
+          "  %-13s predicted %.3g a (%s), need <= max(output.max_overlap, 0.1) / 2 = %g a: %s; %s the paper's a/100\n",
+          m.name.c_str(), m.tau, m.what.c_str(), 0.5 * m.tau * m.steps, m.ok() ? "ok" : "TOO LARGE",
+          m.tau <= 0.01 ? "within" : "beyond");
     } else if (m.implicit) {
       std::snprintf(line, sizeof line, "  %-13s k_t dt / m_t = %.3g (%s, tau = %.3g s): %s\n", m.name.c_str(),
                     1.0 / m.steps, m.what.c_str(), m.tau, verdict);
@@ -272,9 +280,12 @@ std::string summarize_margins(const Margins& ms) {
   char buf[160];
   for (const auto& m : ms.items) {
     if (!out.empty()) out += ", ";
-    if (m.name == "overlap") std::snprintf(buf, sizeof buf, "overlap %.2g a", m.tau);
-    else if (m.implicit) std::snprintf(buf, sizeof buf, "%s k_t dt/m_t = %.2g (implicit)", m.name.c_str(), 1.0 / m.steps);
-    else std::snprintf(buf, sizeof buf, "%s %.3g steps", m.name.c_str(), m.steps);
+    if (m.name == "overlap")
+      std::snprintf(buf, sizeof buf, "overlap %.2g a", m.tau);
+    else if (m.implicit)
+      std::snprintf(buf, sizeof buf, "%s k_t dt/m_t = %.2g (implicit)", m.name.c_str(), 1.0 / m.steps);
+    else
+      std::snprintf(buf, sizeof buf, "%s %.3g steps", m.name.c_str(), m.steps);
     out += buf;
     if (!m.ok()) out += " (TOO SHORT)";
   }

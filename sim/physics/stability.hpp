@@ -2,7 +2,7 @@
 // the scene validator and the tests.
 //
 // The step is an explicit leapfrog (world.hpp) except the tangential dashpot, which is
-// integrated implicitly (forces.hpp).  Each explicit force law has a time scale tau that
+// integrated implicitly (laws.hpp).  Each explicit force law has a time scale tau that
 // dt must resolve with at least `need` steps; a margin is tau / dt against need:
 //   contact (bead-bead, bead-wall)  t_c = pi / sqrt(k_n/m_eff - (gamma_n/2 m_eff)^2)    (Eq. 3-4), need 10
 //   dashpot                         m_eff / gamma_n, the e-folding time of the explicit dashpot, need 1
@@ -43,23 +43,23 @@ struct Diagnostic;
 
 /// One stability margin: a time scale of the model against the time step.
 struct Margin {
-  std::string name;      ///< "contact", "contact_wall", "dashpot", "tangential", "vibration", "magnetic", "overlap"
-  std::string what;      ///< the time scale in words ("bead-bead contact", ...)
-  double tau = 0.0;      ///< the time scale [s]; for "overlap", the predicted overlap / a [1]
-  double steps = 0.0;    ///< tau / dt [1]; for "overlap", output.max_overlap / tau [1] (need 2)
-  double need = 0.0;     ///< steps required; 0 = reported only (implicit)
-  bool implicit = false; ///< integrated implicitly: stable at any dt
-  std::string key;       ///< the scene key to change ("run.dt", "contact.k_n")
-  double suggest = 0.0;  ///< a value of key that passes (dt [s] or k_n [N/m]); 0 = none needed
+  std::string name;       ///< "contact", "contact_wall", "dashpot", "tangential", "vibration", "magnetic", "overlap"
+  std::string what;       ///< the time scale in words ("bead-bead contact", ...)
+  double tau = 0.0;       ///< the time scale [s]; for "overlap", the predicted overlap / a [1]
+  double steps = 0.0;     ///< tau / dt [1]; for "overlap", output.max_overlap / tau [1] (need 2)
+  double need = 0.0;      ///< steps required; 0 = reported only (implicit)
+  bool implicit = false;  ///< integrated implicitly: stable at any dt
+  std::string key;        ///< the scene key to change ("run.dt", "contact.k_n")
+  double suggest = 0.0;   ///< a value of key that passes (dt [s] or k_n [N/m]); 0 = none needed
   /// True when the margin is met (or does not apply).
   bool ok() const { return implicit || need <= 0.0 || !(steps < need); }
 };
 
 /// Every margin of a scene, and the largest dt they all allow.
 struct Margins {
-  double dt = 0.0;                 ///< the scene's run.dt [s]
-  std::vector<Margin> items;       ///< in the order of the design note; magnetic only when B != 0
-  double max_stable_dt = 0.0;      ///< the largest dt that meets every dt margin, two significant digits [s]
+  double dt = 0.0;             ///< the scene's run.dt [s]
+  std::vector<Margin> items;   ///< in the order of the design note; magnetic only when B != 0
+  double max_stable_dt = 0.0;  ///< the largest dt that meets every dt margin, two significant digits [s]
   /// True when every margin is met.
   bool stable() const;
   /// The margin named name, or nullptr.

@@ -151,8 +151,8 @@ TailIntegrals DipoleTail::at(double x, double y) const {
   return r;
 }
 
-void add_dipole_tail(const ForceContext& ctx, const DipoleLaw& law, const DipoleTail& tail, const State& s,
-                     double* gx, double* gy, double* gz) {
+void add_dipole_tail(const ForceContext& ctx, const DipoleLaw& law, const DipoleTail& tail, const State& s, double* gx,
+                     double* gy, double* gz) {
   const int n = static_cast<int>(s.size());
   team(ctx.threads, [&] {
     // Every thread sums the heights itself, in bead order: the same bits everywhere, and no

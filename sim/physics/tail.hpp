@@ -37,9 +37,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "sim/model/state.hpp"
 #include "sim/physics/forces.hpp"
 #include "sim/physics/neighbour.hpp"
-#include "sim/model/state.hpp"
 
 namespace magbeads::sim {
 
@@ -55,11 +55,11 @@ TailIntegrals tail_integrals(double lx, double ly, double rc, double x, double y
 
 /// The tail's integrals tabulated over the cell, and the bead density it assumes.
 struct DipoleTail {
-  bool on = false;        ///< tail added (magnetic.tail: mean_field, with a field)
-  double rc = 0.0;        ///< r_c [m] the tail starts at
-  double density = 0.0;   ///< n = N / (Lx Ly) [1/m^2]
-  bool periodic = false;  ///< periodic sides: A = 0, M and Phi constant
-  int nx = 0, ny = 0;     ///< nodes along x and y (closed sides)
+  bool on = false;            ///< tail added (magnetic.tail: mean_field, with a field)
+  double rc = 0.0;            ///< r_c [m] the tail starts at
+  double density = 0.0;       ///< n = N / (Lx Ly) [1/m^2]
+  bool periodic = false;      ///< periodic sides: A = 0, M and Phi constant
+  int nx = 0, ny = 0;         ///< nodes along x and y (closed sides)
   double hx = 0.0, hy = 0.0;  ///< node spacing [m]
   struct Node {
     float ax, ay, m, phi;  // as TailIntegrals; float: the tail is ~1e-2 of the force
@@ -75,8 +75,8 @@ struct DipoleTail {
 /// Adds the tail force to gx, gy, gz [N] (sized as s): K n A, and 3 K n M (z - z_mean) along z.
 /// For a team (sim/physics/parallel.hpp); the mean height is summed in bead order by one thread, so the
 /// result is the same for every thread count.
-void add_dipole_tail(const ForceContext& ctx, const DipoleLaw& law, const DipoleTail& tail, const State& s,
-                     double* gx, double* gy, double* gz);
+void add_dipole_tail(const ForceContext& ctx, const DipoleLaw& law, const DipoleTail& tail, const State& s, double* gx,
+                     double* gy, double* gz);
 
 /// The tail's energy [J] (see the note above), serial.
 double dipole_tail_energy(const DipoleLaw& law, const DipoleTail& tail, const State& s);

@@ -14,22 +14,20 @@
 
 namespace magbeads::sim {
 
-World::World(const Model& p, State s)
-    : p_(p), d_(derive(p)), s_(std::move(s)), ke_bound_(kinetic_energy_bound(p)) {
+World::World(const Model& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)), ke_bound_(kinetic_energy_bound(p)) {
   // A state handed in with faster beads than the drive explains (a test, a file) raises
   // the bound to 100 times its own largest kinetic energy.
   for (std::size_t i = 0; i < s_.size(); ++i)
-    ke_bound_ = std::max(ke_bound_, 50.0 * (d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]) +
-                                            d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i])));
+    ke_bound_ =
+        std::max(ke_bound_, 50.0 * (d_.mass * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i]) +
+                                    d_.inertia * (s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i])));
   ctx_.p = &p_;
   ctx_.d = &d_;
   ctx_.box = Box{p_.cell.lx, p_.cell.ly, p_.cell.periodic};
 #ifdef MAGBEADS_HAVE_OPENMP
   // run.threads = 0 picks every core, except for small systems where a thread
   // barrier costs more than the work it shares.  Results do not depend on it.
-  ctx_.threads = p_.run.threads > 0 ? p_.run.threads
-                 : s_.size() < 500  ? 1
-                                    : omp_get_max_threads();
+  ctx_.threads = p_.run.threads > 0 ? p_.run.threads : s_.size() < 500 ? 1 : omp_get_max_threads();
 #else
   ctx_.threads = 1;
 #endif
@@ -233,15 +231,19 @@ namespace {
 // own arrays: zeroed, then, with a field, add() adds the part's kernel.  For a team, like the
 // passes above.
 template <class Add>
-void part_forces(int threads, std::vector<double>& gx, std::vector<double>& gy, std::vector<double>& gz,
-                 bool field, Add&& add) {
+void part_forces(int threads, std::vector<double>& gx, std::vector<double>& gy, std::vector<double>& gz, bool field,
+                 Add&& add) {
   team(threads, [&] {
     const int n = static_cast<int>(gx.size());
-    double* __restrict ox = gx.data(); double* __restrict oy = gy.data(); double* __restrict oz = gz.data();
+    double* __restrict ox = gx.data();
+    double* __restrict oy = gy.data();
+    double* __restrict oz = gz.data();
     const Share mine = team_share(n);
 #pragma omp simd
     for (int i = mine.begin; i < mine.end; ++i) {
-      ox[i] = 0.0; oy[i] = 0.0; oz[i] = 0.0;
+      ox[i] = 0.0;
+      oy[i] = 0.0;
+      oz[i] = 0.0;
     }
     team_sync();
     if (field) add();
@@ -282,9 +284,9 @@ struct World::StepPlan {
   double cf_open, cn_open, cf_close, cn_close;  // k dt / 2m, m dt / 2m at block edges [s/kg]
   bool open, close;                             // a near or far block opens / closes this step
   bool near_close, far_close;
-  bool far_check;                               // check the far list's skin (before a far evaluation)
-  double lim2;                                  // (skin / 2)^2 [m^2]
-  double lim2_far;                              // (far_skin / 2)^2 [m^2]
+  bool far_check;   // check the far list's skin (before a far evaluation)
+  double lim2;      // (skin / 2)^2 [m^2]
+  double lim2_far;  // (far_skin / 2)^2 [m^2]
 };
 
 World::StepPlan World::plan_for(std::int64_t step) const {
@@ -347,7 +349,7 @@ StepStatus World::run_steps(std::int64_t nsteps) {
   detail::current_balance = &balance_;
   const int nt = ctx_.threads;
   std::int64_t done = 0;
-  bool pending = false;   // the step `done` has drifted and waits for its forces (after a rebuild)
+  bool pending = false;  // the step `done` has drifted and waits for its forces (after a rebuild)
   StepPlan pending_plan{};
   bool failed = false;
   while (done < nsteps && !failed) {
@@ -441,15 +443,31 @@ struct DriftArrays {
 template <bool Open, bool Far>
 void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, double cf_open, double cn_open,
                 double lim2, double lim2_far, const Box& box, int& moved) {
-  double* __restrict x = a.x; double* __restrict y = a.y; double* __restrict z = a.z;
-  double* __restrict vx = a.vx; double* __restrict vy = a.vy; double* __restrict vz = a.vz;
-  double* __restrict wx = a.wx; double* __restrict wy = a.wy; double* __restrict wz = a.wz;
-  const double* __restrict fx = a.fx; const double* __restrict fy = a.fy; const double* __restrict fz = a.fz;
-  const double* __restrict tx = a.tx; const double* __restrict ty = a.ty; const double* __restrict tz = a.tz;
-  const double* __restrict gfx = a.gfx; const double* __restrict gfy = a.gfy; const double* __restrict gfz = a.gfz;
-  const double* __restrict gnx = a.gnx; const double* __restrict gny = a.gny; const double* __restrict gnz = a.gnz;
-  const double* __restrict rx = a.rx; const double* __restrict ry = a.ry;
-  const double* __restrict frx = a.frx; const double* __restrict fry = a.fry;
+  double* __restrict x = a.x;
+  double* __restrict y = a.y;
+  double* __restrict z = a.z;
+  double* __restrict vx = a.vx;
+  double* __restrict vy = a.vy;
+  double* __restrict vz = a.vz;
+  double* __restrict wx = a.wx;
+  double* __restrict wy = a.wy;
+  double* __restrict wz = a.wz;
+  const double* __restrict fx = a.fx;
+  const double* __restrict fy = a.fy;
+  const double* __restrict fz = a.fz;
+  const double* __restrict tx = a.tx;
+  const double* __restrict ty = a.ty;
+  const double* __restrict tz = a.tz;
+  const double* __restrict gfx = a.gfx;
+  const double* __restrict gfy = a.gfy;
+  const double* __restrict gfz = a.gfz;
+  const double* __restrict gnx = a.gnx;
+  const double* __restrict gny = a.gny;
+  const double* __restrict gnz = a.gnz;
+  const double* __restrict rx = a.rx;
+  const double* __restrict ry = a.ry;
+  const double* __restrict frx = a.frx;
+  const double* __restrict fry = a.fry;
   const double lx = box.lx, ly = box.ly;
   const bool periodic = box.periodic;
   const Share mine = team_share(n);
@@ -457,12 +475,22 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
 #pragma omp simd reduction(| : m)
   for (int i = mine.begin; i < mine.end; ++i) {
     if constexpr (Open) {
-      vx[i] += cf_open * gfx[i]; vy[i] += cf_open * gfy[i]; vz[i] += cf_open * gfz[i];
-      vx[i] += cn_open * gnx[i]; vy[i] += cn_open * gny[i]; vz[i] += cn_open * gnz[i];
+      vx[i] += cf_open * gfx[i];
+      vy[i] += cf_open * gfy[i];
+      vz[i] += cf_open * gfz[i];
+      vx[i] += cn_open * gnx[i];
+      vy[i] += cn_open * gny[i];
+      vz[i] += cn_open * gnz[i];
     }
-    vx[i] += hm * fx[i]; vy[i] += hm * fy[i]; vz[i] += hm * fz[i];
-    wx[i] += hi * tx[i]; wy[i] += hi * ty[i]; wz[i] += hi * tz[i];
-    x[i] += dt * vx[i]; y[i] += dt * vy[i]; z[i] += dt * vz[i];
+    vx[i] += hm * fx[i];
+    vy[i] += hm * fy[i];
+    vz[i] += hm * fz[i];
+    wx[i] += hi * tx[i];
+    wy[i] += hi * ty[i];
+    wz[i] += hi * tz[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    z[i] += dt * vz[i];
     const double dx = x[i] - rx[i], dy = y[i] - ry[i];
     m |= dx * dx + dy * dy > lim2;
     if constexpr (Far) {
@@ -482,11 +510,11 @@ void drift_loop(int n, const DriftArrays& a, double dt, double hm, double hi, do
 
 void World::kick_and_drift(const StepPlan& k, int& moved) {
   const int n = static_cast<int>(s_.size());
-  const DriftArrays a{s_.x.data(),  s_.y.data(),  s_.z.data(),  s_.vx.data(), s_.vy.data(), s_.vz.data(),
-                      s_.wx.data(), s_.wy.data(), s_.wz.data(), s_.fx.data(), s_.fy.data(), s_.fz.data(),
-                      s_.tx.data(), s_.ty.data(), s_.tz.data(), s_.ffx.data(), s_.ffy.data(), s_.ffz.data(),
-                      s_.nfx.data(), s_.nfy.data(), s_.nfz.data(), s_.ref_x.data(), s_.ref_y.data(),
-                      s_.far_ref_x.data(), s_.far_ref_y.data()};
+  const DriftArrays a{s_.x.data(),   s_.y.data(),     s_.z.data(),     s_.vx.data(),        s_.vy.data(),
+                      s_.vz.data(),  s_.wx.data(),    s_.wy.data(),    s_.wz.data(),        s_.fx.data(),
+                      s_.fy.data(),  s_.fz.data(),    s_.tx.data(),    s_.ty.data(),        s_.tz.data(),
+                      s_.ffx.data(), s_.ffy.data(),   s_.ffz.data(),   s_.nfx.data(),       s_.nfy.data(),
+                      s_.nfz.data(), s_.ref_x.data(), s_.ref_y.data(), s_.far_ref_x.data(), s_.far_ref_y.data()};
   // (The loops end without a barrier: run_steps() meets one before it reads `moved`.)
   // Opening impulses, half kick with the last forces, drift with the mid-step velocity; and
   // whether a bead left its skin: the Verlet lists stay valid while every bead is within
@@ -555,14 +583,14 @@ StepStatus World::check(bool finite, double ke_max) const {
   const StepError e = failure(finite, stats_.max_overlap, ke_max);
   if (e == StepError::non_finite) {
     for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] + s_.wx[i] +
-                         s_.wy[i] + s_.wz[i])) {
+      if (!std::isfinite(s_.x[i] + s_.y[i] + s_.z[i] + s_.vx[i] + s_.vy[i] + s_.vz[i] + s_.wx[i] + s_.wy[i] +
+                         s_.wz[i])) {
         st.bead = id_of(static_cast<int>(i));
         break;
       }
     std::ostringstream m;
-    m << "bead " << st.bead << " has a non-finite position or velocity at t = " << s_.t
-      << " s (step " << s_.step << "): the step is too large for the stiffest force; reduce run.dt"
+    m << "bead " << st.bead << " has a non-finite position or velocity at t = " << s_.t << " s (step " << s_.step
+      << "): the step is too large for the stiffest force; reduce run.dt"
       << " (now " << p_.run.dt << " s; contact time " << d_.contact_time_bead << " s)";
     st.error = StepError::non_finite;
     st.message = m.str();
@@ -571,8 +599,8 @@ StepStatus World::check(bool finite, double ke_max) const {
   const double a = p_.bead.diameter;
   if (e == StepError::overlap) {
     std::ostringstream m;
-    m << "bead " << stats_.max_overlap_bead << " overlaps by " << stats_.max_overlap / a
-      << " a at t = " << s_.t << " s (bound output.max_overlap = " << p_.max_overlap
+    m << "bead " << stats_.max_overlap_bead << " overlaps by " << stats_.max_overlap / a << " a at t = " << s_.t
+      << " s (bound output.max_overlap = " << p_.max_overlap
       << " a): the contacts are too soft for the impacts; raise contact.k_n or reduce run.dt,"
       << " or lower the drive (cell.gamma) or field";
     st.error = StepError::overlap;
@@ -595,8 +623,8 @@ StepStatus World::check(bool finite, double ke_max) const {
     const Margins mg = stability_margins(p_);
     std::ostringstream m;
     m << "bead " << id_of(static_cast<int>(worst)) << " has kinetic energy " << ke_max << " J at t = " << s_.t
-      << " s (step " << s_.step
-      << "), beyond the bound " << ke_bound_ << " J (100 times the largest the drive, gravity and field can give"
+      << " s (step " << s_.step << "), beyond the bound " << ke_bound_
+      << " J (100 times the largest the drive, gravity and field can give"
       << " a bead; docs/stability.md): the integration has blown up; reduce run.dt (now " << p_.run.dt << " s";
     if (mg.max_stable_dt > 0) m << ", the margins allow at most " << mg.max_stable_dt << " s; try half of it";
     m << ") or raise contact.k_n if beads sink into each other";

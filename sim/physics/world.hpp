@@ -21,21 +21,21 @@
 // Between steps at a block boundary the velocities are the synchronised ones.
 // Velocity-dependent forces (dashpots, friction) see the mid-step velocity, so
 // their full-step impulse F dt acts between two consecutive evaluations; this
-// is what makes the implicit tangential law (forces.hpp) non-reversing.
+// is what makes the implicit tangential law (laws.hpp) non-reversing.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "sim/physics/cluster.hpp"
-#include "sim/physics/near.hpp"
-#include "sim/physics/parallel.hpp"
-#include "sim/physics/forces.hpp"
-#include "sim/physics/kick.hpp"
-#include "sim/physics/neighbour.hpp"
 #include "sim/model/params.hpp"
 #include "sim/model/state.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/physics/kick.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/physics/neighbour.hpp"
+#include "sim/physics/parallel.hpp"
 #include "sim/physics/tail.hpp"
 
 namespace magbeads::sim {
@@ -75,7 +75,7 @@ class World {
   /// taken from a running World (has_reference) keeps its list-build positions, so the
   /// new World continues exactly where the old one was.
   World(const Model& p, State s);
-  World(const World&) = delete;             // holds pointers into itself (ctx_)
+  World(const World&) = delete;  // holds pointers into itself (ctx_)
   World& operator=(const World&) = delete;
 
   /// Advances one time step.
@@ -170,25 +170,25 @@ class World {
 
   Model p_;
   Derived d_;
-  State s_;  // in the World's own order: bead k has id id_[k] (neighbour.sort)
+  State s_;                       // in the World's own order: bead k has id id_[k] (neighbour.sort)
   std::vector<std::int32_t> id_;  // empty without neighbour.sort
-  mutable State view_;             // s_ in id order, made when asked for (state())
+  mutable State view_;            // s_ in id order, made when asked for (state())
   mutable bool view_current_ = false;
-  bool view_edited_ = false;       // mutable_state() was handed out: view_ is kept in step with s_
+  bool view_edited_ = false;          // mutable_state() was handed out: view_ is kept in step with s_
   std::vector<double> renumber_buf_;  // renumber()'s scratch, one array of N doubles
   ForceContext ctx_;
-  NeighbourList contact_;   // full list at a + skin
+  NeighbourList contact_;       // full list at a + skin
   ContactPairs contact_pairs_;  // its one-sided pass's index and scratch
-  ClusterList magnetic_;    // cluster pairs at r_c + skin (only when the field is ever on)
-  NeighbourList near_;      // full list at r_s + skin for the near dipole part (far_every > 1)
-  NearLayout near_layout_;  // near_ in the dipole clusters' Morton order, as the near kernel reads it
-  int far_every_ = 1;         // k of the impulse split; 1 = every step, no split
-  bool far_own_skin_ = false; // the far list has its own skin (far_every_ > 1 and a field)
-  int near_every_ = 1;        // m of the near part's impulse; 1 = near part every step
-  DipoleSplit split_;         // the near/far split when far_every_ > 1
-  DipoleTail tail_;           // the mean-field tail beyond r_c (magnetic.tail), with the far part
+  ClusterList magnetic_;        // cluster pairs at r_c + skin (only when the field is ever on)
+  NeighbourList near_;          // full list at r_s + skin for the near dipole part (far_every > 1)
+  NearLayout near_layout_;      // near_ in the dipole clusters' Morton order, as the near kernel reads it
+  int far_every_ = 1;           // k of the impulse split; 1 = every step, no split
+  bool far_own_skin_ = false;   // the far list has its own skin (far_every_ > 1 and a field)
+  int near_every_ = 1;          // m of the near part's impulse; 1 = near part every step
+  DipoleSplit split_;           // the near/far split when far_every_ > 1
+  DipoleTail tail_;             // the mean-field tail beyond r_c (magnetic.tail), with the far part
   ForceStats stats_;
-  Tally pair_tally_, wall_tally_;  // per-bead scratch of the force pass
+  Tally pair_tally_, wall_tally_;       // per-bead scratch of the force pass
   std::vector<TallyPart> tally_parts_;  // their sums per block of beads, combined into stats_
   // Each thread's part of the closing kick's checks (sim/physics/kick.hpp).
   std::vector<KickCheck> step_parts_;

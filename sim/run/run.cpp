@@ -1,5 +1,5 @@
-#include <array>
 #include "sim/run/run.hpp"
+#include <array>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -16,12 +16,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sim/io/checkpoint.hpp"
-#include "sim/init/init.hpp"
 #include "sim/analysis/observables.hpp"
-#include "sim/run/run_analysis.hpp"
+#include "sim/init/init.hpp"
+#include "sim/io/checkpoint.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/physics/stability.hpp"
+#include "sim/run/run_analysis.hpp"
 
 namespace magbeads::sim {
 
@@ -31,11 +31,16 @@ namespace {
 std::atomic<bool> g_stop{false};
 
 nlohmann::json observables_json(const Observables& o) {
-  return {{"t_s", o.t},           {"B_T", o.b},
-          {"E_k_J", o.e_k},       {"E_m_J", o.e_m},
-          {"epsilon", o.epsilon}, {"ke_trans_J", o.ke_trans},
-          {"ke_rot_J", o.ke_rot}, {"u_magnetic_J", o.u_magnetic},
-          {"contacts", o.contacts}, {"wall_contacts", o.wall_contacts},
+  return {{"t_s", o.t},
+          {"B_T", o.b},
+          {"E_k_J", o.e_k},
+          {"E_m_J", o.e_m},
+          {"epsilon", o.epsilon},
+          {"ke_trans_J", o.ke_trans},
+          {"ke_rot_J", o.ke_rot},
+          {"u_magnetic_J", o.u_magnetic},
+          {"contacts", o.contacts},
+          {"wall_contacts", o.wall_contacts},
           {"max_overlap_over_a", o.max_overlap}};
 }
 }  // namespace
@@ -213,24 +218,35 @@ std::string snap_name(int k) {
 
 // summary.json's "parameters": the scene's physics and numerics.
 nlohmann::json parameters_json(const Params& p, const Derived& d, std::size_t n) {
-  return {{"N", n},     {"lx_m", p.cell.lx},
-          {"ly_m", p.cell.ly},          {"h_m", p.cell.h},
+  return {{"N", n},
+          {"lx_m", p.cell.lx},
+          {"ly_m", p.cell.ly},
+          {"h_m", p.cell.h},
           {"sandpaper_thickness_m", p.cell.sandpaper_thickness},
-          {"periodic", p.cell.periodic}, {"frequency_Hz", p.cell.frequency},
-          {"gamma", p.cell.gamma},      {"k_n_N_per_m", p.contact.k_n},
-          {"k_t_N_s_per_m", p.contact.k_t}, {"mu", p.contact.mu},
-          {"e_bead", p.contact.e_bead}, {"e_floor", p.contact.e_floor},
-          {"e_lid", p.contact.e_lid},   {"e_side", p.contact.e_side},
+          {"periodic", p.cell.periodic},
+          {"frequency_Hz", p.cell.frequency},
+          {"gamma", p.cell.gamma},
+          {"k_n_N_per_m", p.contact.k_n},
+          {"k_t_N_s_per_m", p.contact.k_t},
+          {"mu", p.contact.mu},
+          {"e_bead", p.contact.e_bead},
+          {"e_floor", p.contact.e_floor},
+          {"e_lid", p.contact.e_lid},
+          {"e_side", p.contact.e_side},
           {"floor_tilt_max_rad", p.contact.floor_tilt_max},
           {"floor_damping", std::array{"normal", "vertical", "relative"}[static_cast<int>(p.contact.floor_damping)]},
           {"wall_mass", std::array{"bead", "pair"}[static_cast<int>(p.contact.wall_mass)]},
           {"floor_tilt", std::array{"cap", "angle"}[static_cast<int>(p.contact.floor_tilt)]},
           {"gamma_n_kg_per_s", p.contact.gamma_n},
           {"lid_friction", p.contact.lid_friction},
-          {"chi", p.magnetic.chi},      {"cutoff_m", p.magnetic.cutoff},
-          {"B_max_T", d.b_max},         {"dt_s", p.run.dt},
-          {"duration_s", p.run.duration}, {"seed", p.run.seed},
-          {"skin_m", p.neighbour.skin}, {"far_skin_m", p.neighbour.far_skin},
+          {"chi", p.magnetic.chi},
+          {"cutoff_m", p.magnetic.cutoff},
+          {"B_max_T", d.b_max},
+          {"dt_s", p.run.dt},
+          {"duration_s", p.run.duration},
+          {"seed", p.run.seed},
+          {"skin_m", p.neighbour.skin},
+          {"far_skin_m", p.neighbour.far_skin},
           {"neighbour_sort", p.neighbour.sort}};
 }
 
@@ -317,19 +333,19 @@ class Run {
   const RunPaths files_;
   const RunCursor cursor_;  // the checkpoint resumed from (empty for a fresh run)
   World w_;
-  RunAnalysis analysis_;    // the scene's analysis: observables, sampled on their own cadence
+  RunAnalysis analysis_;  // the scene's analysis: observables, sampled on their own cadence
   RunHooks hooks_;
   // Cadences [steps]; 0: never.
   const double dt_;
   const std::int64_t nsteps_, obs_every_, snap_every_, ckpt_every_;
   const Margins margins_;
-  std::ofstream csv_;               // observables.csv.part
-  std::vector<Observables> rows_;   // every observables row so far
-  int snap_index_ = 0;              // the next snapshot's number
-  std::int64_t first_step_ = 0;     // the step this session started from
+  std::ofstream csv_;              // observables.csv.part
+  std::vector<Observables> rows_;  // every observables row so far
+  int snap_index_ = 0;             // the next snapshot's number
+  std::int64_t first_step_ = 0;    // the step this session started from
   StepStatus status_;
   RunOutcome outcome_ = RunOutcome::ok;
-  double wall_ = 0.0;               // wall-clock time of the steps [s]
+  double wall_ = 0.0;                            // wall-clock time of the steps [s]
   std::chrono::steady_clock::time_point start_;  // when the steps began
 };
 
@@ -375,7 +391,8 @@ bool Run::open_folder() {
 // run cuts it back to the rows the checkpoint had seen, and takes their times and energies.
 void Run::open_observables() {
   if (opt_.resume) {
-    if (!fs::exists(files_.csv_part)) fs::rename(files_.csv_final, files_.csv_part);  // an interrupted run had finalised it
+    if (!fs::exists(files_.csv_part))
+      fs::rename(files_.csv_final, files_.csv_part);  // an interrupted run had finalised it
     fs::resize_file(files_.csv_part, static_cast<std::uintmax_t>(cursor_.csv_bytes));
   }
   csv_.open(files_.csv_part, opt_.resume ? std::ios::app : std::ios::trunc);
@@ -393,13 +410,14 @@ void Run::open_observables() {
 // What runs, and its stability margins.
 void Run::announce() {
   log_ << "magbeads: " << (opt_.resume ? "resuming " : "running ")
-       << (opt_.scene_path.empty() ? "scene" : opt_.scene_path) << ": N = " << w_.size() << ", "
-       << nsteps_ << " steps of " << dt_ << " s on " << w_.threads() << " thread(s)";
+       << (opt_.scene_path.empty() ? "scene" : opt_.scene_path) << ": N = " << w_.size() << ", " << nsteps_
+       << " steps of " << dt_ << " s on " << w_.threads() << " thread(s)";
   if (opt_.resume) log_ << ", from step " << w_.steps();
   log_ << "\n";
   log_ << "magbeads: stability: " << summarize_margins(margins_) << "\n";
   if (!margins_.stable())
-    log_ << "magbeads: warning: running with margins that are not met (--allow-unstable); `magbeads check` lists them\n";
+    log_
+        << "magbeads: warning: running with margins that are not met (--allow-unstable); `magbeads check` lists them\n";
 }
 
 // The outputs of the initial state (a fresh run).
@@ -473,16 +491,14 @@ void Run::outputs_after(std::int64_t k) {
 // A checkpoint is due on its step cadence or on the wall clock.  Checkpoints never change the
 // state, so taking them on the wall clock keeps runs deterministic.
 bool Run::checkpoint_due(std::int64_t k, std::chrono::steady_clock::time_point last) const {
-  const bool wall_due = p_.output.checkpoint_wall_interval > 0 &&
-                        std::chrono::steady_clock::now() - last >=
-                            std::chrono::duration<double>(p_.output.checkpoint_wall_interval);
+  const bool wall_due =
+      p_.output.checkpoint_wall_interval > 0 &&
+      std::chrono::steady_clock::now() - last >= std::chrono::duration<double>(p_.output.checkpoint_wall_interval);
   return (ckpt_every_ && k % ckpt_every_ == 0) || wall_due;
 }
 
 // Wall-clock seconds since the steps began.
-double Run::elapsed() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
+double Run::elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
 
 // Where the run stands, to opt.progress.
 void Run::progress(std::int64_t steps, bool final) {
@@ -539,7 +555,9 @@ void Run::write_summary() {
   const TimeAverage avg = average_tail(rows_, last_window);
   nlohmann::json j;
   j["scene"] = opt_.scene_path;
-  j["status"] = outcome_ == RunOutcome::ok ? "ok" : outcome_ == RunOutcome::numerical ? "numerical failure" : "interrupted";
+  j["status"] = outcome_ == RunOutcome::ok          ? "ok"
+                : outcome_ == RunOutcome::numerical ? "numerical failure"
+                                                    : "interrupted";
   if (!status_.ok()) j["error"] = status_.message;
   j["parameters"] = parameters_json(p_, d, w_.size());
   j["derived"] = derived_json(d, dt_);
@@ -555,8 +573,7 @@ void Run::write_summary() {
                       {"dipole_list_rebuilds", w_.far_rebuilds()},
                       {"dipole_kernel_calls", w_.dipole_calls()}};
   j["final"] = rows_.empty() ? nlohmann::json() : observables_json(rows_.back());
-  j["last_2s"] = {{"E_k_J", avg.e_k}, {"E_m_J", avg.e_m}, {"epsilon", avg.epsilon()},
-                  {"samples", avg.samples}};
+  j["last_2s"] = {{"E_k_J", avg.e_k}, {"E_m_J", avg.e_m}, {"epsilon", avg.epsilon()}, {"samples", avg.samples}};
   if (analysis_.enabled()) {
     analysis_.write(opt_.outdir);
     j["analysis"] = nlohmann::json::parse(analysis_.summary_json());
@@ -581,9 +598,8 @@ void Run::report() {
       if (v.mp4) films += ", " + v.name + ".mp4";
       if (v.png) films += ", " + v.name + "/";
     }
-    log_ << "magbeads: done in " << std::fixed << std::setprecision(1) << wall_ << " s; outputs in "
-         << opt_.outdir << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << films
-         << ")\n";
+    log_ << "magbeads: done in " << std::fixed << std::setprecision(1) << wall_ << " s; outputs in " << opt_.outdir
+         << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << films << ")\n";
   }
 }
 

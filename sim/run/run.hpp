@@ -13,8 +13,8 @@
 #include <iosfwd>
 #include <string>
 
-#include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/params.hpp"
 #include "sim/physics/world.hpp"
 
 namespace magbeads::sim {
@@ -60,11 +60,11 @@ struct RunHooks {
 
 /// How to run.
 struct RunOptions {
-  std::string outdir;       ///< output folder
-  bool force = false;       ///< write into a folder that already holds files
-  bool resume = false;      ///< continue the run in outdir from its checkpoint.bin
-  std::string scene_path;   ///< for the summary
-  RunHooks hooks;           ///< filming, if any
+  std::string outdir;      ///< output folder
+  bool force = false;      ///< write into a folder that already holds files
+  bool resume = false;     ///< continue the run in outdir from its checkpoint.bin
+  std::string scene_path;  ///< for the summary
+  RunHooks hooks;          ///< filming, if any
   /// Makes the hooks once the output folder exists (called only when views exist).
   std::function<RunHooks(const std::string& outdir)> make_hooks;
   /// Progress, if any: called after every stretch of steps, and once more (final) when they stop.

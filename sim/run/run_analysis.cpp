@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -207,8 +207,10 @@ struct FieldCounter {
 template <class R>
 std::uint32_t field_count(R r) {
   FieldCounter c;
-  if constexpr (requires { r.fields(c); }) r.fields(c);
-  else visit_fields(r, c);
+  if constexpr (requires { r.fields(c); })
+    r.fields(c);
+  else
+    visit_fields(r, c);
   return c.n;
 }
 
@@ -232,13 +234,16 @@ std::string RunAnalysis::save_state() const {
 
 void RunAnalysis::load_state(const std::string& bytes, const std::string& name) {
   if (bytes.size() < sizeof kStateTag || std::memcmp(bytes.data(), kStateTag, sizeof kStateTag) != 0)
-    throw CheckpointError(name + ": the checkpoint holds no analysis samples (written by a run without analysis, or by an older magbeads)");
+    throw CheckpointError(
+        name +
+        ": the checkpoint holds no analysis samples (written by a run without analysis, or by an older magbeads)");
   ByteReader r{bytes, name, sizeof kStateTag};
   std::uint32_t nh = 0, ns = 0, nw = 0, ng = 0;
   r(nh), r(ns), r(nw), r(ng);
-  if (nh != field_count(VelocityHistogram(1.0, 1.0)) || ns != field_count(StructureRow{}) || nw != field_count(WedgeRow{}) ||
-      ng != field_count(PairCorrelation{}))
-    throw CheckpointError(name + ": the checkpoint's analysis samples have other fields than this magbeads writes; rerun");
+  if (nh != field_count(VelocityHistogram(1.0, 1.0)) || ns != field_count(StructureRow{}) ||
+      nw != field_count(WedgeRow{}) || ng != field_count(PairCorrelation{}))
+    throw CheckpointError(name +
+                          ": the checkpoint's analysis samples have other fields than this magbeads writes; rerun");
   RunAnalysis t = *this;
   t.state_fields(r);
   if (r.pos != bytes.size()) throw CheckpointError(name + ": trailing bytes in the checkpoint's analysis samples");
@@ -272,13 +277,14 @@ void RunAnalysis::write(const std::string& outdir) const {
     o << "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
          "triangles,wedges,lid_beads,lid_fraction,stars,star_beads,star_bead_fraction,upright_fraction";
     for (int k = 1; k < chain_size_bins; ++k) o << ",chain_size_" << k;
-    o << ",chain_size_" << chain_size_bins << "_or_more,long_chain_beads,g_peak1_over_a,g_peak1_height,"
+    o << ",chain_size_" << chain_size_bins
+      << "_or_more,long_chain_beads,g_peak1_over_a,g_peak1_height,"
          "g_peak2_over_a,g_peak2_height,g_peak2_over_drho,g_peak_ratio\n";
     for (const auto& r : rows_) {
       o << csv(r.t) << "," << csv(r.b) << "," << csv(r.d.dz) << "," << csv(r.d.dz_std) << "," << csv(r.d.drho) << ","
         << csv(r.d.drho_std) << "," << csv(r.d.dz / a) << "," << csv(r.d.drho / a) << "," << r.d.pairs << ","
-        << csv(r.nc) << "," << csv(r.nc_std) << "," << csv(r.nc_bead) << "," << r.chains << "," << r.triangles
-        << "," << r.wedges;
+        << csv(r.nc) << "," << csv(r.nc_std) << "," << csv(r.nc_bead) << "," << r.chains << "," << r.triangles << ","
+        << r.wedges;
       const BuckledMeasures& m = r.buckled;
       o << "," << m.lid_beads << "," << csv(m.lid_fraction) << "," << m.stars << "," << m.star_beads << ","
         << csv(m.star_bead_fraction) << "," << csv(m.upright_fraction);
@@ -323,7 +329,8 @@ void RunAnalysis::write(const std::string& outdir) const {
     write_file_atomic(dir + "theta.csv", o.str());
     std::ostringstream ow;
     ow << "t_s,theta_deg,opening_deg,domain\n";
-    for (const auto& r : wedges_) ow << csv(r.t) << "," << csv(r.theta_deg) << "," << csv(r.opening_deg) << "," << r.domain << "\n";
+    for (const auto& r : wedges_)
+      ow << csv(r.t) << "," << csv(r.theta_deg) << "," << csv(r.opening_deg) << "," << r.domain << "\n";
     write_file_atomic(dir + "wedges.csv", ow.str());
   }
 }
@@ -453,12 +460,8 @@ std::string RunAnalysis::summary_json() const {
       peaks.push_back({{"centre_deg", 60 * k}, {"count", cnt[k]}, {"mean_deg", number(m)}});
     }
     const auto [om, osd] = mean_std(open);
-    j["theta"] = {{"file", "theta.csv"},
-                  {"wedges_file", "wedges.csv"},
-                  {"wedges", wedges_.size()},
-                  {"sectors", peaks},
-                  {"opening_mean_deg", number(om)},
-                  {"opening_std_deg", number(osd)},
+    j["theta"] = {{"file", "theta.csv"}, {"wedges_file", "wedges.csv"},    {"wedges", wedges_.size()},
+                  {"sectors", peaks},    {"opening_mean_deg", number(om)}, {"opening_std_deg", number(osd)},
                   {"domain_counts", dom}};
   }
   return j.dump();

@@ -29,11 +29,11 @@ namespace magbeads::sim {
 
 /// Histogram of one velocity component on [-max, max] with its raw moments (Fig. 3).
 struct VelocityHistogram {
-  double bin = 0.0;             ///< bin width [m/s]
-  double max = 0.0;             ///< range [-max, max] [m/s]
-  std::vector<double> counts;   ///< samples per bin, bin k = [-max + k bin, -max + (k+1) bin)
-  std::int64_t samples = 0;     ///< every sample, those outside the range included
-  std::int64_t outside = 0;     ///< samples with |v| >= max (counted in the moments, not the bins)
+  double bin = 0.0;                               ///< bin width [m/s]
+  double max = 0.0;                               ///< range [-max, max] [m/s]
+  std::vector<double> counts;                     ///< samples per bin, bin k = [-max + k bin, -max + (k+1) bin)
+  std::int64_t samples = 0;                       ///< every sample, those outside the range included
+  std::int64_t outside = 0;                       ///< samples with |v| >= max (counted in the moments, not the bins)
   double s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0;  ///< sums of v, v^2, v^3, v^4 [(m/s)^k]
 
   /// Empty histogram of ceil(2 max / bin) bins.  Throws std::invalid_argument unless bin, max > 0.
@@ -59,13 +59,13 @@ void visit_fields(PairCorrelation& g, F&& f) {
 
 /// Gaussian fit of a velocity histogram and its moments.
 struct GaussianFit {
-  double mean = 0.0;      ///< fitted centre mu [m/s]
-  double sigma = 0.0;     ///< fitted width sigma [m/s]
+  double mean = 0.0;         ///< fitted centre mu [m/s]
+  double sigma = 0.0;        ///< fitted width sigma [m/s]
   double moment_mean = 0.0;  ///< sample mean [m/s]
   double moment_std = 0.0;   ///< sample standard deviation [m/s]
-  double kurtosis = 0.0;  ///< <(v - mean)^4> / <(v - mean)^2>^2 [1]: 3 for a Gaussian, larger for fat tails
-  int bins_used = 0;      ///< non-empty bins that entered the fit
-  bool ok = false;        ///< false when the fit has too few bins or the log-parabola opens upwards
+  double kurtosis = 0.0;     ///< <(v - mean)^4> / <(v - mean)^2>^2 [1]: 3 for a Gaussian, larger for fat tails
+  int bins_used = 0;         ///< non-empty bins that entered the fit
+  bool ok = false;           ///< false when the fit has too few bins or the log-parabola opens upwards
 };
 
 /// Fits pdf(v) = exp(-(v - mu)^2 / (2 sigma^2)) / (sqrt(2 pi) sigma) to the histogram: a

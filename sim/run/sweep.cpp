@@ -284,8 +284,7 @@ std::vector<SweepRow> pending_rows(const Sweep& sw) {
 std::string check_sweep_outdir(const Sweep& sw, const SweepOptions& opt) {
   if (!opt.resume) return check_outdir(opt.outdir, opt.force);
   std::error_code ec;
-  if (!fs::is_directory(opt.outdir, ec))
-    return "--resume: " + opt.outdir + " is not the folder of an earlier sweep";
+  if (!fs::is_directory(opt.outdir, ec)) return "--resume: " + opt.outdir + " is not the folder of an earlier sweep";
   for (const auto& v : sw.variants) {
     const fs::path scene = fs::path(opt.outdir) / v.name / "scene.resolved.yaml";
     if (!fs::exists(scene, ec)) continue;
@@ -293,7 +292,8 @@ std::string check_sweep_outdir(const Sweep& sw, const SweepOptions& opt) {
     const auto diff = resolved_differences(slurp(scene), resolved_yaml(v.params), {"run.threads"});
     if (!diff.empty()) {
       std::string keys;
-      for (const auto& d : diff) keys += (keys.empty() ? "" : "; ") + d.key + " is " + d.b + " here, " + d.a + " in the run";
+      for (const auto& d : diff)
+        keys += (keys.empty() ? "" : "; ") + d.key + " is " + d.b + " here, " + d.a + " in the run";
       return "--resume: variant " + v.name + " in " + opt.outdir +
              " was run with another scene (its scene.resolved.yaml differs: " + keys + "); resume with that scene";
     }
@@ -449,8 +449,10 @@ int recorded_exit_code(const std::optional<RunOutcome>& outcome) {
 RunOutcome sweep_outcome(const std::vector<SweepRow>& rows) {
   bool failed = false, unfinished = false;
   for (const auto& r : rows) {
-    if (r.status == "interrupted" || r.status == "pending") unfinished = true;
-    else if (r.status != "ok") failed = true;
+    if (r.status == "interrupted" || r.status == "pending")
+      unfinished = true;
+    else if (r.status != "ok")
+      failed = true;
   }
   return unfinished ? RunOutcome::interrupted : failed ? RunOutcome::numerical : RunOutcome::ok;
 }

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/run/run.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/run/run.hpp"
 
 namespace magbeads::sim {
 
@@ -28,31 +28,31 @@ namespace magbeads::sim {
 /// Observables a variant did not produce (failed, pending) are NaN (empty in CSV, null in JSON).
 struct SweepRow {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  int index = 0;                    ///< variant index in Sweep::variants
-  std::string variant;              ///< folder name under the sweep's folder
-  std::vector<std::string> values;  ///< swept values as written ("1.2 mm")
-  std::vector<double> si;           ///< swept values in SI units, NaN when not one number
-  std::string status = "pending";   ///< ok | failed | interrupted | pending (not run)
+  int index = 0;                      ///< variant index in Sweep::variants
+  std::string variant;                ///< folder name under the sweep's folder
+  std::vector<std::string> values;    ///< swept values as written ("1.2 mm")
+  std::vector<double> si;             ///< swept values in SI units, NaN when not one number
+  std::string status = "pending";     ///< ok | failed | interrupted | pending (not run)
   std::optional<RunOutcome> outcome;  ///< how the run ended; none when it was not run
-  std::string error;                ///< why it failed
-  double wall_s = nan;              ///< wall-clock time of the run that finished the variant [s]
-  double beads = nan;               ///< N [1]
-  double t_end_s = nan;             ///< simulated time reached [s]
-  double epsilon = nan;             ///< E_m / E_k of the last-2-s averages (Eq. 7-8) [1]
-  double epsilon_err = nan;         ///< standard error of epsilon from 10 consecutive blocks of the window [1]
-  double epsilon_samples = nan;     ///< observables rows in the window [1]
-  double e_k_J = nan;               ///< E_k averaged over the last 2 s (Eq. 8) [J]
-  double e_m_J = nan;               ///< E_m averaged over the last 2 s (Eq. 7) [J]
-  double contacts = nan;            ///< bead-bead contacts (overlapping pairs) at the end [1]
-  double wall_contacts = nan;       ///< bead-wall contacts at the end [1]
-  double contact_pairs = nan;       ///< first-neighbour pairs, |r_ij| < a (1 + 0.02), of the final snapshot [1]
-  double d_z_over_a = nan;          ///< d_z = <|Delta z|> over first neighbours / a (Fig. 6) [1]
-  double d_z_std_over_a = nan;      ///< its standard deviation over pairs / a [1]
-  double d_rho_over_a = nan;        ///< d_rho = <Delta rho> over first neighbours / a (Fig. 6) [1]
-  double d_rho_std_over_a = nan;    ///< its standard deviation over pairs / a [1]
-  double chains = nan;              ///< connected components of the contact graph [1]
-  double n_c = nan;                 ///< N_c, mean chain size, singletons included (Fig. 7) [1]
-  double n_c_std = nan;             ///< its standard deviation over chains [1]
+  std::string error;                  ///< why it failed
+  double wall_s = nan;                ///< wall-clock time of the run that finished the variant [s]
+  double beads = nan;                 ///< N [1]
+  double t_end_s = nan;               ///< simulated time reached [s]
+  double epsilon = nan;               ///< E_m / E_k of the last-2-s averages (Eq. 7-8) [1]
+  double epsilon_err = nan;           ///< standard error of epsilon from 10 consecutive blocks of the window [1]
+  double epsilon_samples = nan;       ///< observables rows in the window [1]
+  double e_k_J = nan;                 ///< E_k averaged over the last 2 s (Eq. 8) [J]
+  double e_m_J = nan;                 ///< E_m averaged over the last 2 s (Eq. 7) [J]
+  double contacts = nan;              ///< bead-bead contacts (overlapping pairs) at the end [1]
+  double wall_contacts = nan;         ///< bead-wall contacts at the end [1]
+  double contact_pairs = nan;         ///< first-neighbour pairs, |r_ij| < a (1 + 0.02), of the final snapshot [1]
+  double d_z_over_a = nan;            ///< d_z = <|Delta z|> over first neighbours / a (Fig. 6) [1]
+  double d_z_std_over_a = nan;        ///< its standard deviation over pairs / a [1]
+  double d_rho_over_a = nan;          ///< d_rho = <Delta rho> over first neighbours / a (Fig. 6) [1]
+  double d_rho_std_over_a = nan;      ///< its standard deviation over pairs / a [1]
+  double chains = nan;                ///< connected components of the contact graph [1]
+  double n_c = nan;                   ///< N_c, mean chain size, singletons included (Fig. 7) [1]
+  double n_c_std = nan;               ///< its standard deviation over chains [1]
   // Stars and chains of the buckled phase (Sec. III-IV, analysis.hpp BuckledMeasures and
   // g_peaks): the window means of summary.json's "analysis" when the run has them
   // (analysis.structure for the first four, analysis.g_rho for the peaks), else the final snapshot.
@@ -69,10 +69,10 @@ struct SweepRow {
 
 /// How to run a sweep.
 struct SweepOptions {
-  std::string outdir;       ///< the sweep's folder; variant v runs into outdir/v.name
-  std::string scene_path;   ///< for the table and the runs' summaries
-  bool force = false;       ///< write into a folder that already holds files
-  bool resume = false;      ///< continue unfinished variants, skip finished ones
+  std::string outdir;      ///< the sweep's folder; variant v runs into outdir/v.name
+  std::string scene_path;  ///< for the table and the runs' summaries
+  bool force = false;      ///< write into a folder that already holds files
+  bool resume = false;     ///< continue unfinished variants, skip finished ones
   /// Makes a variant's filming hooks (its views), as RunOptions::make_hooks.
   std::function<RunHooks(const Params& p, const std::string& outdir)> make_hooks;
   /// Makes a variant's progress report on its run log, as RunOptions::progress.

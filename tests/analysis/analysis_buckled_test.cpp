@@ -25,9 +25,7 @@ const double sqrt3 = std::sqrt(3.0);
 struct Gap {
   double h, zlo, zhi, drho;
 };
-Gap gap(double h) {
-  return {h, xi + a / 2, h - a / 2, eq9_drho_over_a(h / a, xi / a) * a};
-}
+Gap gap(double h) { return {h, xi + a / 2, h - a / 2, eq9_drho_over_a(h / a, xi / a) * a}; }
 
 Snapshot cell(double lx, double ly, double h, bool periodic) {
   Snapshot s;
@@ -185,7 +183,7 @@ TEST(Buckled, IdealizedTrianglesAreAllUpright) {
   EXPECT_EQ(m.upright_triangles, 224);
   EXPECT_DOUBLE_EQ(m.upright_fraction, 1.0);
   EXPECT_NEAR(m.lid_fraction, 1.0 / 3.0, 1e-15);  // the top beads, 0.41 a above the threshold
-  EXPECT_EQ(m.stars, 0);                           // a top bead has two neighbours
+  EXPECT_EQ(m.stars, 0);                          // a top bead has two neighbours
   for (int k = 0; k < chain_size_bins; ++k) EXPECT_EQ(m.chain_sizes[k], k == 2 ? 224 : 0) << k;
   EXPECT_EQ(histogram_beads(m), 672);
 }
@@ -210,7 +208,8 @@ TEST(Buckled, ChainSizeHistogramCountsEveryBeadOnce) {
   Snapshot r = cell(12e-3, 12e-3, 1.6e-3, false);
   Rng rng(11);
   for (int i = 0; i < 150; ++i)
-    r.pos.push_back({0.5e-3 + 11e-3 * rng.uniform(), 0.5e-3 + 11e-3 * rng.uniform(), g.zlo + (g.zhi - g.zlo) * rng.uniform()});
+    r.pos.push_back(
+        {0.5e-3 + 11e-3 * rng.uniform(), 0.5e-3 + 11e-3 * rng.uniform(), g.zlo + (g.zhi - g.zlo) * rng.uniform()});
   const Neighbours nb = first_neighbours(r);
   const Chains c = chains(r, nb);
   const BuckledMeasures mr = buckled_measures(r, nb, c, upright_triangles(r, nb, c));
@@ -264,9 +263,9 @@ TEST(GPeaks, FindsBothPeaksThroughNoiseAndASpike) {
 
 TEST(GPeaks, TheSecondPeakIsTheHighestBeyondTheGap) {
   // A bump inside the gap (0.85 a < rho_1 + 0.25 a) and a lower one at 1.1 a are passed over.
-  const PairCorrelation g =
-      synthetic({{0.70 * a, 6.0, 0.03 * a}, {0.85 * a, 3.0, 0.02 * a}, {1.1 * a, 0.8, 0.04 * a}, {1.60 * a, 1.5, 0.05 * a}},
-                0.0, 1);
+  const PairCorrelation g = synthetic(
+      {{0.70 * a, 6.0, 0.03 * a}, {0.85 * a, 3.0, 0.02 * a}, {1.1 * a, 0.8, 0.04 * a}, {1.60 * a, 1.5, 0.05 * a}}, 0.0,
+      1);
   const GPeaks p = g_peaks(g, 0.7 * a);
   EXPECT_NEAR(p.rho1, 0.70 * a, 0.011 * a);
   EXPECT_NEAR(p.rho2, 1.60 * a, 0.011 * a);
@@ -285,8 +284,8 @@ TEST(GPeaks, NoSecondPeakInAFlatNoisyTail) {
     EXPECT_TRUE(std::isnan(p.ratio()));
   }
   // Without a second peak but with a real one, the same g does report it.
-  EXPECT_NEAR(g_peaks(synthetic({{0.70 * a, 6.0, 0.03 * a}, {1.4 * a, 0.5, 0.05 * a}}, 0.05, 3), 0.7 * a).rho2,
-              1.4 * a, 0.05 * a);
+  EXPECT_NEAR(g_peaks(synthetic({{0.70 * a, 6.0, 0.03 * a}, {1.4 * a, 0.5, 0.05 * a}}, 0.05, 3), 0.7 * a).rho2, 1.4 * a,
+              0.05 * a);
 }
 
 TEST(GPeaks, NothingFoundIsNaN) {

@@ -33,8 +33,7 @@ Snapshot empty_cell(double lx, double ly, double h, bool periodic) {
 Snapshot hex_lattice(int nx, int ny, double d) {
   Snapshot s = empty_cell(nx * d, ny * sqrt3 * d, 1.2e-3, true);
   for (int j = 0; j < 2 * ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      s.pos.push_back({(i + 0.5 * (j % 2)) * d, j * sqrt3 / 2 * d, 0.6e-3});
+    for (int i = 0; i < nx; ++i) s.pos.push_back({(i + 0.5 * (j % 2)) * d, j * sqrt3 / 2 * d, 0.6e-3});
   return s;
 }
 
@@ -64,7 +63,8 @@ TEST(Analysis, HexagonalLatticePeaksAndSingletons) {
     if (g.rho[k] < 0.95 * d) {
       EXPECT_EQ(g.g[k], 0.0) << g.rho[k];
     }
-    if (g.rho[k] < 1.3 * d) shell += rho0 * g.g[k] * pi * ((g.rho[k] + w / 2) * (g.rho[k] + w / 2) - (g.rho[k] - w / 2) * (g.rho[k] - w / 2));
+    if (g.rho[k] < 1.3 * d)
+      shell += rho0 * g.g[k] * pi * ((g.rho[k] + w / 2) * (g.rho[k] + w / 2) - (g.rho[k] - w / 2) * (g.rho[k] - w / 2));
   }
   EXPECT_NEAR(shell, 6.0, 1e-9);
 }
@@ -188,7 +188,10 @@ TEST(Analysis, WedgeAngleOpeningAndDomain) {
   // b' = (-cos, -sin) 52.5, so b + b' points along -e_y: theta = 270 deg.  The whole pattern
   // is then rotated by psi, giving theta = 270 + psi.
   const double sm = eq10_mesh_over_a(0.5) * a;
-  struct Case { double psi, theta; int domain; };
+  struct Case {
+    double psi, theta;
+    int domain;
+  };
   for (const Case k : {Case{20, 290, 2}, Case{100, 10, 0}, Case{150, 60, 1}, Case{-45, 225, 1}, Case{85, 355, 0}}) {
     Snapshot s = empty_cell(30e-3, 30e-3, 2e-3, false);
     const auto p0 = rot(-sm / 2, 0, k.psi), p1 = rot(sm / 2, 0, k.psi);
@@ -288,7 +291,8 @@ Snapshot ideal_gas(bool periodic, std::uint64_t seed, int n) {
   Rng rng(seed);
   const double m = periodic ? 0.0 : a / 2;
   for (int i = 0; i < n; ++i)
-    s.pos.push_back({m + (s.lx - 2 * m) * rng.uniform(), m + (s.ly - 2 * m) * rng.uniform(), xi + a / 2 + 0.9e-3 * rng.uniform()});
+    s.pos.push_back(
+        {m + (s.lx - 2 * m) * rng.uniform(), m + (s.ly - 2 * m) * rng.uniform(), xi + a / 2 + 0.9e-3 * rng.uniform()});
   return s;
 }
 
@@ -603,7 +607,8 @@ TEST(AnalysisGrid, PairCorrelationMatchesBruteForce) {
       std::vector<int> sub;
       for (int i = 0; i < static_cast<int>(s.size()); ++i)
         if (rng.uniform() < 0.3) sub.push_back(i);
-      for (std::size_t i = sub.size(); i > 1; --i) std::swap(sub[i - 1], sub[static_cast<std::size_t>(rng.uniform() * i)]);
+      for (std::size_t i = sub.size(); i > 1; --i)
+        std::swap(sub[i - 1], sub[static_cast<std::size_t>(rng.uniform() * i)]);
       expect_same(pair_correlation(s, opt, sub), detail::pair_correlation_brute_force(s, opt, sub), what + " subset");
     }
   // Periodic range capped at L/2 (rho_max = Ly/2: one or two cells), and the top-bead g.
@@ -655,7 +660,8 @@ TEST(AnalysisGrid, WedgesMatchBruteForce) {
   // Random beads (few triangles) and wedges among synthetic triangles at cell lines, with the
   // default cutoff and with given ones.
   for (const bool periodic : {false, true}) {
-    expect_same_structure(random_beads(periodic, 30, 2000, 40e-3, 35e-3), periodic ? "random periodic" : "random closed");
+    expect_same_structure(random_beads(periodic, 30, 2000, 40e-3, 35e-3),
+                          periodic ? "random periodic" : "random closed");
     for (const double cutoff : {2.5e-3, 4e-3}) {
       const Snapshot s = edge_beads(periodic, 5, 30e-3, 26e-3, cutoff);
       const auto tris = every_bead_a_top(s, 6);

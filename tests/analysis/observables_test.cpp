@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/init/init.hpp"
 #include "sim/analysis/observables.hpp"
+#include "sim/init/init.hpp"
 #include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
@@ -64,10 +64,9 @@ TEST_P(NearestNeighbour, GridEqualsBruteForceOnRandomStates) {
 
 INSTANTIATE_TEST_SUITE_P(Cells, NearestNeighbour,
                          ::testing::Values(Case{60e-3, 60e-3, 2291, false},  // the main case
-                                           Case{30e-3, 20e-3, 300, true},
-                                           Case{20e-3, 20e-3, 40, false},    // sparse
-                                           Case{3e-3, 3e-3, 3, true},        // a tiny periodic box
-                                           Case{40e-3, 5e-3, 60, true}));    // a thin strip
+                                           Case{30e-3, 20e-3, 300, true}, Case{20e-3, 20e-3, 40, false},  // sparse
+                                           Case{3e-3, 3e-3, 3, true},      // a tiny periodic box
+                                           Case{40e-3, 5e-3, 60, true}));  // a thin strip
 
 // Uniform random points, some outside the box (periodic beads drift out between list
 // rebuilds; wall beads pressed into a side wall), a crowded corner far from a few lone beads
@@ -89,7 +88,7 @@ TEST(NearestNeighbour, GridEqualsBruteForceOnAwkwardStates) {
     }
     s.x[696] = 0.9 * lx, s.y[696] = 0.9 * ly;  // lone beads
     s.x[697] = 0.5 * lx, s.y[697] = 0.95 * ly;
-    s.x[698] = s.x[3], s.y[698] = s.y[3];      // on top of bead 3: rho = 0
+    s.x[698] = s.x[3], s.y[698] = s.y[3];  // on top of bead 3: rho = 0
     s.x[699] = 0.7 * lx, s.y[699] = 0.2 * ly;
     expect_same_nearest(s, Box{lx, ly, periodic});
 

@@ -102,8 +102,7 @@ TEST(Cli, EveryBadSceneInTheCorpusExitsTwo) {
     if (e.path().extension() != ".yaml") continue;
     const fs::path d = fresh_dir("corpus");
     std::string log;
-    EXPECT_EQ(sh(kBin + " run " + e.path().string() + " -o " + d.string(), &log), 2)
-        << e.path() << "\n" << log;
+    EXPECT_EQ(sh(kBin + " run " + e.path().string() + " -o " + d.string(), &log), 2) << e.path() << "\n" << log;
     EXPECT_FALSE(fs::exists(d)) << e.path();
     ++n;
   }
@@ -168,7 +167,7 @@ TEST(Cli, UnknownCommandAndHelp) {
 TEST(Cli, EveryCommandsHelpPrintsItsUsageAndExitsZero) {
   for (const char* cmd : {"run", "sweep", "check", "render", "panel", "analyze"}) {
     for (const std::string& line : {std::string(" ") + cmd + " --help", std::string(" ") + cmd + " -h",
-                                     std::string(" ") + cmd + " SOMETHING.yaml --help"}) {
+                                    std::string(" ") + cmd + " SOMETHING.yaml --help"}) {
       std::string out;
       const int rc = magbeads::test::run_command("cli_help", "(" + kBin + line + " 2>/dev/null)", &out);
       EXPECT_EQ(rc, 0) << line << "\n" << out;
@@ -188,7 +187,9 @@ TEST(Cli, EveryCommandsHelpPrintsItsUsageAndExitsZero) {
 // no pair, so analyze reports them as null, not as a 0 that reads as a measurement.
 TEST(Cli, AnalyzeWritesNullDistancesWithoutFirstNeighbours) {
   std::string out;
-  ASSERT_EQ(magbeads::test::run_command("cli_null", "(" + kBin + " analyze " + kSrc + "/tests/data/two_beads.xyz 2>/dev/null)", &out), 0)
+  ASSERT_EQ(magbeads::test::run_command(
+                "cli_null", "(" + kBin + " analyze " + kSrc + "/tests/data/two_beads.xyz 2>/dev/null)", &out),
+            0)
       << out;
   EXPECT_NE(out.find("\"contact_pairs\": 0,"), std::string::npos) << out;
   for (const char* key : {"d_z_over_a", "d_z_std_over_a", "d_rho_over_a", "d_rho_std_over_a"})
@@ -201,8 +202,9 @@ TEST(Cli, InitFileRunsWithTheFilesBeadCount) {
   const fs::path d = fresh_dir("init_file"), bad = fresh_dir("init_file_bad");
   const fs::path scene_dir = fresh_dir("init_file_scene");
   fs::create_directories(scene_dir);
-  const std::string body = "cell: {lx: 10 mm, ly: 10 mm, h: 1.8 mm}\nrun: {duration: 2 ms}\ninit:\n  kind: file\n  file: " +
-                           kSrc + "/tests/data/two_beads.xyz\n";
+  const std::string body =
+      "cell: {lx: 10 mm, ly: 10 mm, h: 1.8 mm}\nrun: {duration: 2 ms}\ninit:\n  kind: file\n  file: " + kSrc +
+      "/tests/data/two_beads.xyz\n";
   std::ofstream(scene_dir / "two.yaml") << body;
   std::ofstream(scene_dir / "two_n5.yaml") << body << "  n: 5\n";
   std::string log;
@@ -224,12 +226,12 @@ TEST(Cli, AnalyzeReportsStructureAndWritesAnnotatedSnapshot) {
   for (const char* key : {"\"d_z_over_a\"", "\"d_rho_over_a\"", "\"N_c\"", "\"upright_triangles\""})
     EXPECT_NE(log.find(key), std::string::npos) << key << "\n" << log;
   // The stars-and-chains measures (Sec. III-IV), and the output is JSON (null, not nan).
-  for (const char* key : {"\"lid_fraction\": ", "\"lid_beads\": ", "\"stars\": ", "\"star_beads\": ",
-                          "\"star_bead_fraction\": ", "\"upright_fraction\": ", "\"chain_size_counts\": [",
-                          "\"long_chain_beads\": ", "\"g_peak1_over_a\": ", "\"g_peak1_height\": ",
-                          "\"g_peak2_over_a\": ", "\"g_peak2_height\": ", "\"g_peak2_over_drho\": ",
-                          "\"g_peak_ratio\": ", "\"lid_threshold_over_a\": ", "\"sandpaper_thickness_m\": 8.5e-05",
-                          "\"sandpaper_thickness_from\": \"default\""})
+  for (const char* key :
+       {"\"lid_fraction\": ", "\"lid_beads\": ", "\"stars\": ", "\"star_beads\": ", "\"star_bead_fraction\": ",
+        "\"upright_fraction\": ", "\"chain_size_counts\": [", "\"long_chain_beads\": ", "\"g_peak1_over_a\": ",
+        "\"g_peak1_height\": ", "\"g_peak2_over_a\": ", "\"g_peak2_height\": ", "\"g_peak2_over_drho\": ",
+        "\"g_peak_ratio\": ", "\"lid_threshold_over_a\": ", "\"sandpaper_thickness_m\": 8.5e-05",
+        "\"sandpaper_thickness_from\": \"default\""})
     EXPECT_NE(log.find(key), std::string::npos) << key << "\n" << log;
   EXPECT_EQ(log.find("nan"), std::string::npos) << log;
   const std::string xyz = slurp(out);
@@ -321,9 +323,11 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string()), 0);
   const std::string xyz = (d / "snapshots" / "final.xyz").string();
   std::string log;
-  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "top.png").string() + " --width 120 --height 90", &log), 0) << log;
+  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "top.png").string() + " --width 120 --height 90", &log), 0)
+      << log;
   EXPECT_GT(fs::file_size(d / "top.png"), 100u);
-  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "side.png").string() + " --view side --color speed", &log), 0) << log;
+  EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "side.png").string() + " --view side --color speed", &log), 0)
+      << log;
   EXPECT_TRUE(fs::exists(d / "side.png"));
   EXPECT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "bad.png").string() + " --view topp", &log), 2);
   EXPECT_NE(log.find("did you mean"), std::string::npos) << log;
@@ -337,8 +341,7 @@ TEST(Cli, RenderDrawsASnapshotAndRejectsBadInput) {
 TEST(Cli, PanelExampleRendersAndABadSpecExitsTwo) {
   const fs::path d = fresh_dir("panel_example");
   fs::create_directories(d);
-  for (const char* f : {"top_and_side.yaml", "snapshot.xyz"})
-    fs::copy_file(kSrc + "/examples/panel/" + f, d / f);
+  for (const char* f : {"top_and_side.yaml", "snapshot.xyz"}) fs::copy_file(kSrc + "/examples/panel/" + f, d / f);
   std::string log;
   ASSERT_EQ(sh(kBin + " panel " + (d / "top_and_side.yaml").string(), &log), 0) << log;
   const magbeads::render::Image img = magbeads::render::read_png((d / "top_and_side.png").string());
@@ -371,8 +374,11 @@ TEST(Cli, RenderCropsAWindowSlabsASideViewAndRefusesABadCrop) {
   std::string log;
   const std::string size = " --width 120 --height 120";
   ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "whole.png").string() + size, &log), 0) << log;
-  ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "crop.png").string() + size +
-                   " --crop '[0 mm, 0 mm, 6 mm, 6 mm]'", &log), 0) << log;
+  ASSERT_EQ(
+      sh(kBin + " render " + xyz + " -o " + (d / "crop.png").string() + size + " --crop '[0 mm, 0 mm, 6 mm, 6 mm]'",
+         &log),
+      0)
+      << log;
   const magbeads::render::Image whole = magbeads::render::read_png((d / "whole.png").string());
   const magbeads::render::Image crop = magbeads::render::read_png((d / "crop.png").string());
   ASSERT_EQ(crop.width, 120);
@@ -385,8 +391,11 @@ TEST(Cli, RenderCropsAWindowSlabsASideViewAndRefusesABadCrop) {
   // --slab keeps a side view's beads within a band along the viewing axis: a 1 mm band of the
   // 12 mm cell shows fewer beads than the whole depth.
   ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "side.png").string() + size + " --view side", &log), 0) << log;
-  ASSERT_EQ(sh(kBin + " render " + xyz + " -o " + (d / "slab.png").string() + size +
-                   " --view side --slab '[5.5 mm, 6.5 mm]'", &log), 0) << log;
+  ASSERT_EQ(
+      sh(kBin + " render " + xyz + " -o " + (d / "slab.png").string() + size + " --view side --slab '[5.5 mm, 6.5 mm]'",
+         &log),
+      0)
+      << log;
   const magbeads::render::ImageDiff sd = magbeads::render::compare_images(
       magbeads::render::read_png((d / "side.png").string()), magbeads::render::read_png((d / "slab.png").string()), bg);
   EXPECT_GT(sd.coverage_b, 0.0) << "the band has beads";
@@ -398,7 +407,8 @@ TEST(Cli, RenderCropsAWindowSlabsASideViewAndRefusesABadCrop) {
 #endif
 
 // A run long enough to be killed mid-way on any machine, checkpointing every 100 steps.
-const std::string kLong = " --set run.duration=2s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.5s";
+const std::string kLong =
+    " --set run.duration=2s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.5s";
 
 TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
   const fs::path ref = fresh_dir("resume_ref");
@@ -430,14 +440,16 @@ TEST(Cli, KillNineBeforeAndInsideTheAnalysisWindowThenResumeIsBitIdentical) {
   const std::string sc = scene("tiny_analysis.yaml");
   const fs::path ref = fresh_dir("analysis_ref");
   ASSERT_EQ(sh(kBin + " run " + sc + " -o " + ref.string()), 0);
-  const std::vector<std::string> files = {"observables.csv", "velocity_pdf.csv", "structure.csv", "g_rho.csv",
-                                          "theta.csv", "wedges.csv"};
+  const std::vector<std::string> files = {"observables.csv", "velocity_pdf.csv", "structure.csv",
+                                          "g_rho.csv",       "theta.csv",        "wedges.csv"};
   const std::string structure = slurp(ref / "structure.csv");
   ASSERT_GT(std::count(structure.begin(), structure.end(), '\n'), 2) << "the window holds samples";
   // The window opens at t = 0.5 s, as snap_000002.xyz is written; the first checkpoint is at 1 ms.
-  const std::vector<std::pair<std::string, std::string>> kills = {
-      {"checkpoint.bin", "0"}, {"snapshots/snap_000001.xyz", "0"}, {"snapshots/snap_000002.xyz", "0"},
-      {"snapshots/snap_000002.xyz", "0.3"}, {"snapshots/snap_000003.xyz", "0"}};
+  const std::vector<std::pair<std::string, std::string>> kills = {{"checkpoint.bin", "0"},
+                                                                  {"snapshots/snap_000001.xyz", "0"},
+                                                                  {"snapshots/snap_000002.xyz", "0"},
+                                                                  {"snapshots/snap_000002.xyz", "0.3"},
+                                                                  {"snapshots/snap_000003.xyz", "0"}};
   int resumed = 0;
   for (std::size_t k = 0; k < kills.size(); ++k) {
     const auto& [file, when] = kills[k];
@@ -474,32 +486,41 @@ TEST(Cli, InterruptThenResumeIsBitIdentical) {
 // The thread count is not physics: a run started on 2 threads and killed resumes on 1 (and the
 // other way round), bit-identical to an uninterrupted run.
 TEST(Cli, ResumeAcceptsAnyThreadCount) {
-  const std::string kShort = " --set run.duration=0.4s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.1s";
+  const std::string kShort =
+      " --set run.duration=0.4s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.1s";
   const fs::path ref = fresh_dir("resume_threads_ref");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kShort + " --threads 1"), 0);
   for (const auto& [first, second] : {std::pair{"2", "1"}, std::pair{"1", "2"}}) {
     const fs::path d = fresh_dir(std::string("resume_threads_") + first);
     std::string log;
     const int rc = sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
-                      d.string() + kShort + " --threads " + first, &log);
+                          d.string() + kShort + " --threads " + first,
+                      &log);
     if (rc == 0) continue;  // finished before the kill: nothing to resume
     ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << log;
-    ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kShort + " --resume --threads " + second, &log), 0)
-        << "started on " << first << " thread(s), resumed on " << second << ":\n" << log;
+    ASSERT_EQ(
+        sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kShort + " --resume --threads " + second, &log),
+        0)
+        << "started on " << first << " thread(s), resumed on " << second << ":\n"
+        << log;
     EXPECT_NE(log.find("from step"), std::string::npos) << log;
     EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << first << " -> " << second;
-    EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz")) << first << " -> " << second;
+    EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"))
+        << first << " -> " << second;
   }
 }
 
 TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   const fs::path d = fresh_dir("resume_bad");
   std::string log;
-  ASSERT_NE(sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong), 0);
+  ASSERT_NE(sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
+               d.string() + kLong),
+            0);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
   const std::string csv_before = slurp(d / "observables.csv.part");
   // Another scene than the one the folder was run with.
-  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --set run.seed=8 --resume", &log), 2);
+  EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --set run.seed=8 --resume", &log),
+            2);
   EXPECT_NE(log.find("scene differs"), std::string::npos) << log;
   EXPECT_NE(log.find("run.seed is 8 here, 7 in the run"), std::string::npos) << "the message names the key\n" << log;
   // A damaged checkpoint.
@@ -519,10 +540,13 @@ TEST(Cli, ResumeRefusesWhatItCannotContinue) {
 }
 
 TEST(Cli, WallClockCheckpointsResumeBitIdentically) {
-  const std::string opts = " --set run.duration=2s --set output.checkpoint_interval=0 --set output.checkpoint_wall_interval=0.1s";
+  const std::string opts =
+      " --set run.duration=2s --set output.checkpoint_interval=0 --set output.checkpoint_wall_interval=0.1s";
   const fs::path ref = fresh_dir("wall_ref"), d = fresh_dir("wall_kill");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + opts), 0);
-  ASSERT_NE(sh(signal_after("KILL", "0.15", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts), 0);
+  ASSERT_NE(sh(signal_after("KILL", "0.15", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
+               d.string() + opts),
+            0);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
   std::string log;
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;

@@ -39,11 +39,13 @@ Table read_csv(const fs::path& p) {
     std::string cell;
     bool quoted = false;
     for (const char c : line) {
-      if (c == '"') quoted = !quoted;
+      if (c == '"')
+        quoted = !quoted;
       else if (c == ',' && !quoted) {
         row.push_back(cell);
         cell.clear();
-      } else cell += c;
+      } else
+        cell += c;
     }
     row.push_back(cell);
     t.push_back(row);
@@ -87,8 +89,8 @@ TEST(Sweep, OneRowPerVariantWithItsValuesAndObservables) {
     EXPECT_TRUE(fs::exists(v / "snapshots" / "final.xyz"));
     EXPECT_NE(slurp(v / "scene.resolved.yaml").find("h: " + want[i].first), std::string::npos)
         << "the swept value did not reach the run";
-    for (const char* c : {"epsilon", "epsilon_err", "d_z_over_a", "d_z_std_over_a", "d_rho_over_a", "N_c", "N_c_std",
-                          "contacts"})
+    for (const char* c :
+         {"epsilon", "epsilon_err", "d_z_over_a", "d_z_std_over_a", "d_rho_over_a", "N_c", "N_c_std", "contacts"})
       EXPECT_FALSE(row[column(t, c)].empty()) << c << " of " << row[0];
     EXPECT_GE(std::stod(row[column(t, "N_c")]), 1.0);
   }
@@ -155,8 +157,8 @@ TEST(Sweep, StarsAndChainsColumnsAreTheWindowMeansWhenTheRunsHaveThem) {
 // The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it.
 TEST(Sweep, TheTableRecordsTheCommandsExitCodes) {
   using magbeads::sim::RunOutcome;
-  for (const RunOutcome o : {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical,
-                             RunOutcome::interrupted})
+  for (const RunOutcome o :
+       {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical, RunOutcome::interrupted})
     EXPECT_EQ(magbeads::sim::recorded_exit_code(o), magbeads::app::exit_code(o));
   EXPECT_EQ(magbeads::sim::recorded_exit_code(std::nullopt), -1) << "not run";
 }
@@ -195,9 +197,10 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
             std::string::npos)
       << log;
   // Values given with --set sweep.KEY=[...] are checked the same way.
-  EXPECT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + " --set 'sweep.cell.h=[1.8 mm, 0.5 mm]'",
-               &log),
-            2);
+  EXPECT_EQ(
+      sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + " --set 'sweep.cell.h=[1.8 mm, 0.5 mm]'",
+         &log),
+      2);
   EXPECT_NE(log.find("--set: cell.h: the gap"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(d));
   // With the bad key gone, every bad value is named at its own line and column.
@@ -215,22 +218,26 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
 }
 
 TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
-  const std::string opts = " --set run.duration=1s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
-                           " --set cell.h=1.8mm";
+  const std::string opts =
+      " --set run.duration=1s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
+      " --set cell.h=1.8mm";
   const fs::path ref = fresh_dir("resume_ref");
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
   int resumed = 0;
   for (const char* when : {"0", "0.8"}) {  // seconds after the first variant's first checkpoint
     const fs::path d = fresh_dir(std::string("resume_") + when);
-    if (sh(magbeads::test::signal_after("KILL", when, d / "run.seed=1" / "checkpoint.bin") + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
+    if (sh(magbeads::test::signal_after("KILL", when, d / "run.seed=1" / "checkpoint.bin") + kBin + " sweep " +
+           scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
       continue;  // finished before the kill: nothing to resume
     ++resumed;
     const fs::path first = d / "run.seed=1";
     const bool first_done = fs::exists(first / "summary.json") && !fs::exists(first / "checkpoint.bin");
     const std::string first_summary = slurp(first / "summary.json");
     std::string log;
-    ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;
-    EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv"))) << "killed at " << when;
+    ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0)
+        << log;
+    EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv")))
+        << "killed at " << when;
     for (const char* v : {"run.seed=1", "run.seed=2"})
       EXPECT_EQ(slurp(ref / v / "snapshots" / "final.xyz"), slurp(d / v / "snapshots" / "final.xyz")) << v;
     if (first_done) {
@@ -242,10 +249,11 @@ TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
 
 // A sweep of a scene with analysis: resumes too, every variant's analysis files bit for bit.
 TEST(Sweep, ResumeContinuesVariantsWithAnalysis) {
-  const std::string opts = " --set run.duration=0.6s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
-                           " --set cell.h=1.8mm --set analysis.window=0.3s --set analysis.interval=20ms"
-                           " --set analysis.structure=true --set analysis.velocity_pdf=true --set analysis.g_rho=true"
-                           " --set analysis.theta=true";
+  const std::string opts =
+      " --set run.duration=0.6s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
+      " --set cell.h=1.8mm --set analysis.window=0.3s --set analysis.interval=20ms"
+      " --set analysis.structure=true --set analysis.velocity_pdf=true --set analysis.g_rho=true"
+      " --set analysis.theta=true";
   const fs::path ref = fresh_dir("analysis_ref");
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
   int resumed = 0;
@@ -256,10 +264,13 @@ TEST(Sweep, ResumeContinuesVariantsWithAnalysis) {
       continue;  // finished before the kill: nothing to resume
     ++resumed;
     std::string log;
-    ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;
-    EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv"))) << "killed at " << when;
+    ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0)
+        << log;
+    EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv")))
+        << "killed at " << when;
     for (const char* v : {"run.seed=1", "run.seed=2"})
-      for (const char* f : {"structure.csv", "velocity_pdf.csv", "g_rho.csv", "theta.csv", "wedges.csv", "observables.csv"}) {
+      for (const char* f :
+           {"structure.csv", "velocity_pdf.csv", "g_rho.csv", "theta.csv", "wedges.csv", "observables.csv"}) {
         ASSERT_TRUE(fs::exists(ref / v / f)) << v << "/" << f;
         EXPECT_EQ(slurp(ref / v / f), slurp(d / v / f)) << v << "/" << f << ", killed at " << when;
       }
@@ -275,10 +286,11 @@ TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
   // Under AddressSanitizer, Open MPI's own allocations at MPI_Finalize (some from plugins it
   // has unloaded, so no suppression can name them) would fail the ranks' leak check: the
   // ranks run without it; every other test keeps it.
-  const std::string no_mpi_leak_check = std::getenv("ASAN_OPTIONS") ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "";
+  const std::string no_mpi_leak_check =
+      std::getenv("ASAN_OPTIONS") ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "";
   const std::string forward = no_mpi_leak_check.empty() ? "" : " -x ASAN_OPTIONS";
-  ASSERT_EQ(sh(no_mpi_leak_check + kMpiexec + forward + " --allow-run-as-root --oversubscribe -np 2 " + kBin + " sweep " + scene("tiny_sweep.yaml") +
-                   " -o " + mpi.string(),
+  ASSERT_EQ(sh(no_mpi_leak_check + kMpiexec + forward + " --allow-run-as-root --oversubscribe -np 2 " + kBin +
+                   " sweep " + scene("tiny_sweep.yaml") + " -o " + mpi.string(),
                &log),
             0)
       << log;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
+#include "sim/physics/forces.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

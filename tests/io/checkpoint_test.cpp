@@ -1,8 +1,8 @@
 // Checkpoint files: exact round trip, and every kind of damage refused whole.
 #include <gtest/gtest.h>
 
-#include "sim/io/checkpoint.hpp"
 #include "sim/init/init.hpp"
+#include "sim/io/checkpoint.hpp"
 #include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;

@@ -172,7 +172,8 @@ TEST(Scene, SamePamsSeesEveryField) {
 
 TEST(Scene, AFewKeysChangeOnlyThose) {
   const Params p = load_scene_text(
-      "cell:\n  h: 2 mm\n  periodic: true\ncontact:\n  mu: 0.3\nrun:\n  seed: 42\n  threads: 4\ninit:\n  kind: lattice\n",
+      "cell:\n  h: 2 mm\n  periodic: true\ncontact:\n  mu: 0.3\nrun:\n  seed: 42\n  threads: 4\ninit:\n  kind: "
+      "lattice\n",
       "s.yaml");
   Params want;
   want.cell.h = 2e-3;
@@ -281,7 +282,8 @@ output:
 }
 
 TEST(Scene, OverridesReplaceTheFile) {
-  const std::string text = "cell:\n  h: 1.8 mm\nfield:\n  points: [[0, 0], [1, 0.01]]\noutput:\n  views:\n    - {name: a}\n";
+  const std::string text =
+      "cell:\n  h: 1.8 mm\nfield:\n  points: [[0, 0], [1, 0.01]]\noutput:\n  views:\n    - {name: a}\n";
   const Params p = load_scene_text(text, "s.yaml",
                                    {"cell.h=2 mm", "contact.mu = 0.25", "field.b=100 G", "run.seed=7",
                                     "output.views[0].width=1280", "magnetic={chi: 3}", "init.kind=lattice"});
@@ -295,15 +297,16 @@ TEST(Scene, OverridesReplaceTheFile) {
   EXPECT_EQ(p.magnetic.chi, 3.0);
   EXPECT_EQ(p.init.kind, InitParams::Kind::lattice);
   // Flow values.
-  const Params q = load_scene_text("", "s.yaml", {"field.points=[[0 s, 0 G], [10 s, 300 G]]", "output.views=[{name: x}]"});
+  const Params q =
+      load_scene_text("", "s.yaml", {"field.points=[[0 s, 0 G], [10 s, 300 G]]", "output.views=[{name: x}]"});
   EXPECT_EQ(q.field.points.size(), 2u);
   ASSERT_EQ(q.output.views.size(), 1u);
   EXPECT_EQ(q.output.views[0].name, "x");
 }
 
 TEST(Scene, BadOverridesNameTheOverride) {
-  const auto d = errors_of("cell:\n  h: 1.8 mm\n", {"cell.hh=2 mm", "cell.lx=1.8 G", "run.dt", "output.views[3].width=2",
-                                                    "contact.k_n=[1, 2"});
+  const auto d = errors_of("cell:\n  h: 1.8 mm\n",
+                           {"cell.hh=2 mm", "cell.lx=1.8 G", "run.dt", "output.views[3].width=2", "contact.k_n=[1, 2"});
   EXPECT_EQ(d.size(), 5u) << all(d);
   for (const auto& x : d) EXPECT_EQ(x.file, "--set") << x.str();
   EXPECT_TRUE(has(d, "cell.hh", "did you mean `cell.h`?"));
@@ -356,7 +359,8 @@ TEST(Scene, InitFileIsResolvedAgainstTheSceneDirectory) {
   const fs::path dir = fs::temp_directory_path() / ("magbeads_init_test_" + std::to_string(::getpid()));
   fs::create_directories(dir / "sub");
   fs::copy_file(kData + "/two_beads.xyz", dir / "sub" / "two_beads.xyz", fs::copy_options::overwrite_existing);
-  std::ofstream(dir / "sub" / "scene.yaml") << "cell: {lx: 10 mm, ly: 10 mm}\ninit:\n  kind: file\n  n: 2\n  file: two_beads.xyz\n";
+  std::ofstream(dir / "sub" / "scene.yaml")
+      << "cell: {lx: 10 mm, ly: 10 mm}\ninit:\n  kind: file\n  n: 2\n  file: two_beads.xyz\n";
   const Params p = load_scene((dir / "sub" / "scene.yaml").string());
   EXPECT_EQ(p.init.kind, InitParams::Kind::file);
   EXPECT_TRUE(fs::path(p.init.file).is_absolute()) << p.init.file;
@@ -366,14 +370,16 @@ TEST(Scene, InitFileIsResolvedAgainstTheSceneDirectory) {
   EXPECT_TRUE(same_params(p, q));
   // Relative to the scene, not to the working directory: from another directory it is missing.
   std::ofstream(dir / "scene2.yaml") << "init:\n  kind: file\n  file: two_beads.xyz\n";
-  EXPECT_TRUE(has([&] {
-    try {
-      load_scene((dir / "scene2.yaml").string());
-    } catch (const SceneError& e) {
-      return e.diagnostics;
-    }
-    return std::vector<Diagnostic>{};
-  }(), "init.file", "no such file", 3));
+  EXPECT_TRUE(has(
+      [&] {
+        try {
+          load_scene((dir / "scene2.yaml").string());
+        } catch (const SceneError& e) {
+          return e.diagnostics;
+        }
+        return std::vector<Diagnostic>{};
+      }(),
+      "init.file", "no such file", 3));
   fs::remove_all(dir);
 }
 
@@ -512,10 +518,12 @@ TEST(Scene, UnknownKeysSuggest) {
   EXPECT_TRUE(has(d, "cell.hh", "did you mean `cell.h`?", 5));
   EXPECT_TRUE(has(d, "output.views[0].nmae", "did you mean `output.views[0].name`?", 8));
   EXPECT_TRUE(has(errors_of("init:\n  kind: lattise\n"), "init.kind", "did you mean `lattice`?", 2));
-  EXPECT_TRUE(has(errors_of("output:\n  views:\n    - {view: tpo}\n"), "output.views[0].view", "did you mean `top`?", 3));
+  EXPECT_TRUE(
+      has(errors_of("output:\n  views:\n    - {view: tpo}\n"), "output.views[0].view", "did you mean `top`?", 3));
   EXPECT_TRUE(has(errors_of("h: 2 mm\n"), "h", "did you mean `cell.h`?", 1));
   EXPECT_TRUE(has(errors_of("contact:\n  k_nn: 3\n"), "contact.k_nn", "did you mean `contact.k_n`?", 2));
-  EXPECT_TRUE(has(errors_of("field:\n  ramp: {rat: 3 G/s, to: 3 G}\n"), "field.ramp.rat", "did you mean `field.ramp.rate`?", 2));
+  EXPECT_TRUE(has(errors_of("field:\n  ramp: {rat: 3 G/s, to: 3 G}\n"), "field.ramp.rat",
+                  "did you mean `field.ramp.rate`?", 2));
   // Nothing close: no suggestion rather than a wrong one.
   const auto far = errors_of("cell:\n  frobnicate: 3\n");
   ASSERT_EQ(far.size(), 1u);
@@ -584,7 +592,8 @@ TEST_P(BadScene, IsReportedAtItsLine) {
       EXPECT_EQ(d.file, path);
       if (d.key == b.key && d.message.find(b.part) != std::string::npos && d.line == b.line) found = true;
     }
-    EXPECT_TRUE(found) << "want line " << b.line << " key `" << b.key << "` with \"" << b.part << "\"; got\n" << e.what();
+    EXPECT_TRUE(found) << "want line " << b.line << " key `" << b.key << "` with \"" << b.part << "\"; got\n"
+                       << e.what();
     EXPECT_EQ(e.diagnostics.front().line, b.line) << e.what();  // the first problem comes first
   }
 }
@@ -773,7 +782,8 @@ panels:
   EXPECT_EQ(d.size(), 9u) << all(d);
   for (std::size_t i = 1; i < d.size(); ++i) EXPECT_LE(d[i - 1].line, d[i].line) << all(d);
   // The scene's message for the same view key.
-  EXPECT_TRUE(has(errors_of("output:\n  views:\n    - {width: 0}\n"), "output.views[0].width", "must be in [1, 16384], got 0"));
+  EXPECT_TRUE(
+      has(errors_of("output:\n  views:\n    - {width: 0}\n"), "output.views[0].width", "must be in [1, 16384], got 0"));
 
   EXPECT_TRUE(has(panel_errors("output: a.png\npanels: []\n"), "panels", "got an empty list", 2));
   EXPECT_TRUE(has(panel_errors("output: a.png\n"), "panels", "missing", 1));

@@ -36,7 +36,8 @@ void expect_same(const Snapshot& a, const Snapshot& b) {
     ASSERT_EQ(x.size(), y.size()) << what;
     for (std::size_t i = 0; i < x.size(); ++i)
       for (int k = 0; k < 3; ++k)
-        EXPECT_TRUE(same_bits(x[i][k], y[i][k])) << what << "[" << i << "][" << k << "] " << x[i][k] << " vs " << y[i][k];
+        EXPECT_TRUE(same_bits(x[i][k], y[i][k]))
+            << what << "[" << i << "][" << k << "] " << x[i][k] << " vs " << y[i][k];
   };
   vecs(a.pos, b.pos, "pos");
   vecs(a.vel, b.vel, "vel");
@@ -102,7 +103,9 @@ TEST(Snapshot, HeaderIsExtendedXyz) {
   EXPECT_NE(l2.find("Lattice=\"0.06 0 0 0 "), std::string::npos) << l2;
   EXPECT_NE(l2.find(" 0 0 0 0.0018\""), std::string::npos) << l2;
   EXPECT_NE(l2.find("Origin=\"0 0 "), std::string::npos) << l2;
-  EXPECT_NE(l2.find("Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:force:R:3:domain:I:1:phi6:R:1"), std::string::npos) << l2;
+  EXPECT_NE(l2.find("Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:force:R:3:domain:I:1:phi6:R:1"),
+            std::string::npos)
+      << l2;
   EXPECT_NE(l2.find("Time=0.3333333333333333"), std::string::npos) << l2;
   EXPECT_NE(l2.find("B=0.030000000000000002"), std::string::npos) << l2;
   EXPECT_NE(l2.find("diameter=0.001"), std::string::npos) << l2;
@@ -121,8 +124,7 @@ TEST(Snapshot, EmptySnapshot) {
 }
 
 TEST(Snapshot, MissingColumnsAreLeftEmpty) {
-  const Snapshot s = parse_xyz(
-      "2\nProperties=species:S:1:pos:R:3 Time=1.5\nFe 1 2 3\nFe 4 5 6\n", "minimal.xyz");
+  const Snapshot s = parse_xyz("2\nProperties=species:S:1:pos:R:3 Time=1.5\nFe 1 2 3\nFe 4 5 6\n", "minimal.xyz");
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s.pos[1], (std::array<double, 3>{4, 5, 6}));
   EXPECT_TRUE(s.vel.empty());
@@ -188,22 +190,27 @@ const Bad kBad[] = {
     {"count not a number", "two\nProperties=species:S:1:pos:R:3\n", 1, "number of beads"},
     {"negative count", "-1\nProperties=species:S:1:pos:R:3\n", 1, "number of beads"},
     {"no comment line", "1\n", 2, "truncated"},
-    {"truncated", "3\nProperties=species:S:1:pos:R:3\nFe 1 2 3\nFe 4 5 6\n", 5, "truncated: expected 3 bead lines, got 2"},
+    {"truncated", "3\nProperties=species:S:1:pos:R:3\nFe 1 2 3\nFe 4 5 6\n", 5,
+     "truncated: expected 3 bead lines, got 2"},
     {"blank bead line", "2\nProperties=species:S:1:pos:R:3\nFe 1 2 3\n\n", 4, "blank line"},
     {"too few columns", "2\nProperties=species:S:1:pos:R:3:velo:R:3\nFe 1 2 3 4 5 6\nFe 1 2 3 4 5\n", 4,
      "expected 7 columns, got 6"},
     {"too many columns", "1\nProperties=species:S:1:pos:R:3\nFe 1 2 3 4\n", 3, "expected 4 columns, got 5"},
-    {"not a number", "2\nProperties=species:S:1:pos:R:3\nFe 1 2 3\nFe 1 x 3\n", 4, "column 3 (pos): \"x\" is not a number"},
-    {"NaN", "2\nProperties=species:S:1:pos:R:3:velo:R:3\nFe 1 2 3 0 0 0\nFe 1 2 3 0 nan 0\n", 4, "(velo) is not finite"},
+    {"not a number", "2\nProperties=species:S:1:pos:R:3\nFe 1 2 3\nFe 1 x 3\n", 4,
+     "column 3 (pos): \"x\" is not a number"},
+    {"NaN", "2\nProperties=species:S:1:pos:R:3:velo:R:3\nFe 1 2 3 0 0 0\nFe 1 2 3 0 nan 0\n", 4,
+     "(velo) is not finite"},
     {"Inf", "1\nProperties=species:S:1:pos:R:3\nFe 1 inf 3\n", 3, "is not finite"},
     {"no pos", "1\nProperties=species:S:1:velo:R:3\nFe 1 2 3\n", 2, "no pos:R:3"},
     {"bad properties", "1\nProperties=species:S:1:pos:R\nFe 1 2 3\n", 2, "triples"},
     {"bad type", "1\nProperties=species:S:1:pos:X:3\nFe 1 2 3\n", 2, "unknown type"},
     {"pos not 3", "1\nProperties=species:S:1:pos:R:2\nFe 1 2\n", 2, "pos must be R:3"},
-    {"bad lattice", "1\nLattice=\"1 0 0 0 1 0 0 0\" Properties=species:S:1:pos:R:3\nFe 1 2 3\n", 2, "Lattice: expected 9"},
+    {"bad lattice", "1\nLattice=\"1 0 0 0 1 0 0 0\" Properties=species:S:1:pos:R:3\nFe 1 2 3\n", 2,
+     "Lattice: expected 9"},
     {"lattice NaN", "1\nLattice=\"1 0 0 0 nan 0 0 0 1\" Properties=species:S:1:pos:R:3\nFe 1 2 3\n", 2, "Lattice"},
     {"bad time", "1\nTime=soon Properties=species:S:1:pos:R:3\nFe 1 2 3\n", 2, "Time"},
-    {"unterminated quote", "1\nLattice=\"1 0 0 0 1 0 0 0 1 Properties=species:S:1:pos:R:3\nFe 1 2 3\n", 2, "unterminated"},
+    {"unterminated quote", "1\nLattice=\"1 0 0 0 1 0 0 0 1 Properties=species:S:1:pos:R:3\nFe 1 2 3\n", 2,
+     "unterminated"},
     {"integer column not integer", "1\nProperties=species:S:1:pos:R:3:chain:I:1\nFe 1 2 3 1.5\n", 3, "not an integer"},
 };
 
@@ -226,9 +233,7 @@ TEST(Snapshot, WriteIsAtomicAndReadsBack) {
   const fs::path dir = fs::temp_directory_path() / ("magbeads_snapshot_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string path = (dir / "frame.xyz").string();
-  {
-    std::ofstream(path) << "old contents\n";
-  }
+  { std::ofstream(path) << "old contents\n"; }
   const Snapshot s = awkward(20, true, true);
   write_xyz(path, s);
   EXPECT_FALSE(fs::exists(path + ".tmp"));
@@ -246,9 +251,7 @@ TEST(Snapshot, WriteIsAtomicAndReadsBack) {
   fs::remove_all(dir);
 }
 
-TEST(Snapshot, ReadMissingFileIsAnXyzError) {
-  EXPECT_THROW(read_xyz(kData + "/no_such_file.xyz"), XyzError);
-}
+TEST(Snapshot, ReadMissingFileIsAnXyzError) { EXPECT_THROW(read_xyz(kData + "/no_such_file.xyz"), XyzError); }
 
 TEST(Snapshot, InconsistentSnapshotIsRefused) {
   Snapshot s = awkward(3, false, false);

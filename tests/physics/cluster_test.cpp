@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/physics/cluster.hpp"
-#include "sim/physics/reference.hpp"
-#include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
+#include "sim/physics/cluster.hpp"
+#include "sim/physics/forces.hpp"
+#include "sim/physics/reference.hpp"
 
 using namespace magbeads::sim;
 
@@ -79,10 +79,8 @@ TEST_P(ClusterVsVerlet, SameForcesAndEnergy) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cells, ClusterVsVerlet,
-                         ::testing::Values(Case{20e-3, 20e-3, 150, false, 10e-3},
-                                           Case{20e-3, 20e-3, 150, true, 8e-3},
-                                           Case{30e-3, 25e-3, 301, true, 10e-3},
-                                           Case{60e-3, 60e-3, 2291, false, 10e-3},
+                         ::testing::Values(Case{20e-3, 20e-3, 150, false, 10e-3}, Case{20e-3, 20e-3, 150, true, 8e-3},
+                                           Case{30e-3, 25e-3, 301, true, 10e-3}, Case{60e-3, 60e-3, 2291, false, 10e-3},
                                            Case{9e-3, 9e-3, 37, true, 4e-3}));
 
 // The cluster-pair rows against brute force over every pair of clusters, by the rule of
@@ -148,9 +146,8 @@ TEST_P(ClusterRows, EqualBruteForceOverClusterPairs) {
 
 INSTANTIATE_TEST_SUITE_P(Cells, ClusterRows,
                          ::testing::Values(Case{60e-3, 60e-3, 2291, false, 10.5e-3},  // the main case
-                                           Case{30e-3, 25e-3, 301, true, 10.5e-3},
-                                           Case{9e-3, 9e-3, 37, true, 4e-3},
-                                           Case{100e-3, 100e-3, 60, false, 6e-3},   // sparse: stretched clusters
+                                           Case{30e-3, 25e-3, 301, true, 10.5e-3}, Case{9e-3, 9e-3, 37, true, 4e-3},
+                                           Case{100e-3, 100e-3, 60, false, 6e-3},  // sparse: stretched clusters
                                            Case{100e-3, 80e-3, 60, true, 6e-3},
                                            Case{150e-3, 150e-3, 9000, true, 3e-3}));
 

@@ -9,10 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "sim/physics/forces.hpp"
-#include "sim/physics/reference.hpp"
 #include "sim/init/init.hpp"
+#include "sim/physics/forces.hpp"
 #include "sim/physics/neighbour.hpp"
+#include "sim/physics/reference.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {
@@ -41,11 +41,11 @@ double crossing(double t0, double f0, double t1, double f1, double level) {
 }
 
 struct Collision {
-  double e = 0.0;       // measured restitution
-  double t_c = 0.0;     // measured contact duration [s]
+  double e = 0.0;    // measured restitution
+  double t_c = 0.0;  // measured contact duration [s]
   double max_overlap = 0.0;
   double momentum_drift = 0.0;  // |sum m v_x after - before| / (m v)
-  double spin = 0.0;    // largest |omega| seen
+  double spin = 0.0;            // largest |omega| seen
 };
 
 // Head-on bead-bead collision along x at relative speed v (each bead at +-v/2).
@@ -177,8 +177,8 @@ void expect_restitution(const PhaseStats& st, double bound, const char* what) {
   EXPECT_LT(st.e_mean, 0.01) << what << ": phase-averaged e off by " << st.e_mean;
   EXPECT_LT(st.e_worst, bound) << what << ": worst phase off by " << st.e_worst << ", bound " << bound;
   EXPECT_LT(st.tc_worst, 0.02) << what << ": contact time off by " << st.tc_worst;
-  std::printf("%-28s e: mean %.3f%% worst %.3f%% (bound %.3f%%)  t_c: worst %.3f%%\n", what,
-              100 * st.e_mean, 100 * st.e_worst, 100 * bound, 100 * st.tc_worst);
+  std::printf("%-28s e: mean %.3f%% worst %.3f%% (bound %.3f%%)  t_c: worst %.3f%%\n", what, 100 * st.e_mean,
+              100 * st.e_worst, 100 * bound, 100 * st.tc_worst);
 }
 
 TEST(Restitution, HeadOnBeadBeadDefaults) {
@@ -259,14 +259,14 @@ TEST_P(RestitutionVariants, BeadBeadAndWall) {
   const double m = p.bead.mass();
   char what[64];
   std::snprintf(what, sizeof what, "e=%.2f k_n=%g dt=%g bead", var.e, var.kn, var.dt);
-  expect_restitution(over_phases([&](double ph) { return bead_bead(p, var.v, ph); }, var.e,
-                                 contact_time(var.kn, m / 2, var.e)),
-                     phase_bound(d.gamma_bead, m / 2, var.kn, var.dt, var.e), what);
+  expect_restitution(
+      over_phases([&](double ph) { return bead_bead(p, var.v, ph); }, var.e, contact_time(var.kn, m / 2, var.e)),
+      phase_bound(d.gamma_bead, m / 2, var.kn, var.dt, var.e), what);
   for (bool up : {true, false}) {
     std::snprintf(what, sizeof what, "e=%.2f k_n=%g dt=%g %s", var.e, var.kn, var.dt, up ? "lid" : "floor");
-    expect_restitution(over_phases([&](double ph) { return bead_wall(p, var.v, up, ph); }, var.e,
-                                   contact_time(var.kn, m, var.e)),
-                       phase_bound(up ? d.gamma_lid : d.gamma_floor, m, var.kn, var.dt, var.e), what);
+    expect_restitution(
+        over_phases([&](double ph) { return bead_wall(p, var.v, up, ph); }, var.e, contact_time(var.kn, m, var.e)),
+        phase_bound(up ? d.gamma_lid : d.gamma_floor, m, var.kn, var.dt, var.e), what);
   }
 }
 
@@ -313,8 +313,7 @@ TEST(ContactLaw, TangentialForceOnBeadsIsEqualAndOppositeWithConsistentTorques) 
   // Two overlapping beads, one spinning: equal and opposite forces, torques R n x F on each.
   Params p = isolated_params();
   const double a = p.bead.diameter, R = 0.5 * a, z = mid_z(p);
-  const World w = make_world(p, {Bead{20e-3, 20e-3, z, 0, 0, 0, 0, 0, 30.0},
-                                 Bead{20e-3 + a - 2e-6, 20e-3, z}});
+  const World w = make_world(p, {Bead{20e-3, 20e-3, z, 0, 0, 0, 0, 0, 30.0}, Bead{20e-3 + a - 2e-6, 20e-3, z}});
   const State& s = w.state();
   EXPECT_EQ(s.fx[0], -s.fx[1]);
   EXPECT_EQ(s.fy[0], -s.fy[1]);
@@ -413,8 +412,12 @@ TEST(ContactPass, OneSidedEqualsTwoSidedBitForBit) {
       s.x[i] = std::clamp(s.x[i] + jitter(gen), 0.0, p.cell.lx - 1e-9);
       s.y[i] = std::clamp(s.y[i] + jitter(gen), 0.0, p.cell.ly - 1e-9);
       s.z[i] += jitter(gen);
-      s.vx[i] = vel(gen); s.vy[i] = vel(gen); s.vz[i] = vel(gen);
-      s.wx[i] = spin(gen); s.wy[i] = spin(gen); s.wz[i] = spin(gen);
+      s.vx[i] = vel(gen);
+      s.vy[i] = vel(gen);
+      s.vz[i] = vel(gen);
+      s.wx[i] = spin(gen);
+      s.wy[i] = spin(gen);
+      s.wz[i] = spin(gen);
     }
     const Derived d = derive(p);
     const Box box{p.cell.lx, p.cell.ly, periodic};

@@ -39,8 +39,8 @@ TEST(Determinism, SameSeedSameHash) {
   std::int64_t rebuilds = 0;
   const std::uint64_t a = run_hash(p, 2000, &rebuilds);
   const std::uint64_t b = run_hash(p, 2000);
-  std::printf("state_hash after 2000 steps: %016llx (%lld list rebuilds)\n",
-              static_cast<unsigned long long>(a), static_cast<long long>(rebuilds));
+  std::printf("state_hash after 2000 steps: %016llx (%lld list rebuilds)\n", static_cast<unsigned long long>(a),
+              static_cast<long long>(rebuilds));
   EXPECT_EQ(a, b);
   EXPECT_GT(rebuilds, 1);  // the run crosses list rebuilds
 }

@@ -1,5 +1,6 @@
 // Induced-dipole force, Eq. 2, against closed forms, an independent vector evaluation,
-// and LAMMPS's two-atom check (../shared/anchors/lammps/forcecheck.log and its README.md, the LAMMPS peer decks beside the repository).
+// and LAMMPS's two-atom check (../shared/anchors/lammps/forcecheck.log and its README.md, the LAMMPS peer decks beside
+// the repository).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -19,9 +20,9 @@ using test::make_world;
 using test::mid_z;
 using V3 = std::array<double, 3>;
 
-constexpr double kA = 1.0e-3;   // bead diameter a [m]
-constexpr double kB = 0.03;     // 300 G [T]
-constexpr double kChi = 2.98;   // chi_m (Sec. II)
+constexpr double kA = 1.0e-3;  // bead diameter a [m]
+constexpr double kB = 0.03;    // 300 G [T]
+constexpr double kChi = 2.98;  // chi_m (Sec. II)
 
 // Eq. 1 written out here: m = (pi a^3 / 6) (chi / mu0) B  [A m^2].
 double moment(double b) { return constants::pi * kA * kA * kA / 6.0 * kChi / constants::mu0 * b; }
@@ -35,13 +36,13 @@ double k_contact(double b) {
 // F = 3 mu0 m^2 / (4 pi |r|^4) [n + 2 (n.e_z) e_z - 5 (n.e_z)^2 n], in long double.
 V3 eq2(const V3& r, double b) {
   const long double m = moment(b);
-  const long double rr = std::sqrt((long double)r[0] * r[0] + (long double)r[1] * r[1] +
-                                   (long double)r[2] * r[2]);
+  const long double rr = std::sqrt((long double)r[0] * r[0] + (long double)r[1] * r[1] + (long double)r[2] * r[2]);
   const long double n[3] = {r[0] / rr, r[1] / rr, r[2] / rr};
   const long double c = n[2];  // n . e_z
   const long double pre = 3.0L * constants::mu0 * m * m / (4.0L * constants::pi * rr * rr * rr * rr);
   V3 f;
-  for (int k = 0; k < 3; ++k) f[k] = static_cast<double>(pre * (n[k] + (k == 2 ? 2.0L * c : 0.0L) - 5.0L * c * c * n[k]));
+  for (int k = 0; k < 3; ++k)
+    f[k] = static_cast<double>(pre * (n[k] + (k == 2 ? 2.0L * c : 0.0L) - 5.0L * c * c * n[k]));
   return f;
 }
 
@@ -49,8 +50,7 @@ double norm(const V3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v
 
 void expect_close(const V3& got, const V3& want, double rel, const char* what) {
   const double scale = norm(want);
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(got[k], want[k], rel * scale) << what << " component " << k;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], rel * scale) << what << " component " << k;
 }
 
 Params field_params(double b = kB) {
@@ -116,7 +116,10 @@ TEST(Dipole, LawMatchesVectorFormEverywhere) {
   for (int k = 0; k < 1000; ++k) {
     V3 r{u(gen), u(gen), u(gen)};
     const double l = norm(r);
-    if (l < 1e-3 || l > 1.0) { --k; continue; }
+    if (l < 1e-3 || l > 1.0) {
+      --k;
+      continue;
+    }
     const double s = len(gen) / l;
     for (double& c : r) c *= s;
     V3 f;
@@ -248,8 +251,8 @@ TEST(Dipole, WorldNoTorqueFromTheField) {
   // along B feel no torque, so magbeads must leave every torque at zero without contacts.
   const Params p = field_params();
   const double x0 = 20e-3, z0 = 3e-3;
-  World w = make_world(p, {Bead{x0, x0, z0}, Bead{x0 + kS * 1.2e-3, x0, z0 + kS * 1.2e-3},
-                           Bead{x0 + 3e-3, x0 + 1e-3, z0 - 1e-3}});
+  World w = make_world(
+      p, {Bead{x0, x0, z0}, Bead{x0 + kS * 1.2e-3, x0, z0 + kS * 1.2e-3}, Bead{x0 + 3e-3, x0 + 1e-3, z0 - 1e-3}});
   for (int step = 0; step < 50; ++step) {
     const State& s = w.state();
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -286,8 +289,8 @@ TEST(Dipole, WorldUsesMinimumImageAcrossPeriodicSides) {
   const World w = make_world(p, {Bead{0.5e-3, 10e-3, z0}, Bead{p.cell.lx - 0.5e-3, 10e-3, z0}});
   const State& s = w.state();
   const double K = k_contact(kB);
-  const double r = s.x[0] + p.cell.lx - s.x[1];  // the image separation the world sees
-  EXPECT_NEAR(s.fx[0], K * std::pow(kA / r, 4), 1e-12 * K);   // pushed +x, away from the image
+  const double r = s.x[0] + p.cell.lx - s.x[1];              // the image separation the world sees
+  EXPECT_NEAR(s.fx[0], K * std::pow(kA / r, 4), 1e-12 * K);  // pushed +x, away from the image
   EXPECT_NEAR(s.fx[1], -K * std::pow(kA / r, 4), 1e-12 * K);
 }
 

@@ -101,10 +101,11 @@ TEST(Energy, ConservativeMagnetisedSystemAtPaperStep) {
   const Params p = conservative_params();
   const double w0dt = std::sqrt(2.0 * p.contact.k_n / p.bead.mass()) * dt;
   const double walk = std::sqrt(r.events) * w0dt * w0dt / 4.0 / 36.0;
-  std::printf("dt = %g: max |dE|/KE0 = %.3e over %.0f contact events; random-walk scale %.3e; |U_mag|/KE0 = %.2f; %.1f s\n",
-              dt, r.worst, r.events, walk, r.u_mag / r.ke0, r.secs);
-  EXPECT_GT(r.events, 5000);             // the run exercises contacts...
-  EXPECT_GT(r.u_mag, 0.3 * r.ke0);       // ...and a field energy of the order of the kinetic one
+  std::printf(
+      "dt = %g: max |dE|/KE0 = %.3e over %.0f contact events; random-walk scale %.3e; |U_mag|/KE0 = %.2f; %.1f s\n", dt,
+      r.worst, r.events, walk, r.u_mag / r.ke0, r.secs);
+  EXPECT_GT(r.events, 5000);        // the run exercises contacts...
+  EXPECT_GT(r.u_mag, 0.3 * r.ke0);  // ...and a field energy of the order of the kinetic one
   EXPECT_LT(r.worst, 3.0 * walk);
 }
 
@@ -126,8 +127,8 @@ TEST(Energy, ConservativeSystemWithFarFieldEveryTenSteps) {
   const Params p = conservative_params();
   const double w0dt = std::sqrt(2.0 * p.contact.k_n / p.bead.mass()) * dt;
   const double walk = std::sqrt(r.events) * w0dt * w0dt / 4.0 / 36.0;
-  std::printf("far_every = 10: max |dE|/KE0 = %.3e over %.0f contact events; random-walk scale %.3e; %.1f s\n",
-              r.worst, r.events, walk, r.secs);
+  std::printf("far_every = 10: max |dE|/KE0 = %.3e over %.0f contact events; random-walk scale %.3e; %.1f s\n", r.worst,
+              r.events, walk, r.secs);
   EXPECT_GT(r.events, 5000);
   EXPECT_GT(r.u_mag, 0.3 * r.ke0);
   EXPECT_LT(r.worst, 3.0 * walk);
@@ -154,7 +155,8 @@ DipoleRun three_beads(double dt) {
   for (int k = 1; k <= steps; ++k) {
     EXPECT_TRUE(w.step().ok());
     EXPECT_EQ(w.stats().contacts + w.stats().wall_contacts, 0);
-    if (k % static_cast<int>(std::lround(5e-4 / dt)) == 0) r.worst = std::max(r.worst, std::abs(w.energies().total() - E0));
+    if (k % static_cast<int>(std::lround(5e-4 / dt)) == 0)
+      r.worst = std::max(r.worst, std::abs(w.energies().total() - E0));
   }
   const State& s = w.state();
   for (int i = 0; i < 3; ++i)

@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "sim/physics/forces.hpp"
 #include "sim/init/init.hpp"
+#include "sim/physics/forces.hpp"
 #include "sim/physics/kick.hpp"
 #include "sim/physics/near.hpp"
 #include "tests/world_test_util.hpp"
@@ -49,12 +49,24 @@ Pack make_pack() {
   for (std::size_t i = 0; i < n; ++i) {
     s.x[i] = std::clamp(s.x[i] + jitter(gen), 0.0, k.p.cell.lx - 1e-9);
     s.y[i] = std::clamp(s.y[i] + jitter(gen), 0.0, k.p.cell.ly - 1e-9);
-    s.vx[i] = vel(gen); s.vy[i] = vel(gen); s.vz[i] = vel(gen);
-    s.wx[i] = spin(gen); s.wy[i] = spin(gen); s.wz[i] = spin(gen);
-    s.fx[i] = force(gen); s.fy[i] = force(gen); s.fz[i] = force(gen);
-    s.tx[i] = torque(gen); s.ty[i] = torque(gen); s.tz[i] = torque(gen);
-    s.ffx[i] = force(gen); s.ffy[i] = force(gen); s.ffz[i] = force(gen);
-    s.nfx[i] = force(gen); s.nfy[i] = force(gen); s.nfz[i] = force(gen);
+    s.vx[i] = vel(gen);
+    s.vy[i] = vel(gen);
+    s.vz[i] = vel(gen);
+    s.wx[i] = spin(gen);
+    s.wy[i] = spin(gen);
+    s.wz[i] = spin(gen);
+    s.fx[i] = force(gen);
+    s.fy[i] = force(gen);
+    s.fz[i] = force(gen);
+    s.tx[i] = torque(gen);
+    s.ty[i] = torque(gen);
+    s.tz[i] = torque(gen);
+    s.ffx[i] = force(gen);
+    s.ffy[i] = force(gen);
+    s.ffz[i] = force(gen);
+    s.nfx[i] = force(gen);
+    s.nfy[i] = force(gen);
+    s.nfz[i] = force(gen);
   }
   set_reference(s, k.box);
   k.contact.half = false;
@@ -137,8 +149,8 @@ TEST(FusedKick, NearPassWithTheKickAndImpulsesEqualsThePassThenTheKick) {
   const DipoleLaw law = DipoleLaw::make(0.03, k.d.moment_per_tesla, 10e-3);
   const DipoleSplit split = DipoleSplit::make(1.5e-3, 0.3e-3);
   State ref = k.s;
-  add_near_dipole_forces_listed(ForceContext{&k.p, &k.d, k.box, 1}, law, split, k.layout, ref, false,
-                                ref.nfx.data(), ref.nfy.data(), ref.nfz.data());
+  add_near_dipole_forces_listed(ForceContext{&k.p, &k.d, k.box, 1}, law, split, k.layout, ref, false, ref.nfx.data(),
+                                ref.nfy.data(), ref.nfz.data());
   KickCheck ref_check;
   closing_kick(ref, c, 0, static_cast<int>(ref.size()), ref_check);
   for (const int threads : {1, 2}) {

@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
+#include "sim/init/init.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/physics/cluster.hpp"
-#include "sim/physics/reference.hpp"
-#include "sim/physics/near.hpp"
 #include "sim/physics/forces.hpp"
-#include "sim/init/init.hpp"
+#include "sim/physics/near.hpp"
+#include "sim/physics/reference.hpp"
 #include "sim/physics/world.hpp"
 #include "tests/world_test_util.hpp"
 
@@ -141,7 +141,8 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
   add_near_dipole_forces_listed(ctx, law, kSplit, lay, nlay);
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_TRUE(test::same_bits(nlay.fx[i], nc.fx[i]) && test::same_bits(nlay.fy[i], nc.fy[i]) &&
-                test::same_bits(nlay.fz[i], nc.fz[i])) << "bead " << i;
+                test::same_bits(nlay.fz[i], nc.fz[i]))
+        << "bead " << i;
   }
   EXPECT_THROW(build_near_layout(nl, std::vector<std::int32_t>(3, 0), lay), std::invalid_argument);
   // Single precision (magnetic.precision: single): within 1e-5 of the largest near force, and
@@ -150,7 +151,8 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
   add_near_dipole_forces_listed(ctx, law, kSplit, nl, ns, true);
   double dmax = 0.0, nmax = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    dmax = std::max({dmax, std::abs(ns.fx[i] - nc.fx[i]), std::abs(ns.fy[i] - nc.fy[i]), std::abs(ns.fz[i] - nc.fz[i])});
+    dmax =
+        std::max({dmax, std::abs(ns.fx[i] - nc.fx[i]), std::abs(ns.fy[i] - nc.fy[i]), std::abs(ns.fz[i] - nc.fz[i])});
     nmax = std::max({nmax, std::abs(nc.fx[i] - s.fx[i]), std::abs(nc.fy[i] - s.fy[i]), std::abs(nc.fz[i] - s.fz[i])});
   }
   EXPECT_LT(dmax, 1e-5 * nmax);
@@ -170,8 +172,8 @@ TEST_P(SplitKernels, NearPassPlusFarKernelIsTheFullSum) {
   EXPECT_EQ(fs.ffz, fs1.ffz);
   double fdmax = 0.0, ffmax = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    fdmax = std::max({fdmax, std::abs(fs.ffx[i] - far.ffx[i]), std::abs(fs.ffy[i] - far.ffy[i]),
-                      std::abs(fs.ffz[i] - far.ffz[i])});
+    fdmax = std::max(
+        {fdmax, std::abs(fs.ffx[i] - far.ffx[i]), std::abs(fs.ffy[i] - far.ffy[i]), std::abs(fs.ffz[i] - far.ffz[i])});
     ffmax = std::max({ffmax, std::abs(far.ffx[i]), std::abs(far.ffy[i]), std::abs(far.ffz[i])});
   }
   EXPECT_LT(fdmax, 1e-5 * ffmax);
@@ -313,14 +315,15 @@ TEST(MultipleTimeStepping, SecondOrderInTheBlockLength) {
 // the switch S(r), whose derivative is steep across [r_s - w, r_s], never enters).
 TEST(MultipleTimeStepping, NearImpulseIsSecondOrderToo) {
   const double e20 = three_bead_error(10, 10), e10 = three_bead_error(5, 5), near_every_step = three_bead_error(10, 1);
-  std::printf("position error after 20 ms, all dipole forces every k steps: k = 10: %.3e a, k = 5: %.3e a, ratio %.2f;"
-              " near part every step, k = 10: %.3e a\n", e20 / 1e-3, e10 / 1e-3, e20 / e10, near_every_step / 1e-3);
+  std::printf(
+      "position error after 20 ms, all dipole forces every k steps: k = 10: %.3e a, k = 5: %.3e a, ratio %.2f;"
+      " near part every step, k = 10: %.3e a\n",
+      e20 / 1e-3, e10 / 1e-3, e20 / e10, near_every_step / 1e-3);
   EXPECT_LT(e20, 1e-2 * 1e-3);
   EXPECT_GT(e20 / e10, 3.0);
   EXPECT_LT(e20 / e10, 5.5);
   EXPECT_GT(std::abs(e20 - near_every_step), 0.05 * near_every_step);
 }
-
 
 // The far list's own skin (neighbour.far_skin, 1.2 mm here): a hot pack (beads crossing half
 // the far skin in a few hundred steps), far part every 8 steps in double, no tail.
@@ -372,8 +375,8 @@ TEST(FarSkin, FarForcesAreAFreshListsAtEveryFarEvaluation) {
     double fmax = 0.0, dmax = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       fmax = std::max({fmax, std::abs(f.ffx[i]), std::abs(f.ffy[i]), std::abs(f.ffz[i])});
-      dmax = std::max({dmax, std::abs(s.ffx[i] - f.ffx[i]), std::abs(s.ffy[i] - f.ffy[i]),
-                       std::abs(s.ffz[i] - f.ffz[i])});
+      dmax =
+          std::max({dmax, std::abs(s.ffx[i] - f.ffx[i]), std::abs(s.ffy[i] - f.ffy[i]), std::abs(s.ffz[i] - f.ffz[i])});
     }
     if (fmax > 0.0) {
       worst = std::max(worst, dmax / fmax);

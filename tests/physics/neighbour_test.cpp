@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "sim/physics/cluster.hpp"
-#include "sim/physics/reference.hpp"
 #include "sim/physics/neighbour.hpp"
+#include "sim/physics/reference.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {
@@ -53,7 +53,9 @@ Pairs pairs_of(const NeighbourList& l, std::size_t n) {
     for (int k = l.offset[i]; k < l.offset[i + 1]; ++k) {
       const int j = l.index[k];
       EXPECT_NE(i, j);
-      if (l.half) { EXPECT_GT(j, i); }
+      if (l.half) {
+        EXPECT_GT(j, i);
+      }
       EXPECT_TRUE(directed.emplace(i, j).second) << "duplicate " << i << " " << j;
       out.emplace(std::min(i, j), std::max(i, j));
     }
@@ -148,11 +150,13 @@ void check_all(const State& s, const Box& b, double cut) {
 }
 
 TEST(Neighbour, ClosedBoxMatchesBruteForce) {
-  for (const double cut : {1.3e-3, 3e-3, 10.3e-3}) check_all(random_state(400, 20e-3, 15e-3, 1), Box{20e-3, 15e-3, false}, cut);
+  for (const double cut : {1.3e-3, 3e-3, 10.3e-3})
+    check_all(random_state(400, 20e-3, 15e-3, 1), Box{20e-3, 15e-3, false}, cut);
 }
 
 TEST(Neighbour, PeriodicBoxMatchesBruteForce) {
-  for (const double cut : {1.3e-3, 3e-3, 7.3e-3}) check_all(random_state(400, 20e-3, 15e-3, 2), Box{20e-3, 15e-3, true}, cut);
+  for (const double cut : {1.3e-3, 3e-3, 7.3e-3})
+    check_all(random_state(400, 20e-3, 15e-3, 2), Box{20e-3, 15e-3, true}, cut);
 }
 
 TEST(Neighbour, BeadsOnAndAcrossThePeriodicEdges) {
@@ -182,7 +186,12 @@ TEST(Neighbour, TinyPeriodicBoxWhereTheStencilWraps) {
 TEST(Neighbour, ClosedBoxWithBeadsAtTheWalls) {
   const double L = 6e-3;
   State s = random_state(60, L, L, 6);
-  s.x[0] = 0.0; s.x[1] = L; s.y[2] = 0.0; s.y[3] = L; s.x[4] = -0.2e-3; s.y[5] = L + 0.2e-3;
+  s.x[0] = 0.0;
+  s.x[1] = L;
+  s.y[2] = 0.0;
+  s.y[3] = L;
+  s.x[4] = -0.2e-3;
+  s.y[5] = L + 0.2e-3;
   check_all(s, Box{L, L, false}, 1.3e-3);
   check_all(s, Box{L, L, false}, 2.5e-3);
 }

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/physics/forces.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/physics/forces.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {

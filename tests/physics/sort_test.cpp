@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "sim/init/init.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/physics/cluster.hpp"
-#include "sim/init/init.hpp"
 #include "sim/physics/world.hpp"
 
 using namespace magbeads::sim;
@@ -135,8 +135,7 @@ TEST(BeadOrder, SortedAndUnsortedRunsAgreeBeadByBead) {
     const State &sa = a.state(), &sb = b.state();
     ASSERT_EQ(sa.step, sb.step);
     for (std::size_t i = 0; i < sa.size(); ++i)
-      worst = std::max({worst, std::abs(sa.x[i] - sb.x[i]), std::abs(sa.y[i] - sb.y[i]),
-                        std::abs(sa.z[i] - sb.z[i])});
+      worst = std::max({worst, std::abs(sa.x[i] - sb.x[i]), std::abs(sa.y[i] - sb.y[i]), std::abs(sa.z[i] - sb.z[i])});
   }
   EXPECT_LT(worst, 1e-9) << "[m]: the renumbered run moved a bead differently";
   EXPECT_GT(a.rebuilds(), 1);

@@ -18,25 +18,25 @@ namespace magbeads::sim::test {
 
 /// One case: --set overrides on the small base cell, and how many steps to run.
 struct MatrixCase {
-  std::string name;                ///< what is extreme
-  std::vector<std::string> sets;   ///< overrides on top of base_sets()
-  std::int64_t steps = 2000;       ///< steps to run when accepted
-  bool refused_expected = false;   ///< the case must be refused up front
+  std::string name;               ///< what is extreme
+  std::vector<std::string> sets;  ///< overrides on top of base_sets()
+  std::int64_t steps = 2000;      ///< steps to run when accepted
+  bool refused_expected = false;  ///< the case must be refused up front
 };
 
 /// What a case did.
 struct MatrixResult {
-  bool refused = false;       ///< refused by the loader (exit 2 from the command)
-  std::string message;        ///< the first refusal message, or the step error
-  bool failed = false;        ///< a StepError stopped the run
-  std::int64_t steps = 0;     ///< steps done
-  int n = 0;                  ///< beads
-  double dt = 0;              ///< [s]
-  double max_overlap = 0;     ///< largest overlap seen / a
+  bool refused = false;          ///< refused by the loader (exit 2 from the command)
+  std::string message;           ///< the first refusal message, or the step error
+  bool failed = false;           ///< a StepError stopped the run
+  std::int64_t steps = 0;        ///< steps done
+  int n = 0;                     ///< beads
+  double dt = 0;                 ///< [s]
+  double max_overlap = 0;        ///< largest overlap seen / a
   double predicted_overlap = 0;  ///< the overlap margin's prediction / a
-  double max_ke = 0;          ///< largest kinetic energy of one bead seen [J]
-  double ke_bound = 0;        ///< kinetic_energy_bound [J]
-  bool finite = true;         ///< every value stayed finite
+  double max_ke = 0;             ///< largest kinetic energy of one bead seen [J]
+  double ke_bound = 0;           ///< kinetic_energy_bound [J]
+  bool finite = true;            ///< every value stayed finite
 };
 
 /// The base: the paper's model in a 10 mm x 10 mm cell at phi = 0.5 (64 beads), h = 1.8 mm, 300 G
@@ -61,7 +61,8 @@ inline std::vector<MatrixCase> matrix_cases() {
       {"B = 1000 G, k_n = 2e3, dt = 5e-6 s", {"field.b=1000 G", "contact.k_n=2e3", "run.dt=5e-6 s"}, 3000},
       {"B = 2000 G, k_n = 200", {"field.b=2000 G"}, 2000, true},
       {"B = 2000 G, k_n = 1e5, dt = 1e-6 s", {"field.b=2000 G", "contact.k_n=1e5", "run.dt=1e-6 s"}, 5000},
-      {"e = 0.1 (all contacts)", {"contact.e_bead=0.1", "contact.e_floor=0.1", "contact.e_lid=0.1", "contact.e_side=0.1"}},
+      {"e = 0.1 (all contacts)",
+       {"contact.e_bead=0.1", "contact.e_floor=0.1", "contact.e_lid=0.1", "contact.e_side=0.1"}},
       {"e = 1 (all contacts)", {"contact.e_bead=1", "contact.e_floor=1", "contact.e_lid=1", "contact.e_side=1"}},
       {"mu = 0", {"contact.mu=0"}},
       {"mu = 1", {"contact.mu=1"}},

@@ -12,7 +12,8 @@ int main() {
     const MatrixResult r = run_case(c);
     if (r.refused) {
       std::string msg = r.message;
-      for (auto& ch : msg) if (ch == '|') ch = '/';
+      for (auto& ch : msg)
+        if (ch == '|') ch = '/';
       std::printf("| %s | refused: %s | | | | | | |\n", c.name.c_str(), msg.c_str());
       continue;
     }

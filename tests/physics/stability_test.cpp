@@ -22,7 +22,8 @@ TEST(Stability, PaperDefaultsAreStableAndEveryMarginIsReported) {
   const Params p;
   const Margins m = stability_margins(p);
   EXPECT_TRUE(m.stable()) << format_margins(m);
-  for (const char* name : {"contact", "dashpot", "contact_wall", "dashpot_wall", "tangential", "vibration", "magnetic", "overlap"})
+  for (const char* name :
+       {"contact", "dashpot", "contact_wall", "dashpot_wall", "tangential", "vibration", "magnetic", "overlap"})
     EXPECT_NE(m.find(name), nullptr) << name;
   // The contact margin is the derived contact time in steps.
   EXPECT_DOUBLE_EQ(m.find("contact")->steps, derive(p).contact_time_bead / p.run.dt);
@@ -32,7 +33,7 @@ TEST(Stability, PaperDefaultsAreStableAndEveryMarginIsReported) {
 
 TEST(Stability, TangentialIsImplicitAndNeverRefused) {
   Params p;
-  p.contact.k_t = 1e12;  // k_t dt / m_t ~ 1e13
+  p.contact.k_t = 1e12;                     // k_t dt / m_t ~ 1e13
   const Margins ms = stability_margins(p);  // find() points into it: keep it alive
   const Margin* t = ms.find("tangential");
   ASSERT_NE(t, nullptr);
@@ -107,8 +108,7 @@ TEST(Stability, AllowUnstableLoadsWhatValidationRefuses) {
   EXPECT_THROW(load_scene_text("", "s.yaml", sets), SceneError);
   EXPECT_NO_THROW(load_scene_text("", "s.yaml", sets, {.allow_unstable = true}));
   // Other problems are still refused.
-  EXPECT_THROW(load_scene_text("", "s.yaml", {"run.dt=5e-5 s", "cell.h=0.5 mm"}, {.allow_unstable = true}),
-               SceneError);
+  EXPECT_THROW(load_scene_text("", "s.yaml", {"run.dt=5e-5 s", "cell.h=0.5 mm"}, {.allow_unstable = true}), SceneError);
 }
 
 TEST(Stability, EnergyBoundIsAboveThePlausibleEnergy) {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "sim/physics/cluster.hpp"
 #include "sim/init/init.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/physics/cluster.hpp"
 #include "sim/physics/tail.hpp"
 #include "sim/physics/world.hpp"
 
@@ -34,9 +34,8 @@ TEST(TailIntegrals, HalfPlaneClosedForms) {
       const double sp = std::sin(std::acos(d / rc));
       ax = -(sp / (rc * rc) + (2.0 / 3.0 - sp + sp * sp * sp / 3.0) / (d * d));
       // M and Phi: the same split of directions (near the normal rho_0 = r_c, beyond it d / cos).
-      m = 2.0 * kPi / (3.0 * rc * rc * rc) -
-          (2.0 * std::acos(d / rc) / (3.0 * rc * rc * rc) +
-           2.0 * (2.0 / 3.0 - sp + sp * sp * sp / 3.0) / (3.0 * d * d * d));
+      m = 2.0 * kPi / (3.0 * rc * rc * rc) - (2.0 * std::acos(d / rc) / (3.0 * rc * rc * rc) +
+                                              2.0 * (2.0 / 3.0 - sp + sp * sp * sp / 3.0) / (3.0 * d * d * d));
       phi = 2.0 * kPi / rc - (2.0 * std::acos(d / rc) / rc + 2.0 * (1.0 - sp) / d);
     }
     // (+ the other walls' 1/L^2)

@@ -174,7 +174,8 @@ TEST(Walls, OnePlateAtATimeGivesTheBitsOfBothPlates) {
   q.cell.h = p.cell.sandpaper_thickness + 0.99 * p.bead.diameter;
   const Derived dq = derive(q);
   const CellMotion cq = cell_motion(q.cell, dq, t);
-  State sq = make_state(q, {Bead{30e-3, 30e-3, cq.z + q.cell.sandpaper_thickness + 0.5 * (q.cell.h - q.cell.sandpaper_thickness)}}, t);
+  State sq = make_state(
+      q, {Bead{30e-3, 30e-3, cq.z + q.cell.sandpaper_thickness + 0.5 * (q.cell.h - q.cell.sandpaper_thickness)}}, t);
   sq.floor_contact[0] = 1;
   Tally tq;
   tq.reset(1);
@@ -188,8 +189,8 @@ TEST(Walls, SideWallsPushInwardOnlyWhenClosed) {
   p.cell.lx = 10e-3;
   p.cell.ly = 8e-3;
   const double R = p.bead.radius(), z = mid_z(p), dl = 3e-6;
-  const World w = make_world(p, {Bead{R - dl, 4e-3, z}, Bead{p.cell.lx - R + dl, 4e-3, z},
-                                 Bead{5e-3, R - dl, z}, Bead{5e-3, p.cell.ly - R + dl, z}});
+  const World w = make_world(p, {Bead{R - dl, 4e-3, z}, Bead{p.cell.lx - R + dl, 4e-3, z}, Bead{5e-3, R - dl, z},
+                                 Bead{5e-3, p.cell.ly - R + dl, z}});
   const State& s = w.state();
   const double k = p.contact.k_n;
   EXPECT_NEAR(s.fx[0], k * dl, 1e-12);
@@ -214,13 +215,13 @@ TEST(Walls, RestingBeadNeverLeavesFloorVibratedBelowOneG) {
   const Derived d = derive(p);
   const double R = p.bead.radius();
   const CellMotion c0 = cell_motion(p.cell, d, 0.0);
-  State s = make_state(p, {Bead{30e-3, 30e-3, c0.z + p.cell.sandpaper_thickness + R -
-                                                   d.mass * p.run.gravity / p.contact.k_n,
-                                0.0, 0.0, c0.v}});
+  State s =
+      make_state(p, {Bead{30e-3, 30e-3, c0.z + p.cell.sandpaper_thickness + R - d.mass * p.run.gravity / p.contact.k_n,
+                          0.0, 0.0, c0.v}});
   World w(p, s);
   ASSERT_TRUE(w.advance(10000).ok());  // 0.1 s to settle
-  double worst = -1.0;  // largest (z - z_floor - R): must stay negative
-  for (int k = 0; k < 20000; ++k) {  // 0.2 s = 60 periods
+  double worst = -1.0;                 // largest (z - z_floor - R): must stay negative
+  for (int k = 0; k < 20000; ++k) {    // 0.2 s = 60 periods
     ASSERT_TRUE(w.step().ok());
     const State& st = w.state();
     ASSERT_TRUE(st.floor_contact[0]) << "left the floor at t = " << st.t;
@@ -263,9 +264,21 @@ TEST(Walls, ObliqueImpactsNeverInjectEnergy) {
         const double v = 0.2, th = angle * constants::pi / 180.0, R = p.bead.radius();
         const double vn = v * std::cos(th), vt = v * std::sin(th);
         Bead b{25e-3, 25e-3, mid_z(p)};
-        if (wall == 0) { b.z = p.cell.h - R - 2.3 * vn * p.run.dt; b.vz = vn; b.vx = vt; }
-        if (wall == 1) { b.z = p.cell.sandpaper_thickness + R + 2.3 * vn * p.run.dt; b.vz = -vn; b.vx = vt; }
-        if (wall == 2) { b.x = R + 2.3 * vn * p.run.dt; b.vx = -vn; b.vy = vt; }
+        if (wall == 0) {
+          b.z = p.cell.h - R - 2.3 * vn * p.run.dt;
+          b.vz = vn;
+          b.vx = vt;
+        }
+        if (wall == 1) {
+          b.z = p.cell.sandpaper_thickness + R + 2.3 * vn * p.run.dt;
+          b.vz = -vn;
+          b.vx = vt;
+        }
+        if (wall == 2) {
+          b.x = R + 2.3 * vn * p.run.dt;
+          b.vx = -vn;
+          b.vy = vt;
+        }
         World w = make_world(p, {b});
         const double e0 = w.energies().translational + w.energies().rotational;
         ASSERT_TRUE(w.advance(300).ok());
@@ -296,8 +309,7 @@ double ks_uniform(std::vector<double> u) {
   std::sort(u.begin(), u.end());
   const double n = static_cast<double>(u.size());
   double d = 0.0;
-  for (std::size_t i = 0; i < u.size(); ++i)
-    d = std::max({d, (i + 1) / n - u[i], u[i] - i / n});
+  for (std::size_t i = 0; i < u.size(); ++i) d = std::max({d, (i + 1) / n - u[i], u[i] - i / n});
   return std::sqrt(n) * d;
 }
 // P(sqrt(n) D > 1.949) = 0.001 for large n.
@@ -377,8 +389,8 @@ TEST(Sandpaper, OneNormalPerFloorContactKeptUntilTheBeadLeaves) {
         EXPECT_GE(nz, std::cos(alpha) - 1e-15);
       } else {
         // The same contact keeps its normal, bit for bit.
-        EXPECT_TRUE(same_bits(s.floor_nx[0], nx) && same_bits(s.floor_ny[0], ny) &&
-                    same_bits(s.floor_nz[0], nz)) << "normal changed during a contact at t = " << s.t;
+        EXPECT_TRUE(same_bits(s.floor_nx[0], nx) && same_bits(s.floor_ny[0], ny) && same_bits(s.floor_nz[0], nz))
+            << "normal changed during a contact at t = " << s.t;
       }
     }
     in = touching;

@@ -1,10 +1,10 @@
 // Filming: frames at a fixed interval of simulated time, PNG sequences and movies, and no GL
 // context at all when there are no views.
-#include "movie_probe.hpp"
 #include "render/filmer.hpp"
+#include "movie_probe.hpp"
 #include "render/gl_context.hpp"
-#include "render/video.hpp"
 #include "render/image.hpp"
+#include "render/video.hpp"
 #include "render_test_util.hpp"
 #include "sim/model/params.hpp"
 
@@ -207,12 +207,14 @@ TEST(FilmerTest, KilledFilmedRunResumesWithEveryFrameOnce) {
   for (const char* when : {"0", "0.4"}) {  // seconds after the first checkpoint
     const fs::path d = test::temp_dir(std::string("film_kill_") + when, false);
     fs::remove_all(d);
-    const int rc = std::system(("bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh KILL " + when +
-                                " " + (d / "checkpoint.bin").string() + " " + bin + " run " + scene + " -o " + d.string() +
-                                opts + " > /dev/null 2>&1").c_str());
+    const int rc = std::system(("bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh KILL " +
+                                when + " " + (d / "checkpoint.bin").string() + " " + bin + " run " + scene + " -o " +
+                                d.string() + opts + " > /dev/null 2>&1")
+                                   .c_str());
     if (rc == 0 || !fs::exists(d / "checkpoint.bin")) continue;  // finished first, or killed before a checkpoint
     ++resumed;
-    ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()), 0);
+    ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()),
+              0);
     EXPECT_EQ(probe((d / "top.mp4").string()).frames, want) << "killed at " << when << " s";
     EXPECT_FALSE(fs::exists(d / "top.segments"));
     fs::remove_all(d);

@@ -1,6 +1,6 @@
 // Frame building without GL: colours, selection (crop, slab), camera, overlays.
-#include "render/colormap.hpp"
 #include "render/frame.hpp"
+#include "render/colormap.hpp"
 #include "render_test_util.hpp"
 #include "sim/model/params.hpp"
 
@@ -143,7 +143,8 @@ TEST(FrameTest, SideViewLooksAlongYWithXRightAndZUp) {
   EXPECT_NEAR(left.y, 60.0f, 1e-2f);  // cell mid-height at the image centre
   EXPECT_NEAR(high.y, 50.0f, 1e-2f);  // 0.5 mm higher = 10 px up
   // Nearer the camera (smaller y) means smaller depth.
-  EXPECT_LT(f.camera.to_pixel({2e-3f, 1e-3f, 1e-3f}, 400, 120).z, f.camera.to_pixel({2e-3f, 19e-3f, 1e-3f}, 400, 120).z);
+  EXPECT_LT(f.camera.to_pixel({2e-3f, 1e-3f, 1e-3f}, 400, 120).z,
+            f.camera.to_pixel({2e-3f, 19e-3f, 1e-3f}, 400, 120).z);
 }
 
 TEST(FrameTest, OverlaysAreDescribed) {

@@ -1,6 +1,6 @@
 // PNG writing and reading, image comparison.
-#include "render_test_util.hpp"
 #include "render/image.hpp"
+#include "render_test_util.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // Where the cell image and its overlays go (no GL): every overlay inside the image and beside
 // the cell, never on it; the cell keeps the camera window's aspect and does not move with the
 // text's width; frames without overlays fill the image.
-#include "render/frame.hpp"
 #include "render/layout.hpp"
+#include "render/frame.hpp"
 #include "render_test_util.hpp"
 #include "sim/model/params.hpp"
 
@@ -69,7 +69,8 @@ TEST(LayoutTest, OverlaysLieInsideTheImageAndBesideTheCell) {
       EXPECT_TRUE(image.contains(box)) << name << " " << box << " leaves the image";
       EXPECT_FALSE(box.intersects(L.scene())) << name << " " << box << " covers the cell " << L.scene();
       for (std::size_t j = 0; j < i; ++j)
-        EXPECT_FALSE(box.intersects(boxes[j].second)) << name << " " << box << " meets " << boxes[j].first << " " << boxes[j].second;
+        EXPECT_FALSE(box.intersects(boxes[j].second))
+            << name << " " << box << " meets " << boxes[j].first << " " << boxes[j].second;
     }
     // Where the spec puts them: text above the cell, colour bar right of it, scale bar below.
     EXPECT_LE(L.text->box.bottom(), L.scene().y);
@@ -177,7 +178,8 @@ TEST(LayoutTest, EveryImageSizeFrom320UpKeepsOverlaysOffTheCellAndApart) {
           ASSERT_TRUE(image.contains(box)) << name << " " << box << " in " << w << " x " << h;
           ASSERT_FALSE(box.intersects(L.scene())) << name << " " << box << " in " << w << " x " << h;
           for (std::size_t j = 0; j < i; ++j)
-            ASSERT_FALSE(box.intersects(boxes[j].second)) << name << " meets " << boxes[j].first << " in " << w << " x " << h;
+            ASSERT_FALSE(box.intersects(boxes[j].second))
+                << name << " meets " << boxes[j].first << " in " << w << " x " << h;
         }
       }
 }

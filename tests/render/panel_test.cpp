@@ -1,6 +1,6 @@
 // Figure panels from a YAML spec (snapshots from a stub loader), and their error messages.
-#include "render/image.hpp"
 #include "render/panel.hpp"
+#include "render/image.hpp"
 #include "render_test_util.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/model/params.hpp"
@@ -140,7 +140,8 @@ TEST(PanelTest, ViewRangesAreTheScenes) {
     EXPECT_EQ(run_panel(spec, err, stub_loader), 2) << kv;
     EXPECT_NE(err.str().find(": panels[0].view." + kv.substr(0, kv.find(':')) + ": " + scene_message + "\n"),
               std::string::npos)
-        << kv << "\n" << err.str() << "scene: " << scene_message;
+        << kv << "\n"
+        << err.str() << "scene: " << scene_message;
     EXPECT_EQ(err.str().rfind(spec + ":4:", 0), 0u) << err.str();
   }
 }
@@ -149,8 +150,9 @@ TEST(PanelTest, ViewRangesAreTheScenes) {
 // sizes) does not apply to a picture.
 TEST(PanelTest, ChecksItsOwnKeysAndNotTheFilmingRules) {
   PanelDir d;
-  const std::string spec = d.write("output: fig.png\npadding: 2000\ncolumns: 0\ngl: osmeza\nbackground: bluish\n"
-                                   "panels:\n  - {snapshot: a.xyz, view: {width: 101, height: 51}}\n");
+  const std::string spec = d.write(
+      "output: fig.png\npadding: 2000\ncolumns: 0\ngl: osmeza\nbackground: bluish\n"
+      "panels:\n  - {snapshot: a.xyz, view: {width: 101, height: 51}}\n");
   std::ostringstream err;
   EXPECT_EQ(run_panel(spec, err, stub_loader), 2);
   const std::string e = err.str();
@@ -162,7 +164,8 @@ TEST(PanelTest, ChecksItsOwnKeysAndNotTheFilmingRules) {
   EXPECT_NE(e.find(spec + ":5:13: background: expected a colour"), std::string::npos) << e;
   EXPECT_EQ(e.find("is odd"), std::string::npos) << e;
 
-  const std::string ok = d.write("output: fig.png\npanels:\n  - {snapshot: a.xyz, view: {width: 101, height: 51, name: \"top view\"}}\n");
+  const std::string ok =
+      d.write("output: fig.png\npanels:\n  - {snapshot: a.xyz, view: {width: 101, height: 51, name: \"top view\"}}\n");
   std::ostringstream err2;
   EXPECT_EQ(run_panel(ok, err2, stub_loader), 0) << err2.str();
   EXPECT_EQ(read_png((d.dir / "fig.png").string()).width, 8 + 101 + 8);
@@ -185,8 +188,9 @@ panels:
             std::string::npos)
       << e;
   EXPECT_NE(e.find(spec + ":1:1: output: missing (the PNG to write)"), std::string::npos) << e;
-  EXPECT_NE(e.find(spec + ":4:5: panels[0].labl: unknown panel key (snapshot, label, view); did you mean `panels[0].label`?"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find(spec + ":4:5: panels[0].labl: unknown panel key (snapshot, label, view); did you mean `panels[0].label`?"),
+      std::string::npos)
       << e;
   EXPECT_NE(e.find(spec + ":5:12: panels[0].view.veiw: unknown view key; did you mean `panels[0].view.view`?"),
             std::string::npos)
@@ -206,7 +210,10 @@ TEST(PanelTest, RenderCommandWritesAPngFromAnXyzSnapshot) {
   EXPECT_EQ(img.width, 120);
   EXPECT_EQ(img.height, 90);
   std::ostringstream err2;
-  EXPECT_EQ(render_snapshot_command((d.dir / "none.xyz").string(), (d.dir / "x.png").string(), v, sim::GlBackend::osmesa, err2), 2) << "a missing snapshot is bad input";
+  EXPECT_EQ(render_snapshot_command((d.dir / "none.xyz").string(), (d.dir / "x.png").string(), v,
+                                    sim::GlBackend::osmesa, err2),
+            2)
+      << "a missing snapshot is bad input";
   EXPECT_NE(err2.str().find("none.xyz"), std::string::npos) << err2.str();
 }
 

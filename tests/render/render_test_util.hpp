@@ -2,16 +2,16 @@
 #pragma once
 
 #include "render/image.hpp"
-#include "sim/model/params.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/params.hpp"
 
 #include <unistd.h>
 
 #include <array>
-#include <filesystem>
-#include <string>
 #include <cstdint>
+#include <filesystem>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace magbeads::render::test {
@@ -44,7 +44,8 @@ inline sim::Snapshot random_snapshot(int n, unsigned seed) {
   std::mt19937 gen(seed);
   auto u = [&] { return static_cast<double>(gen() >> 8) / 16777216.0; };
   std::vector<std::array<double, 3>> pos;
-  for (int i = 0; i < n; ++i) pos.push_back({0.5e-3 + u() * 19e-3, 0.5e-3 + u() * 19e-3, 1e-4 + 0.585e-3 + u() * 0.63e-3});
+  for (int i = 0; i < n; ++i)
+    pos.push_back({0.5e-3 + u() * 19e-3, 0.5e-3 + u() * 19e-3, 1e-4 + 0.585e-3 + u() * 0.63e-3});
   sim::Snapshot s = snapshot(pos);
   std::vector<double> domain, chain;
   for (int i = 0; i < n; ++i) {

@@ -1,10 +1,10 @@
 // Pixels: one bead lands where it should with the expected colour (top and side views, both
 // backends); occlusion between beads; shader errors name file and line; overlays draw, beside
 // the beads and inside the image.
+#include "render/renderer.hpp"
 #include "render/colormap.hpp"
 #include "render/frame.hpp"
 #include "render/layout.hpp"
-#include "render/renderer.hpp"
 #include "render_test_util.hpp"
 #include "sim/model/params.hpp"
 
@@ -102,7 +102,11 @@ TEST_P(RendererTest, OneBeadInTheSideViewLandsOnItsPixel) {
   for (int y = 0; y < 120; ++y)
     for (int x = 80; x < 120; ++x) {
       const auto c = test::rgb(img, x, y);
-      if (c[0] > c[1] + 0.2f) { sx += x + 0.5; sy += y + 0.5; n += 1; }
+      if (c[0] > c[1] + 0.2f) {
+        sx += x + 0.5;
+        sy += y + 0.5;
+        n += 1;
+      }
     }
   ASSERT_GT(n, 100);
   EXPECT_NEAR(sx / n, 100.0, 1.0);
@@ -223,7 +227,8 @@ TEST_P(RendererTest, OverlaysStayBesideTheBeadsAndInsideTheImage) {
         if (bead(x, y)) ++(in ? bead_in : bead_out);
         if (overlay(x, y) && (x == 0 || y == 0 || x == k.w - 1 || y == k.h - 1)) ++edge;
       }
-    EXPECT_EQ(on_cell, 0) << "overlay pixels on the cell " << scene.x << "," << scene.y << " " << scene.w << "x" << scene.h;
+    EXPECT_EQ(on_cell, 0) << "overlay pixels on the cell " << scene.x << "," << scene.y << " " << scene.w << "x"
+                          << scene.h;
     EXPECT_GT(beside, 200) << "overlays drawn";
     EXPECT_EQ(edge, 0) << "overlay pixels on the image's border: cut off";
     EXPECT_EQ(bead_out, 0) << "bead pixels in the margins";
@@ -261,7 +266,8 @@ TEST_P(RendererTest, PerspectiveViewDrawsSomething) {
 TEST_P(RendererTest, ShaderCompileErrorsNameFileAndLine) {
   const GlApi& gl = renderer(GetParam()).context().gl();
   try {
-    compile_shader(gl, GL_FRAGMENT_SHADER, "broken.frag", "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1) +; }\n");
+    compile_shader(gl, GL_FRAGMENT_SHADER, "broken.frag",
+                   "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1) +; }\n");
     FAIL() << "no error";
   } catch (const GlError& e) {
     EXPECT_NE(std::string(e.what()).find("broken.frag:3"), std::string::npos) << e.what();

@@ -1,8 +1,8 @@
 // MP4 output reopened with libavformat: frame count, size, codec; odd sizes refused; the
 // destructor finalises a movie abandoned by an exception.
+#include "render/video.hpp"
 #include "movie_probe.hpp"
 #include "render_test_util.hpp"
-#include "render/video.hpp"
 
 #include <gtest/gtest.h>
 
@@ -91,8 +91,7 @@ TEST(VideoTest, DestructorFinalisesTheMovieWhenARunStopsOnAnException) {
     w.open(path, 96, 64, 30.0, 23);
     for (int k = 0; k < 9; ++k) w.add_frame(frame_image(96, 64, k));
     throw std::runtime_error("simulation blew up");
-  } catch (const std::runtime_error&) {
-  }
+  } catch (const std::runtime_error&) {}
   const MovieInfo info = probe(path);
   EXPECT_EQ(info.frames, 9);
   EXPECT_EQ(info.width, 96);

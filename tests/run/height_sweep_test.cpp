@@ -9,8 +9,8 @@
 #include <map>
 
 #include "sim/init/init.hpp"
-#include "sim/run/run_analysis.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/run/run_analysis.hpp"
 
 namespace magbeads::sim {
 namespace {
@@ -20,12 +20,12 @@ struct Result {
 };
 
 Result run_height(double h_mm) {
-  const std::string scene =
-      "cell: {lx: 15 mm, ly: 15 mm, h: " + std::to_string(h_mm) + " mm}\n"
-      "init: {n: 143}\n"
-      "field: {ramp: {rate: 3000 G/s, to: 300 G}}\n"
-      "run: {duration: 0.4 s, threads: 1}\n"
-      "analysis: {window: 0.2 s, interval: 0.05 s, structure: true}\n";
+  const std::string scene = "cell: {lx: 15 mm, ly: 15 mm, h: " + std::to_string(h_mm) +
+                            " mm}\n"
+                            "init: {n: 143}\n"
+                            "field: {ramp: {rate: 3000 G/s, to: 300 G}}\n"
+                            "run: {duration: 0.4 s, threads: 1}\n"
+                            "analysis: {window: 0.2 s, interval: 0.05 s, structure: true}\n";
   const Params p = load_scene_text(scene, "height_sweep.yaml");
   World w(p, make_initial_state(p));
   RunAnalysis ra(p);

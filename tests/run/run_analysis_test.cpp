@@ -15,10 +15,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sim/io/checkpoint.hpp"
 #include "sim/init/init.hpp"
-#include "sim/run/run.hpp"
+#include "sim/io/checkpoint.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/run/run.hpp"
 #include "tests/world_test_util.hpp"
 
 namespace magbeads::sim {
@@ -204,11 +204,13 @@ TEST(RunAnalysis, SamplesRecordLidFractionStarsChainSizesAndPeaks) {
   std::string header, row;
   ASSERT_TRUE(std::getline(f, header));
   ASSERT_TRUE(std::getline(f, row));
-  const std::string old = "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
-                          "triangles,wedges,";
+  const std::string old =
+      "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
+      "triangles,wedges,";
   EXPECT_EQ(header.rfind(old, 0), 0u) << header;
   EXPECT_NE(header.find(",lid_fraction,stars,star_beads,star_bead_fraction,upright_fraction,chain_size_1,"),
-            std::string::npos) << header;
+            std::string::npos)
+      << header;
   EXPECT_NE(header.find(",chain_size_12_or_more,long_chain_beads,g_peak1_over_a,"), std::string::npos) << header;
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ',')) << row;
   fs::remove_all(dir);
@@ -234,8 +236,10 @@ TEST(RunAnalysis, SavedStateContinuesBitForBit) {
       ASSERT_TRUE(w.step().ok());
     }
     through.sample(w, k);
-    if (!second) first.sample(w, k);
-    else second->sample(w, k);
+    if (!second)
+      first.sample(w, k);
+    else
+      second->sample(w, k);
     if (k == steps / 2) {
       saved = first.save_state();
       second = std::make_unique<RunAnalysis>(p);
@@ -389,7 +393,8 @@ TEST(Idealized, SceneDerivesTheCellFromTheLattice) {
   EXPECT_TRUE(p.cell.periodic);
   EXPECT_TRUE(same_params(load_scene_text(resolved_yaml(p), "r.yaml"), p));
   // Another lattice: n_x = 6, n_y = 4 gives 3 * 2 * 6 * 4 beads.
-  const Params q = load_scene_text("init: {kind: idealized, n_x: 6, n_y: 4}\ncell: {h: 2 mm}\nmagnetic: {cutoff: 5 mm}\n", "s.yaml");
+  const Params q =
+      load_scene_text("init: {kind: idealized, n_x: 6, n_y: 4}\ncell: {h: 2 mm}\nmagnetic: {cutoff: 5 mm}\n", "s.yaml");
   EXPECT_EQ(q.init.n, 144);
   EXPECT_NEAR(q.cell.lx, 6 * s, 1e-15);
 }
