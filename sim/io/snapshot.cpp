@@ -283,50 +283,50 @@ struct Column {
   std::size_t first;  // index of its first token on a bead line
 };
 
-}  // namespace
-
-Snapshot parse_xyz(const std::string& text, const std::string& name) {
-  const Reader r{name};
-  // Split into lines (\n or \r\n), keeping line numbers 1-based.
+// The lines of the text (\n or \r\n); lines[k] is line k + 1.
+std::vector<std::string_view> split_lines(const std::string& text) {
   std::vector<std::string_view> lines;
-  {
-    std::string_view all(text);
-    std::size_t b = 0;
-    while (b < all.size()) {
-      std::size_t e = all.find('\n', b);
-      if (e == std::string_view::npos) e = all.size();
-      std::string_view l = all.substr(b, e - b);
-      if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-      lines.push_back(l);
-      b = e + 1;
-    }
+  std::string_view all(text);
+  std::size_t b = 0;
+  while (b < all.size()) {
+    std::size_t e = all.find('\n', b);
+    if (e == std::string_view::npos) e = all.size();
+    std::string_view l = all.substr(b, e - b);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    lines.push_back(l);
+    b = e + 1;
   }
-  if (lines.empty()) r.fail(1, "empty file, expected the number of beads");
+  return lines;
+}
 
-  // Line 1: N.
-  const auto t1 = split_ws(lines[0]);
+// Line 1: N.
+std::size_t read_bead_count(std::string_view line, const Reader& r) {
+  const auto t1 = split_ws(line);
   std::size_t n = 0;
-  {
-    if (t1.size() != 1) r.fail(1, "expected the number of beads, got \"" + std::string(lines[0]) + "\"");
-    auto [ptr, ec] = std::from_chars(t1[0].data(), t1[0].data() + t1[0].size(), n);
-    if (ec != std::errc() || ptr != t1[0].data() + t1[0].size())
-      r.fail(1, "expected the number of beads, got \"" + std::string(t1[0]) + "\"");
-  }
-  if (lines.size() < 2) r.fail(2, "truncated: the comment line (Properties, Lattice, ...) is missing");
+  if (t1.size() != 1) r.fail(1, "expected the number of beads, got \"" + std::string(line) + "\"");
+  auto [ptr, ec] = std::from_chars(t1[0].data(), t1[0].data() + t1[0].size(), n);
+  if (ec != std::errc() || ptr != t1[0].data() + t1[0].size())
+    r.fail(1, "expected the number of beads, got \"" + std::string(t1[0]) + "\"");
+  return n;
+}
 
-  // Line 2: key=value pairs.
-  Snapshot s;
+void read_lattice(const std::string& value, Snapshot& s, const Reader& r) {
+  const auto v = numbers(value, "Lattice", r, 2);
+  if (v.size() != 9) r.fail(2, "Lattice: expected 9 numbers, got " + std::to_string(v.size()));
+  if (v[1] != 0 || v[2] != 0 || v[3] != 0 || v[5] != 0 || v[6] != 0 || v[7] != 0)
+    r.fail(2, "Lattice: only an orthogonal cell (diagonal lattice) is supported");
+  s.lx = v[0];
+  s.ly = v[4];
+  s.h = v[8];
+}
+
+// Line 2: key=value pairs into s; returns the Properties value (pos only when absent).
+std::string read_comment_line(std::string_view line, Snapshot& s, const Reader& r) {
   std::string properties = "species:S:1:pos:R:3";
-  for (const auto& [key, value] : parse_comment(lines[1], r, 2)) {
+  for (const auto& [key, value] : parse_comment(line, r, 2)) {
     const std::string k = lower(key);
     if (k == "lattice") {
-      const auto v = numbers(value, "Lattice", r, 2);
-      if (v.size() != 9) r.fail(2, "Lattice: expected 9 numbers, got " + std::to_string(v.size()));
-      if (v[1] != 0 || v[2] != 0 || v[3] != 0 || v[5] != 0 || v[6] != 0 || v[7] != 0)
-        r.fail(2, "Lattice: only an orthogonal cell (diagonal lattice) is supported");
-      s.lx = v[0];
-      s.ly = v[4];
-      s.h = v[8];
+      read_lattice(value, s, r);
     } else if (k == "origin") {
       const auto v = numbers(value, "Origin", r, 2);
       if (v.size() != 3) r.fail(2, "Origin: expected 3 numbers, got " + std::to_string(v.size()));
@@ -345,109 +345,156 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
       s.periodic = truthy(v[0]) && truthy(v[1]);
     }
   }
+  return properties;
+}
 
-  // Properties: name:type:count triples.
-  std::vector<Column> cols;
-  std::size_t width = 0;
-  {
-    std::vector<std::string> parts;
-    std::string cur;
-    for (char c : properties) {
-      if (c == ':') {
-        parts.push_back(cur);
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    parts.push_back(cur);
-    if (parts.size() % 3 != 0) r.fail(2, "Properties: expected name:type:count triples, got \"" + properties + "\"");
-    for (std::size_t i = 0; i < parts.size(); i += 3) {
-      Column c;
-      c.name = parts[i];
-      if (parts[i + 1].size() != 1 || std::string("SRIL").find(parts[i + 1][0]) == std::string::npos)
-        r.fail(2,
-               "Properties: column " + c.name + " has unknown type \"" + parts[i + 1] + "\" (expected S, R, I or L)");
-      c.type = parts[i + 1][0];
-      int cnt = 0;
-      auto [ptr, ec] = std::from_chars(parts[i + 2].data(), parts[i + 2].data() + parts[i + 2].size(), cnt);
-      if (ec != std::errc() || ptr != parts[i + 2].data() + parts[i + 2].size() || cnt < 1)
-        r.fail(2, "Properties: column " + c.name + " has a bad count \"" + parts[i + 2] + "\"");
-      c.count = cnt;
-      c.first = width;
-      width += static_cast<std::size_t>(cnt);
-      for (const auto& o : cols)
-        if (o.name == c.name) r.fail(2, "Properties: column " + c.name + " is given twice");
-      cols.push_back(c);
+std::vector<std::string> split_colons(const std::string& s) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : s) {
+    if (c == ':') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
     }
   }
+  parts.push_back(cur);
+  return parts;
+}
+
+// One name:type:count triple, its first token at `first`.
+Column read_column(const std::string& name, const std::string& type, const std::string& count, std::size_t first,
+                   const Reader& r) {
+  Column c;
+  c.name = name;
+  if (type.size() != 1 || std::string("SRIL").find(type[0]) == std::string::npos)
+    r.fail(2, "Properties: column " + c.name + " has unknown type \"" + type + "\" (expected S, R, I or L)");
+  c.type = type[0];
+  int cnt = 0;
+  auto [ptr, ec] = std::from_chars(count.data(), count.data() + count.size(), cnt);
+  if (ec != std::errc() || ptr != count.data() + count.size() || cnt < 1)
+    r.fail(2, "Properties: column " + c.name + " has a bad count \"" + count + "\"");
+  c.count = cnt;
+  c.first = first;
+  return c;
+}
+
+// Properties: name:type:count triples; width is the number of tokens on a bead line.
+std::vector<Column> read_properties(const std::string& properties, const Reader& r, std::size_t& width) {
+  std::vector<Column> cols;
+  width = 0;
+  const std::vector<std::string> parts = split_colons(properties);
+  if (parts.size() % 3 != 0) r.fail(2, "Properties: expected name:type:count triples, got \"" + properties + "\"");
+  for (std::size_t i = 0; i < parts.size(); i += 3) {
+    Column c = read_column(parts[i], parts[i + 1], parts[i + 2], width, r);
+    width += static_cast<std::size_t>(c.count);
+    for (const auto& o : cols)
+      if (o.name == c.name) r.fail(2, "Properties: column " + c.name + " is given twice");
+    cols.push_back(c);
+  }
+  return cols;
+}
+
+// The columns a Snapshot keeps (pointers into the Properties' columns).
+struct Columns {
   const Column* pos = nullptr;
   const Column* velo = nullptr;
   const Column* omega = nullptr;
   const Column* force = nullptr;
   std::vector<const Column*> extra;
+};
+
+Columns kept_columns(const std::vector<Column>& cols, const Reader& r) {
+  Columns k;
   for (const auto& c : cols) {
     auto vec3 = [&](const Column*& slot) {
       if (c.type != 'R' || c.count != 3) r.fail(2, "Properties: " + c.name + " must be R:3");
       slot = &c;
     };
     if (c.name == "pos")
-      vec3(pos);
+      vec3(k.pos);
     else if (c.name == "velo" || c.name == "vel" || c.name == "velocities")
-      vec3(velo);
+      vec3(k.velo);
     else if (c.name == "omega")
-      vec3(omega);
+      vec3(k.omega);
     else if (c.name == "force" || c.name == "forces")
-      vec3(force);
+      vec3(k.force);
     else if ((c.type == 'R' || c.type == 'I') && c.count == 1 && valid_name(c.name) && !reserved(c.name))
-      extra.push_back(&c);
+      k.extra.push_back(&c);
     // Other columns (species, strings, flags, vectors, names format_xyz could not write
     // back) are skipped.
   }
-  if (!pos) r.fail(2, "Properties has no pos:R:3 column");
+  if (!k.pos) r.fail(2, "Properties has no pos:R:3 column");
+  return k;
+}
+
+void allocate_columns(Snapshot& s, const Columns& k, std::size_t n) {
+  s.pos.resize(n);
+  if (k.velo) s.vel.resize(n);
+  if (k.omega) s.omega.resize(n);
+  if (k.force) s.force.resize(n);
+  for (const auto* c : k.extra) s.fields[c->name].resize(n);
+}
+
+// Token k of column c on bead line ln: a finite number, an integer in an I column.
+double read_value(const std::vector<std::string_view>& tok, const Column& c, int k, const Reader& r, std::size_t ln) {
+  const std::size_t j = c.first + static_cast<std::size_t>(k);
+  double x = 0;
+  if (!to_double(tok[j], x))
+    r.fail(ln,
+           "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) + "\" is not a number");
+  if (!std::isfinite(x))
+    r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + ") is not finite (" + std::string(tok[j]) + ")");
+  if (c.type == 'I' && x != std::trunc(x))
+    r.fail(ln,
+           "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) + "\" is not an integer");
+  return x;
+}
+
+// Bead i of n from its line (line i + 3 of the file).
+void read_bead(const std::vector<std::string_view>& lines, std::size_t i, std::size_t n, std::size_t width,
+               const Columns& k, Snapshot& s, const Reader& r) {
+  const std::size_t ln = i + 3;  // 1-based line number of bead i
+  if (i + 2 >= lines.size())
+    r.fail(ln, "truncated: expected " + std::to_string(n) + " bead lines, got " + std::to_string(i));
+  const auto tok = split_ws(lines[i + 2]);
+  if (tok.empty())
+    r.fail(ln, "blank line where bead " + std::to_string(i + 1) + " of " + std::to_string(n) + " was expected");
+  if (tok.size() != width)
+    r.fail(ln, "expected " + std::to_string(width) + " columns, got " + std::to_string(tok.size()));
+  auto get3 = [&](const Column& c, std::array<double, 3>& v) {
+    for (int m = 0; m < 3; ++m) v[static_cast<std::size_t>(m)] = read_value(tok, c, m, r, ln);
+  };
+  get3(*k.pos, s.pos[i]);
+  if (k.velo) get3(*k.velo, s.vel[i]);
+  if (k.omega) get3(*k.omega, s.omega[i]);
+  if (k.force) get3(*k.force, s.force[i]);
+  for (const auto* c : k.extra) s.fields[c->name][i] = read_value(tok, *c, 0, r, ln);
+}
+
+}  // namespace
+
+Snapshot parse_xyz(const std::string& text, const std::string& name) {
+  const Reader r{name};
+  const std::vector<std::string_view> lines = split_lines(text);
+  if (lines.empty()) r.fail(1, "empty file, expected the number of beads");
+  const std::size_t n = read_bead_count(lines[0], r);
+  if (lines.size() < 2) r.fail(2, "truncated: the comment line (Properties, Lattice, ...) is missing");
+
+  Snapshot s;
+  const std::string properties = read_comment_line(lines[1], s, r);
+  std::size_t width = 0;
+  const std::vector<Column> cols = read_properties(properties, r, width);
+  const Columns kept = kept_columns(cols, r);
   // A count beyond the lines present is a truncated file, found before any allocation
   // (a mistyped "1000000000000" must not ask for terabytes).
   if (n > lines.size() - 2)
     r.fail(lines.size() + 1,
            "truncated: expected " + std::to_string(n) + " bead lines, got " + std::to_string(lines.size() - 2));
 
-  s.pos.resize(n);
-  if (velo) s.vel.resize(n);
-  if (omega) s.omega.resize(n);
-  if (force) s.force.resize(n);
-  for (const auto* c : extra) s.fields[c->name].resize(n);
-
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t ln = i + 3;  // 1-based line number of bead i
-    if (i + 2 >= lines.size())
-      r.fail(ln, "truncated: expected " + std::to_string(n) + " bead lines, got " + std::to_string(i));
-    const auto tok = split_ws(lines[i + 2]);
-    if (tok.empty())
-      r.fail(ln, "blank line where bead " + std::to_string(i + 1) + " of " + std::to_string(n) + " was expected");
-    if (tok.size() != width)
-      r.fail(ln, "expected " + std::to_string(width) + " columns, got " + std::to_string(tok.size()));
-    auto get = [&](const Column& c, int k) {
-      const std::size_t j = c.first + static_cast<std::size_t>(k);
-      double x = 0;
-      if (!to_double(tok[j], x))
-        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) +
-                       "\" is not a number");
-      if (!std::isfinite(x))
-        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + ") is not finite (" + std::string(tok[j]) + ")");
-      if (c.type == 'I' && x != std::trunc(x))
-        r.fail(ln, "column " + std::to_string(j + 1) + " (" + c.name + "): \"" + std::string(tok[j]) +
-                       "\" is not an integer");
-      return x;
-    };
-    auto get3 = [&](const Column& c, std::array<double, 3>& v) {
-      for (int k = 0; k < 3; ++k) v[static_cast<std::size_t>(k)] = get(c, k);
-    };
-    get3(*pos, s.pos[i]);
-    if (velo) get3(*velo, s.vel[i]);
-    if (omega) get3(*omega, s.omega[i]);
-    if (force) get3(*force, s.force[i]);
-    for (const auto* c : extra) s.fields[c->name][i] = get(*c, 0);
-  }
+  allocate_columns(s, kept, n);
+  for (std::size_t i = 0; i < n; ++i) read_bead(lines, i, n, width, kept, s, r);
   return s;
 }
 
