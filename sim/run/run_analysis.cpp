@@ -335,135 +335,160 @@ void RunAnalysis::write(const std::string& outdir) const {
   }
 }
 
+namespace {
+using StructureRow = RunAnalysis::StructureRow;
+using WedgeRow = RunAnalysis::WedgeRow;
+
+// The Gaussian fit and moments of one velocity component.
+nlohmann::json velocity_component_json(const VelocityHistogram& h) {
+  const GaussianFit f = fit_gaussian(h);
+  return nlohmann::json{{"fit_sigma_m_per_s", f.ok ? number(f.sigma) : nlohmann::json()},
+                        {"fit_mean_m_per_s", f.ok ? number(f.mean) : nlohmann::json()},
+                        {"std_m_per_s", number(f.moment_std)},
+                        {"mean_m_per_s", number(f.moment_mean)},
+                        {"kurtosis", number(f.kurtosis)},
+                        {"fit_bins", f.bins_used},
+                        {"outside_range", h.outside}};
+}
+
+nlohmann::json velocity_json(const AnalysisParams& ap, const VelocityHistogram& vx, const VelocityHistogram& vy) {
+  return {{"file", "velocity_pdf.csv"},         {"region", ap.velocity_central ? "central" : "all"},
+          {"interval_s", ap.velocity_interval}, {"samples", vx.samples},
+          {"vx", velocity_component_json(vx)},  {"vy", velocity_component_json(vy)}};
+}
+
+// Neighbour distances (over the samples with pairs), N_c and triangles: means, mean spreads
+// and standard deviations over the samples.
+nlohmann::json distances_json(const std::vector<StructureRow>& rows, double a) {
+  std::vector<double> dz, drho, dzs, drhos, nc, ncs, tri;
+  for (const auto& r : rows) {
+    if (r.d.pairs > 0) {
+      dz.push_back(r.d.dz / a), drho.push_back(r.d.drho / a);
+      dzs.push_back(r.d.dz_std / a), drhos.push_back(r.d.drho_std / a);
+    }
+    nc.push_back(r.nc), ncs.push_back(r.nc_std), tri.push_back(r.triangles);
+  }
+  const auto [dzm, dzsd] = mean_std(dz);
+  const auto [drm, drsd] = mean_std(drho);
+  const auto [ncm, ncsd] = mean_std(nc);
+  const auto [trm, trsd] = mean_std(tri);
+  return {{"dz_over_a", number(dzm)},
+          {"dz_spread_over_a", number(mean_std(dzs).first)},
+          {"dz_sample_std_over_a", number(dzsd)},
+          {"drho_over_a", number(drm)},
+          {"drho_spread_over_a", number(mean_std(drhos).first)},
+          {"drho_sample_std_over_a", number(drsd)},
+          {"N_c", number(ncm)},
+          {"N_c_spread", number(mean_std(ncs).first)},
+          {"N_c_sample_std", number(ncsd)},
+          {"triangles", number(trm)}};
+}
+
+// Stars, lid fraction, upright fraction, chain sizes (Sec. III): means and standard
+// deviations over the samples.
+nlohmann::json buckled_json(const std::vector<StructureRow>& rows) {
+  std::vector<double> lid, stars, star_beads, upright;
+  std::array<std::vector<double>, chain_size_bins> sizes;
+  for (const auto& r : rows) {
+    lid.push_back(r.buckled.lid_fraction), stars.push_back(r.buckled.stars);
+    star_beads.push_back(r.buckled.star_bead_fraction), upright.push_back(r.buckled.upright_fraction);
+    for (int k = 0; k < chain_size_bins; ++k) sizes[k].push_back(r.buckled.chain_sizes[k]);
+  }
+  nlohmann::json size_mean = nlohmann::json::array(), size_std = nlohmann::json::array();
+  for (const auto& v : sizes) {
+    const auto [m, sd] = mean_std(v);
+    size_mean.push_back(number(m)), size_std.push_back(number(sd));
+  }
+  const auto [lidm, lidsd] = mean_std(lid);
+  const auto [stm, stsd] = mean_std(stars);
+  const auto [sbm, sbsd] = mean_std(star_beads);
+  const auto [upm, upsd] = mean_std(upright);
+  return {{"lid_fraction", number(lidm)},
+          {"lid_fraction_sample_std", number(lidsd)},
+          {"stars", number(stm)},
+          {"stars_sample_std", number(stsd)},
+          {"star_bead_fraction", number(sbm)},
+          {"star_bead_fraction_sample_std", number(sbsd)},
+          {"upright_fraction", number(upm)},
+          {"upright_fraction_sample_std", number(upsd)},
+          {"chain_size_counts", size_mean},
+          {"chain_size_counts_sample_std", size_std}};
+}
+
+// The structure block: the samples' measures beside the model's (Eq. 9, the lid threshold).
+nlohmann::json structure_json(const Params& p, const std::vector<StructureRow>& rows) {
+  const double a = p.bead.diameter;
+  nlohmann::json j = {{"file", "structure.csv"},
+                      {"samples", rows.size()},
+                      {"contact_tol", p.analysis.contact_tol},
+                      {"h_over_a", p.cell.h / a},
+                      {"eq9_dz_over_a", number(eq9_dz_over_a(p.cell.h / a, p.cell.sandpaper_thickness / a))},
+                      {"eq9_drho_over_a", number(eq9_drho_over_a(p.cell.h / a, p.cell.sandpaper_thickness / a))},
+                      {"lid_threshold_over_a", lid_threshold(p.cell.h, p.cell.sandpaper_thickness) / a}};
+  j.update(distances_json(rows, a));
+  j.update(buckled_json(rows));
+  return j;
+}
+
+nlohmann::json g_rho_json(const Params& p, const std::vector<StructureRow>& rows, const PairCorrelation& g,
+                          const PairCorrelation& gt) {
+  const double a = p.bead.diameter;
+  const double phi = static_cast<double>(p.init.n) * kPi * a * a / (4.0 * p.cell.lx * p.cell.ly);
+  // The first two peaks of the window-averaged g, d_rho the mean over the same samples
+  // (structure rows; without analysis.structure none, and the first peak's fallback range).
+  std::vector<double> drho;
+  for (const auto& r : rows)
+    if (r.d.pairs > 0) drho.push_back(r.d.drho);
+  const GPeaks pk = g_peaks(g, drho.empty() ? kNaN : mean_std(drho).first);
+  return {{"file", "g_rho.csv"},
+          {"samples", g.samples},
+          {"top_samples", gt.samples},
+          {"first_peak_over_a", number(g.samples ? peak_position(g, 0.5 * a, 1.6 * a) / a : kNaN)},
+          {"top_first_peak_over_a", number(gt.samples ? peak_position(gt, 1.5 * a, 3.2 * a) / a : kNaN)},
+          {"eq10_mesh_over_a", number(eq10_mesh_over_a(phi))},
+          {"g_peak_drho_over_a", number(pk.drho / a)},
+          {"g_peak1_over_a", number(pk.rho1 / a)},
+          {"g_peak1_height", number(pk.g1)},
+          {"g_peak2_over_a", number(pk.rho2 / a)},
+          {"g_peak2_height", number(pk.g2)},
+          {"g_peak2_over_drho", number(pk.rho2_over_drho())},
+          {"g_peak_ratio", number(pk.ratio())}};
+}
+
+nlohmann::json theta_json(const std::vector<WedgeRow>& wedges) {
+  // Six sectors centred on multiples of 60 deg: count and circular mean of each.
+  std::array<double, 6> cnt{}, sx{}, sy{};
+  std::array<double, 3> dom{};
+  std::vector<double> open;
+  for (const auto& r : wedges) {
+    const int k = static_cast<int>(std::floor(std::fmod(r.theta_deg + 30.0, 360.0) / 60.0)) % 6;
+    cnt[k] += 1;
+    sx[k] += std::cos(r.theta_deg * kPi / 180.0), sy[k] += std::sin(r.theta_deg * kPi / 180.0);
+    if (r.domain >= 0 && r.domain < 3) dom[r.domain] += 1;
+    open.push_back(r.opening_deg);
+  }
+  nlohmann::json peaks = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) {
+    double m = cnt[k] > 0 ? std::atan2(sy[k], sx[k]) * 180.0 / kPi : kNaN;
+    if (m < 0) m += 360.0;
+    peaks.push_back({{"centre_deg", 60 * k}, {"count", cnt[k]}, {"mean_deg", number(m)}});
+  }
+  const auto [om, osd] = mean_std(open);
+  return {{"file", "theta.csv"}, {"wedges_file", "wedges.csv"},    {"wedges", wedges.size()},
+          {"sectors", peaks},    {"opening_mean_deg", number(om)}, {"opening_std_deg", number(osd)},
+          {"domain_counts", dom}};
+}
+}  // namespace
+
 std::string RunAnalysis::summary_json() const {
-  const double a = p_.bead.diameter;
   const AnalysisParams& ap = p_.analysis;
   nlohmann::json j;
   j["window_s"] = ap.window;
   j["from_t_s"] = static_cast<double>(first_step_) * p_.run.dt;
-  if (vel_) {
-    auto one = [](const VelocityHistogram& h) {
-      const GaussianFit f = fit_gaussian(h);
-      return nlohmann::json{{"fit_sigma_m_per_s", f.ok ? number(f.sigma) : nlohmann::json()},
-                            {"fit_mean_m_per_s", f.ok ? number(f.mean) : nlohmann::json()},
-                            {"std_m_per_s", number(f.moment_std)},
-                            {"mean_m_per_s", number(f.moment_mean)},
-                            {"kurtosis", number(f.kurtosis)},
-                            {"fit_bins", f.bins_used},
-                            {"outside_range", h.outside}};
-    };
-    j["velocity_pdf"] = {{"file", "velocity_pdf.csv"},
-                         {"region", ap.velocity_central ? "central" : "all"},
-                         {"interval_s", ap.velocity_interval},
-                         {"samples", vx_.samples},
-                         {"vx", one(vx_)},
-                         {"vy", one(vy_)}};
-  }
-  if (ap.structure) {
-    std::vector<double> dz, drho, dzs, drhos, nc, ncs, tri;
-    for (const auto& r : rows_) {
-      if (r.d.pairs > 0) {
-        dz.push_back(r.d.dz / a), drho.push_back(r.d.drho / a);
-        dzs.push_back(r.d.dz_std / a), drhos.push_back(r.d.drho_std / a);
-      }
-      nc.push_back(r.nc), ncs.push_back(r.nc_std), tri.push_back(r.triangles);
-    }
-    const auto [dzm, dzsd] = mean_std(dz);
-    const auto [drm, drsd] = mean_std(drho);
-    const auto [ncm, ncsd] = mean_std(nc);
-    const auto [trm, trsd] = mean_std(tri);
-    // Stars, lid fraction, upright fraction, chain sizes (Sec. III): means and standard
-    // deviations over the samples.
-    std::vector<double> lid, stars, star_beads, upright;
-    std::array<std::vector<double>, chain_size_bins> sizes;
-    for (const auto& r : rows_) {
-      lid.push_back(r.buckled.lid_fraction), stars.push_back(r.buckled.stars);
-      star_beads.push_back(r.buckled.star_bead_fraction), upright.push_back(r.buckled.upright_fraction);
-      for (int k = 0; k < chain_size_bins; ++k) sizes[k].push_back(r.buckled.chain_sizes[k]);
-    }
-    nlohmann::json size_mean = nlohmann::json::array(), size_std = nlohmann::json::array();
-    for (const auto& v : sizes) {
-      const auto [m, sd] = mean_std(v);
-      size_mean.push_back(number(m)), size_std.push_back(number(sd));
-    }
-    const auto [lidm, lidsd] = mean_std(lid);
-    const auto [stm, stsd] = mean_std(stars);
-    const auto [sbm, sbsd] = mean_std(star_beads);
-    const auto [upm, upsd] = mean_std(upright);
-    j["structure"] = {{"file", "structure.csv"},
-                      {"samples", rows_.size()},
-                      {"contact_tol", ap.contact_tol},
-                      {"dz_over_a", number(dzm)},
-                      {"dz_spread_over_a", number(mean_std(dzs).first)},
-                      {"dz_sample_std_over_a", number(dzsd)},
-                      {"drho_over_a", number(drm)},
-                      {"drho_spread_over_a", number(mean_std(drhos).first)},
-                      {"drho_sample_std_over_a", number(drsd)},
-                      {"N_c", number(ncm)},
-                      {"N_c_spread", number(mean_std(ncs).first)},
-                      {"N_c_sample_std", number(ncsd)},
-                      {"triangles", number(trm)},
-                      {"h_over_a", p_.cell.h / a},
-                      {"eq9_dz_over_a", number(eq9_dz_over_a(p_.cell.h / a, p_.cell.sandpaper_thickness / a))},
-                      {"eq9_drho_over_a", number(eq9_drho_over_a(p_.cell.h / a, p_.cell.sandpaper_thickness / a))},
-                      {"lid_threshold_over_a", lid_threshold(p_.cell.h, p_.cell.sandpaper_thickness) / a},
-                      {"lid_fraction", number(lidm)},
-                      {"lid_fraction_sample_std", number(lidsd)},
-                      {"stars", number(stm)},
-                      {"stars_sample_std", number(stsd)},
-                      {"star_bead_fraction", number(sbm)},
-                      {"star_bead_fraction_sample_std", number(sbsd)},
-                      {"upright_fraction", number(upm)},
-                      {"upright_fraction_sample_std", number(upsd)},
-                      {"chain_size_counts", size_mean},
-                      {"chain_size_counts_sample_std", size_std}};
-  }
-  if (ap.g_rho) {
-    const PairCorrelation g = g_rho(), gt = g_top();
-    const double phi = static_cast<double>(p_.init.n) * kPi * a * a / (4.0 * p_.cell.lx * p_.cell.ly);
-    // The first two peaks of the window-averaged g, d_rho the mean over the same samples
-    // (structure rows; without analysis.structure none, and the first peak's fallback range).
-    std::vector<double> drho;
-    for (const auto& r : rows_)
-      if (r.d.pairs > 0) drho.push_back(r.d.drho);
-    const GPeaks pk = g_peaks(g, drho.empty() ? kNaN : mean_std(drho).first);
-    j["g_rho"] = {{"file", "g_rho.csv"},
-                  {"samples", g.samples},
-                  {"top_samples", gt.samples},
-                  {"first_peak_over_a", number(g.samples ? peak_position(g, 0.5 * a, 1.6 * a) / a : kNaN)},
-                  {"top_first_peak_over_a", number(gt.samples ? peak_position(gt, 1.5 * a, 3.2 * a) / a : kNaN)},
-                  {"eq10_mesh_over_a", number(eq10_mesh_over_a(phi))},
-                  {"g_peak_drho_over_a", number(pk.drho / a)},
-                  {"g_peak1_over_a", number(pk.rho1 / a)},
-                  {"g_peak1_height", number(pk.g1)},
-                  {"g_peak2_over_a", number(pk.rho2 / a)},
-                  {"g_peak2_height", number(pk.g2)},
-                  {"g_peak2_over_drho", number(pk.rho2_over_drho())},
-                  {"g_peak_ratio", number(pk.ratio())}};
-  }
-  if (ap.theta) {
-    // Six sectors centred on multiples of 60 deg: count and circular mean of each.
-    std::array<double, 6> cnt{}, sx{}, sy{};
-    std::array<double, 3> dom{};
-    std::vector<double> open;
-    for (const auto& r : wedges_) {
-      const int k = static_cast<int>(std::floor(std::fmod(r.theta_deg + 30.0, 360.0) / 60.0)) % 6;
-      cnt[k] += 1;
-      sx[k] += std::cos(r.theta_deg * kPi / 180.0), sy[k] += std::sin(r.theta_deg * kPi / 180.0);
-      if (r.domain >= 0 && r.domain < 3) dom[r.domain] += 1;
-      open.push_back(r.opening_deg);
-    }
-    nlohmann::json peaks = nlohmann::json::array();
-    for (int k = 0; k < 6; ++k) {
-      double m = cnt[k] > 0 ? std::atan2(sy[k], sx[k]) * 180.0 / kPi : kNaN;
-      if (m < 0) m += 360.0;
-      peaks.push_back({{"centre_deg", 60 * k}, {"count", cnt[k]}, {"mean_deg", number(m)}});
-    }
-    const auto [om, osd] = mean_std(open);
-    j["theta"] = {{"file", "theta.csv"}, {"wedges_file", "wedges.csv"},    {"wedges", wedges_.size()},
-                  {"sectors", peaks},    {"opening_mean_deg", number(om)}, {"opening_std_deg", number(osd)},
-                  {"domain_counts", dom}};
-  }
+  if (vel_) j["velocity_pdf"] = velocity_json(ap, vx_, vy_);
+  if (ap.structure) j["structure"] = structure_json(p_, rows_);
+  if (ap.g_rho) j["g_rho"] = g_rho_json(p_, rows_, g_rho(), g_top());
+  if (ap.theta) j["theta"] = theta_json(wedges_);
   return j.dump();
 }
 
