@@ -57,6 +57,111 @@ double dipole_k(const Model& p, const Derived& d) {
   return DipoleLaw::make(d.b_max, d.moment_per_tesla, p.magnetic.cutoff).k;
 }
 
+bool restitution_ok(double e) { return e > 0.0 && e <= 1.0; }
+
+// Contacts (Eq. 3-4), bead-bead with m/2.
+void add_bead_contact_margins(const Derived& d, double dt, std::vector<Margin>& items) {
+  items.push_back(dt_margin("contact", "bead-bead contact", d.contact_time_bead, dt, 10.0));
+  const double g = d.gamma_bead;
+  if (g > 0) items.push_back(dt_margin("dashpot", "bead-bead dashpot m_eff/gamma_n", 0.5 * d.mass / g, dt, 1.0));
+}
+
+// Bead-wall contacts with m: the shortest wall contact and the strongest wall dashpot.
+void add_wall_contact_margins(const Model& p, const Derived& d, double dt, std::vector<Margin>& items) {
+  const double m = d.mass;
+  const double kn = p.contact.k_n;
+  struct Wall {
+    const char* name;
+    double e, gamma;
+  };
+  const Wall walls[] = {{"floor", p.contact.e_floor, d.gamma_floor},
+                        {"lid", p.contact.e_lid, d.gamma_lid},
+                        {"side", p.contact.e_side, d.gamma_side}};
+  double tc = std::numeric_limits<double>::infinity(), gmax = 0.0;
+  std::string which;
+  for (const auto& w : walls) {
+    if (!restitution_ok(w.e)) continue;
+    const double t = contact_duration(kn, m, w.gamma);
+    if (t < tc) {
+      tc = t;
+      which = w.name;
+    }
+    gmax = std::max(gmax, w.gamma);
+  }
+  if (std::isfinite(tc)) items.push_back(dt_margin("contact_wall", "bead-" + which + " contact", tc, dt, 10.0));
+  if (gmax > 0) items.push_back(dt_margin("dashpot_wall", "bead-wall dashpot m/gamma_n", m / gmax, dt, 1.0));
+}
+
+// Multiple time stepping (magnetic.far_every = k > 1): the far impulse every k dt is safe only
+// while the block is well below the period of the fastest motion it kicks, the bead-bead
+// contact (period 2 t_c): r-RESPA's nonlinear resonances set in near a third of a period
+// (Ma, Izaguirre & Skeel, SIAM J. Sci. Comput. 24, 1951 (2003)).  Measured (bench/accuracy.sh,
+// docs/accuracy.md): k = 20 at dt = 1e-5 s (0.2 ms blocks) conserves energy as well as k = 1;
+// k = 50 (0.5 ms) heats a conservative system by half its kinetic energy in 0.1 s.  The near
+// part's impulse blocks (magnetic.near_every = m) divide the far block, so this bounds them too.
+Margin far_block_margin(const Derived& d, double dt) {
+  Margin b;
+  b.name = "far_block";
+  b.what = "multiple-time-stepping block k dt against a third of the contact period 2 t_c";
+  b.tau = 2.0 * d.contact_time_bead / 3.0;
+  b.steps = b.tau / (d.far_every * dt);
+  b.need = 1.0;
+  b.key = "magnetic.far_every";
+  if (!b.ok()) b.suggest = std::max(1.0, std::floor(b.tau / dt));
+  return b;
+}
+
+// Overlap: the largest of a stacked pair pressed by the field and gravity, F / k_n; a pair
+// falling together from afar into the most attractive contact the gap allows, whose
+// dipolar energy dU goes into the spring, sqrt(2 dU / k_n); and a wall impact at twice
+// the peak cell speed plus a fall across the gap, v sqrt(m / k_n).  Refused beyond half
+// of output.max_overlap (the run would stop there, and a suddenly loaded spring
+// overshoots its static overlap by up to 2x); the paper's a/100 (Sec. II C) is reported.
+// k is the dipole constant at B_max (0 without a field).
+void add_overlap_margin(const Model& p, const Derived& d, double k, std::vector<Margin>& items) {
+  const double a = p.bead.diameter;
+  const double m = d.mass;
+  const double kn = p.contact.k_n;
+  const double g = std::isfinite(p.run.gravity) ? p.run.gravity : 0.0;
+  const double kk = std::isfinite(k) ? k : 0.0;
+  const double gap = p.cell.h - p.cell.sandpaper_thickness;
+  const double c = std::isfinite(gap) ? std::clamp((gap - a) / a, 0.0, 1.0) : 1.0;  // cos theta at contact
+  const double du = std::max(0.0, kk / (3.0 * a * a * a) * (3.0 * c * c - 1.0));    // -U(a, theta), Eq. 2
+  const double f_press = 2.0 * kk / std::pow(a, 4) + m * g;
+  const double fall = std::isfinite(gap) && gap > a ? std::sqrt(2.0 * g * (gap - a)) : 0.0;
+  const double v_imp = 2.0 * d.amplitude * d.omega + fall;
+  const double d_static = f_press / kn;
+  const double d_fall = std::sqrt(2.0 * du / kn);
+  const double d_impact = std::isfinite(v_imp) ? v_imp * std::sqrt(m / kn) : 0.0;
+  const double pred = std::max({d_static, d_fall, d_impact}) / a;
+  // A tighter output.max_overlap than the default is a request to stop the run there,
+  // not to refuse it: the margin uses the looser of the two.
+  const double bound = std::max(p.max_overlap, Model{}.max_overlap);
+  if (!(std::isfinite(pred) && pred > 0 && pos_finite(bound))) return;
+  Margin o;
+  o.name = "overlap";
+  o.what = pred * a == d_static ? "a stacked pair pressed by the field"
+           : pred * a == d_fall ? "a pair falling into contact under the field"
+                                : "a wall impact at 2 A omega + sqrt(2 g (h - xi - a))";
+  o.tau = pred;
+  o.steps = bound / pred;
+  o.need = 2.0;
+  o.key = "contact.k_n";
+  if (!o.ok()) {
+    const double lim = 0.5 * bound * a;
+    o.suggest = ceil2(std::max({f_press / lim, 2.0 * du / (lim * lim), m * v_imp * v_imp / (lim * lim)}));
+  }
+  items.push_back(o);
+}
+
+// The largest dt every dt margin allows (0: none bounds it).
+double max_stable_dt(const std::vector<Margin>& items) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& mg : items)
+    if (mg.key == "run.dt" && !mg.implicit && mg.need > 0) best = std::min(best, mg.tau / mg.need);
+  return std::isfinite(best) ? floor2(best) : 0.0;
+}
+
 }  // namespace
 
 bool Margins::stable() const {
@@ -77,38 +182,10 @@ Margins stability_margins(const Model& p) {
   if (!pos_finite(dt) || !pos_finite(a) || !pos_finite(p.bead.density)) return out;
   const Derived d = derive(p);
   const double m = d.mass;
-  const double kn = p.contact.k_n;
-  const bool kn_ok = pos_finite(kn);
-  auto e_ok = [](double e) { return e > 0.0 && e <= 1.0; };
+  const bool kn_ok = pos_finite(p.contact.k_n);
 
-  // Contacts (Eq. 3-4): bead-bead with m/2, bead-wall with m; the shortest wall contact.
-  if (kn_ok && e_ok(p.contact.e_bead)) {
-    out.items.push_back(dt_margin("contact", "bead-bead contact", d.contact_time_bead, dt, 10.0));
-    const double g = d.gamma_bead;
-    if (g > 0) out.items.push_back(dt_margin("dashpot", "bead-bead dashpot m_eff/gamma_n", 0.5 * m / g, dt, 1.0));
-  }
-  if (kn_ok) {
-    struct Wall {
-      const char* name;
-      double e, gamma;
-    };
-    const Wall walls[] = {{"floor", p.contact.e_floor, d.gamma_floor},
-                          {"lid", p.contact.e_lid, d.gamma_lid},
-                          {"side", p.contact.e_side, d.gamma_side}};
-    double tc = std::numeric_limits<double>::infinity(), gmax = 0.0;
-    std::string which;
-    for (const auto& w : walls) {
-      if (!e_ok(w.e)) continue;
-      const double t = contact_duration(kn, m, w.gamma);
-      if (t < tc) {
-        tc = t;
-        which = w.name;
-      }
-      gmax = std::max(gmax, w.gamma);
-    }
-    if (std::isfinite(tc)) out.items.push_back(dt_margin("contact_wall", "bead-" + which + " contact", tc, dt, 10.0));
-    if (gmax > 0) out.items.push_back(dt_margin("dashpot_wall", "bead-wall dashpot m/gamma_n", m / gmax, dt, 1.0));
-  }
+  if (kn_ok && restitution_ok(p.contact.e_bead)) add_bead_contact_margins(d, dt, out.items);
+  if (kn_ok) add_wall_contact_margins(p, d, dt, out.items);
 
   // Tangential (Eq. 5): k_t dt / m_t, integrated implicitly, so only reported.
   if (std::isfinite(p.contact.k_t) && p.contact.k_t > 0) {
@@ -130,70 +207,11 @@ Margins stability_margins(const Model& p) {
     out.items.push_back(dt_margin("magnetic", "fastest magnetic time pi sqrt(m/2 / (8K/a^5))",
                                   constants::pi * std::sqrt(0.5 * m / k_mag), dt, 10.0));
 
-  // Multiple time stepping (magnetic.far_every = k > 1): the far impulse every k dt is safe only
-  // while the block is well below the period of the fastest motion it kicks, the bead-bead
-  // contact (period 2 t_c): r-RESPA's nonlinear resonances set in near a third of a period
-  // (Ma, Izaguirre & Skeel, SIAM J. Sci. Comput. 24, 1951 (2003)).  Measured (bench/accuracy.sh,
-  // docs/accuracy.md): k = 20 at dt = 1e-5 s (0.2 ms blocks) conserves energy as well as k = 1;
-  // k = 50 (0.5 ms) heats a conservative system by half its kinetic energy in 0.1 s.  The near
-  // part's impulse blocks (magnetic.near_every = m) divide the far block, so this bounds them too.
-  if (d.far_every > 1 && d.magnetic_on && std::isfinite(d.contact_time_bead) && dt > 0) {
-    Margin b;
-    b.name = "far_block";
-    b.what = "multiple-time-stepping block k dt against a third of the contact period 2 t_c";
-    b.tau = 2.0 * d.contact_time_bead / 3.0;
-    b.steps = b.tau / (d.far_every * dt);
-    b.need = 1.0;
-    b.key = "magnetic.far_every";
-    if (!b.ok()) b.suggest = std::max(1.0, std::floor(b.tau / dt));
-    out.items.push_back(b);
-  }
+  if (d.far_every > 1 && d.magnetic_on && std::isfinite(d.contact_time_bead) && dt > 0)
+    out.items.push_back(far_block_margin(d, dt));
+  if (kn_ok) add_overlap_margin(p, d, k, out.items);
 
-  // Overlap: the largest of a stacked pair pressed by the field and gravity, F / k_n; a pair
-  // falling together from afar into the most attractive contact the gap allows, whose
-  // dipolar energy dU goes into the spring, sqrt(2 dU / k_n); and a wall impact at twice
-  // the peak cell speed plus a fall across the gap, v sqrt(m / k_n).  Refused beyond half
-  // of output.max_overlap (the run would stop there, and a suddenly loaded spring
-  // overshoots its static overlap by up to 2x); the paper's a/100 (Sec. II C) is reported.
-  if (kn_ok) {
-    const double g = std::isfinite(p.run.gravity) ? p.run.gravity : 0.0;
-    const double kk = std::isfinite(k) ? k : 0.0;
-    const double gap = p.cell.h - p.cell.sandpaper_thickness;
-    const double c = std::isfinite(gap) ? std::clamp((gap - a) / a, 0.0, 1.0) : 1.0;  // cos theta at contact
-    const double du = std::max(0.0, kk / (3.0 * a * a * a) * (3.0 * c * c - 1.0));    // -U(a, theta), Eq. 2
-    const double f_press = 2.0 * kk / std::pow(a, 4) + m * g;
-    const double fall = std::isfinite(gap) && gap > a ? std::sqrt(2.0 * g * (gap - a)) : 0.0;
-    const double v_imp = 2.0 * d.amplitude * d.omega + fall;
-    const double d_static = f_press / kn;
-    const double d_fall = std::sqrt(2.0 * du / kn);
-    const double d_impact = std::isfinite(v_imp) ? v_imp * std::sqrt(m / kn) : 0.0;
-    const double pred = std::max({d_static, d_fall, d_impact}) / a;
-    // A tighter output.max_overlap than the default is a request to stop the run there,
-    // not to refuse it: the margin uses the looser of the two.
-    const double bound = std::max(p.max_overlap, Model{}.max_overlap);
-    if (std::isfinite(pred) && pred > 0 && pos_finite(bound)) {
-      Margin o;
-      o.name = "overlap";
-      o.what = pred * a == d_static ? "a stacked pair pressed by the field"
-               : pred * a == d_fall ? "a pair falling into contact under the field"
-                                    : "a wall impact at 2 A omega + sqrt(2 g (h - xi - a))";
-      o.tau = pred;
-      o.steps = bound / pred;
-      o.need = 2.0;
-      o.key = "contact.k_n";
-      if (!o.ok()) {
-        const double lim = 0.5 * bound * a;
-        o.suggest = ceil2(std::max({f_press / lim, 2.0 * du / (lim * lim), m * v_imp * v_imp / (lim * lim)}));
-      }
-      out.items.push_back(o);
-    }
-  }
-
-  // The largest dt every dt margin allows.
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& mg : out.items)
-    if (mg.key == "run.dt" && !mg.implicit && mg.need > 0) best = std::min(best, mg.tau / mg.need);
-  out.max_stable_dt = std::isfinite(best) ? floor2(best) : 0.0;
+  out.max_stable_dt = max_stable_dt(out.items);
   return out;
 }
 
