@@ -194,6 +194,48 @@ struct Target {
   GLuint color_rb = 0, depth_rb = 0, resolve_rb = 0;
 };
 
+// Milliseconds between laps (Renderer::Timings), the first from construction.
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - mark_).count();
+    mark_ = now;
+    return ms;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  clock::time_point mark_ = clock::now();
+};
+
+// Where and how the scene is drawn: its viewport, the cell the camera's window is made for,
+// and the camera's matrices.
+struct SceneView {
+  Rect port;
+  int cw = 0, ch = 0;
+  glm::mat4 view, proj;
+  bool ortho = false;
+};
+
+// The scene's viewport: the whole image, or with overlays the cell rectangle (grown by
+// the bleed) that the layout leaves beside them.  Image rows are GL rows here (the
+// projection is mirrored in y), so the layout's top-down rectangle is used as it is.
+SceneView scene_view(const Camera& cam, const Layout& layout) {
+  SceneView sv;
+  sv.port = layout.scene();
+  sv.cw = layout.cell.w;
+  sv.ch = layout.cell.h;
+  // Mirrored in y, and the camera's window (made for the cell) shrunk to its share of the
+  // viewport, which is wider by the bleed.
+  const float sx = static_cast<float>(sv.cw) / static_cast<float>(sv.port.w),
+              sy = static_cast<float>(sv.ch) / static_cast<float>(sv.port.h);
+  const glm::mat4 to_viewport = glm::mat4(sx, 0, 0, 0, 0, -sy, 0, 0, 0, 0, 1.0f, 0, 0, 0, 0, 1.0f);
+  sv.view = cam.view_matrix();
+  sv.proj = to_viewport * cam.projection_matrix(sv.cw, sv.ch);
+  sv.ortho = cam.projection == Camera::Projection::orthographic;
+  return sv;
+}
 }  // namespace
 
 struct Renderer::Impl {
@@ -366,130 +408,126 @@ struct Renderer::Impl {
 
   Renderer::Timings timings;
 
-  void render(const Frame& frame, int w, int h, int samples, Image& img) {
-    using clock = std::chrono::steady_clock;
-    auto mark = clock::now();
-    const auto lap = [&mark] {
-      const auto now = clock::now();
-      const double ms = std::chrono::duration<double, std::milli>(now - mark).count();
-      mark = now;
-      return ms;
-    };
-    timings = {};
+  // The image size against the context's limit; makes the context current.
+  void begin(int w, int h) {
     if (w <= 0 || h <= 0) throw GlError("image size must be positive");
     ctx->make_current();
-    const GlApi& g = gl();
     GLint max_size = 0;
-    g.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    gl().GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
     if (w > max_size || h > max_size)
       throw GlError("image larger than GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_size));
-    samples = std::clamp(samples, 1, std::max(1, max_samples));
-    const Target& t = target(w, h, samples);
+  }
 
-    // The scene's viewport: the whole image, or with overlays the cell rectangle (grown by
-    // the bleed) that the layout leaves beside them.  Image rows are GL rows here (the
-    // projection is mirrored in y), so the layout's top-down rectangle is used as it is.
-    const Layout layout = layout_frame(frame, w, h);
-    const Rect port = layout.scene();
-    const int cw = layout.cell.w, ch = layout.cell.h;
-
+  // Clears the whole image (glClear ignores the viewport), then sets the scene's viewport.
+  void clear(const Target& t, const glm::vec4& bg, const Rect& port) {
+    const GlApi& g = gl();
     g.BindFramebuffer(GL_FRAMEBUFFER, t.draw_fbo);
-    const glm::vec4 bg = frame.background;
     g.ClearColor(bg.r, bg.g, bg.b, bg.a);
     g.ClearDepth(1.0);
     g.DepthMask(GL_TRUE);
     g.Enable(GL_DEPTH_TEST);
     g.DepthFunc(GL_LESS);
     g.Disable(GL_BLEND);
-    g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);  // the whole image: glClear ignores the viewport
+    g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     g.Viewport(port.x, port.y, port.w, port.h);
+  }
 
-    const Camera& cam = frame.camera;
-    // Mirrored in y, and the camera's window (made for the cell) shrunk to its share of the
-    // viewport, which is wider by the bleed.
-    const float sx = static_cast<float>(cw) / static_cast<float>(port.w),
-                sy = static_cast<float>(ch) / static_cast<float>(port.h);
-    const glm::mat4 to_viewport = glm::mat4(sx, 0, 0, 0, 0, -sy, 0, 0, 0, 0, 1.0f, 0, 0, 0, 0, 1.0f);
-    const glm::mat4 view = cam.view_matrix();
-    const glm::mat4 proj = to_viewport * cam.projection_matrix(cw, ch);
-    const bool ortho = cam.projection == Camera::Projection::orthographic;
-
-    if (!frame.spheres.empty()) {
-      timings.raster = lap();  // setup; the clear is queued here and done with the draws
-      const std::vector<std::uint32_t> order = draw_order(frame, view, cw, ch, layout.bleed);
-      timings.order = lap();
-      scratch.resize(order.size() * 8);
-      float* p = scratch.data();
-      for (std::uint32_t i : order) {
-        const Sphere& s = frame.spheres[i];
-        *p++ = s.centre.x;
-        *p++ = s.centre.y;
-        *p++ = s.centre.z;
-        *p++ = s.radius;
-        *p++ = s.color.r;
-        *p++ = s.color.g;
-        *p++ = s.color.b;
-        *p++ = s.color.a;
-      }
-      g.BindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
-      g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
-      timings.upload = lap();
-      // One sample in an orthographic view: the back-to-front order alone decides what is seen
-      // (draw_order), so the shader keeps the impostor's depth and llvmpipe tests it early.
-      const SphereProgram& sp = spheres[!ortho ? 0 : samples > 1 ? 1 : 2];
-      g.UseProgram(sp.prog);
-      g.UniformMatrix4fv(sp.view, 1, GL_FALSE, glm::value_ptr(view));
-      g.UniformMatrix4fv(sp.proj, 1, GL_FALSE, glm::value_ptr(proj));
-      g.Uniform1i(sp.ortho, ortho ? 1 : 0);
-      g.Uniform1f(sp.pixel, cam.pixel_size(cw, ch));
-      g.Uniform4f(sp.depth, proj[2][2], proj[3][2], proj[2][3], proj[3][3]);
-      const glm::vec3 l = glm::normalize(frame.lighting.direction);
-      g.Uniform3f(sp.light, l.x, l.y, l.z);
-      const glm::vec3 half = glm::normalize(l + glm::vec3(0.0f, 0.0f, 1.0f));  // towards the eye: +z
-      g.Uniform3f(sp.half, half.x, half.y, half.z);
-      g.Uniform4f(sp.shading, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.specular,
-                  frame.lighting.shininess);
-      if (samples > 1) {
-        g.Enable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-        g.Enable(GL_SAMPLE_ALPHA_TO_ONE);
-      } else {
-        g.Enable(GL_BLEND);
-        g.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-      }
-      g.BindVertexArray(sphere_vao);
-      g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(order.size()));
-      g.Disable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-      g.Disable(GL_SAMPLE_ALPHA_TO_ONE);
-      g.Disable(GL_BLEND);
+  // The spheres' instances in the given order: centre, radius, colour.
+  void upload_spheres(const Frame& frame, const std::vector<std::uint32_t>& order) {
+    scratch.resize(order.size() * 8);
+    float* p = scratch.data();
+    for (std::uint32_t i : order) {
+      const Sphere& s = frame.spheres[i];
+      *p++ = s.centre.x;
+      *p++ = s.centre.y;
+      *p++ = s.centre.z;
+      *p++ = s.radius;
+      *p++ = s.color.r;
+      *p++ = s.color.g;
+      *p++ = s.color.b;
+      *p++ = s.color.a;
     }
+    const GlApi& g = gl();
+    g.BindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
+    g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
+  }
 
-    if (!frame.lines.empty()) {
-      scratch.resize(frame.lines.size() * 11);
-      float* p = scratch.data();
-      for (const Line& ln : frame.lines) {
-        *p++ = ln.a.x;
-        *p++ = ln.a.y;
-        *p++ = ln.a.z;
-        *p++ = ln.b.x;
-        *p++ = ln.b.y;
-        *p++ = ln.b.z;
-        *p++ = ln.color.r;
-        *p++ = ln.color.g;
-        *p++ = ln.color.b;
-        *p++ = ln.color.a;
-        *p++ = ln.width;
-      }
-      g.BindBuffer(GL_ARRAY_BUFFER, line_vbo);
-      g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
-      g.UseProgram(line_prog);
-      const glm::mat4 vp = proj * view;
-      g.UniformMatrix4fv(lu.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-      g.Uniform2f(lu.viewport, static_cast<float>(port.w), static_cast<float>(port.h));
-      g.BindVertexArray(line_vao);
-      g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(frame.lines.size()));
+  void use_sphere_program(const SphereProgram& sp, const Frame& frame, const SceneView& sv) {
+    const GlApi& g = gl();
+    g.UseProgram(sp.prog);
+    g.UniformMatrix4fv(sp.view, 1, GL_FALSE, glm::value_ptr(sv.view));
+    g.UniformMatrix4fv(sp.proj, 1, GL_FALSE, glm::value_ptr(sv.proj));
+    g.Uniform1i(sp.ortho, sv.ortho ? 1 : 0);
+    g.Uniform1f(sp.pixel, frame.camera.pixel_size(sv.cw, sv.ch));
+    g.Uniform4f(sp.depth, sv.proj[2][2], sv.proj[3][2], sv.proj[2][3], sv.proj[3][3]);
+    const glm::vec3 l = glm::normalize(frame.lighting.direction);
+    g.Uniform3f(sp.light, l.x, l.y, l.z);
+    const glm::vec3 half = glm::normalize(l + glm::vec3(0.0f, 0.0f, 1.0f));  // towards the eye: +z
+    g.Uniform3f(sp.half, half.x, half.y, half.z);
+    g.Uniform4f(sp.shading, frame.lighting.ambient, frame.lighting.diffuse, frame.lighting.specular,
+                frame.lighting.shininess);
+  }
+
+  void draw_spheres(const Frame& frame, const SceneView& sv, int bleed, int samples, Stopwatch& clock) {
+    timings.raster = clock.lap();  // setup; the clear is queued here and done with the draws
+    const std::vector<std::uint32_t> order = draw_order(frame, sv.view, sv.cw, sv.ch, bleed);
+    timings.order = clock.lap();
+    upload_spheres(frame, order);
+    timings.upload = clock.lap();
+    // One sample in an orthographic view: the back-to-front order alone decides what is seen
+    // (draw_order), so the shader keeps the impostor's depth and llvmpipe tests it early.
+    use_sphere_program(spheres[!sv.ortho ? 0 : samples > 1 ? 1 : 2], frame, sv);
+    const GlApi& g = gl();
+    if (samples > 1) {
+      g.Enable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+      g.Enable(GL_SAMPLE_ALPHA_TO_ONE);
+    } else {
+      g.Enable(GL_BLEND);
+      g.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
     }
-    g.BindVertexArray(0);
+    g.BindVertexArray(sphere_vao);
+    g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(order.size()));
+    g.Disable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+    g.Disable(GL_SAMPLE_ALPHA_TO_ONE);
+    g.Disable(GL_BLEND);
+  }
 
+  // The lines' instances: both ends, colour, width.
+  void upload_lines(const Frame& frame) {
+    scratch.resize(frame.lines.size() * 11);
+    float* p = scratch.data();
+    for (const Line& ln : frame.lines) {
+      *p++ = ln.a.x;
+      *p++ = ln.a.y;
+      *p++ = ln.a.z;
+      *p++ = ln.b.x;
+      *p++ = ln.b.y;
+      *p++ = ln.b.z;
+      *p++ = ln.color.r;
+      *p++ = ln.color.g;
+      *p++ = ln.color.b;
+      *p++ = ln.color.a;
+      *p++ = ln.width;
+    }
+    const GlApi& g = gl();
+    g.BindBuffer(GL_ARRAY_BUFFER, line_vbo);
+    g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch.size() * 4), scratch.data(), GL_STREAM_DRAW);
+  }
+
+  void draw_lines(const Frame& frame, const SceneView& sv) {
+    upload_lines(frame);
+    const GlApi& g = gl();
+    g.UseProgram(line_prog);
+    const glm::mat4 vp = sv.proj * sv.view;
+    g.UniformMatrix4fv(lu.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    g.Uniform2f(lu.viewport, static_cast<float>(sv.port.w), static_cast<float>(sv.port.h));
+    g.BindVertexArray(line_vao);
+    g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(frame.lines.size()));
+  }
+
+  // Makes the finished image the read framebuffer (resolving the samples), and waits for it.
+  void finish(const Target& t, int w, int h, int samples) {
+    const GlApi& g = gl();
     if (samples > 1) {
       g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.draw_fbo);
       g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, t.resolve_fbo);
@@ -499,19 +537,39 @@ struct Renderer::Impl {
       g.BindFramebuffer(GL_READ_FRAMEBUFFER, t.draw_fbo);
     }
     g.Finish();
-    timings.raster += lap();
+  }
+
+  void read_back(int w, int h, Image& img) {
     // Every byte is overwritten by the read-back: resize without filling.
     img.width = w;
     img.height = h;
     img.rgba.resize(static_cast<std::size_t>(w) * h * 4);
+    const GlApi& g = gl();
     g.PixelStorei(GL_PACK_ALIGNMENT, 1);
     g.ReadBuffer(GL_COLOR_ATTACHMENT0);
     g.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
     g.BindFramebuffer(GL_FRAMEBUFFER, 0);
     check("render");
-    timings.readback = lap();
+  }
+
+  void render(const Frame& frame, int w, int h, int samples, Image& img) {
+    Stopwatch clock;
+    timings = {};
+    begin(w, h);
+    samples = std::clamp(samples, 1, std::max(1, max_samples));
+    const Target& t = target(w, h, samples);
+    const Layout layout = layout_frame(frame, w, h);
+    const SceneView sv = scene_view(frame.camera, layout);
+    clear(t, frame.background, sv.port);
+    if (!frame.spheres.empty()) draw_spheres(frame, sv, layout.bleed, samples, clock);
+    if (!frame.lines.empty()) draw_lines(frame, sv);
+    gl().BindVertexArray(0);
+    finish(t, w, h, samples);
+    timings.raster += clock.lap();
+    read_back(w, h, img);
+    timings.readback = clock.lap();
     draw_overlays(img, frame, layout);
-    timings.overlay = lap();
+    timings.overlay = clock.lap();
   }
 };
 
