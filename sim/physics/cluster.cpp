@@ -57,19 +57,19 @@ std::vector<std::int32_t> morton_order(const State& s, const Box& box, const std
   return order;
 }
 
-void build_clusters(const State& s, const Box& box, ClusterList& list, int threads) {
-  constexpr int W = ClusterList::width;
-  const int n = static_cast<int>(s.size());
-  // 1. Order beads along a Morton curve of bins about one bead wide.
-  const std::vector<std::int32_t> order = morton_order(s, box);
-  const int nc = (n + W - 1) / W;
-  list.order.assign(static_cast<std::size_t>(nc) * W, -1);
-  std::copy(order.begin(), order.end(), list.order.begin());
+namespace {
 
-  // 2. Bounding box of each cluster in x, y.  On periodic sides a cluster whose
-  // beads straddle an edge gets a box in shifted coordinates (the Morton order
-  // keeps clusters compact, so a cluster spans less than half the box).
-  std::vector<double> x0(nc), x1(nc), y0(nc), y1(nc);
+// Bounding box of each cluster in x, y.  On periodic sides a cluster whose beads straddle an
+// edge gets a box in shifted coordinates (the Morton order keeps clusters compact, so a
+// cluster spans less than half the box).
+struct ClusterBoxes {
+  std::vector<double> x0, x1, y0, y1;
+};
+
+ClusterBoxes cluster_boxes(const State& s, const Box& box, const ClusterList& list, int nc) {
+  constexpr int W = ClusterList::width;
+  ClusterBoxes b{std::vector<double>(nc), std::vector<double>(nc), std::vector<double>(nc), std::vector<double>(nc)};
+  std::vector<double>&x0 = b.x0, &x1 = b.x1, &y0 = b.y0, &y1 = b.y1;
   for (int c = 0; c < nc; ++c) {
     const int first = list.order[c * W];
     double ax = s.x[first], ay = s.y[first];
@@ -86,72 +86,91 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
       y1[c] = std::max(y1[c], ay + dy);
     }
   }
+  return b;
+}
 
-  // 3. Cluster pairs whose boxes come within the list range, found through a
-  // coarse grid of cells about the range wide: each cluster is entered in every
-  // cell its box overlaps, and cluster c searches the cells that its own box,
-  // widened by the range, overlaps.  Each search is as wide as its own cluster, so
-  // the few clusters the Morton curve stretches (where it jumps between quadrants;
-  // at the top-level jump one spans the whole box) cost only their own rows: O(N)
-  // however large the box.  (A search radius from the largest extent of all
-  // clusters made every search span the box: O(N^2), 2.5 s per build at 10^5 beads
-  // against 0.5 s now; docs/benchmarks.md.)
-  const double cut = list.cutoff;
-  const double cell = std::max(cut, 1e-6);
-  const int gx = std::max(1, static_cast<int>(box.lx / cell));
-  const int gy = std::max(1, static_cast<int>(box.ly / cell));
-  const double cx = box.lx / gx, cy = box.ly / gy;
+// A coarse grid of cells about the list range wide over the box.
+class CellGrid {
+ public:
+  CellGrid(const Box& box, double cell)
+      : periodic_(box.periodic),
+        gx_(std::max(1, static_cast<int>(box.lx / cell))),
+        gy_(std::max(1, static_cast<int>(box.ly / cell))),
+        cx_(box.lx / gx_),
+        cy_(box.ly / gy_) {}
+  std::size_t cells() const { return static_cast<std::size_t>(gx_) * gy_; }
+  // Visits the cells of the box [a0, a1] x [b0, b1].
+  template <class F>
+  void for_cells(double a0, double a1, double b0, double b1, F&& f) const {
+    int xlo, xhi, ylo, yhi;
+    span(a0, a1, cx_, gx_, xlo, xhi);
+    span(b0, b1, cy_, gy_, ylo, yhi);
+    for (int iy = ylo; iy <= yhi; ++iy)
+      for (int ix = xlo; ix <= xhi; ++ix) f(static_cast<std::size_t>(wrap(iy, gy_)) * gx_ + wrap(ix, gx_));
+  }
+
+ private:
   // Cells [lo, hi] along one axis that cover [v0, v1]: clamped on closed sides; on
   // periodic sides at most one period of cells, wrapped when used.
-  auto span = [&](double v0, double v1, double c, int g, int& lo, int& hi) {
+  void span(double v0, double v1, double c, int g, int& lo, int& hi) const {
     lo = static_cast<int>(std::clamp(std::floor(v0 / c), -1e8, 1e8));
     hi = static_cast<int>(std::clamp(std::floor(v1 / c), -1e8, 1e8));
-    if (box.periodic) {
+    if (periodic_) {
       hi = std::min(hi, lo + g - 1);
     } else {
       lo = std::clamp(lo, 0, g - 1);
       hi = std::clamp(hi, 0, g - 1);
     }
-  };
-  auto wrap = [](int i, int g) { return ((i % g) + g) % g; };
-  // Visits the cells of the box [a0, a1] x [b0, b1].
-  auto for_cells = [&](double a0, double a1, double b0, double b1, auto&& f) {
-    int xlo, xhi, ylo, yhi;
-    span(a0, a1, cx, gx, xlo, xhi);
-    span(b0, b1, cy, gy, ylo, yhi);
-    for (int iy = ylo; iy <= yhi; ++iy)
-      for (int ix = xlo; ix <= xhi; ++ix) f(static_cast<std::size_t>(wrap(iy, gy)) * gx + wrap(ix, gx));
-  };
-  // The grid in compressed-row form: the clusters overlapping each cell, increasing.
-  std::vector<std::int32_t> gstart(static_cast<std::size_t>(gx) * gy + 1, 0), gitem;
-  for (int c = 0; c < nc; ++c) for_cells(x0[c], x1[c], y0[c], y1[c], [&](std::size_t g) { ++gstart[g + 1]; });
+  }
+  static int wrap(int i, int g) { return ((i % g) + g) % g; }
+
+  bool periodic_;
+  int gx_, gy_;
+  double cx_, cy_;
+};
+
+// The grid in compressed-row form: the clusters overlapping each cell, increasing.
+struct GridIndex {
+  std::vector<std::int32_t> start, item;
+};
+
+GridIndex index_clusters(const CellGrid& grid, const ClusterBoxes& b, int nc) {
+  GridIndex ix;
+  std::vector<std::int32_t>&gstart = ix.start, &gitem = ix.item;
+  gstart.assign(grid.cells() + 1, 0);
+  for (int c = 0; c < nc; ++c)
+    grid.for_cells(b.x0[c], b.x1[c], b.y0[c], b.y1[c], [&](std::size_t g) { ++gstart[g + 1]; });
   for (std::size_t g = 0; g + 1 < gstart.size(); ++g) gstart[g + 1] += gstart[g];
   gitem.resize(gstart.back());
-  {
-    std::vector<std::int32_t> fill(gstart.begin(), gstart.end() - 1);
-    for (int c = 0; c < nc; ++c) for_cells(x0[c], x1[c], y0[c], y1[c], [&](std::size_t g) { gitem[fill[g]++] = c; });
-  }
-  // The search box is widened by a hair beyond the range, so that a periodic image
-  // whose cell index rounds the other way at a cell edge is still found.
-  const double reach = cut * (1.0 + 1e-6);
-  std::vector<double> sx(list.order.size(), 0.0), sy(list.order.size(), 0.0);
-  for (std::size_t k = 0; k < list.order.size(); ++k)
-    if (list.order[k] >= 0) {
-      sx[k] = s.x[list.order[k]];
-      sy[k] = s.y[list.order[k]];
-    }
-  const double px = box.periodic ? box.lx : 0.0, py = box.periodic ? box.ly : 0.0;
+  std::vector<std::int32_t> fill(gstart.begin(), gstart.end() - 1);
+  for (int c = 0; c < nc; ++c)
+    grid.for_cells(b.x0[c], b.x1[c], b.y0[c], b.y1[c], [&](std::size_t g) { gitem[fill[g]++] = c; });
+  return ix;
+}
+
+// The search for the j-slots listed with each cluster.
+struct PairSearch {
+  const ClusterList& list;
+  const ClusterBoxes& b;
+  const CellGrid& grid;
+  const GridIndex& index;
+  double cut, reach;
+  double px, py;               // the periods (0 on closed sides)
+  std::vector<double> sx, sy;  // the slots' coordinates (0 for padding)
+
   // Visits the listed j-slots of cluster c and sorts them: the row does not depend on
   // which thread visits it.
   // `seen` (one per thread) marks the clusters already tested for c: a cluster that
   // overlaps several of the searched cells is tested once.
-  auto visit = [&](int c, std::vector<std::int32_t>& row, std::vector<std::int32_t>& seen,
-                   std::vector<std::int32_t>& near) {
+  void visit(int c, std::vector<std::int32_t>& row, std::vector<std::int32_t>& seen,
+             std::vector<std::int32_t>& near) const {
+    constexpr int W = ClusterList::width;
+    const std::vector<double>&x0 = b.x0, &x1 = b.x1, &y0 = b.y0, &y1 = b.y1;
     row.clear();
     near.clear();
-    for_cells(x0[c] - reach, x1[c] + reach, y0[c] - reach, y1[c] + reach, [&](std::size_t g) {
-      for (std::int32_t q = gstart[g]; q < gstart[g + 1]; ++q) {
-        const int d = gitem[q];
+    grid.for_cells(x0[c] - reach, x1[c] + reach, y0[c] - reach, y1[c] + reach, [&](std::size_t g) {
+      for (std::int32_t q = index.start[g]; q < index.start[g + 1]; ++q) {
+        const int d = index.item[q];
         if (seen[d] == c) continue;
         seen[d] = c;
         const double g1 = gap(x0[c], x1[c], x0[d], x1[d], px);
@@ -171,16 +190,30 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
         const double b2 = gap(y0[c], y1[c], sy[k], sy[k], py);
         if (b1 * b1 + b2 * b2 < cut * cut) row.push_back(k);
       }
-  };
-  // One visit per cluster into its own row (the search and its sort are the cost of a
-  // build: visiting twice, to count and then to fill, doubled it), then the rows joined.
+  }
+};
+
+// The slots' x, y in slot order (0 for padding).
+void slot_coordinates(const State& s, const ClusterList& list, std::vector<double>& sx, std::vector<double>& sy) {
+  sx.assign(list.order.size(), 0.0);
+  sy.assign(list.order.size(), 0.0);
+  for (std::size_t k = 0; k < list.order.size(); ++k)
+    if (list.order[k] >= 0) {
+      sx[k] = s.x[list.order[k]];
+      sy[k] = s.y[list.order[k]];
+    }
+}
+
+// One visit per cluster into its own row (the search and its sort are the cost of a
+// build: visiting twice, to count and then to fill, doubled it), then the rows joined.
+void list_rows(const PairSearch& search, int nc, ClusterList& list, int threads) {
   std::vector<std::vector<std::int32_t>> rows(nc);
   list.offset.assign(nc + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::int32_t> seen(nc, -1), near;
 #pragma omp for schedule(dynamic, 8)
-    for (int c = 0; c < nc; ++c) visit(c, rows[c], seen, near);
+    for (int c = 0; c < nc; ++c) search.visit(c, rows[c], seen, near);
 #pragma omp single
     {
       for (int c = 0; c < nc; ++c) list.offset[c + 1] = list.offset[c] + static_cast<std::int32_t>(rows[c].size());
@@ -189,6 +222,10 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
 #pragma omp for schedule(dynamic, 8)
     for (int c = 0; c < nc; ++c) std::copy(rows[c].begin(), rows[c].end(), list.jslot.begin() + list.offset[c]);
   }
+}
+
+// The kernels' buffers, one entry per slot, and each bead's slot.
+void reset_slot_buffers(ClusterList& list, int n) {
   list.xs.assign(list.order.size(), 0.0);
   list.ys.assign(list.order.size(), 0.0);
   list.zs.assign(list.order.size(), 0.0);
@@ -197,6 +234,50 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
   list.fzs.assign(list.order.size(), 0.0);
   list.slot.assign(n, -1);
   for (int k = 0; k < n; ++k) list.slot[list.order[k]] = k;
+}
+
+}  // namespace
+
+void build_clusters(const State& s, const Box& box, ClusterList& list, int threads) {
+  constexpr int W = ClusterList::width;
+  const int n = static_cast<int>(s.size());
+  // 1. Order beads along a Morton curve of bins about one bead wide.
+  const std::vector<std::int32_t> order = morton_order(s, box);
+  const int nc = (n + W - 1) / W;
+  list.order.assign(static_cast<std::size_t>(nc) * W, -1);
+  std::copy(order.begin(), order.end(), list.order.begin());
+
+  // 2. Bounding box of each cluster in x, y.
+  const ClusterBoxes boxes = cluster_boxes(s, box, list, nc);
+
+  // 3. Cluster pairs whose boxes come within the list range, found through a
+  // coarse grid of cells about the range wide: each cluster is entered in every
+  // cell its box overlaps, and cluster c searches the cells that its own box,
+  // widened by the range, overlaps.  Each search is as wide as its own cluster, so
+  // the few clusters the Morton curve stretches (where it jumps between quadrants;
+  // at the top-level jump one spans the whole box) cost only their own rows: O(N)
+  // however large the box.  (A search radius from the largest extent of all
+  // clusters made every search span the box: O(N^2), 2.5 s per build at 10^5 beads
+  // against 0.5 s now; docs/benchmarks.md.)
+  const double cut = list.cutoff;
+  const CellGrid grid(box, std::max(cut, 1e-6));
+  const GridIndex index = index_clusters(grid, boxes, nc);
+  // The search box is widened by a hair beyond the range, so that a periodic image
+  // whose cell index rounds the other way at a cell edge is still found.
+  const double reach = cut * (1.0 + 1e-6);
+  PairSearch search{.list = list,
+                    .b = boxes,
+                    .grid = grid,
+                    .index = index,
+                    .cut = cut,
+                    .reach = reach,
+                    .px = box.periodic ? box.lx : 0.0,
+                    .py = box.periodic ? box.ly : 0.0,
+                    .sx = {},
+                    .sy = {}};
+  slot_coordinates(s, list, search.sx, search.sy);
+  list_rows(search, nc, list, threads);
+  reset_slot_buffers(list, n);
 }
 
 namespace {
