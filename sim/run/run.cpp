@@ -342,7 +342,7 @@ class Run {
   std::ofstream csv_;              // observables.csv.part
   std::vector<Observables> rows_;  // every observables row so far
   int snap_index_ = 0;             // the next snapshot's number
-  std::int64_t first_step_ = 0;    // the step this session started from
+  std::int64_t first_step_ = 0;    // the step this process started from (0, or the checkpoint's on --resume)
   StepStatus status_;
   RunOutcome outcome_ = RunOutcome::ok;
   double wall_ = 0.0;                            // wall-clock time of the steps [s]

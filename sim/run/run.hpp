@@ -32,8 +32,8 @@ enum class RunOutcome {
 struct RunProgress {
   double t = 0.0;          ///< simulated time [s]
   double t_end = 0.0;      ///< simulated time at the end of the run, run.duration [s]
-  std::int64_t steps = 0;  ///< steps taken in this session (since the start or the resume)
-  double elapsed = 0.0;    ///< wall-clock time since the session's first step [s]
+  std::int64_t steps = 0;  ///< steps this process has taken (since the start, or since the resume)
+  double elapsed = 0.0;    ///< wall-clock time since this process's first step [s]
   bool final = false;      ///< the last report of the run: its steps have stopped
 };
 
