@@ -15,7 +15,8 @@
 # "No such file or directory".  magbeads_sim links every layer for the command, the tests and
 # the benchmarks.
 
-# magbeads_layer(NAME source... [LINK dep...]): the target magbeads_NAME of sim/NAME/.
+# magbeads_layer(NAME SOURCES file... [LINK dep...] [PRIVATE_LINK dep...]): the target
+# magbeads_NAME of sim/NAME/, linking LINK publicly (its headers use them) and PRIVATE_LINK privately.
 function(magbeads_layer name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LINK;PRIVATE_LINK")
   set(root ${CMAKE_BINARY_DIR}/layers/${name})
@@ -45,7 +46,7 @@ magbeads_layer(analysis
 magbeads_layer(run
   SOURCES run/run.cpp run/run_analysis.cpp run/sweep.cpp
   LINK magbeads_init magbeads_analysis
-  PRIVATE_LINK Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE_LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 if(MAGBEADS_OPENMP)
   target_link_libraries(magbeads_physics PUBLIC OpenMP::OpenMP_CXX)
