@@ -333,6 +333,23 @@ void cluster_portable(const ClusterList& L, int c, const DipoleLaw& law, const D
 }
 
 #if defined(__AVX512F__)
+// Eq. 2 (laws.hpp) for a register of pairs p at separations r = r_j - r_i: the force on j,
+// subtracted from the sums (ax, ay, az) of the i-beads in the lanes of p.in; all of it (P =
+// full), or its far part.  The far part takes the whole law where every pair lies beyond r_s,
+// where u = 1 makes 1 - S = 1 and S' = 0 exactly (the switch would give the same bits): most
+// j-beads of a far list are beyond r_s from all eight i-lanes and skip the switch (kernel_bench
+// BM_DipoleFarClustered/threads:1: 499 -> 285 us, the full kernel 250).
+template <Part P, class V, class Pairs>
+inline void far_pairs(const Pairs& p, const law::Dipole<V>& dl, const law::Switch<V>& sw, V rout2, V dx, V dy, V dz,
+                      V& ax, V& ay, V& az) {
+  const law::Eq2<V> e(dl.k, dz, p.ir, p.ir2);
+  const bool plain = P == Part::full || !lanes::any_below(p.in, p.r2, rout2);
+  const law::PairCoef<V> f = plain ? law::full(e) : law::split<true>(e, dl, sw, p.r2, p.ir, p.ir2);
+  ax = lanes::fnmadd_in(p.in, f.xy, dx, ax);
+  ay = lanes::fnmadd_in(p.in, f.xy, dy, ay);
+  az = lanes::fnmadd_in(p.in, f.z, dz, az);
+}
+
 // The same with AVX-512 intrinsics: 1/r from vrsqrt14pd refined by two Newton
 // steps (error ~1e-16, double precision) instead of a division and a square root.
 template <bool Periodic, Part P>
@@ -357,19 +374,7 @@ void cluster_avx512(const ClusterList& L, int c, const DipoleLaw& law, const Dip
       __m512d dy = _mm512_sub_pd(_mm512_set1_pd(L.ys[k]), yi);
       const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(L.zs[k]), zi);
       if constexpr (Periodic) sides.wrap(dx, dy);
-      const lanes::PairsD p = lanes::pairs_within(dx, dy, dz, 0xFF, rc2);
-      // Eq. 2 (laws.hpp): force on j, on i the opposite.
-      const law::Eq2<__m512d> e(dl.k, dz, p.ir, p.ir2);
-      // The whole force; for the far part also beyond r_s, where u = 1 makes 1 - S = 1 and
-      // S' = 0 exactly (the switch would give the same bits): most j-beads of a far list are
-      // beyond r_s from all eight i-lanes and skip the switch (kernel_bench
-      // BM_DipoleFarClustered/threads:1: 499 -> 285 us, the full kernel 250).
-      bool plain = true;
-      if constexpr (P != Part::full) plain = _mm512_mask_cmp_pd_mask(p.in, p.r2, rout2, _CMP_LT_OQ) == 0;
-      const law::PairCoef<__m512d> f = plain ? law::full(e) : law::split<true>(e, dl, sw, p.r2, p.ir, p.ir2);
-      ax = lanes::fnmadd_in(p.in, f.xy, dx, ax);
-      ay = lanes::fnmadd_in(p.in, f.xy, dy, ay);
-      az = lanes::fnmadd_in(p.in, f.z, dz, az);
+      far_pairs<P>(lanes::pairs_within(dx, dy, dz, 0xFF, rc2), dl, sw, rout2, dx, dy, dz, ax, ay, az);
     }
   }
   _mm512_storeu_pd(fx, ax);
@@ -413,14 +418,8 @@ void cluster_far_avx512_single(const ClusterList& L, int c, const DipoleLaw& law
     const __m512 dx = join(sep(L.xs[ka], xi, sides.lx, sides.ilx), sep(L.xs[kb], xi, sides.lx, sides.ilx));
     const __m512 dy = join(sep(L.ys[ka], yi, sides.ly, sides.ily), sep(L.ys[kb], yi, sides.ly, sides.ily));
     const __m512 dz = join(sep(L.zs[ka], zi, sides.lx, sides.ilx), sep(L.zs[kb], zi, sides.lx, sides.ilx));
-    const lanes::PairsF p = lanes::pairs_within(dx, dy, dz, lanes, rc2);
-    // Eq. 2 and the far part (laws.hpp) in float, as cluster_avx512.
-    const law::Eq2<__m512> e(dl.k, dz, p.ir, p.ir2);
-    const bool plain = _mm512_mask_cmp_ps_mask(p.in, p.r2, rout2, _CMP_LT_OQ) == 0;
-    const law::PairCoef<__m512> f = plain ? law::full(e) : law::split<true>(e, dl, sw, p.r2, p.ir, p.ir2);
-    ax = lanes::fnmadd_in(p.in, f.xy, dx, ax);
-    ay = lanes::fnmadd_in(p.in, f.xy, dy, ay);
-    az = lanes::fnmadd_in(p.in, f.z, dz, az);
+    // In float, as cluster_avx512.
+    far_pairs<Part::far>(lanes::pairs_within(dx, dy, dz, lanes, rc2), dl, sw, rout2, dx, dy, dz, ax, ay, az);
   }
   const auto fold = [](__m512 a) {
     return _mm512_cvtps_pd(_mm256_add_ps(_mm512_castps512_ps256(a), _mm512_extractf32x8_ps(a, 1)));

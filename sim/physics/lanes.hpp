@@ -90,6 +90,10 @@ inline void inverse_root(__m512 r2, __m512& ir, __m512& ir2) {
   ir2 = _mm512_mul_ps(ir, ir);
 }
 
+/// Whether a < b in any lane of mask m.
+inline bool any_below(__mmask8 m, __m512d a, __m512d b) { return _mm512_mask_cmp_pd_mask(m, a, b, _CMP_LT_OQ) != 0; }
+inline bool any_below(__mmask16 m, __m512 a, __m512 b) { return _mm512_mask_cmp_ps_mask(m, a, b, _CMP_LT_OQ) != 0; }
+
 /// c - a b in the lanes of mask m, c elsewhere: a force subtracted from a bead's sums.
 inline __m512d fnmadd_in(__mmask8 m, __m512d a, __m512d b, __m512d c) { return _mm512_mask3_fnmadd_pd(a, b, c, m); }
 inline __m512 fnmadd_in(__mmask16 m, __m512 a, __m512 b, __m512 c) { return _mm512_mask3_fnmadd_ps(a, b, c, m); }
