@@ -146,7 +146,7 @@ std::string variant_ended(std::size_t v, std::size_t n, const std::string& name,
   std::ostringstream m;
   m << "magbeads sweep: [" << v + 1 << "/" << n << "] " << name << ": " << r.status;
   if (r.status != "ok")
-    m << " (exit " << (r.outcome ? exit_code(*r.outcome) : -1) << (r.error.empty() ? "" : ": " + r.error) << ")";
+    m << " (exit " << sim::recorded_exit_code(r.outcome) << (r.error.empty() ? "" : ": " + r.error) << ")";
   m << std::fixed << std::setprecision(1) << ", " << r.wall_s << " s\n";
   return m.str();
 }

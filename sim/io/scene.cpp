@@ -1546,7 +1546,7 @@ void check_table(const std::vector<Key<S>>& table, const S& cs, const std::strin
                 add(k, "expected a colour #rgb, #rrggbb, #rrggbbaa or one of " + one_of(known_color_names()) +
                            ", got \"" + v + "\"");
             } else if (k.flag == Flag::colormap) {
-              const auto& maps = known_colormaps();
+              const auto& maps = colormap_names();  // sim/model/params.hpp, the list the renderer draws
               if (std::find(maps.begin(), maps.end(), v) == maps.end()) {
                 std::string msg = "unknown colour map \"" + v + "\", expected one of " + one_of(maps);
                 if (auto best = closest(v, maps)) msg += "; did you mean `" + *best + "`?";
@@ -1591,10 +1591,6 @@ void check_view(const ViewSpec& v, const std::string& pre, bool films, std::vect
 
 // ---------------------------------------------------------------------------------------
 // Public API
-
-const std::vector<std::string>& known_colormaps() {
-  return colormap_names();  // sim/model/params.hpp, the list the renderer draws
-}
 
 std::vector<std::string> scene_keys() {
   std::vector<std::string> out;
@@ -1889,34 +1885,7 @@ Params load_scene_text(const std::string& text, const std::string& name, const s
   return load(text, name, overrides, nullptr, opt);
 }
 
-Params load_scene(const std::string& path, const std::vector<std::string>& overrides, const LoadOptions& opt) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw SceneError({Diagnostic{path, 0, 0, "", "is a directory, expected a scene file"}});
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw SceneError({Diagnostic{path, 0, 0, "", std::string("cannot open the scene file: ") + std::strerror(errno)}});
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the scene file"}});
-  // A zero-byte or blank file is a failed copy far more often than a wish for every default
-  // (the paper's whole 20 s main case).
-  if (ss.str().find_first_not_of(" \t\r\n") == std::string::npos)
-    throw SceneError({Diagnostic{path, 0, 0, "", "the scene file is empty; write {} to run every default"}});
-  return load(ss.str(), path, overrides, nullptr, opt);
-}
-
-// ---------------------------------------------------------------------------------------
-// Sweeps
-//
-// A sweep scene is a scene with a top-level `sweep:` map of dotted keys to lists of
-// values.  load_sweep() reads that map, forms the Cartesian product (first key slowest)
-// and loads each variant through load() with its values as if the file gave them at the
-// list element's line and column, so every value is checked by the same rules as a plain
-// scene.  Every problem of every variant is collected before anything is thrown.
-
 namespace {
-
 // The bytes of an input file; what names it in messages ("scene file", "panel spec").
 std::string read_scene_file(const std::string& path, const std::string& what = "scene file") {
   std::error_code ec;
@@ -1929,6 +1898,27 @@ std::string read_scene_file(const std::string& path, const std::string& what = "
   if (in.bad()) throw SceneError({Diagnostic{path, 0, 0, "", "cannot read the " + what}});
   return ss.str();
 }
+}  // namespace
+
+Params load_scene(const std::string& path, const std::vector<std::string>& overrides, const LoadOptions& opt) {
+  const std::string text = read_scene_file(path);
+  // A zero-byte or blank file is a failed copy far more often than a wish for every default
+  // (the paper's whole 20 s main case).
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw SceneError({Diagnostic{path, 0, 0, "", "the scene file is empty; write {} to run every default"}});
+  return load(text, path, overrides, nullptr, opt);
+}
+
+// ---------------------------------------------------------------------------------------
+// Sweeps
+//
+// A sweep scene is a scene with a top-level `sweep:` map of dotted keys to lists of
+// values.  load_sweep() reads that map, forms the Cartesian product (first key slowest)
+// and loads each variant through load() with its values as if the file gave them at the
+// list element's line and column, so every value is checked by the same rules as a plain
+// scene.  Every problem of every variant is collected before anything is thrown.
+
+namespace {
 
 // A swept value as text: the scalar as written ("1.2 mm"), a collection in YAML flow form.
 std::string value_text(const YAML::Node& n) {

@@ -89,9 +89,6 @@ bool same_params(const Params& a, const Params& b);
 /// "output.views[].name" etc.), for documentation and completion.
 std::vector<std::string> scene_keys();
 
-/// Colour maps accepted for ViewSpec::colormap.
-const std::vector<std::string>& known_colormaps();
-
 /// One variant of a sweep: the values it gives the swept keys, and its whole scene.
 struct SweepVariant {
   std::string name;                 ///< folder name, "cell.h=1.2mm_run.seed=1" (letters, digits, . + - = _)

@@ -154,7 +154,7 @@ struct PairSearch {
   const ClusterBoxes& b;
   const CellGrid& grid;
   const GridIndex& index;
-  double cut, reach;
+  double reach;                // the list's cutoff widened by a hair (build_clusters)
   double px, py;               // the periods (0 on closed sides)
   std::vector<double> sx, sy;  // the slots' coordinates (0 for padding)
 
@@ -166,6 +166,7 @@ struct PairSearch {
              std::vector<std::int32_t>& near) const {
     constexpr int W = ClusterList::width;
     const std::vector<double>&x0 = b.x0, &x1 = b.x1, &y0 = b.y0, &y1 = b.y1;
+    const double cut = list.cutoff;
     row.clear();
     near.clear();
     grid.for_cells(x0[c] - reach, x1[c] + reach, y0[c] - reach, y1[c] + reach, [&](std::size_t g) {
@@ -269,7 +270,6 @@ void build_clusters(const State& s, const Box& box, ClusterList& list, int threa
                     .b = boxes,
                     .grid = grid,
                     .index = index,
-                    .cut = cut,
                     .reach = reach,
                     .px = box.periodic ? box.lx : 0.0,
                     .py = box.periodic ? box.ly : 0.0,
