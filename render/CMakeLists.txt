@@ -1,7 +1,8 @@
 # The off-screen renderer: snapshot -> Frame -> GL (OSMesa or EGL) -> RGBA -> PNG / MP4.
 # Public headers are included as "render/<name>.hpp".  Like the sim layers (sim/CMakeLists.txt)
-# the include path holds this folder and what it links, not the source root: the renderer sees
-# the scene's views (sim/model) and snapshots (sim/io), and a physics header is out of its reach.
+# the include path holds this folder and what it links, not the source root: the renderer links
+# sim/io for the scene's views (sim/model) and snapshots, and so reaches the layers below io
+# (physics, model), never init, analysis or run.
 #
 # GL entry points: we link neither libGL nor libOpenGL; each context loads its functions
 # through OSMesaGetProcAddress or eglGetProcAddress (render/gl_api.hpp).  Each backend is

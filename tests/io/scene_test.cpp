@@ -794,11 +794,21 @@ panels:
 // A view key is one entry of the view table, for scenes and panels alike.
 TEST(PanelSpec, TakesEveryViewKeyOfScenes) {
   const auto panel = panel_spec_keys();
-  for (const std::string& key : scene_keys()) {
+  const auto scene = scene_keys();
+  // Both lists are made from the view table: check that they hold view keys at all, and the same
+  // number of them, so that a list that lost its view keys cannot pass.
+  for (const char* k : {"output.views[].width", "output.views[].colormap", "output.views[].overlay"})
+    EXPECT_NE(std::find(scene.begin(), scene.end(), k), scene.end()) << k;
+  int scene_views = 0;
+  for (const std::string& key : scene) {
     if (key.rfind("output.views[].", 0) != 0) continue;
+    ++scene_views;
     const std::string field = key.substr(std::string("output.views[].").size());
     EXPECT_NE(std::find(panel.begin(), panel.end(), "panels[].view." + field), panel.end()) << field;
   }
+  const auto panel_views =
+      std::count_if(panel.begin(), panel.end(), [](const std::string& k) { return k.rfind("panels[].view.", 0) == 0; });
+  EXPECT_EQ(panel_views, scene_views);
   EXPECT_NE(std::find(panel.begin(), panel.end(), "font_size"), panel.end());
   EXPECT_NE(std::find(panel.begin(), panel.end(), "panels[].snapshot"), panel.end());
 }
