@@ -11,16 +11,16 @@ pictures (magbeads render), the plots (tools/plot_figures.py) and the report
 The plan.  Figures (`--stage figures`): Figs. 5-8 at h/a = 1.2-2.0 in steps of 0.1 and at
 1.92, 1.95, 1.98 (scenes/fig5_8.yaml, N seeds each); Fig. 3's single bead (scenes/fig3.yaml,
 max(N, 4) seeds); Fig. 4 at 30, 100 and 300 G (scenes/fig4.yaml, N seeds); the idealized system
-of Figs. 9-10 (scenes/fig9_10.yaml, N seeds).  Extras (`--stage extras`), all at h/a = 1.8 on
-scenes/fig5_8.yaml: the ramp rate (3 and 300 G/s and a 10 ms quench to 300 G, each then held
-10 s at 300 G; the 30 G/s run is the figure run), the paper's printed (e_s, alpha) = (0.7,
-0.044) at h/a = 1.6, 1.8 and 2.0, and the paper's numerics (run.dt 1e-5 s, magnetic.far_every
-1, magnetic.cutoff 10 mm, magnetic.tail none).  Each run is the scene plus --set arguments,
-written beside it in OUT/<run>/reproduce.json; nothing of the model is set here except where a
-run exists to change it (the printed pair, the paper's numerics), so every other run takes the
-model's defaults.  --reduced runs the same plan on scenes/ci/*.yaml (small cells, ~1 s of
-simulated time; fewer heights, and the ramp series at 200, 600 (the figure run) and 6000 G/s
-and a quench, each held 0.5 s).
+of Figs. 9-10 (scenes/fig9_10.yaml, N seeds).  Extras (`--stage extras`), at h/a = 1.8 on
+scenes/fig5_8.yaml unless said: the ramp rate (3 and 300 G/s and a 10 ms quench to 300 G, each
+then held 10 s at 300 G; the 30 G/s run is the figure run); the paper's printed (e_s, alpha) =
+(0.7, 0.044) at h/a = 1.6, 1.8 and 2.0 and on Fig. 3's single bead; the paper's numerics
+(run.dt 1e-5 s, magnetic.far_every 1, magnetic.cutoff 10 mm, magnetic.tail none).  Each run is
+the scene plus --set arguments, written beside it in OUT/<run>/reproduce.json; nothing of the
+model is set here except where a run exists to change it (the printed pair, the paper's
+numerics), so every other run takes the model's defaults.  --reduced runs the same plan on
+scenes/ci/*.yaml (small cells, ~1 s of simulated time; fewer heights, and the ramp series at
+200, 600 (the figure run) and 6000 G/s and a quench, each held 0.5 s).
 
 Resuming.  A run goes to OUT/<run>.partial and is renamed to OUT/<run> only when it finished
 (status ok), so OUT/<run> is always a whole run.  On a new call every finished run whose scene
@@ -99,6 +99,11 @@ def hname(h):
     return f"h={h:.2f}mm"
 
 
+def hshort(h):
+    """h/a in a file name: 1.8, 2.0, 1.95."""
+    return f"{h:.1f}" if abs(h - round(h, 1)) < 1e-9 else f"{h:.2f}"
+
+
 def plan(reduced, seeds, stage):
     """The runs of the reproduction, figures first, then the extras."""
     sc = "scenes/ci" if reduced else "scenes"
@@ -134,6 +139,8 @@ def plan(reduced, seeds, stage):
         for h in (1.6, 1.8, 2.0):
             add(f"extras/printed/{hname(h)}", "extras", f"{sc}/fig5_8.yaml", [f"cell.h={h:.2f} mm"] + PRINTED_PAIR,
                 f"h/a = {h:.1f}, the printed (e_s, alpha)")
+        add("extras/printed/fig3", "extras", f"{sc}/fig3.yaml", PRINTED_PAIR, "Fig. 3, the printed (e_s, alpha)",
+            list(range(1, max(seeds, 4) + 1)))
         add(f"extras/paper_numerics/{hname(1.8)}", "extras", f"{sc}/fig5_8.yaml", ["cell.h=1.80 mm"] + PAPER_NUMERICS,
             "h/a = 1.8, the paper's numerics")
     return runs
@@ -428,7 +435,7 @@ def render_all(a, runs):
         crop = ["--crop", "[27.5 mm, 27.5 mm, 62.5 mm, 62.5 mm]"] if full else []
         render(f"fig4_B{b}G.png", snap(f"fig4/B={b}G/seed=1"), "--view", "top", "--color", "fixed", *crop)
     for h in heights:
-        render(f"fig5_h{h:g}.png", snap(f"fig5_8/{hname(h)}/seed=1"), "--scene", view, *c30)
+        render(f"fig5_h{hshort(h)}.png", snap(f"fig5_8/{hname(h)}/seed=1"), "--scene", view, *c30)
     render("fig5_printed_h1.8.png", snap(f"extras/printed/{hname(1.8)}/seed=1"), "--scene", view, *c30)
     ideal = done.get("fig9_10/seed=1")
     if ideal:
