@@ -1,10 +1,11 @@
 // Design note: the constant model of a magbeads run.
 //
 // Everything that does not change during a run lives here, apart from the
-// mutable State (state.hpp).  Every default is the calibrated value of
-// Opsomer et al., PRE 102, 042907 (2020), Sec. II, so a scene file only states
-// what differs.  All quantities are SI; the YAML key of each field is its
-// dotted path (section.field), identical to the C++ names.
+// mutable State (state.hpp).  Every default is the value of Opsomer et al.,
+// PRE 102, 042907 (2020), Sec. II, except the sandpaper's calibration (e_s, alpha),
+// which is the point of the paper's own calibration curve that reproduces its
+// buckled labyrinth (Calibration below), so a scene file only states what differs.  All quantities are SI; the YAML key
+// of each field is its dotted path (section.field), identical to the C++ names.
 #pragma once
 
 #include <cstdint>
@@ -52,21 +53,46 @@ struct CellParams {
   }
 };
 
+/// A named calibration of the sandpaper: the pair (e_s, alpha) that Sec. II B calibrates on
+/// the single bead of Fig. 3.  Every point of the curve of equal Fig. 3 width passes that
+/// calibration, and the main case's buckled phase depends on which one is taken
+/// (docs/fidelity.md): stars at the paper's printed (0.7, 0.044), the labyrinth of chains of
+/// Fig. 1(b) and Fig. 5 on the curve's chain branch (e_s >= 0.87).
+struct Calibration {
+  const char* name;       ///< the value of the scene key contact.calibration
+  double e_floor;         ///< e_s [1], bead-sandpaper restitution (Sec. II B)
+  double floor_tilt_max;  ///< alpha [rad], largest tilt of the sandpaper normal (Eq. 6)
+};
+namespace calibrations {
+/// The default: (0.875, 0.064), on the chain branch of the equal-width curve, chosen among four
+/// points of that branch by the rule of docs/fidelity.md (section 6, with the reading of its
+/// ramp-rate check that section 7 explains): it keeps Fig. 3's width (2.02 +- 0.09 cm/s against
+/// 1.87 +- 0.07 at the printed point, 4 seeds) and gives the paper's labyrinth at h/a = 1.6-1.8,
+/// the same phase with e_s 0.01 lower or higher, alpha 15 % lower or higher, and ramps of 3 and
+/// 300 G/s, and N_c = 3.1 with 74 % of the beads in upright triangles at h/a = 2.0 (30 mm patch,
+/// 3 seeds).  Its chains are longer than the paper's (N_c up to 9 on the patch against about 5)
+/// and its Fig. 3 PDF is fat-tailed (kurtosis 4.0 +- 0.2 against a Gaussian's 3).
+inline constexpr Calibration chain_branch{"chain_branch", 0.875, 0.064};
+/// The values printed in Sec. II B, (0.7, 0.044): the same Fig. 3 width, but the main case's
+/// 30 G/s ramp buckles h/a = 1.6-1.8 into four-bead stars, and the phase depends on the ramp
+/// rate (docs/fidelity.md).  Selected in a scene by `contact: {calibration: printed}`.
+inline constexpr Calibration printed{"printed", 0.7, 0.044};
+}  // namespace calibrations
+
 /// Spring-dashpot contacts with Coulomb-bounded tangential friction (Eq. 3-6, Sec. II B).
 struct ContactParams {
   double k_n = 200.0;   ///< k_n [N/m], normal stiffness (Eq. 4, Sec. II B).
   double e_bead = 0.9;  ///< e_g [1], bead-bead restitution (Sec. II B).
   /// e_s [1], bead-sandpaper restitution (Sec. II B).  e_s and alpha (floor_tilt_max) are the
-  /// paper's calibration on Fig. 3; any pair on the curve of equal Fig. 3 width fits that figure's
-  /// width, and the main case's buckled phase depends on which: stars at the paper's (0.7,
-  /// 0.044), chains at the calibration es088 (0.88, 0.061).  The defaults stay the paper's;
-  /// docs/fidelity.md has the study.
-  double e_floor = 0.7;
-  double e_lid = 0.9;             ///< e [1], bead-lid restitution (Sec. II B).
-  double e_side = 0.9;            ///< e [1], bead-side-wall restitution (Sec. II B).
-  double mu = 0.5;                ///< mu [1], Coulomb friction coefficient, all contacts (Eq. 5).
-  double k_t = 1.0e6;             ///< k_t [N s/m], tangential viscous constant (Eq. 5, Sec. II B).
-  double floor_tilt_max = 0.044;  ///< alpha [rad], largest tilt of the sandpaper normal (Eq. 6).
+  /// calibration on Fig. 3; the default is calibrations::chain_branch (0.875, 0.064), the
+  /// paper's printed (0.7, 0.044) is `contact.calibration: printed` (see Calibration above).
+  double e_floor = calibrations::chain_branch.e_floor;
+  double e_lid = 0.9;   ///< e [1], bead-lid restitution (Sec. II B).
+  double e_side = 0.9;  ///< e [1], bead-side-wall restitution (Sec. II B).
+  double mu = 0.5;      ///< mu [1], Coulomb friction coefficient, all contacts (Eq. 5).
+  double k_t = 1.0e6;   ///< k_t [N s/m], tangential viscous constant (Eq. 5, Sec. II B).
+  /// alpha [rad], largest tilt of the sandpaper normal (Eq. 6); default calibrations::chain_branch.
+  double floor_tilt_max = calibrations::chain_branch.floor_tilt_max;
 
   // Readings of Sec. II that the paper leaves open.  The defaults are one consistent reading
   // (the one every figure scene uses); docs/reproduction.md compares the others with the

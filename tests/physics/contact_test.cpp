@@ -114,7 +114,7 @@ TEST(Restitution, DerivedDampingAndDurationsMatchClosedForms) {
   EXPECT_NEAR(m, 4.084e-6, 1e-9);
   // gamma = 2 zeta sqrt(k m_eff), m_eff = m/2 bead-bead, m bead-wall.
   EXPECT_NEAR(d.gamma_bead, 2 * zeta_of(0.9) * std::sqrt(200 * m / 2), 1e-15);
-  EXPECT_NEAR(d.gamma_floor, 2 * zeta_of(0.7) * std::sqrt(200 * m), 1e-15);
+  EXPECT_NEAR(d.gamma_floor, 2 * zeta_of(p.contact.e_floor) * std::sqrt(200 * m), 1e-15);
   EXPECT_NEAR(d.gamma_lid, 2 * zeta_of(0.9) * std::sqrt(200 * m), 1e-15);
   // LAMMPS README: gamma_n / m_eff = 663.4 1/s bead-bead, 469.1 1/s bead-wall at e = 0.9.
   EXPECT_NEAR(d.gamma_bead / (m / 2), 663.4, 0.1);
@@ -208,6 +208,7 @@ TEST(Restitution, HeadOnLid) {
 
 TEST(Restitution, HeadOnFloorWithoutTilt) {
   Params p = isolated_params();
+  p.contact.e_floor = 0.7;         // the paper's printed e_s
   p.contact.floor_tilt_max = 0.0;  // normal exactly e_z
   const Derived d = derive(p);
   const double tc = contact_time(p.contact.k_n, p.bead.mass(), 0.7);
@@ -220,6 +221,7 @@ TEST(Restitution, HeadOnFloorWithoutTilt) {
 TEST(Restitution, FloorWithinOnePercentForEveryPhaseAtQuarterStep) {
   // At dt = 2.5 us the per-collision bound itself is below 1 % for e_floor = 0.7.
   Params p = isolated_params();
+  p.contact.e_floor = 0.7;
   p.contact.floor_tilt_max = 0.0;
   p.run.dt = 2.5e-6;
   const Derived d = derive(p);

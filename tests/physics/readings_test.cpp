@@ -118,6 +118,7 @@ TEST(Readings, WallMassPairGivesTheSandpaperAHigherRestitution) {
   // gamma_n from e_s with m/2, acting on a bead of mass m against the wall: zeta' = zeta / sqrt(2)
   // and e' = exp(-pi zeta' / sqrt(1 - zeta'^2)) (0.778 for e_s = 0.7).
   Params p = isolated_params();
+  p.contact.e_floor = 0.7;  // the paper's printed e_s
   const double e_bead_mass = floor_restitution(p);
   EXPECT_NEAR(e_bead_mass, 0.7, 0.002);
   p.contact.wall_mass = ContactParams::WallMass::pair;
@@ -126,7 +127,9 @@ TEST(Readings, WallMassPairGivesTheSandpaperAHigherRestitution) {
   const double want = std::exp(-constants::pi * z2 / std::sqrt(1.0 - z2 * z2));
   EXPECT_NEAR(want, 0.778, 0.001);
   EXPECT_NEAR(floor_restitution(p), want, 0.002);
-  const Derived d = derive(p), d0 = derive(Params{});
+  Params p0;
+  p0.contact.e_floor = 0.7;
+  const Derived d = derive(p), d0 = derive(p0);
   EXPECT_NEAR(d.gamma_floor / d0.gamma_floor, std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(d.gamma_lid / d0.gamma_lid, std::sqrt(0.5), 1e-12);
   EXPECT_EQ(d.gamma_bead, d0.gamma_bead);

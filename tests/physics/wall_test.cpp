@@ -56,6 +56,7 @@ TEST(FreeFall, BounceOnFixedFloorReturnsToESquaredHeight) {
   Params p = isolated_params();
   p.run.gravity = kG;
   p.cell.h = 20e-3;
+  p.contact.e_floor = 0.7;
   p.contact.floor_tilt_max = 0.0;
   const double R = p.bead.radius(), plane = p.cell.sandpaper_thickness + R, H = 5e-3;
   World w = make_world(p, {Bead{20e-3, 20e-3, plane + H}});
