@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
-# The paper's main case in LAMMPS (Debian's lammps, the peer decks in
-# ../shared/anchors/lammps) and in magbeads, in one run on this machine, from
+# The paper's main case in LAMMPS (Debian's lammps, the decks in bench/lammps,
+# described in its README.md) and in magbeads, in one run on this machine, from
 # the same start state (LAMMPS's start.data), 3000 steps each; prints steps/s
 # and the ratio.  Run on a quiet machine, from the repository root, after
 # building Release:
 #
-#   bash bench/side_by_side.sh            # BUILD=build/release, RUNS=3
+#   bash bench/side_by_side.sh            # BUILD=build/release, RUNS=3, DECKS=bench/lammps
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=$(cd "${BUILD:-$repo/build/release}" && pwd)
 RUNS=${RUNS:-3}
-ANCHOR=${ANCHOR:-$repo/../shared/anchors/lammps}
+DECKS=${DECKS:-$repo/bench/lammps}
 command -v lmp >/dev/null || { apt-get update && apt-get install -y lammps; }
 work=$(mktemp -d)
-cp -r "$ANCHOR" "$work/lammps"
+trap 'rm -rf "$work"' EXIT
+cp -r "$DECKS" "$work/lammps"
 cd "$work/lammps"
 python3 "$repo/bench/lammps_to_xyz.py" start.data start.xyz
 
@@ -44,4 +45,3 @@ printf '%-28s %12.1f\n' "LAMMPS 1 rank" "${rate[lmp1]}" "LAMMPS 2 MPI ranks" "${
 awk -v a="${rate[mb2]}" -v b="${rate[lmp2]}" 'BEGIN {printf "ratio magbeads 2 threads / LAMMPS 2 ranks: %.2f\n", a/b}'
 awk -v a="${rate[mb1]}" -v b="${rate[lmp1]}" 'BEGIN {printf "ratio magbeads 1 thread / LAMMPS 1 rank:   %.2f\n", a/b}'
 latency after
-rm -rf "$work"
