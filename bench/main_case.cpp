@@ -1,5 +1,6 @@
 // Whole-run benchmark of the paper's main case (N = 2291, 60 mm x 60 mm,
-// h = 1.8 mm, B = 300 G, r_c = 10 mm, dt = 1e-5 s): steps per second.
+// h = 1.8 mm, B = 300 G, dt = 1e-5 s) with the default numerics (the pair sum to
+// r_c = magnetic.cutoff, 6 mm, and the mean-field tail beyond it): steps per second.
 //
 //   main_case_bench [threads] [settle_steps] [timed_steps] [start.xyz|-] [skin_m] [key=value]...
 //
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
   const int threads = pos.size() > 0 ? std::atoi(pos[0].c_str()) : 0;
   const long settle = pos.size() > 1 ? std::atol(pos[1].c_str()) : 5000;
   const long timed = pos.size() > 2 ? std::atol(pos[2].c_str()) : 3000;
-  Params p;  // the paper's defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 10 mm, dt = 1e-5 s
+  Params p;  // the defaults: N = 2291, 60 x 60 mm, h = 1.8 mm, r_c = 6 mm with the tail, dt = 1e-5 s
   try {
     LoadOptions opt;
     opt.allow_unstable = true;  // a benchmark times settings the margins refuse too (far_every = 50)

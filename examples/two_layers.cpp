@@ -1,6 +1,6 @@
 // Example: build a scene in code, step it, read its observables.
 //
-// 400 beads in a 20 mm x 20 mm cell of height h = 1.8 mm under a 300 G field:
+// 200 beads in a 20 mm x 20 mm cell of height h = 1.8 mm under a 300 G field:
 // prints, every 10 ms of simulated time, the horizontal kinetic energy (Eq. 8),
 // the magnetic energy (Eq. 7), epsilon, and how many beads touch the lid, i.e.
 // how far the system has buckled into two layers (Fig. 1b).
