@@ -72,40 +72,136 @@ double VelocityHistogram::pdf(std::size_t k) const {
   return samples > 0 ? counts[k] / (static_cast<double>(samples) * bin) : 0.0;
 }
 
+namespace {
+// The Poisson log-likelihood, up to a constant, of counts c_k with ln lambda_k = beta . (1, x_k, x_k^2).
+double poisson_loglik(const std::vector<double>& c, const std::vector<double>& x, const Eigen::Vector3d& beta) {
+  double l = 0.0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const double eta = beta(0) + x[k] * (beta(1) + x[k] * beta(2));
+    l += c[k] * eta - std::exp(eta);
+  }
+  return l;
+}
+
+// The samples' moments and their standard errors (as if the samples were independent).
+void sample_moments(const VelocityHistogram& h, GaussianFit& f) {
+  if (h.samples <= 0) return;
+  const double n = static_cast<double>(h.samples);
+  const double m = h.s1 / n, m2 = h.s2 / n, m3 = h.s3 / n, m4 = h.s4 / n;
+  const double var = std::max(0.0, m2 - m * m);
+  const double c4 = m4 - 4 * m * m3 + 6 * m * m * m2 - 3 * m * m * m * m;
+  f.moment_mean = m;
+  f.moment_std = std::sqrt(var);
+  f.kurtosis = var > 0 ? c4 / (var * var) : kNaN;
+  f.moment_mean_err = f.moment_std / std::sqrt(n);
+  // Var(s^2) = (mu4 - sigma^4) / n, so SE(s) = s sqrt((kurtosis - 1) / (4 n)).
+  f.moment_std_err =
+      std::isfinite(f.kurtosis) ? f.moment_std * std::sqrt(std::max(0.0, f.kurtosis - 1.0) / (4.0 * n)) : 0.0;
+}
+
+// Text of a velocity in cm/s with 3 significant digits, for the check's messages.
+std::string cm_per_s(double v) {
+  std::ostringstream o;
+  o << std::setprecision(3) << v * 100.0;
+  return o.str();
+}
+
+// The fit against the moments: ok, or `problem` says what disagrees.
+void check_fit(const VelocityHistogram& h, GaussianFit& f) {
+  const double mean_tol = 3.0 * std::hypot(f.mean_err, f.moment_mean_err);
+  const double binned_std = std::sqrt(f.moment_std * f.moment_std + h.bin * h.bin / 12.0);
+  const double sigma_tol = 3.0 * std::hypot(f.sigma_err, f.moment_std_err);
+  std::string why;
+  if (!(std::fabs(f.mean - f.moment_mean) <= mean_tol))
+    why = "the fitted mean " + cm_per_s(f.mean) + " cm/s differs from the samples' " + cm_per_s(f.moment_mean) +
+          " cm/s by more than three standard errors (" + cm_per_s(mean_tol) + " cm/s)";
+  if (!(std::fabs(f.sigma - binned_std) <= sigma_tol))
+    why += std::string(why.empty() ? "" : "; ") + "the fitted sigma " + cm_per_s(f.sigma) +
+           " cm/s differs from the samples' standard deviation " + cm_per_s(f.moment_std) + " cm/s (" +
+           cm_per_s(binned_std) + " cm/s with the bin's width) by more than three standard errors (" +
+           cm_per_s(sigma_tol) + " cm/s)";
+  if (!why.empty() && h.outside > 0)
+    why += "; " + std::to_string(h.outside) + " of the " + std::to_string(h.samples) +
+           " samples lie outside the histogram's range +-" + cm_per_s(h.max) + " cm/s (velocity_max)";
+  f.ok = why.empty();
+  f.problem = why;
+}
+}  // namespace
+
 GaussianFit fit_gaussian(const VelocityHistogram& h) {
   GaussianFit f;
-  if (h.samples > 0) {
-    // Central moments from the raw sums.
-    const double n = static_cast<double>(h.samples);
-    const double m = h.s1 / n, m2 = h.s2 / n, m3 = h.s3 / n, m4 = h.s4 / n;
-    const double var = std::max(0.0, m2 - m * m);
-    const double c4 = m4 - 4 * m * m3 + 6 * m * m * m2 - 3 * m * m * m * m;
-    f.moment_mean = m;
-    f.moment_std = std::sqrt(var);
-    f.kurtosis = var > 0 ? c4 / (var * var) : kNaN;
+  sample_moments(h, f);
+  // The histogram in units of the bin width (x_k), which keeps the Newton steps well conditioned.
+  const std::size_t nb = h.counts.size();
+  std::vector<double> x(nb);
+  double total = 0.0, first = 0.0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    x[k] = h.centre(k) / h.bin;
+    total += h.counts[k], first += h.counts[k] * x[k];
+    f.bins_used += h.counts[k] > 0;
   }
-  // Weighted least squares of y = ln(count) on phi = (1, x, x^2), weight w = count: the normal
-  // equations (sum w phi phi^T) beta = sum w y phi, solved by Cholesky (the matrix is positive
-  // definite for >= 3 distinct bins); x in units of the bin width keeps them well conditioned.
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < h.counts.size(); ++k) {
-    const double c = h.counts[k];
-    if (c <= 0) continue;
-    ++f.bins_used;
-    const double x = h.centre(k) / h.bin;
-    const Eigen::Vector3d phi(1.0, x, x * x);
-    A += c * phi * phi.transpose();
-    r += c * std::log(c) * phi;
+  if (f.bins_used < 3) {
+    f.problem = "fewer than 3 non-empty bins";
+    return f;
   }
-  if (f.bins_used < 3) return f;
-  const Eigen::LLT<Eigen::Matrix3d> llt(A);
-  if (llt.info() != Eigen::Success) return f;
-  const Eigen::Vector3d beta = llt.solve(r);
-  if (!(beta(2) < 0)) return f;
+  double second = 0.0;
+  for (std::size_t k = 0; k < nb; ++k) second += h.counts[k] * (x[k] - first / total) * (x[k] - first / total);
+  const double mu0 = first / total, var0 = second / total;
+  // Start from the Gaussian of the binned samples' moments, then Newton steps on the Poisson
+  // likelihood: the information A = sum lambda phi phi^T (positive definite for >= 3 bins),
+  // the score g = sum (c - lambda) phi, solved by Cholesky.  The likelihood is concave in beta,
+  // so halving a step that lowers it always ends in one that does not.
+  Eigen::Vector3d beta(std::log(total / std::sqrt(2.0 * kPi * var0)) - mu0 * mu0 / (2.0 * var0), mu0 / var0,
+                       -1.0 / (2.0 * var0));
+  double loglik = poisson_loglik(h.counts, x, beta);
+  Eigen::Matrix3d info;
+  bool converged = false;
+  for (int iter = 0; iter < 100; ++iter) {
+    info.setZero();
+    Eigen::Vector3d score = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Eigen::Vector3d phi(1.0, x[k], x[k] * x[k]);
+      const double lambda = std::exp(beta.dot(phi));
+      info += lambda * phi * phi.transpose();
+      score += (h.counts[k] - lambda) * phi;
+    }
+    const Eigen::LLT<Eigen::Matrix3d> llt(info);
+    if (llt.info() != Eigen::Success) break;
+    const Eigen::Vector3d step = llt.solve(score);
+    // The Newton decrement g . A^-1 g / 2 bounds how far below the maximum the likelihood is.
+    if (score.dot(step) < 1e-12 * total) {
+      converged = true;
+      break;
+    }
+    double t = 1.0, next = -std::numeric_limits<double>::infinity();
+    for (int half = 0; half < 40; ++half, t *= 0.5)
+      if ((next = poisson_loglik(h.counts, x, beta + t * step)) >= loglik) break;
+    if (!(next >= loglik)) break;
+    beta += t * step, loglik = next;
+  }
+  if (!converged) {
+    f.problem = "the likelihood's maximum was not found (no convergence in 100 Newton steps)";
+    return f;
+  }
+  if (!(beta(2) < 0)) {
+    f.problem = "the fitted log-parabola opens upwards";
+    return f;
+  }
+  // mu = -b1 / 2 b2, sigma = (-2 b2)^(-1/2); their variances J A^-1 J^T from the information A
+  // at the maximum (the loop ends before stepping from it).
+  const Eigen::LLT<Eigen::Matrix3d> cov(info);
+  const Eigen::Vector3d dmu(0.0, -1.0 / (2.0 * beta(2)), beta(1) / (2.0 * beta(2) * beta(2)));
+  const Eigen::Vector3d dsigma(0.0, 0.0, std::pow(-2.0 * beta(2), -1.5));
   f.mean = -beta(1) / (2.0 * beta(2)) * h.bin;
   f.sigma = std::sqrt(-1.0 / (2.0 * beta(2))) * h.bin;
-  f.ok = std::isfinite(f.mean) && std::isfinite(f.sigma);
+  f.mean_err = std::sqrt(std::max(0.0, dmu.dot(cov.solve(dmu)))) * h.bin;
+  f.sigma_err = std::sqrt(std::max(0.0, dsigma.dot(cov.solve(dsigma)))) * h.bin;
+  f.fitted = std::isfinite(f.mean) && std::isfinite(f.sigma);
+  if (!f.fitted) {
+    f.problem = "the fit gave a non-finite mean or width";
+    return f;
+  }
+  check_fit(h, f);
   return f;
 }
 
@@ -253,6 +349,15 @@ void RunAnalysis::load_state(const std::string& bytes, const std::string& name) 
   *this = std::move(t);
 }
 
+std::vector<std::string> RunAnalysis::files() const {
+  std::vector<std::string> f;
+  if (vel_) f.push_back("velocity_pdf.csv");
+  if (p_.analysis.structure) f.push_back("structure.csv");
+  if (p_.analysis.g_rho) f.push_back("g_rho.csv");
+  if (p_.analysis.theta) f.insert(f.end(), {"theta.csv", "wedges.csv"});
+  return f;
+}
+
 void RunAnalysis::write(const std::string& outdir) const {
   const std::string dir = outdir + "/";
   const double a = p_.bead.diameter;
@@ -342,10 +447,16 @@ using WedgeRow = RunAnalysis::WedgeRow;
 // The Gaussian fit and moments of one velocity component.
 nlohmann::json velocity_component_json(const VelocityHistogram& h) {
   const GaussianFit f = fit_gaussian(h);
-  return nlohmann::json{{"fit_sigma_m_per_s", f.ok ? number(f.sigma) : nlohmann::json()},
-                        {"fit_mean_m_per_s", f.ok ? number(f.mean) : nlohmann::json()},
+  auto if_ok = [&](double v) { return f.ok ? number(v) : nlohmann::json(); };
+  return nlohmann::json{{"fit_sigma_m_per_s", if_ok(f.sigma)},
+                        {"fit_mean_m_per_s", if_ok(f.mean)},
+                        {"fit_sigma_err_m_per_s", if_ok(f.sigma_err)},
+                        {"fit_mean_err_m_per_s", if_ok(f.mean_err)},
+                        {"fit_status", f.ok ? std::string("ok") : "failed: " + f.problem},
                         {"std_m_per_s", number(f.moment_std)},
                         {"mean_m_per_s", number(f.moment_mean)},
+                        {"std_err_m_per_s", number(f.moment_std_err)},
+                        {"mean_err_m_per_s", number(f.moment_mean_err)},
                         {"kurtosis", number(f.kurtosis)},
                         {"fit_bins", f.bins_used},
                         {"outside_range", h.outside}};

@@ -57,21 +57,33 @@ void visit_fields(PairCorrelation& g, F&& f) {
   f(g.bin_width), f(g.rho), f(g.g), f(g.g_std), f(g.samples);
 }
 
-/// Gaussian fit of a velocity histogram and its moments.
+/// Gaussian fit of a velocity histogram and its moments, with the check of one against the other.
 struct GaussianFit {
-  double mean = 0.0;         ///< fitted centre mu [m/s]
-  double sigma = 0.0;        ///< fitted width sigma [m/s]
-  double moment_mean = 0.0;  ///< sample mean [m/s]
-  double moment_std = 0.0;   ///< sample standard deviation [m/s]
-  double kurtosis = 0.0;     ///< <(v - mean)^4> / <(v - mean)^2>^2 [1]: 3 for a Gaussian, larger for fat tails
-  int bins_used = 0;         ///< non-empty bins that entered the fit
-  bool ok = false;           ///< false when the fit has too few bins or the log-parabola opens upwards
+  double mean = 0.0;             ///< fitted centre mu [m/s]
+  double sigma = 0.0;            ///< fitted width sigma [m/s]
+  double mean_err = 0.0;         ///< standard error of mu from the fit's Poisson information [m/s]
+  double sigma_err = 0.0;        ///< standard error of sigma, likewise [m/s]
+  double moment_mean = 0.0;      ///< sample mean [m/s]
+  double moment_std = 0.0;       ///< sample standard deviation [m/s]
+  double moment_mean_err = 0.0;  ///< its standard error, moment_std / sqrt(samples) [m/s]
+  double moment_std_err = 0.0;   ///< standard error of moment_std, moment_std sqrt((kurtosis - 1) / (4 samples)) [m/s]
+  double kurtosis = 0.0;         ///< <(v - mean)^4> / <(v - mean)^2>^2 [1]: 3 for a Gaussian, larger for fat tails
+  int bins_used = 0;             ///< non-empty bins
+  bool fitted = false;           ///< the likelihood has its maximum at a finite mu, sigma (mean, sigma are set)
+  bool ok = false;               ///< fitted, and mu and sigma agree with the samples' moments (below)
+  std::string problem;           ///< why not ok, in words ("" when ok)
 };
 
-/// Fits pdf(v) = exp(-(v - mu)^2 / (2 sigma^2)) / (sqrt(2 pi) sigma) to the histogram: a
-/// least-squares parabola through ln(counts_k) weighted by counts_k (the inverse variance
-/// of ln of a Poisson count), over the non-empty bins; mu = -b / 2c, sigma = sqrt(-1 / 2c).
-/// Also gives the moment mean, standard deviation and kurtosis of every sample.
+/// Fits pdf(v) = exp(-(v - mu)^2 / (2 sigma^2)) / (sqrt(2 pi) sigma) to the histogram by Poisson
+/// maximum likelihood: counts_k ~ Poisson(lambda_k), ln lambda_k = b0 + b1 v_k + b2 v_k^2 over every
+/// bin (the empty ones say where the PDF is small), by Newton steps started from the samples'
+/// moments; mu = -b1 / 2 b2, sigma = sqrt(-1 / 2 b2).  Unlike a least-squares parabola through
+/// ln(counts), it is unbiased on sparse histograms (few counts per bin).  Also gives the moments
+/// of every sample with their standard errors, and checks the fit against them: the fit is ok
+/// only when |mu - mean| and |sigma - sqrt(std^2 + bin^2 / 12)| (binning adds bin^2 / 12 to the
+/// variance) are within three standard errors (fit's and moment's in quadrature); otherwise
+/// `problem` says which disagrees and by how much (samples outside the histogram's range, bins
+/// too coarse, a fit that did not converge).
 GaussianFit fit_gaussian(const VelocityHistogram& h);
 
 /// The observables of one run (see the design note).
@@ -87,6 +99,8 @@ class RunAnalysis {
   std::int64_t next_due(std::int64_t step) const;
   /// Writes the CSV files of the observables switched on into outdir.
   void write(const std::string& outdir) const;
+  /// The names of the files write() writes, in its order (for the run's closing line).
+  std::vector<std::string> files() const;
   /// Every sample taken so far, as bytes for a checkpoint (RunCursor::analysis).
   std::string save_state() const;
   /// Continues from save_state()'s bytes, replacing the samples so far.  Throws

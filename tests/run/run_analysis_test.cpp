@@ -95,6 +95,77 @@ TEST(VelocityPdf, OutOfRangeSamplesAreCountedNotBinned) {
   EXPECT_THROW(VelocityHistogram(0.0, 1.0), std::invalid_argument);
 }
 
+TEST(VelocityPdf, SparseHistogramsGiveTheTrueWidth) {
+  // 300 samples of a Gaussian five bins wide (a handful of counts per bin): a least-squares
+  // parabola through ln(counts) weighted by the counts gave a sigma 12% too wide on average
+  // (the bins that fluctuate up weigh more); the Poisson likelihood over every bin does not.
+  const double sigma = 0.01, mu = 0.001;  // [m/s]
+  double sum = 0.0;
+  int ok = 0;
+  const int histograms = 200;
+  Rng rng(11);
+  for (int r = 0; r < histograms; ++r) {
+    VelocityHistogram h(0.002, 0.3);
+    for (int i = 0; i < 300; ++i) h.add(mu + sigma * rng.normal());
+    const GaussianFit f = fit_gaussian(h);
+    ASSERT_TRUE(f.fitted);
+    sum += f.sigma;
+    ok += f.ok;
+  }
+  EXPECT_NEAR(sum / histograms, sigma, 0.02 * sigma);
+  EXPECT_GE(ok, 0.97 * histograms);  // the check rarely fails a fit of Gaussian samples
+}
+
+TEST(VelocityPdf, LumpyHistogramOfOneBeadAgreesWithItsMoments) {
+  // v_x of the reduced Fig. 3 run (scenes/ci/fig3.yaml: one bead, 10 s, 4 mm/s bins): a bead
+  // that few collisions change gives plateaus, not a Gaussian.  The old weighted parabola put
+  // its centre at 7.3 cm/s and its width at 8.1 cm/s for samples with mean 0.36 and standard
+  // deviation 2.2 cm/s; the fit now agrees with the moments (the samples sit at their bin
+  // centres here) and the kurtosis tells that the PDF is flatter than a Gaussian.
+  const double counts[] = {11,  240, 307, 518, 602, 309, 405, 542,  269, 488, 447,
+                           342, 743, 715, 892, 261, 371, 536, 1296, 604, 103};
+  VelocityHistogram h(0.004, 0.3);
+  for (std::size_t i = 0; i < std::size(counts); ++i) {
+    const double v = h.centre(64 + i);  // -4.2 cm/s ... 3.8 cm/s
+    for (int c = 0; c < counts[i]; ++c) h.add(v);
+  }
+  ASSERT_EQ(h.samples, 10001);
+  const GaussianFit f = fit_gaussian(h);
+  ASSERT_TRUE(f.ok) << f.problem;
+  EXPECT_NEAR(f.moment_mean, 0.0036, 0.0002);
+  EXPECT_NEAR(f.moment_std, 0.0218, 0.0002);
+  EXPECT_NEAR(f.mean, f.moment_mean, 0.0005);
+  EXPECT_NEAR(f.sigma, f.moment_std, 0.0005);
+  EXPECT_LT(f.kurtosis, 2.0);
+}
+
+TEST(VelocityPdf, FitThatDisagreesWithTheMomentsIsFailed) {
+  // A Gaussian cut at +-1.5 sigma by the histogram's range: the likelihood of the bins there
+  // still finds its width, which the moments of all the samples agree with.
+  {
+    VelocityHistogram h(0.002, 0.06);
+    Rng rng(5);
+    for (int i = 0; i < 100000; ++i) h.add(0.04 * rng.normal());
+    const GaussianFit f = fit_gaussian(h);
+    EXPECT_GT(h.outside, 10000);
+    EXPECT_TRUE(f.ok) << f.problem;
+    EXPECT_NEAR(f.sigma, 0.04, 0.001);
+  }
+  // A core of width 2 cm/s with 5% of fast samples (20 cm/s wide), most beyond the range of
+  // +-10 cm/s: they widen the samples' standard deviation to 4.9 cm/s, while the bins see the
+  // core.  The fit disagrees with the moments, so it is failed, saying why.
+  VelocityHistogram h(0.002, 0.1);
+  Rng rng(5);
+  for (int i = 0; i < 100000; ++i) h.add((i % 20 == 0 ? 0.2 : 0.02) * rng.normal());
+  const GaussianFit f = fit_gaussian(h);
+  EXPECT_TRUE(f.fitted);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NEAR(f.moment_std, 0.049, 0.002);
+  EXPECT_LT(f.sigma, 0.03);
+  EXPECT_NE(f.problem.find("the fitted sigma"), std::string::npos) << f.problem;
+  EXPECT_NE(f.problem.find("outside the histogram's range"), std::string::npos) << f.problem;
+}
+
 // ---------------------------------------------------------------------------------------
 // Cadence and window
 
@@ -107,6 +178,17 @@ Params quiet_params() {
   p.analysis.interval = 0.005;
   p.analysis.velocity_interval = 0.001;
   return p;
+}
+
+TEST(RunAnalysis, FailedFitIsReportedWithoutItsNumbers) {
+  // No samples yet: summary.json says why there is no fit and gives no fitted numbers.
+  Params p = quiet_params();
+  p.analysis.velocity_pdf = true;
+  const RunAnalysis ra(p);
+  const auto j = nlohmann::json::parse(ra.summary_json());
+  EXPECT_EQ(j["velocity_pdf"]["vx"]["fit_status"], "failed: fewer than 3 non-empty bins");
+  EXPECT_TRUE(j["velocity_pdf"]["vx"]["fit_sigma_m_per_s"].is_null());
+  EXPECT_TRUE(j["velocity_pdf"]["vx"]["fit_mean_m_per_s"].is_null());
 }
 
 TEST(RunAnalysis, SamplesOnlyWhatIsAskedInsideTheWindow) {
