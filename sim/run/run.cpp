@@ -1,4 +1,5 @@
 #include "sim/run/run.hpp"
+#include <algorithm>
 #include <array>
 
 #include <fcntl.h>
@@ -46,6 +47,75 @@ nlohmann::json observables_json(const Observables& o) {
 }  // namespace
 
 void request_stop() { g_stop = true; }
+
+namespace {
+// The views of a resolved scene, each as its (key, value) pairs in file order: resolved_yaml()
+// writes them under "  views:", a view's first key as "    - key: value", the others as
+// "      key: value".
+std::vector<std::vector<std::pair<std::string, std::string>>> resolved_views(const std::string& text) {
+  std::vector<std::vector<std::pair<std::string, std::string>>> views;
+  std::istringstream in(text);
+  std::string line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("  views:", 0) == 0) {
+      inside = true;
+      continue;
+    }
+    if (!inside) continue;
+    if (line.rfind("    - ", 0) == 0) {
+      views.emplace_back();
+    } else if (line.rfind("      ", 0) != 0 || views.empty()) {
+      inside = false;  // the next key of output:, or the next section
+      continue;
+    }
+    const std::size_t b = line.find_first_not_of(" -"), c = line.find(':', b);
+    if (b == std::string::npos || c == std::string::npos) continue;
+    const std::size_t v = line.find_first_not_of(' ', c + 1);
+    views.back().emplace_back(line.substr(b, c - b), v == std::string::npos ? "" : line.substr(v));
+  }
+  return views;
+}
+
+// One view key's difference as resume_differences() words it ("absent" for a missing view or key).
+void view_differences(const std::string& saved, const std::string& here, std::vector<std::string>& out) {
+  const auto va = resolved_views(saved), vb = resolved_views(here);
+  auto value_of = [](const std::vector<std::pair<std::string, std::string>>& kv, const std::string& key) {
+    for (const auto& [k, v] : kv)
+      if (k == key) return v;
+    return std::string("absent");
+  };
+  for (std::size_t i = 0; i < std::max(va.size(), vb.size()); ++i) {
+    const std::string at = "output.views[" + std::to_string(i) + "]";
+    if (i >= va.size() || i >= vb.size()) {
+      const auto& v = i < va.size() ? va[i] : vb[i];
+      const std::string name = v.empty() ? "" : " (" + v.front().first + ": " + v.front().second + ")";
+      out.push_back(at + " is " + (i < vb.size() ? "a view" + name : std::string("absent")) + " here, " +
+                    (i < va.size() ? "a view" + name : std::string("absent")) + " in the run");
+      continue;
+    }
+    std::vector<std::string> keys;
+    for (const auto* v : {&va[i], &vb[i]})
+      for (const auto& kv : *v)
+        if (std::find(keys.begin(), keys.end(), kv.first) == keys.end()) keys.push_back(kv.first);
+    for (const std::string& k : keys) {
+      const std::string a = value_of(va[i], k), b = value_of(vb[i], k);
+      if (a != b) out.push_back(at + "." + k + " is " + b + " here, " + a + " in the run");
+    }
+  }
+}
+}  // namespace
+
+std::vector<std::string> resume_differences(const std::string& saved, const std::string& here) {
+  std::vector<std::string> out;
+  for (const auto& d : resolved_differences(saved, here, {"run.threads"})) {
+    if (d.key == "output.views")
+      view_differences(saved, here, out);
+    else
+      out.push_back(d.key + " is " + d.b + " here, " + d.a + " in the run");
+  }
+  return out;
+}
 
 void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -150,11 +220,10 @@ bool same_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   }
   // The physics and the outputs must be the run's; the thread count changes neither (runs
   // are bit-identical on any number of threads), so --threads may differ.
-  if (const auto diff = resolved_differences(saved, resolved_yaml(p), {"run.threads"}); !diff.empty()) {
+  if (const auto diff = resume_differences(saved, resolved_yaml(p)); !diff.empty()) {
     log << "magbeads: --resume: the scene differs from the one " << opt.outdir
         << " was run with (scene.resolved.yaml):";
-    for (std::size_t k = 0; k < diff.size(); ++k)
-      log << (k ? ";" : "") << " " << diff[k].key << " is " << diff[k].b << " here, " << diff[k].a << " in the run";
+    for (std::size_t k = 0; k < diff.size(); ++k) log << (k ? ";" : "") << " " << diff[k];
     log << "; resume with that scene\n";
     return false;
   }
@@ -593,13 +662,14 @@ void Run::report() {
   } else if (outcome_ == RunOutcome::interrupted) {
     log_ << "magbeads: interrupted at t = " << w_.time() << " s; outputs so far are in " << opt_.outdir << "\n";
   } else {
-    std::string films;
+    std::string files;
+    for (const std::string& f : analysis_.files()) files += ", " + f;
     for (const auto& v : p_.output.views) {
-      if (v.mp4) films += ", " + v.name + ".mp4";
-      if (v.png) films += ", " + v.name + "/";
+      if (v.mp4) files += ", " + v.name + ".mp4";
+      if (v.png) files += ", " + v.name + "/";
     }
     log_ << "magbeads: done in " << std::fixed << std::setprecision(1) << wall_ << " s; outputs in " << opt_.outdir
-         << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << films << ")\n";
+         << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << files << ")\n";
   }
 }
 

@@ -12,6 +12,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "sim/io/snapshot.hpp"
 #include "sim/model/params.hpp"
@@ -76,6 +77,12 @@ Snapshot take_snapshot(const World& w, bool with_forces);
 
 /// Checks that outdir can be used: absent, empty, or force.  Returns an error message or "".
 std::string check_outdir(const std::string& outdir, bool force);
+
+/// Why a run folder's scene cannot be resumed with this one: "key is B here, A in the run" for
+/// every key whose value differs between the folder's scene.resolved.yaml text (`saved`) and
+/// `here` (resolved_yaml() of this scene), run.threads excepted (it changes no result); a view's
+/// keys each on their own, as output.views[i].key (the key --set takes).  Empty when they agree.
+std::vector<std::string> resume_differences(const std::string& saved, const std::string& here);
 
 /// Runs p into opt.outdir; reports what runs and problems on log, progress to opt.progress.
 RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log);

@@ -289,11 +289,10 @@ std::string check_sweep_outdir(const Sweep& sw, const SweepOptions& opt) {
     const fs::path scene = fs::path(opt.outdir) / v.name / "scene.resolved.yaml";
     if (!fs::exists(scene, ec)) continue;
     // As run --resume: the thread count changes no result, every other key must be the run's.
-    const auto diff = resolved_differences(slurp(scene), resolved_yaml(v.params), {"run.threads"});
+    const auto diff = resume_differences(slurp(scene), resolved_yaml(v.params));
     if (!diff.empty()) {
       std::string keys;
-      for (const auto& d : diff)
-        keys += (keys.empty() ? "" : "; ") + d.key + " is " + d.b + " here, " + d.a + " in the run";
+      for (const auto& d : diff) keys += (keys.empty() ? "" : "; ") + d;
       return "--resume: variant " + v.name + " in " + opt.outdir +
              " was run with another scene (its scene.resolved.yaml differs: " + keys + "); resume with that scene";
     }

@@ -403,6 +403,15 @@ TEST(RunAnalysis, RunWritesTheFilesAskedForAndSummarises) {
   EXPECT_TRUE(fs::exists(dir / "wedges.csv"));
   EXPECT_FALSE(fs::exists(dir / "structure.csv"));
   EXPECT_FALSE(fs::exists(dir / "velocity_pdf.csv"));
+  // The closing line names every file of the folder.
+  const std::string done = log.str().substr(log.str().find("magbeads: done"));
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = e.path().lexically_relative(dir).string();
+    if (name.find('/') == std::string::npos) {
+      EXPECT_NE(done.find(name), std::string::npos) << name << " in " << done;
+    }
+  }
+  EXPECT_EQ(done.find("structure.csv"), std::string::npos) << done;
   std::ifstream f(dir / "summary.json");
   const auto j = nlohmann::json::parse(f);
   ASSERT_TRUE(j.contains("analysis"));
@@ -518,6 +527,33 @@ TEST(Idealized, InitialStateIsTrianglesOnTheLattice) {
   for (int k = 0; k < 200; ++k) ASSERT_TRUE(w.step().ok());
   Snapshot after = take_snapshot(w, false);
   EXPECT_GE(annotate(after).triangles.size(), 200u);
+}
+
+// ---------------------------------------------------------------------------------------
+// --resume's comparison of scenes
+
+TEST(ResumeDifferences, NamesEachViewKeyWithItsTwoValues) {
+  const std::string scene =
+      "output:\n  views:\n    - {name: top, view: top, width: 720, height: 720}\n"
+      "    - {name: side, view: side, width: 960, height: 160, slab: [14 mm, 16 mm]}\n";
+  const std::string run = resolved_yaml(load_scene_text(scene, "scene.yaml"));
+  EXPECT_TRUE(resume_differences(run, run).empty());
+  EXPECT_TRUE(resume_differences(run, resolved_yaml(load_scene_text(scene, "scene.yaml", {"run.threads=2"}))).empty());
+  const auto d = resume_differences(
+      run,
+      resolved_yaml(load_scene_text(
+          scene, "scene.yaml", {"output.views[0].width=800", "output.views[1].slab=[10 mm, 12 mm]", "run.seed=9"})));
+  ASSERT_EQ(d.size(), 3u) << ::testing::PrintToString(d);
+  EXPECT_EQ(d[0], "run.seed is 9 here, 1 in the run");
+  EXPECT_EQ(d[1], "output.views[0].width is 800 here, 720 in the run");
+  EXPECT_EQ(d[2], "output.views[1].slab is [0.01, 0.012] here, [0.014, 0.016] in the run");
+  // A view more or fewer: named by its first key.
+  const auto one = resolved_yaml(load_scene_text("output:\n  views:\n    - {name: top, view: top}\n", "s.yaml"));
+  const auto e = resume_differences(run, one);
+  ASSERT_FALSE(e.empty());
+  EXPECT_EQ(e.back(), "output.views[1] is absent here, a view (name: \"side\") in the run")
+      << ::testing::PrintToString(e);
+  for (const std::string& line : e) EXPECT_EQ(line.find('\n'), std::string::npos) << line;
 }
 
 }  // namespace
