@@ -9,12 +9,15 @@ section) or a folder of run folders (a `magbeads sweep` output, or tools/reprodu
 folders are searched for summary.json one level down.  Every run feeds the figures its files
 allow:
   velocity_pdf.csv  -> fig3.png   PDFs of v_x, v_y with the Gaussian fit (log scale)
-  structure.csv     -> fig6.png   d_z/a, d_rho/a vs h/a with Eq. 9 and the free-triangle lines
+  structure         -> fig6.png   d_z/a, d_rho/a vs h/a with Eq. 9 and the free-triangle lines
                        fig7.png   N_c vs h/a with the crystal (1) and triangle (3) lines
+                       (summary.json's analysis.structure, window means; for a sweep's run
+                       without it, the final snapshot's values in the sweep's sweep.csv)
   g_rho.csv         -> fig8.png   g(rho) stacked by h/a (shift 4), envelopes, hexagonal distances
   theta.csv         -> fig10.png  polar distribution of theta, coloured by herringbone domain
 Idealized runs (init.kind idealized) go into Fig. 8 as "idealized" and into Fig. 10; they are
-left out of Figs. 6-7.  Prints the PNG files it wrote.
+left out of Figs. 6-7.  Prints the PNG files it wrote; exits with 2, writing nothing, when the
+runs have what no figure needs (scenes without an analysis: section, outside a sweep).
 """
 import argparse
 import csv
@@ -22,6 +25,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -66,8 +70,30 @@ def find_runs(paths):
         resolved = open(os.path.join(r, "scene.resolved.yaml")).read() if os.path.exists(os.path.join(r, "scene.resolved.yaml")) else ""
         s["_dir"] = r
         s["_idealized"] = "kind: idealized" in resolved
+        s["_sweep_row"] = sweep_row(r)
         out.append(s)
     return out
+
+
+def sweep_row(run_dir):
+    """The run's row of its sweep's table (sweep.csv in the folder above, column `variant` = the
+    run folder's name), or None outside a sweep or for a variant that did not finish ok."""
+    parent, name = os.path.split(os.path.normpath(run_dir))
+    path = os.path.join(parent, "sweep.csv")
+    if not os.path.isfile(path):
+        return None
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("variant") == name and row.get("status") == "ok":
+                return row
+    return None
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
 
 
 def h_over_a(run):
@@ -86,23 +112,37 @@ def fig3(runs, out):
     if not runs:
         return None
     fig, axes = plt.subplots(2, 1, figsize=(5, 6), sharex=True)
+    vmax, pmin, pmax = 0.0, None, 0.0  # the data's extent: |v| of the outermost non-empty bin, PDF range
     for r in runs:
         c = read_csv(os.path.join(r["_dir"], "velocity_pdf.csv"))
         vp = r["analysis"]["velocity_pdf"]
         label = os.path.basename(r["_dir"].rstrip("/"))
+        v = c["v_m_per_s"] * 100  # cm/s
+        bin_cm = abs(v[1] - v[0]) if len(v) > 1 else 0.0
         for ax, comp in zip(axes, ("vx", "vy")):
-            v = c["v_m_per_s"] * 100  # cm/s
             pdf = c[f"pdf_{comp}_s_per_m"] / 100  # per cm/s
             keep = pdf > 0
+            if keep.any():
+                vmax = max(vmax, np.abs(v[keep]).max() + bin_cm)
+                pmin = min(pmin, pdf[keep].min()) if pmin is not None else pdf[keep].min()
+                pmax = max(pmax, pdf[keep].max())
             ax.semilogy(v[keep], pdf[keep], "o", ms=3, mfc="none", label=f"{label}")
-            sig = vp[comp]["fit_sigma_m_per_s"]
-            if sig:
+            fit = vp[comp]
+            sig = fit["fit_sigma_m_per_s"]
+            status = fit.get("fit_status", "ok")
+            if sig and status == "ok":
+                pmax = max(pmax, np.nanmax(c[f"gauss_{comp}_s_per_m"]) / 100)
                 ax.semilogy(v, c[f"gauss_{comp}_s_per_m"] / 100, "--", lw=1,
-                            label=f"Gaussian fit, sigma = {sig * 100:.2f} cm/s, kurtosis {vp[comp]['kurtosis']:.1f}")
+                            label=f"Gaussian fit, sigma = {sig * 100:.2f} cm/s, kurtosis {fit['kurtosis']:.1f}")
+            else:
+                # No curve: the fit failed its check (summary.json's fit_status says why).
+                ax.plot([], [], " ", label=textwrap.fill(f"Gaussian fit {status}", 60))
     for ax, comp in zip(axes, ("v_x", "v_y")):
         ax.set_ylabel(f"PDF of ${comp}$ [s/cm]")
-        ax.set_ylim(bottom=1e-4)
+        ax.set_ylim(0.5 * pmin if pmin else 1e-4, 3 * pmax if pmax > 0 else None)
         ax.legend(fontsize=7)
+    if vmax > 0:
+        axes[1].set_xlim(-1.1 * vmax, 1.1 * vmax)
     axes[1].set_xlabel("velocity [cm/s]")
     axes[0].set_title("Fig. 3: horizontal velocity PDFs, N = 1, B = 0")
     fig.tight_layout()
@@ -113,13 +153,30 @@ def fig3(runs, out):
 
 
 def structure_points(runs):
+    """(h/a, structure, from the window) per regular run: summary.json's analysis.structure
+    (window means), else the final snapshot's values of the sweep's sweep.csv."""
     pts = []
     for r in runs:
-        st = r.get("analysis", {}).get("structure")
-        if not st or r["_idealized"]:
+        if r["_idealized"]:
             continue
-        pts.append((h_over_a(r), st))
+        st = r.get("analysis", {}).get("structure")
+        if st:
+            pts.append((h_over_a(r), st, True))
+            continue
+        row = r["_sweep_row"]
+        if row and number(row.get("N_c")) is not None:
+            pts.append((h_over_a(r), {"dz_over_a": number(row.get("d_z_over_a")),
+                                      "dz_spread_over_a": number(row.get("d_z_std_over_a")),
+                                      "drho_over_a": number(row.get("d_rho_over_a")),
+                                      "drho_spread_over_a": number(row.get("d_rho_std_over_a")),
+                                      "N_c": number(row["N_c"]), "N_c_spread": number(row.get("N_c_std"))}, False))
     return sorted(pts, key=lambda t: t[0])
+
+
+def where_from(pts):
+    """The legend's note on where the points come from."""
+    window = {p[2] for p in pts}
+    return "" if window == {True} else " (final snapshots)" if window == {False} else " (window means and final snapshots)"
 
 
 def fig6(runs, out):
@@ -139,9 +196,9 @@ def fig6(runs, out):
     ax.axvline(thr, color="0.6", ls=":", lw=1)
     h = [p[0] for p in pts]
     ax.errorbar(h, [p[1]["dz_over_a"] or np.nan for p in pts], yerr=[p[1]["dz_spread_over_a"] or 0 for p in pts],
-                fmt="o", color="C0", label="$d_z/a$ (ours)")
+                fmt="o", color="C0", label="$d_z/a$ (ours)" + where_from(pts))
     ax.errorbar(h, [p[1]["drho_over_a"] or np.nan for p in pts], yerr=[p[1]["drho_spread_over_a"] or 0 for p in pts],
-                fmt="s", color="C1", label="$d_\\rho/a$ (ours)")
+                fmt="s", color="C1", label="$d_\\rho/a$ (ours)" + where_from(pts))
     ax.set_xlabel("$h/a$")
     ax.set_ylabel("$d_z/a$, $d_\\rho/a$")
     ax.set_ylim(0, 1.05)
@@ -160,7 +217,7 @@ def fig7(runs, out):
         return None
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.errorbar([p[0] for p in pts], [p[1]["N_c"] for p in pts], yerr=[p[1]["N_c_spread"] or 0 for p in pts],
-                fmt="o", color="C2", label="$N_c$ (ours)")
+                fmt="o", color="C2", label="$N_c$ (ours)" + where_from(pts))
     ax.axhline(1, color="k", lw=1, label="crystal, $N_c = 1$")
     ax.axhline(3, color="k", ls="--", lw=1, label="triangles, $N_c = 3$")
     ax.set_xlabel("$h/a$")
@@ -252,13 +309,26 @@ def fig10(runs, out):
     return path
 
 
+def has_figure_data(r):
+    """True when the run feeds at least one figure."""
+    files = ("velocity_pdf.csv", "g_rho.csv", "theta.csv")
+    return (any(os.path.exists(os.path.join(r["_dir"], f)) for f in files)
+            or bool(structure_points([r])))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("-o", "--out", required=True, help="folder for the PNG files")
     ap.add_argument("runs", nargs="+", help="run folders or folders of run folders")
     args = ap.parse_args()
-    os.makedirs(args.out, exist_ok=True)
     runs = find_runs(args.runs)
+    if not any(has_figure_data(r) for r in runs):
+        print(f"plot_figures: nothing to plot in {' '.join(args.runs)}: none of its {len(runs)} runs has "
+              "velocity_pdf.csv, g_rho.csv, theta.csv or analysis.structure in summary.json, nor a row of a "
+              "sweep's sweep.csv; give the scene an analysis: section (README, \"Observables during a run\")",
+              file=sys.stderr)
+        sys.exit(2)
+    os.makedirs(args.out, exist_ok=True)
     for f in (fig3, fig6, fig7, fig8, fig10):
         p = f(runs, args.out)
         if p:
