@@ -4,7 +4,11 @@
 # every number taken from the runs' outputs and the wall time of each run.
 #
 #   tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J] [--keep]
+#                      [--img DIR] [--report PATH]
 #
+# --out DIR holds the runs (default runs/reproduction or runs/reproduction-reduced); --img DIR
+# the figures and --report PATH the report (default the docs/ ones named below), so that a
+# reproduction can be made without touching the committed report (tools/check_reduced_report.sh).
 # --keep reuses every run of OUT that finished (its summary.json says status ok), with the wall
 # time it took, and runs only the others: a reproduction that was stopped goes on.
 # --jobs J runs J simulations at once (each with --threads N, default 1 when J > 1): on a
@@ -18,8 +22,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 orig="$*"
-reduced=0; bin=build/release/magbeads; out=""; threads=(); jobs=1; keep=0
+reduced=0; bin=build/release/magbeads; out=""; threads=(); jobs=1; keep=0; img=""; report=""
+usage="usage: tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J] [--keep] [--img DIR] [--report PATH]"
 while [ $# -gt 0 ]; do
+  case "$1" in --bin|--out|--threads|--jobs|--img|--report)
+    [ $# -ge 2 ] || { echo "reproduce: $1 needs a value" >&2; exit 2; } ;;
+  esac
   case "$1" in
     --reduced) reduced=1 ;;
     --bin) bin="$2"; shift ;;
@@ -27,17 +35,19 @@ while [ $# -gt 0 ]; do
     --threads) threads=(--threads "$2"); shift ;;
     --jobs) jobs="$2"; shift ;;
     --keep) keep=1 ;;
-    *) echo "usage: tools/reproduce.sh [--reduced] [--bin PATH] [--out DIR] [--threads N] [--jobs J] [--keep]" >&2; exit 2 ;;
+    --img) img="$2"; shift ;;
+    --report) report="$2"; shift ;;
+    *) echo "$usage" >&2; exit 2 ;;
   esac
   shift
 done
 if [ $reduced = 1 ]; then
-  sc=scenes/ci; out=${out:-runs/reproduction-reduced}; img=docs/img/reproduction-reduced
-  report=docs/reproduction-reduced.md
+  sc=scenes/ci; out=${out:-runs/reproduction-reduced}; img=${img:-docs/img/reproduction-reduced}
+  report=${report:-docs/reproduction-reduced.md}
   heights="1.2 1.4 1.6 1.8 2.0"
 else
-  sc=scenes; out=${out:-runs/reproduction}; img=docs/img/reproduction
-  report=docs/reproduction.md
+  sc=scenes; out=${out:-runs/reproduction}; img=${img:-docs/img/reproduction}
+  report=${report:-docs/reproduction.md}
   heights="1.2 1.3 1.4 1.5 1.6 1.7 1.8 1.9 2.0"
 fi
 case "$jobs" in ''|*[!0-9]*|0) echo "reproduce: --jobs wants a positive integer" >&2; exit 2 ;; esac
@@ -125,7 +135,9 @@ else
 fi
 
 $py tools/plot_figures.py -o "$img" "$out/fig3" "$out/fig5_8" "$out/fig9_10"
-args=(--runs "$out" --img "$img" -o "$report" --command "tools/reproduce.sh $orig")
+# The instruction set of the build's pair kernels: runs of another one differ in the last bits.
+isa=$(sed -n 's/^MAGBEADS_PIN_ISA:INTERNAL=//p' "$(dirname "$bin")/CMakeCache.txt" 2> /dev/null || true)
+args=(--runs "$out" --img "$img" -o "$report" --command "tools/reproduce.sh $orig" --isa "${isa:-unknown}")
 [ $reduced = 1 ] && args+=(--reduced)
 # REPRODUCE_NOTE: a sentence for the report on how the runs were made (for example machine load).
 [ -n "${REPRODUCE_NOTE:-}" ] && args+=(--note "$REPRODUCE_NOTE")
