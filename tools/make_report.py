@@ -164,14 +164,16 @@ def kind_of(group):
 
 def fig3_of(r):
     """sigma (mean of the v_x, v_y fits) [cm/s], kurtosis (mean of both) and whether both fits
-    pass: the run's own fit_ok where summary.json has it, else the fit's mean and sigma against
+    pass: the run's own fit_status ("ok" or "failed: ...") where summary.json has it, else the fit's mean and sigma against
     the samples' moments."""
     vp = r["s"]["analysis"]["velocity_pdf"]
     sig, kur, ok, why = [], [], True, []
     for c in ("vx", "vy"):
         v = vp[c]
         fs, fm, sd, mean = v.get("fit_sigma_m_per_s"), v.get("fit_mean_m_per_s"), v.get("std_m_per_s"), v.get("mean_m_per_s")
-        if "fit_ok" in v:
+        if "fit_status" in v:
+            good = v["fit_status"] == "ok"
+        elif "fit_ok" in v:
             good = bool(v["fit_ok"])
         else:
             good = (fs is not None and sd and fm is not None and abs(fm - mean) <= FIT_MEAN * sd
