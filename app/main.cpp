@@ -1,7 +1,7 @@
 // The `magbeads` command: run, sweep, check, render, panel and analyze.
 //
 // Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
-// 3 numerical failure (outputs up to the failure kept), 4 interrupted.
+// 3 numerical failure (outputs up to the failure kept), 4 interrupted, 5 I/O fault.
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -69,7 +69,8 @@ const CommandUsage kCommands[] = {
      "      the lid threshold takes the sandpaper thickness of scene S (default 85 um)\n"},
 };
 
-const char* kExitCodes = "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
+const char* kExitCodes =
+    "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted, 5 I/O fault\n";
 
 // The whole usage text: every command, then the exit codes.
 const std::string kUsage = [] {

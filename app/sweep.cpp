@@ -1,7 +1,8 @@
 // `magbeads sweep`, and the only code that knows MPI.
 //
 // Every rank loads and validates the whole sweep itself (deterministic, so no broadcast is
-// needed), rank 0 checks and creates the output folder while the others wait, each rank runs
+// needed), rank 0 locks, checks and creates the output folder while the others wait (a
+// folder that another sweep holds stops every rank before anything is written), each rank runs
 // the variants v with v mod size == rank (static round robin), one after another with all
 // the threads the scene asks for, and the rows come back to rank 0 as JSON text, which
 // writes sweep.csv and sweep.json.  Without mpirun there is one rank and no MPI at all:
@@ -180,21 +181,15 @@ class SweepCommand {
     return true;
   }
 
-  // On rank 0, checks the folder and makes it and its logs/: 1 done, 0 refused (said why).
-  // The other ranks answer 1 and wait for rank 0's verdict.
+  // On rank 0, locks the folder for the rest of the process, checks it and makes it and its
+  // logs/ (sim::open_sweep_outdir): exit_ok when done, else the exit code of the refusal (said
+  // why).  The other ranks answer exit_ok and wait for rank 0's verdict.
   int prepare_outdir() const {
-    if (!lead_) return 1;
-    if (const std::string e = sim::check_sweep_outdir(sw_, opt_); !e.empty()) {
-      err_ << "magbeads sweep: " << e << "\n";
-      return 0;
-    }
-    std::error_code ec;
-    fs::create_directories(fs::path(a_.outdir) / "logs", ec);
-    if (ec) {
-      err_ << "magbeads sweep: cannot create " << a_.outdir << ": " << ec.message() << "\n";
-      return 0;
-    }
-    return 1;
+    if (!lead_) return exit_ok;
+    std::string message;
+    const sim::RunOutcome o = sim::open_sweep_outdir(sw_, opt_, message);
+    if (o != sim::RunOutcome::ok) err_ << "magbeads sweep: " << message << "\n";
+    return exit_code(o);
   }
 
   // Rank 0 says what is about to run, and where.
@@ -223,7 +218,13 @@ class SweepCommand {
   // Rank 0: every rank's rows into the table, and the last word; returns the exit code.
   int finish(const std::vector<std::string>& parts) {
     collect_rows(parts);
-    sim::write_sweep_table(sw_, rows_, opt_, ranks_.size());
+    try {
+      sim::write_sweep_table(sw_, rows_, opt_, ranks_.size());
+    } catch (const sim::IoError& e) {
+      err_ << "magbeads sweep: " << e.what() << "; the variants' folders are complete as their rows say: `--resume` "
+           << "writes the table once " << e.remedy() << "\n";
+      return exit_io;
+    }
     const int code = exit_code(sim::sweep_outcome(rows_));
     print_totals();
     return code;
@@ -244,8 +245,15 @@ class SweepCommand {
     const sim::SweepRow r = sim::run_variant(sw_, v, opt_, log);
     say(variant_ended(v, n, name, r));
     rows_[v] = r;
-    // One process keeps the table current after each variant (not yet run: pending).
-    if (ranks_.size() == 1) sim::write_sweep_table(sw_, rows_, opt_, 1);
+    // One process keeps the table current after each variant (not yet run: pending); a table
+    // that cannot be written now is written at the end, or reported there.
+    if (ranks_.size() == 1) {
+      try {
+        sim::write_sweep_table(sw_, rows_, opt_, 1);
+      } catch (const sim::IoError& e) {
+        say("magbeads sweep: " + std::string(e.what()) + "\n");
+      }
+    }
     return sim::row_to_json(r) + "\n";
   }
 
@@ -264,11 +272,15 @@ class SweepCommand {
 
   // How many variants ended well, failed or are left, and where the table is.
   void print_totals() const {
-    int good = 0, failed = 0, left = 0;
-    for (const auto& r : rows_) (r.status == "ok" ? good : (r.status == "failed" ? failed : left))++;
-    err_ << "magbeads sweep: " << good << " ok, " << failed << " failed, " << left << " not finished; table in "
-         << (fs::path(a_.outdir) / "sweep.csv").string() << " and sweep.json"
-         << (left ? "; continue with --resume" : "") << "\n";
+    int good = 0, failed = 0, left = 0, io = 0;
+    for (const auto& r : rows_) {
+      (r.status == "ok" ? good : (r.status == "failed" ? failed : left))++;
+      io += r.outcome == sim::RunOutcome::io;
+    }
+    err_ << "magbeads sweep: " << good << " ok, " << failed << " failed";
+    if (io) err_ << " (" << io << " by an I/O fault: --resume runs them again)";
+    err_ << ", " << left << " not finished; table in " << (fs::path(a_.outdir) / "sweep.csv").string()
+         << " and sweep.json" << (left || io ? "; continue with --resume" : "") << "\n";
   }
 
   const SweepArgs& a_;
@@ -287,7 +299,7 @@ int cmd_sweep(const SweepArgs& a, std::ostream& err) {
   Ranks ranks;
   SweepCommand sweep(a, err, ranks);
   if (!sweep.has_scene_and_outdir() || !sweep.load()) return app::exit_bad_input;
-  if (!ranks.broadcast(sweep.prepare_outdir())) return app::exit_bad_input;
+  if (const int code = ranks.broadcast(sweep.prepare_outdir()); code != app::exit_ok) return code;
   ranks.barrier();
 
   std::signal(SIGINT, on_signal);

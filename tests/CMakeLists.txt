@@ -58,6 +58,9 @@ magbeads_test(stability_matrix_test validation physics/stability_matrix_test.cpp
 add_executable(stability_table physics/stability_table.cpp)
 target_link_libraries(stability_table PRIVATE magbeads_sim magbeads_flags)
 magbeads_test(run_analysis_test unit run/run_analysis_test.cpp)
+# Output folders' locks and I/O faults (a file-size limit, missing folders) of the writers.
+magbeads_test(folder_lock_test unit run/folder_lock_test.cpp)
+magbeads_test(file_io_test unit io/file_io_test.cpp)
 magbeads_test(height_sweep_test validation run/height_sweep_test.cpp)
 
 # The layers' include paths (sim/CMakeLists.txt): a source of the physics layer builds with

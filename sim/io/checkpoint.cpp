@@ -4,6 +4,8 @@
 
 #include <cstring>
 
+#include "sim/io/file_io.hpp"
+
 namespace magbeads::sim {
 
 namespace {
@@ -139,6 +141,16 @@ void decode_checkpoint(const std::string& bytes, const std::string& name, State&
   if (r.pos != body.size()) throw CheckpointError(name + ": trailing bytes in checkpoint");
   s = std::move(t);
   c = std::move(k);
+}
+
+void read_checkpoint(const std::string& path, State& s, RunCursor& c) {
+  std::string bytes;
+  try {
+    bytes = read_file(path);
+  } catch (const IoError& e) {
+    throw CheckpointError(path + ": cannot " + e.op + " the checkpoint: " + e.reason());
+  }
+  decode_checkpoint(bytes, path, s, c);
 }
 
 }  // namespace magbeads::sim

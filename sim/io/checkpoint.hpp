@@ -111,5 +111,8 @@ struct ByteReader {
 std::string encode_checkpoint(const State& s, const RunCursor& c);
 /// Parses a checkpoint; throws CheckpointError (naming `name`) on any mismatch.
 void decode_checkpoint(const std::string& bytes, const std::string& name, State& s, RunCursor& c);
+/// Reads and parses the checkpoint file at path; throws CheckpointError on a file that cannot
+/// be read ("path: cannot open the checkpoint: <strerror> (<errno name>)") or any mismatch.
+void read_checkpoint(const std::string& path, State& s, RunCursor& c);
 
 }  // namespace magbeads::sim

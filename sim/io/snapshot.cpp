@@ -7,20 +7,13 @@
 // then N lines "Fe x y z ...".  Numbers are the shortest exact form (std::to_chars), so reading back is exact.
 #include "sim/io/snapshot.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <cstdlib>
 #include <string_view>
+
+#include "sim/io/file_io.hpp"
 
 namespace magbeads::sim {
 
@@ -128,47 +121,7 @@ std::string format_xyz(const Snapshot& s) {
   return out;
 }
 
-void write_xyz(const std::string& path, const Snapshot& s) {
-  const std::string text = format_xyz(s);
-  const std::string tmp = path + ".tmp";
-  auto fail = [&](const std::string& what) {
-    const std::string msg = "write_xyz: " + what + " " + tmp + ": " + std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(msg);
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("write_xyz: cannot create " + tmp + ": " + std::strerror(errno));
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail("cannot write");
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    fail("cannot fsync");
-  }
-  if (::close(fd) != 0) fail("cannot close");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string msg = "write_xyz: cannot rename " + tmp + " to " + path + ": " + std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(msg);
-  }
-  // Make the rename itself durable (best effort).
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (dir.empty()) dir = std::filesystem::path(".");
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-}
+void write_xyz(const std::string& path, const Snapshot& s) { write_file_atomic(path, format_xyz(s)); }
 
 namespace {
 
@@ -499,11 +452,13 @@ Snapshot parse_xyz(const std::string& text, const std::string& name) {
 }
 
 Snapshot read_xyz(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw XyzError(path + ":0: cannot open: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_xyz(ss.str(), path);
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const IoError& e) {
+    throw XyzError(path + ":0: cannot " + e.op + " the snapshot: " + e.reason());
+  }
+  return parse_xyz(text, path);
 }
 
 }  // namespace magbeads::sim

@@ -36,12 +36,14 @@ struct XyzError : std::runtime_error {
 };
 
 /// Writes s as one extended-XYZ frame (Lattice, Origin, Properties, Time, B, pbc), to a
-/// temporary name beside path, then renames it, so no reader ever sees half a file.
+/// temporary name beside path, then renames it, so no reader ever sees half a file
+/// (write_file_atomic: throws IoError, leaving no temporary file).
 void write_xyz(const std::string& path, const Snapshot& s);
 /// Formats s as one extended-XYZ frame.
 std::string format_xyz(const Snapshot& s);
 /// Reads the first frame of an extended-XYZ file (species, pos required; velo, omega, force
-/// and extra R:1 / I:1 columns optional).  Throws XyzError naming file and line.
+/// and extra R:1 / I:1 columns optional).  Throws XyzError naming file and line ("file:0:
+/// cannot open the snapshot: <strerror> (<errno name>)" when it cannot be read).
 Snapshot read_xyz(const std::string& path);
 /// Parses extended-XYZ text; name is used in error messages.
 Snapshot parse_xyz(const std::string& text, const std::string& name);

@@ -1,10 +1,11 @@
 #include "sim/run/run.hpp"
-#include <array>
 
-#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/physics/stability.hpp"
+#include "sim/run/folder_lock.hpp"
 #include "sim/run/run_analysis.hpp"
 
 namespace magbeads::sim {
@@ -46,24 +48,6 @@ nlohmann::json observables_json(const Observables& o) {
 }  // namespace
 
 void request_stop() { g_stop = true; }
-
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp);
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t k = ::write(fd, text.data() + done, text.size() - done);
-    if (k < 0) {
-      ::close(fd);
-      throw std::runtime_error("write failed: " + tmp);
-    }
-    done += static_cast<std::size_t>(k);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  fs::rename(tmp, path);
-}
 
 Snapshot take_snapshot(const World& w, bool with_forces) {
   const Model& p = w.model();
@@ -100,11 +84,21 @@ Snapshot take_snapshot(const World& w, bool with_forces) {
   return snap;
 }
 
+namespace {
+// Whether a folder holds anything but its lock file (the file a refused or finished run leaves).
+bool holds_files(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename() != lock_file_name) return true;
+  return false;
+}
+}  // namespace
+
 std::string check_outdir(const std::string& outdir, bool force) {
   std::error_code ec;
   if (!fs::exists(outdir, ec)) return "";
   if (!fs::is_directory(outdir, ec)) return "output folder " + outdir + " exists and is not a folder";
-  if (!force && !fs::is_empty(outdir, ec))
+  if (!force && holds_files(outdir))
     return "output folder " + outdir +
            " already holds files (an earlier run?); choose another -o, or pass --force to write into it";
   return "";
@@ -129,23 +123,33 @@ struct RunPaths {
 struct Start {
   State state;
   RunCursor cursor;
+  bool created = false;  // this process made the output folder (removed again if filming cannot start)
 };
 
-bool slurp(const std::string& path, std::string& text) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  text = ss.str();
-  return true;
+// rename(2) and truncate(2), their failures as IoError.
+void rename_file(const std::string& from, const std::string& to) {
+  if (::rename(from.c_str(), to.c_str()) != 0) throw IoError("rename", from, errno, to);
+}
+void truncate_file(const std::string& path, std::int64_t bytes) {
+  if (::truncate(path.c_str(), static_cast<off_t>(bytes)) != 0) throw IoError("truncate", path, errno);
+}
+std::int64_t file_size(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw IoError("stat", path, errno);
+  return static_cast<std::int64_t>(st.st_size);
 }
 
 // --resume continues only the same scene's run: false (reported on log) when the folder holds
 // no run or one of another scene.
 bool same_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
   std::string saved;
-  if (!slurp((fs::path(opt.outdir) / "scene.resolved.yaml").string(), saved)) {
-    log << "magbeads: --resume: " << opt.outdir << " holds no run (no scene.resolved.yaml)\n";
+  try {
+    saved = read_file((fs::path(opt.outdir) / "scene.resolved.yaml").string());
+  } catch (const IoError& e) {
+    if (e.err == ENOENT || e.err == ENOTDIR)
+      log << "magbeads: --resume: " << opt.outdir << " holds no run (no scene.resolved.yaml)\n";
+    else
+      log << "magbeads: --resume: " << e.what() << "\n";
     return false;
   }
   // The physics and the outputs must be the run's; the thread count changes neither (runs
@@ -175,13 +179,8 @@ bool resume_start(const Params& p, const RunOptions& opt, std::ostream& log, Sta
     log << "magbeads: --resume: " << opt.outdir << " has no observables.csv to continue\n";
     return false;
   }
-  std::string bytes;
-  if (!slurp(files.ckpt, bytes)) {
-    log << "magbeads: --resume: cannot read " << files.ckpt << "\n";
-    return false;
-  }
   try {
-    decode_checkpoint(bytes, files.ckpt, start.state, start.cursor);
+    read_checkpoint(files.ckpt, start.state, start.cursor);
   } catch (const CheckpointError& e) {
     log << "magbeads: --resume: " << e.what() << "\n";
     return false;
@@ -279,11 +278,13 @@ nlohmann::json stability_json(const Margins& margins, const Params& p) {
 // One run, from its start to summary.json: the state its steps share.
 class Run {
  public:
-  Run(const Params& p, const RunOptions& opt, std::ostream& log, Start start)
+  Run(const Params& p, const RunOptions& opt, std::ostream& log, std::string* why, Start start)
       : p_(p),
         opt_(opt),
         log_(log),
+        why_(why),
         files_(opt.outdir),
+        created_(start.created),
         cursor_(std::move(start.cursor)),
         w_(p, std::move(start.state)),
         analysis_(p),
@@ -292,22 +293,33 @@ class Run {
         obs_every_(std::max<std::int64_t>(1, std::llround(p.output.observables_interval / dt_))),
         snap_every_(steps_every(p.output.snapshot_interval, dt_)),
         ckpt_every_(steps_every(p.output.checkpoint_interval, dt_)),
-        margins_(stability_margins(p)) {}
+        margins_(stability_margins(p)),
+        first_step_(w_.steps()),
+        checkpoint_t_(opt.resume ? w_.time() : std::numeric_limits<double>::quiet_NaN()) {}
 
-  // The whole run.
+  // The whole run.  A file operation that fails stops it (io_failure()).
   RunOutcome execute() {
-    if (!resume_analysis() || !open_folder()) return RunOutcome::bad_input;
-    open_observables();
-    announce();
-    if (!opt_.resume) first_outputs();
-    step_loop();
-    finish_outputs();
-    write_summary();
+    if (!resume_analysis()) return RunOutcome::bad_input;
+    try {
+      if (!open_folder()) return RunOutcome::bad_input;
+      open_observables();
+      announce();
+      if (!opt_.resume) first_outputs();
+      step_loop();
+      finish_outputs();
+      write_summary();
+    } catch (const IoError& e) {
+      return io_failure(e.what(), e.remedy());
+    } catch (const fs::filesystem_error& e) {
+      return io_failure(e.what(), IoError("", "", e.code().value()).remedy());
+    }
     report();
     return outcome_;
   }
 
  private:
+  RunOutcome io_failure(const std::string& what, const std::string& remedy);
+  std::string what_is_safe(const std::string& remedy) const;
   bool resume_analysis();
   bool open_folder();
   void open_observables();
@@ -330,7 +342,9 @@ class Run {
   const Params& p_;
   const RunOptions& opt_;
   std::ostream& log_;
+  std::string* why_;  // the reason of an I/O fault, for the caller (may be null)
   const RunPaths files_;
+  const bool created_;      // this process made the output folder
   const RunCursor cursor_;  // the checkpoint resumed from (empty for a fresh run)
   World w_;
   RunAnalysis analysis_;  // the scene's analysis: observables, sampled on their own cadence
@@ -339,10 +353,11 @@ class Run {
   const double dt_;
   const std::int64_t nsteps_, obs_every_, snap_every_, ckpt_every_;
   const Margins margins_;
-  std::ofstream csv_;              // observables.csv.part
+  AppendFile csv_;                 // observables.csv.part
   std::vector<Observables> rows_;  // every observables row so far
   int snap_index_ = 0;             // the next snapshot's number
-  std::int64_t first_step_ = 0;    // the step this process started from (0, or the checkpoint's on --resume)
+  std::int64_t first_step_;        // the step this process started from (0, or the checkpoint's on --resume)
+  double checkpoint_t_;            // simulated time of the last checkpoint on disk [s]; NaN before the first
   StepStatus status_;
   RunOutcome outcome_ = RunOutcome::ok;
   double wall_ = 0.0;                            // wall-clock time of the steps [s]
@@ -362,16 +377,47 @@ bool Run::resume_analysis() {
   return true;
 }
 
+// An I/O fault: the run stops where it is, says what failed and what is safe, and keeps what
+// --resume needs (the last checkpoint, observables.csv.part, the movie segments).  The writer
+// that failed has removed its temporary file.
+RunOutcome Run::io_failure(const std::string& what, const std::string& remedy) {
+  csv_.abandon();
+  progress(w_.steps() - first_step_, true);
+  if (hooks_.finish) {
+    try {
+      hooks_.finish(true);  // segments stay for --resume
+    } catch (const std::exception& e) {
+      log_ << "magbeads: the movies so far could not be joined: " << e.what() << "\n";
+    }
+  }
+  const std::string why = what + "; " + what_is_safe(remedy);
+  log_ << "magbeads: " << why << "\n";
+  if (why_) *why_ = why;
+  return RunOutcome::io;
+}
+
+// Which checkpoint survives an I/O fault, and what the user does then.
+std::string Run::what_is_safe(const std::string& remedy) const {
+  std::error_code ec;
+  if (!fs::is_directory(files_.out, ec))
+    return "the output folder " + opt_.outdir +
+           " is gone, and its checkpoint with it: nothing is left to resume; run the scene again";
+  std::ostringstream m;
+  if (std::isfinite(checkpoint_t_) && fs::exists(files_.ckpt, ec))
+    m << "the last checkpoint, t = " << checkpoint_t_ << " s, is intact (" << files_.ckpt
+      << "); resume with --resume once " << remedy;
+  else
+    m << "no checkpoint was written yet, so there is nothing to resume; run the scene again (--force into "
+      << opt_.outdir << ") once " << remedy;
+  return m.str();
+}
+
 // The output folder with snapshots/, the filming hooks and, for a fresh run,
-// scene.resolved.yaml.  False (reported on log) when the folder or the views cannot be made.
+// scene.resolved.yaml.  False (reported on log) when the views cannot be filmed.
 bool Run::open_folder() {
   std::error_code ec;
-  const bool created = !fs::exists(opt_.outdir, ec);
   fs::create_directories(files_.out / "snapshots", ec);
-  if (ec) {
-    log_ << "magbeads: cannot create " << opt_.outdir << ": " << ec.message() << "\n";
-    return false;
-  }
+  if (ec) throw IoError("create the folder", (files_.out / "snapshots").string(), ec.value());
   hooks_ = opt_.hooks;
   if (!p_.output.views.empty() && opt_.make_hooks) {
     try {
@@ -379,7 +425,7 @@ bool Run::open_folder() {
       if (opt_.resume && hooks_.resume) hooks_.resume(cursor_.film);
     } catch (const std::exception& e) {
       log_ << "magbeads: cannot film the scene's views: " << e.what() << "\n";
-      if (created) fs::remove_all(files_.out, ec);
+      if (created_) fs::remove_all(files_.out, ec);
       return false;
     }
   }
@@ -392,11 +438,11 @@ bool Run::open_folder() {
 void Run::open_observables() {
   if (opt_.resume) {
     if (!fs::exists(files_.csv_part))
-      fs::rename(files_.csv_final, files_.csv_part);  // an interrupted run had finalised it
-    fs::resize_file(files_.csv_part, static_cast<std::uintmax_t>(cursor_.csv_bytes));
+      rename_file(files_.csv_final, files_.csv_part);  // an interrupted run had finalised it
+    truncate_file(files_.csv_part, cursor_.csv_bytes);
   }
-  csv_.open(files_.csv_part, opt_.resume ? std::ios::app : std::ios::trunc);
-  if (!opt_.resume) csv_ << csv_header() << "\n";
+  csv_.open(files_.csv_part, !opt_.resume);
+  if (!opt_.resume) csv_.append(csv_header() + "\n");
   for (std::size_t k = 0; k < cursor_.row_t.size(); ++k) {
     Observables o;
     o.t = cursor_.row_t[k];
@@ -453,7 +499,6 @@ std::int64_t Run::next_event(std::int64_t k) {
 
 // Steps to the end, a numerical failure or a stop signal, with the outputs due on the way.
 void Run::step_loop() {
-  first_step_ = w_.steps();
   auto last_ckpt = std::chrono::steady_clock::now();
   start_ = std::chrono::steady_clock::now();
   g_stop = false;
@@ -507,7 +552,7 @@ void Run::progress(std::int64_t steps, bool final) {
 
 void Run::observe() {
   rows_.push_back(measure(w_, p_.output.central_fraction));
-  csv_ << csv_row(rows_.back()) << "\n";
+  csv_.append(csv_row(rows_.back()) + "\n");
 }
 
 void Run::snapshot(const std::string& name) {
@@ -523,7 +568,7 @@ void Run::film() {
 void Run::checkpoint() {
   csv_.flush();
   RunCursor c;
-  c.csv_bytes = static_cast<std::int64_t>(fs::file_size(files_.csv_part));
+  c.csv_bytes = file_size(files_.csv_part);
   c.snapshots = snap_index_;
   for (const auto& r : rows_) {
     c.row_t.push_back(r.t);
@@ -535,6 +580,7 @@ void Run::checkpoint() {
   if (hooks_.checkpoint) c.film = hooks_.checkpoint();
   if (analysis_.enabled()) c.analysis = analysis_.save_state();
   write_file_atomic(files_.ckpt, encode_checkpoint(w_.state(), c));
+  checkpoint_t_ = w_.time();
 }
 
 // Final outputs, also after a failure or an interruption: nothing is lost.
@@ -544,8 +590,7 @@ void Run::finish_outputs() {
   if (hooks_.finish) hooks_.finish(ckpt_stays);
   if (outcome_ == RunOutcome::ok && (rows_.empty() || rows_.back().t < w_.time())) observe();
   csv_.close();
-  std::error_code ec;
-  fs::rename(files_.csv_part, files_.csv_final, ec);
+  rename_file(files_.csv_part, files_.csv_final);
   snapshot(outcome_ == RunOutcome::numerical ? "failed.xyz" : "final.xyz");
 }
 
@@ -605,11 +650,50 @@ void Run::report() {
 
 }  // namespace
 
-RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log) {
-  // Everything that can fail on bad input happens before a file is written.
+namespace {
+
+// The start of the run in its locked folder.  A folder that another process holds is refused
+// before anything in it is read or written: at once when it holds a lock file, else once the
+// inputs are checked and the folder is made (and the checks are made again under the lock).
+// Everything that can fail on bad input happens before a file is written.  Throws FolderBusy
+// and IoError; false (reported on log) on bad input.
+bool locked_start(const Params& p, const RunOptions& opt, std::ostream& log, Start& start) {
+  const fs::path out(opt.outdir);
+  std::error_code ec;
+  if (opt.resume) {
+    if (has_lock_file(opt.outdir) || fs::exists(out / "scene.resolved.yaml", ec)) lock_folder(opt.outdir);
+    return resume_start(p, opt, log, start);
+  }
+  if (has_lock_file(opt.outdir)) lock_folder(opt.outdir);
+  if (!fresh_start(p, opt, log, start)) return false;
+  start.created = !fs::exists(out, ec);
+  fs::create_directories(out, ec);
+  if (ec) throw IoError("create the folder", opt.outdir, ec.value());
+  lock_folder(opt.outdir);
+  if (const std::string e = check_outdir(opt.outdir, opt.force); !e.empty()) {
+    log << "magbeads: " << e << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log, std::string* why) {
   Start start;
-  if (!(opt.resume ? resume_start(p, opt, log, start) : fresh_start(p, opt, log, start))) return RunOutcome::bad_input;
-  Run run(p, opt, log, std::move(start));
+  auto refused = [&](RunOutcome o, const std::string& message) {
+    log << "magbeads: " << message << "\n";
+    if (why) *why = message;
+    return o;
+  };
+  try {
+    if (!locked_start(p, opt, log, start)) return RunOutcome::bad_input;
+  } catch (const FolderBusy& e) {
+    return refused(RunOutcome::bad_input, e.what());
+  } catch (const IoError& e) {
+    return refused(RunOutcome::io, std::string(e.what()) + "; nothing was written: run again once " + e.remedy());
+  }
+  Run run(p, opt, log, why, std::move(start));
   return run.execute();
 }
 

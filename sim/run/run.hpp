@@ -5,7 +5,12 @@
 //   the simulation library knows nothing of GL) -> summary.json.
 // The output folder holds scene.resolved.yaml, observables.csv, snapshots/ and
 // summary.json.  Every file is written under a temporary name and renamed, and
-// a folder that already holds files is never written into without `force`.
+// a folder that already holds files is never written into without `force`.  The
+// run takes the folder's lock (folder_lock.hpp) before it reads or writes anything
+// there, so a second process on the folder is refused; a file operation that fails
+// (disk full, file-size limit, read-only or vanished folder) stops the run with
+// RunOutcome::io, a message naming the file, the operation and the cause, and the
+// last checkpoint kept for --resume.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +18,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "sim/io/file_io.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/model/params.hpp"
 #include "sim/physics/world.hpp"
@@ -26,6 +32,8 @@ enum class RunOutcome {
   bad_input,    ///< bad scene, bad file, bad output folder: nothing was written
   numerical,    ///< the run became unstable: outputs up to that moment are kept
   interrupted,  ///< request_stop(): the run stopped after a step, outputs finalised
+  io,           ///< a file operation failed (disk full, file-size limit, read-only or vanished folder, I/O error):
+                ///< the run stopped; its last checkpoint, if any, is intact for --resume
 };
 
 /// Where a run stands, for a progress display (RunOptions::progress).
@@ -74,14 +82,16 @@ struct RunOptions {
 /// A plain copy of the world's beads (lab frame), with forces if asked.
 Snapshot take_snapshot(const World& w, bool with_forces);
 
-/// Checks that outdir can be used: absent, empty, or force.  Returns an error message or "".
+/// Checks that outdir can be used: absent, empty (but for a lock file), or force.  Returns an
+/// error message or "".
 std::string check_outdir(const std::string& outdir, bool force);
 
-/// Runs p into opt.outdir; reports what runs and problems on log, progress to opt.progress.
-RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log);
-
-/// Writes text to path atomically: path.tmp, fsync, rename.
-void write_file_atomic(const std::string& path, const std::string& text);
+/// Runs p into opt.outdir, holding the folder's lock (lock_folder()) until this process ends;
+/// reports what runs and problems on log, progress to opt.progress.  A folder another process
+/// holds is refused (bad_input) before anything is read or written there.  When the run does
+/// not end well and why is given, *why is set to the one-line reason of a refused folder or
+/// of an I/O fault.
+RunOutcome run_scene(const Params& p, const RunOptions& opt, std::ostream& log, std::string* why = nullptr);
 
 /// Set by SIGINT/SIGTERM handlers: the run loop stops after the current step.
 void request_stop();

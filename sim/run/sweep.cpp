@@ -12,6 +12,7 @@
 
 #include "sim/analysis/analysis.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/run/folder_lock.hpp"
 
 namespace magbeads::sim {
 
@@ -65,12 +66,13 @@ const std::vector<Column>& columns() {
 }
 
 // The outcomes with the numbers the table records for them (recorded_exit_code()).
-constexpr std::array<std::pair<RunOutcome, int>, 5> kRecordedCodes = {{
+constexpr std::array<std::pair<RunOutcome, int>, 6> kRecordedCodes = {{
     {RunOutcome::ok, 0},
     {RunOutcome::internal, 1},
     {RunOutcome::bad_input, 2},
     {RunOutcome::numerical, 3},
     {RunOutcome::interrupted, 4},
+    {RunOutcome::io, 5},
 }};
 
 // The outcome of a recorded exit code; none for -1 (not run).
@@ -301,6 +303,29 @@ std::string check_sweep_outdir(const Sweep& sw, const SweepOptions& opt) {
   return "";
 }
 
+RunOutcome open_sweep_outdir(const Sweep& sw, const SweepOptions& opt, std::string& message) {
+  const fs::path out(opt.outdir);
+  std::error_code ec;
+  try {
+    // As run_scene(): a held folder is refused at once; the checks are made again under the lock.
+    if (has_lock_file(opt.outdir)) lock_folder(opt.outdir);
+    if (message = check_sweep_outdir(sw, opt); !message.empty()) return RunOutcome::bad_input;
+    fs::create_directories(out, ec);
+    if (ec) throw IoError("create the folder", opt.outdir, ec.value());
+    lock_folder(opt.outdir);
+    if (message = check_sweep_outdir(sw, opt); !message.empty()) return RunOutcome::bad_input;
+    fs::create_directories(out / "logs", ec);
+    if (ec) throw IoError("create the folder", (out / "logs").string(), ec.value());
+  } catch (const FolderBusy& e) {
+    message = e.what();
+    return RunOutcome::bad_input;
+  } catch (const IoError& e) {
+    message = std::string(e.what()) + "; no variant was run: run again once " + e.remedy();
+    return RunOutcome::io;
+  }
+  return RunOutcome::ok;
+}
+
 SweepRow measure_variant(const Sweep& sw, std::size_t index, const std::string& dir) {
   SweepRow r = blank_row(sw, index);
   const fs::path d(dir);
@@ -343,9 +368,9 @@ SweepRow run_variant(const Sweep& sw, std::size_t index, const SweepOptions& opt
   }
   const auto start = std::chrono::steady_clock::now();
   RunOutcome outcome = RunOutcome::internal;
-  std::string error;
+  std::string error, why;
   try {
-    outcome = run_scene(v.params, ro, run_log);
+    outcome = run_scene(v.params, ro, run_log, &why);
   } catch (const std::exception& e) {
     error = e.what();
     run_log << "magbeads: internal error: " << e.what() << "\n";
@@ -357,7 +382,8 @@ SweepRow run_variant(const Sweep& sw, std::size_t index, const SweepOptions& opt
   } else {
     r = blank_row(sw, index);
     r.status = "failed";
-    r.error = error.empty() ? "the run refused to start (see logs/" + v.name + ".log)" : error;
+    // An I/O fault or a folder in use says why; a refused scene or folder, in the run's log.
+    r.error = !error.empty() ? error : !why.empty() ? why : "the run refused to start (see logs/" + v.name + ".log)";
   }
   r.outcome = outcome;
   if (outcome != RunOutcome::ok && r.status == "ok") r.status = "failed";
@@ -447,14 +473,16 @@ int recorded_exit_code(const std::optional<RunOutcome>& outcome) {
 }
 
 RunOutcome sweep_outcome(const std::vector<SweepRow>& rows) {
-  bool failed = false, unfinished = false;
+  bool failed = false, unfinished = false, io = false;
   for (const auto& r : rows) {
     if (r.status == "interrupted" || r.status == "pending")
       unfinished = true;
+    else if (r.outcome == RunOutcome::io)
+      io = true;
     else if (r.status != "ok")
       failed = true;
   }
-  return unfinished ? RunOutcome::interrupted : failed ? RunOutcome::numerical : RunOutcome::ok;
+  return unfinished ? RunOutcome::interrupted : io ? RunOutcome::io : failed ? RunOutcome::numerical : RunOutcome::ok;
 }
 
 }  // namespace magbeads::sim

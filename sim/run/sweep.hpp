@@ -1,10 +1,12 @@
 // Design note: running a sweep (`magbeads sweep`) without knowing how it is spread.
 //
 //   load_sweep() (scene.hpp) -> Sweep: every variant's Params, validated up front
-//   -> check_sweep_outdir() once, before anything is written
+//   -> open_sweep_outdir() once, before anything is written: the folder's lock (held until
+//      the process ends), its checks and logs/
 //   -> run_variant() for each variant this process owns: run_scene() into
-//      OUTDIR/<variant name>/, or, with resume, continue it from its checkpoint or skip it
-//      when it has finished; a failure becomes the row's status, never an exception
+//      OUTDIR/<variant name>/ (which takes that folder's lock), or, with resume, continue it
+//      from its checkpoint or skip it when it has finished; a failure becomes the row's
+//      status, never an exception
 //   -> rows gathered (by the caller: one process, or MPI rank 0)
 //   -> write_sweep_table(): OUTDIR/sweep.csv and OUTDIR/sweep.json, atomically.
 // The MPI glue lives in app/sweep.cpp; this file knows nothing of MPI.  A row travels
@@ -32,7 +34,7 @@ struct SweepRow {
   std::string variant;                ///< folder name under the sweep's folder
   std::vector<std::string> values;    ///< swept values as written ("1.2 mm")
   std::vector<double> si;             ///< swept values in SI units, NaN when not one number
-  std::string status = "pending";     ///< ok | failed | interrupted | pending (not run)
+  std::string status = "pending";     ///< ok | failed (numerical, I/O or refused) | interrupted | pending (not run)
   std::optional<RunOutcome> outcome;  ///< how the run ended; none when it was not run
   std::string error;                  ///< why it failed
   double wall_s = nan;                ///< wall-clock time of the run that finished the variant [s]
@@ -84,6 +86,14 @@ struct SweepOptions {
 /// in it was run with that variant's scene.  Returns "" or what is wrong.
 std::string check_sweep_outdir(const Sweep& sw, const SweepOptions& opt);
 
+/// Makes the sweep's folder ready: takes its lock for the rest of this process (a folder
+/// another process holds is refused before anything is read or written there), checks it
+/// (check_sweep_outdir()) and makes it and its logs/.  Returns ok, bad_input (refused: the
+/// folder is in use, or check_sweep_outdir() said no) or io (a file operation failed), with
+/// the reason in message.  One process of a sweep calls it (MPI rank 0): the others share
+/// its folder under its lock, and each variant's folder is locked by the rank that runs it.
+RunOutcome open_sweep_outdir(const Sweep& sw, const SweepOptions& opt, std::string& message);
+
 /// Runs variant index of sw into opt.outdir/<name> (opt.outdir must exist); with resume,
 /// continues it from its checkpoint, skips it when it finished (ok or failed) and runs it
 /// afresh when it never reached a checkpoint.  The run's own log goes to run_log.  Never
@@ -104,12 +114,13 @@ std::vector<SweepRow> pending_rows(const Sweep& sw);
 void write_sweep_table(const Sweep& sw, const std::vector<SweepRow>& rows, const SweepOptions& opt, int ranks);
 
 /// The sweep's outcome: ok when every variant is ok, interrupted when one was interrupted or
-/// not run, else numerical (some variant failed).
+/// not run, else io when one met an I/O fault (--resume runs it again), else numerical (some
+/// variant failed).
 RunOutcome sweep_outcome(const std::vector<SweepRow>& rows);
 
 /// The number sweep.csv and sweep.json record in a row's exit_code column: the exit code of
 /// `magbeads run` for the outcome (app/exit_code.hpp: 0 ok, 1 internal, 2 bad input,
-/// 3 numerical, 4 interrupted), -1 for a variant not run.
+/// 3 numerical, 4 interrupted, 5 I/O fault), -1 for a variant not run.
 int recorded_exit_code(const std::optional<RunOutcome>& outcome);
 
 }  // namespace magbeads::sim

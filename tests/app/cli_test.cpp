@@ -1,11 +1,14 @@
 // The `magbeads` command end to end: exit codes, files written (or not), reproducibility.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,9 +24,10 @@ namespace fs = std::filesystem;
 namespace {
 
 using magbeads::test::kBin;
+using magbeads::test::killed_by_sigkill;
 using magbeads::test::kSrc;
 using magbeads::test::scene;
-using magbeads::test::signal_after;
+using magbeads::test::signal_when;
 using magbeads::test::slurp;
 
 int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("cli", cmd, log); }
@@ -39,6 +43,49 @@ std::string without_performance(const std::string& json) {
   return json.substr(0, a) + json.substr(e == std::string::npos ? json.size() : e + 1);
 }
 fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("cli", name); }
+
+// The pid a folder's lock file names ("" when none).
+std::string lock_pid(const fs::path& dir) {
+  const std::string t = slurp(dir / ".magbeads.lock");
+  const std::size_t k = t.find("pid ");
+  return k == std::string::npos ? "" : t.substr(k + 4, t.find('\n', k) - k - 4);
+}
+
+// Every file under dir with its size and modification time: equal listings, untouched files.
+std::string listing(const fs::path& dir) {
+  std::string out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    out += e.path().string();
+    if (e.is_regular_file()) {
+      std::ostringstream size_and_time;
+      size_and_time << ' ' << e.file_size() << ' ' << fs::last_write_time(e.path()).time_since_epoch().count();
+      out += size_and_time.str();
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// The temporary files (*.tmp) under dir.
+std::string temporary_files(const fs::path& dir) {
+  std::string out;
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
+    if (e.path().extension() == ".tmp") out += e.path().string() + "\n";
+  return out;
+}
+
+std::string host_name() {
+  char host[256] = "";
+  ::gethostname(host, sizeof host);
+  return host;
+}
+
+// What a process refused on a folder held by `pid` says.
+std::string in_use(const fs::path& dir, const std::string& pid) {
+  return dir.string() + " is in use by another magbeads process: pid " + pid + " on host " + host_name() +
+         ", holding it since ";
+}
 
 }  // namespace
 
@@ -63,8 +110,11 @@ TEST(Cli, RunWritesEveryOutput) {
 
 TEST(Cli, SameSceneTwiceIsBitIdenticalAndResolvedSceneReproducesTheRun) {
   const fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
-  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + a.string()), 0);
-  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + b.string() + " --threads 1"), 0);
+  std::string log;
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + a.string(), &log), 0);
+  EXPECT_NE(log.find("on 1 thread(s)"), std::string::npos) << "a 60-bead scene runs on one thread: " << log;
+  ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + b.string() + " --threads 2", &log), 0);
+  EXPECT_NE(log.find("on 2 thread(s)"), std::string::npos) << log;
   ASSERT_EQ(sh(kBin + " run " + (a / "scene.resolved.yaml").string() + " -o " + c.string()), 0);
   const std::string fa = slurp(a / "snapshots" / "final.xyz");
   ASSERT_FALSE(fa.empty());
@@ -302,7 +352,7 @@ TEST(Cli, InterruptFinishesTheStepFinalisesOutputsAndExitsFour) {
 #else
   const std::string view;  // a build without the renderer refuses views (exit 2)
 #endif
-  const int rc = sh(signal_after("INT", "0.5", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
+  const int rc = sh(signal_when("INT", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
                         d.string() + " --set run.duration=100s" + view,
                     &log);
   EXPECT_EQ(rc, 4) << log;
@@ -410,27 +460,29 @@ TEST(Cli, RenderCropsAWindowSlabsASideViewAndRefusesABadCrop) {
 const std::string kLong =
     " --set run.duration=2s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.5s";
 
-TEST(Cli, KillNineAtRandomMomentsThenResumeIsBitIdentical) {
+// kill -9 while the run holds its folder's lock, keyed on files the run writes (its first
+// checkpoint, then two snapshots far from its end), then --resume: the kernel dropped the lock
+// with the process, so the lock file left behind blocks nothing, and the outputs are those of
+// an uninterrupted run.
+TEST(Cli, KillNineThenResumeIsBitIdenticalAndLeavesNoStaleLock) {
   const fs::path ref = fresh_dir("resume_ref");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
   EXPECT_FALSE(fs::exists(ref / "checkpoint.bin")) << "a finished run keeps no checkpoint";
-  int resumed = 0;
-  for (const char* when : {"0", "0.3", "0.9"}) {  // seconds after the first checkpoint
-    const fs::path d = fresh_dir(std::string("resume_kill_") + when);
+  for (const char* when : {"checkpoint.bin", "snapshots/snap_000001.xyz", "snapshots/snap_000002.xyz"}) {
+    const fs::path d = fresh_dir(std::string("resume_kill_") + fs::path(when).stem().string());
     std::string log;
-    const int rc = sh(signal_after("KILL", when, d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
-                          d.string() + kLong,
-                      &log);
-    if (rc == 0) continue;  // this machine finished first: nothing to resume
-    ++resumed;
-    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed at " << when << " s before any checkpoint";
+    ASSERT_EQ(
+        sh(signal_when("KILL", d / when) + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong, &log),
+        killed_by_sigkill)
+        << "killed when " << when << " appeared: " << log;
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed when " << when << " appeared";
+    ASSERT_NE(slurp(d / ".magbeads.lock").find("pid "), std::string::npos) << "the killed run's lock file stays";
     ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 0) << log;
     EXPECT_NE(log.find("from step"), std::string::npos) << log;
-    EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << "killed at " << when << " s";
+    EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << "killed when " << when << " appeared";
     for (const char* f : {"final.xyz", "snap_000001.xyz", "snap_000004.xyz"})
-      EXPECT_EQ(slurp(ref / "snapshots" / f), slurp(d / "snapshots" / f)) << f << ", killed at " << when << " s";
+      EXPECT_EQ(slurp(ref / "snapshots" / f), slurp(d / "snapshots" / f)) << f << ", killed when " << when;
   }
-  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
 }
 
 // A run with analysis: (velocity PDFs, structure samples, g(rho), wedge angles) killed before
@@ -444,40 +496,34 @@ TEST(Cli, KillNineBeforeAndInsideTheAnalysisWindowThenResumeIsBitIdentical) {
                                           "g_rho.csv",       "theta.csv",        "wedges.csv"};
   const std::string structure = slurp(ref / "structure.csv");
   ASSERT_GT(std::count(structure.begin(), structure.end(), '\n'), 2) << "the window holds samples";
-  // The window opens at t = 0.5 s, as snap_000002.xyz is written; the first checkpoint is at 1 ms.
-  const std::vector<std::pair<std::string, std::string>> kills = {{"checkpoint.bin", "0"},
-                                                                  {"snapshots/snap_000001.xyz", "0"},
-                                                                  {"snapshots/snap_000002.xyz", "0"},
-                                                                  {"snapshots/snap_000002.xyz", "0.3"},
-                                                                  {"snapshots/snap_000003.xyz", "0"}};
-  int resumed = 0;
+  // The window opens at t = 0.5 s, as snap_000002.xyz is written; the first checkpoint is at
+  // 1 ms, snap_000001.xyz at 0.25 s and snap_000003.xyz, inside the window, at 0.75 s.
+  const std::vector<std::string> kills = {"checkpoint.bin", "snapshots/snap_000001.xyz", "snapshots/snap_000002.xyz",
+                                          "snapshots/snap_000003.xyz"};
   for (std::size_t k = 0; k < kills.size(); ++k) {
-    const auto& [file, when] = kills[k];
+    const std::string& file = kills[k];
     const fs::path d = fresh_dir("analysis_kill_" + std::to_string(k));
     std::string log;
-    const int rc = sh(signal_after("KILL", when, d / file) + kBin + " run " + sc + " -o " + d.string(), &log);
-    if (rc == 0) continue;  // this machine finished first: nothing to resume
-    ++resumed;
-    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed " << when << " s after " << file;
+    ASSERT_EQ(sh(signal_when("KILL", d / file) + kBin + " run " + sc + " -o " + d.string(), &log), killed_by_sigkill)
+        << "killed when " << file << " appeared: " << log;
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed when " << file << " appeared";
     ASSERT_EQ(sh(kBin + " run " + sc + " -o " + d.string() + " --resume", &log), 0) << log;
     EXPECT_NE(log.find("from step"), std::string::npos) << log;
-    for (const std::string& f : files)
-      EXPECT_EQ(slurp(ref / f), slurp(d / f)) << f << ", killed " << when << " s after " << file;
+    for (const std::string& f : files) EXPECT_EQ(slurp(ref / f), slurp(d / f)) << f << ", killed when " << file;
     EXPECT_EQ(without_performance(slurp(ref / "summary.json")), without_performance(slurp(d / "summary.json")))
-        << "killed " << when << " s after " << file;
+        << "killed when " << file << " appeared";
     EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
   }
-  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
 }
 
 TEST(Cli, InterruptThenResumeIsBitIdentical) {
   const fs::path ref = fresh_dir("resume_int_ref"), d = fresh_dir("resume_int");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kLong), 0);
   std::string log;
-  const int rc = sh(signal_after("INT", "0.3", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
-                        d.string() + kLong,
-                    &log);
-  ASSERT_EQ(rc, 4) << "the 2 s run should still be going 0.3 s after its first checkpoint: " << log;
+  const int rc =
+      sh(signal_when("INT", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong,
+         &log);
+  ASSERT_EQ(rc, 4) << "the 2 s run should still be going at its first checkpoint: " << log;
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 0) << log;
   EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
   EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
@@ -493,17 +539,19 @@ TEST(Cli, ResumeAcceptsAnyThreadCount) {
   for (const auto& [first, second] : {std::pair{"2", "1"}, std::pair{"1", "2"}}) {
     const fs::path d = fresh_dir(std::string("resume_threads_") + first);
     std::string log;
-    const int rc = sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
-                          d.string() + kShort + " --threads " + first,
-                      &log);
-    if (rc == 0) continue;  // finished before the kill: nothing to resume
+    // Killed as the snapshot at t = 0.2 s appears, half way.
+    ASSERT_EQ(sh(signal_when("KILL", d / "snapshots" / "snap_000002.xyz") + kBin + " run " + scene("tiny.yaml") +
+                     " -o " + d.string() + kShort + " --threads " + first,
+                 &log),
+              killed_by_sigkill)
+        << log;
     ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << log;
     ASSERT_EQ(
         sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kShort + " --resume --threads " + second, &log),
         0)
         << "started on " << first << " thread(s), resumed on " << second << ":\n"
         << log;
-    EXPECT_NE(log.find("from step"), std::string::npos) << log;
+    EXPECT_NE(log.find(std::string("on ") + second + " thread(s), from step"), std::string::npos) << log;
     EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv")) << first << " -> " << second;
     EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"))
         << first << " -> " << second;
@@ -513,9 +561,9 @@ TEST(Cli, ResumeAcceptsAnyThreadCount) {
 TEST(Cli, ResumeRefusesWhatItCannotContinue) {
   const fs::path d = fresh_dir("resume_bad");
   std::string log;
-  ASSERT_NE(sh(signal_after("KILL", "0.1", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
-               d.string() + kLong),
-            0);
+  ASSERT_EQ(
+      sh(signal_when("KILL", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong),
+      killed_by_sigkill);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
   const std::string csv_before = slurp(d / "observables.csv.part");
   // Another scene than the one the folder was run with.
@@ -544,12 +592,187 @@ TEST(Cli, WallClockCheckpointsResumeBitIdentically) {
       " --set run.duration=2s --set output.checkpoint_interval=0 --set output.checkpoint_wall_interval=0.1s";
   const fs::path ref = fresh_dir("wall_ref"), d = fresh_dir("wall_kill");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + opts), 0);
-  ASSERT_NE(sh(signal_after("KILL", "0.15", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " +
-               d.string() + opts),
-            0);
+  // Killed as its first checkpoint, taken on the wall clock, appears.
+  ASSERT_EQ(
+      sh(signal_when("KILL", d / "checkpoint.bin") + kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts),
+      killed_by_sigkill);
   ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
   std::string log;
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + opts + " --resume", &log), 0) << log;
+  EXPECT_NE(log.find("from step"), std::string::npos) << log;
   EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
   EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
+}
+
+// A shorter run for the tests of faults: 300 rows of observables (about 41 kB), a checkpoint
+// every 100 steps, snapshots every 0.1 s.
+const std::string kMid =
+    " --set run.duration=0.3s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.1s";
+
+// Two processes on one folder.  A run is stopped (SIGSTOP: alive, holding its lock, writing
+// nothing) at its first checkpoint; a second run, a second --force run and a --resume of that
+// folder are each refused at once with exit 2, naming the folder and the live run's pid and
+// host, and touch nothing.  The live run is then killed with -9 while it holds the lock and
+// resumed; a second --resume of the resuming run is refused the same way, naming the new
+// holder; the resumed run ends bit for bit as an uninterrupted run.
+TEST(Cli, ASecondProcessOnALiveRunsFolderExitsTwoAndTouchesNothing) {
+  const fs::path ref = fresh_dir("lock_ref"), d = fresh_dir("lock_live");
+  const std::string run = kBin + " run " + scene("tiny.yaml") + " -o ";
+  ASSERT_EQ(sh(run + ref.string() + kMid), 0);
+  std::string first_pid;
+  {
+    magbeads::test::Background live("cli", run + d.string() + kMid);
+    ASSERT_TRUE(magbeads::test::wait_for_file(d / "checkpoint.bin")) << "the run wrote no checkpoint";
+    live.signal(SIGSTOP);
+    first_pid = lock_pid(d);
+    ASSERT_FALSE(first_pid.empty()) << slurp(d / ".magbeads.lock");
+    ASSERT_NE(slurp("/proc/" + first_pid + "/cmdline").find(d.string()), std::string::npos)
+        << "the lock file names the live run";
+    const std::string before = listing(d);
+    for (const std::string extra : {" --resume", " --force", ""}) {
+      std::string log;
+      EXPECT_EQ(sh(run + d.string() + kMid + extra, &log), 2) << extra << ": " << log;
+      EXPECT_NE(log.find(in_use(d, first_pid)), std::string::npos) << extra << ": " << log;
+    }
+    EXPECT_EQ(before, listing(d)) << "a refused process touched the folder";
+    live.signal(SIGKILL);  // kill -9 while it holds the lock
+    EXPECT_EQ(live.wait(), -1);
+  }
+  magbeads::test::Background resumed("cli", run + d.string() + kMid + " --resume");
+  // The resumed run names itself in the lock file as soon as it holds it.
+  for (int k = 0; k < 24000 && (lock_pid(d).empty() || lock_pid(d) == first_pid); ++k) ::usleep(5000);
+  resumed.signal(SIGSTOP);
+  const std::string second_pid = lock_pid(d);
+  ASSERT_NE(second_pid, first_pid) << "the killed run's lock blocked the resume";
+  std::string log;
+  EXPECT_EQ(sh(run + d.string() + kMid + " --resume", &log), 2) << log;
+  EXPECT_NE(log.find(in_use(d, second_pid)), std::string::npos) << log;
+  resumed.signal(SIGCONT);
+  ASSERT_EQ(resumed.wait(&log), 0) << log;
+  EXPECT_NE(log.find("from step"), std::string::npos) << log;
+  EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
+  for (const char* f : {"final.xyz", "snap_000001.xyz", "snap_000002.xyz"})
+    EXPECT_EQ(slurp(ref / "snapshots" / f), slurp(d / "snapshots" / f)) << f;
+}
+
+// A file-size limit (EFBIG, the fault of a full disk without its privileges) stops the run
+// with exit 5 and a message that names the file, the operation and the cause, and which
+// checkpoint is intact; no temporary file stays, and --resume without the limit ends bit for
+// bit as an uninterrupted run.  First the growing observables.csv.part crosses the limit,
+// then, in a run whose observables are sparse, the checkpoint itself.
+TEST(Cli, AFileSizeLimitStopsTheRunWithExitFiveAndResumeIsBitIdentical) {
+  const std::string run = kBin + " run " + scene("tiny.yaml") + " -o ";
+  const fs::path ref = fresh_dir("efbig_ref"), d = fresh_dir("efbig_csv");
+  ASSERT_EQ(sh(run + ref.string() + kMid), 0);
+  std::string log;
+  int rc = 0;
+  {
+    const magbeads::test::FileSizeLimit limit(24 * 1024);
+    rc = sh(run + d.string() + kMid, &log);
+  }
+  ASSERT_EQ(rc, 5) << log;
+  EXPECT_NE(log.find("cannot write " + (d / "observables.csv.part").string() + ": File too large (EFBIG); "),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("the last checkpoint, t = "), std::string::npos) << log;
+  EXPECT_NE(log.find(" s, is intact (" + (d / "checkpoint.bin").string() +
+                     "); resume with --resume once the file-size limit (ulimit -f) allows larger files"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(temporary_files(d), "");
+  ASSERT_EQ(sh(run + d.string() + kMid + " --resume", &log), 0) << log;
+  EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
+  for (const char* f : {"final.xyz", "snap_000001.xyz", "snap_000002.xyz"})
+    EXPECT_EQ(slurp(ref / "snapshots" / f), slurp(d / "snapshots" / f)) << f;
+
+  // The checkpoint crosses the limit: it grows by the times and energies of every row (24 bytes
+  // a row), the observables file by about 200, so with a row every 10 ms and a checkpoint
+  // every 1 ms, a limit a little above the first checkpoint is met by a later checkpoint first.
+  const std::string sparse =
+      " --set run.duration=0.2s --set output.observables_interval=10ms --set output.checkpoint_interval=1ms"
+      " --set output.snapshot_interval=0.1s";
+  const fs::path sref = fresh_dir("efbig_ckpt_ref"), c = fresh_dir("efbig_ckpt");
+  ASSERT_EQ(sh(run + sref.string() + sparse), 0);
+  ASSERT_EQ(sh(signal_when("KILL", c / "checkpoint.bin") + run + c.string() + sparse), killed_by_sigkill);
+  const auto first = fs::file_size(c / "checkpoint.bin");
+  {
+    const magbeads::test::FileSizeLimit limit(first + 100);
+    rc = sh(run + c.string() + sparse + " --resume", &log);
+  }
+  ASSERT_EQ(rc, 5) << log;
+  EXPECT_NE(log.find("cannot write " + (c / "checkpoint.bin.tmp").string() +
+                     ": File too large (EFBIG); the last "
+                     "checkpoint, t = "),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(temporary_files(c), "") << "the partial checkpoint stayed behind";
+  ASSERT_EQ(sh(run + c.string() + sparse + " --resume", &log), 0) << log;
+  EXPECT_EQ(slurp(sref / "observables.csv"), slurp(c / "observables.csv"));
+  for (const char* f : {"final.xyz", "snap_000001.xyz"})
+    EXPECT_EQ(slurp(sref / "snapshots" / f), slurp(c / "snapshots" / f)) << f;
+}
+
+// A folder made read-only under a run stops it with exit 5 (EACCES), the last checkpoint
+// intact; made writable again, --resume ends bit for bit as an uninterrupted run.  A run into a
+// read-only folder writes nothing.  Root writes into read-only folders anyway: as root, the runs
+// of this test are those of the unprivileged user nobody (setpriv).
+TEST(Cli, AFolderMadeReadOnlyUnderARunStopsItWithExitFiveAndResumeIsBitIdentical) {
+  std::string as_user;
+  if (::geteuid() == 0) {
+    if (sh("setpriv --version") != 0)
+      GTEST_SKIP() << "running as root without setpriv: no read-only folder can be made";
+    as_user = "setpriv --reuid=nobody --regid=nogroup --clear-groups ";
+  }
+  const std::string run = kBin + " run " + scene("tiny.yaml") + " -o ";
+  const fs::path ref = fresh_dir("ro_ref"), base = fresh_dir("ro");
+  ASSERT_EQ(sh(run + ref.string() + kMid), 0);
+  fs::create_directories(base);
+  fs::permissions(base, fs::perms::all);  // the user's folder
+  const fs::path d = base / "run";
+  std::string log;
+  {
+    magbeads::test::Background live("cli", as_user + run + d.string() + kMid);
+    ASSERT_TRUE(magbeads::test::wait_for_file(d / "checkpoint.bin")) << "the run wrote no checkpoint";
+    live.signal(SIGSTOP);
+    fs::permissions(d, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                    fs::perm_options::remove);
+    live.signal(SIGCONT);
+    ASSERT_EQ(live.wait(&log), 5) << log;
+  }
+  EXPECT_NE(log.find("cannot create " + (d / "checkpoint.bin.tmp").string() +
+                     ": Permission denied (EACCES); the last "
+                     "checkpoint, t = "),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("resume with --resume once the folder is writable again"), std::string::npos) << log;
+  fs::permissions(d, fs::perms::owner_write, fs::perm_options::add);
+  ASSERT_EQ(sh(as_user + run + d.string() + kMid + " --resume", &log), 0) << log;
+  EXPECT_EQ(slurp(ref / "observables.csv"), slurp(d / "observables.csv"));
+  EXPECT_EQ(slurp(ref / "snapshots" / "final.xyz"), slurp(d / "snapshots" / "final.xyz"));
+  // A new run inside a read-only folder: refused before anything is written.
+  fs::permissions(base, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                  fs::perm_options::remove);
+  EXPECT_EQ(sh(as_user + run + (base / "new").string() + kMid, &log), 5) << log;
+  EXPECT_NE(log.find("Permission denied (EACCES); nothing was written"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(base / "new"));
+  fs::permissions(base, fs::perms::owner_write, fs::perm_options::add);
+}
+
+// The output folder removed under a live run: the run stops with exit 5 at its next write,
+// says that the folder and its checkpoint are gone and that the scene must run again, and
+// makes nothing again in its place.
+TEST(Cli, AFolderRemovedUnderARunStopsItWithExitFiveSayingNothingIsLeft) {
+  const fs::path d = fresh_dir("removed");
+  std::string log;
+  magbeads::test::Background live("cli", kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kMid);
+  ASSERT_TRUE(magbeads::test::wait_for_file(d / "checkpoint.bin")) << "the run wrote no checkpoint";
+  live.signal(SIGSTOP);
+  fs::remove_all(d);
+  live.signal(SIGCONT);
+  ASSERT_EQ(live.wait(&log), 5) << log;
+  EXPECT_NE(log.find("No such file or directory (ENOENT); the output folder " + d.string() +
+                     " is gone, and its checkpoint with it: nothing is left to resume; run the scene again"),
+            std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(d)) << "the stopped run made its folder again";
 }

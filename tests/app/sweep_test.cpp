@@ -1,6 +1,8 @@
 // `magbeads sweep` end to end: the table's rows and values, a failing variant, bad values
 // refused up front, --resume, and mpirun -np 2 giving the serial table bit for bit.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -57,6 +59,31 @@ std::size_t column(const Table& t, const std::string& name) {
   EXPECT_NE(it, t.at(0).end()) << "no column " << name;
   return static_cast<std::size_t>(it - t.at(0).begin());
 }
+// The pid a folder's lock file names ("" when none).
+std::string lock_pid(const fs::path& dir) {
+  const std::string t = slurp(dir / ".magbeads.lock");
+  const std::size_t k = t.find("pid ");
+  return k == std::string::npos ? "" : t.substr(k + 4, t.find('\n', k) - k - 4);
+}
+
+// What a process refused on a folder held by `pid` (on this machine) says.
+std::string in_use(const fs::path& dir, const std::string& pid) {
+  char host[256] = "";
+  ::gethostname(host, sizeof host);
+  return dir.string() + " is in use by another magbeads process: pid " + pid + " on host " + host +
+         ", holding it since ";
+}
+
+// The options of mpirun for K ranks on this machine (as root too, and beyond its cores).
+std::string mpirun(int ranks) {
+  // Under AddressSanitizer, Open MPI's own allocations at MPI_Finalize (some from plugins it
+  // has unloaded, so no suppression can name them) would fail the ranks' leak check: the
+  // ranks run without it; every other test keeps it.
+  const bool asan = std::getenv("ASAN_OPTIONS") != nullptr;
+  return std::string(asan ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "") + kMpiexec +
+         (asan ? " -x ASAN_OPTIONS" : "") + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+}
+
 // The table without its wall times, which are the only cells allowed to differ between runs.
 Table without_wall(Table t) {
   const std::size_t w = column(t, "wall_s");
@@ -157,8 +184,8 @@ TEST(Sweep, StarsAndChainsColumnsAreTheWindowMeansWhenTheRunsHaveThem) {
 // The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it.
 TEST(Sweep, TheTableRecordsTheCommandsExitCodes) {
   using magbeads::sim::RunOutcome;
-  for (const RunOutcome o :
-       {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical, RunOutcome::interrupted})
+  for (const RunOutcome o : {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical,
+                             RunOutcome::interrupted, RunOutcome::io})
     EXPECT_EQ(magbeads::sim::recorded_exit_code(o), magbeads::app::exit_code(o));
   EXPECT_EQ(magbeads::sim::recorded_exit_code(std::nullopt), -1) << "not run";
 }
@@ -217,37 +244,49 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(d));
 }
 
+// A sweep killed with -9 as the first variant's first checkpoint appears resumes that variant
+// and runs the second; one killed as the second variant's first checkpoint appears keeps the
+// finished first variant as it was and resumes the second.  Both end with the table and the
+// final states of an uninterrupted sweep.
 TEST(Sweep, ResumeContinuesUnfinishedVariantsAndKeepsFinishedOnes) {
   const std::string opts =
       " --set run.duration=1s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
       " --set cell.h=1.8mm";
   const fs::path ref = fresh_dir("resume_ref");
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
-  int resumed = 0;
-  for (const char* when : {"0", "0.8"}) {  // seconds after the first variant's first checkpoint
-    const fs::path d = fresh_dir(std::string("resume_") + when);
-    if (sh(magbeads::test::signal_after("KILL", when, d / "run.seed=1" / "checkpoint.bin") + kBin + " sweep " +
-           scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
-      continue;  // finished before the kill: nothing to resume
-    ++resumed;
-    const fs::path first = d / "run.seed=1";
-    const bool first_done = fs::exists(first / "summary.json") && !fs::exists(first / "checkpoint.bin");
+  for (const char* killed : {"run.seed=1", "run.seed=2"}) {  // the variant whose first checkpoint ends the sweep
+    const fs::path d = fresh_dir(std::string("resume_") + killed);
+    ASSERT_EQ(sh(magbeads::test::signal_when("KILL", d / killed / "checkpoint.bin") + kBin + " sweep " +
+                 scene("tiny_sweep.yaml") + " -o " + d.string() + opts),
+              magbeads::test::killed_by_sigkill)
+        << "killed at the first checkpoint of " << killed;
+    const fs::path first = d / "run.seed=1", second = d / "run.seed=2";
+    ASSERT_TRUE(fs::exists(d / killed / "checkpoint.bin"));
+    const bool keep_first = std::string(killed) == "run.seed=2";
+    if (keep_first) {
+      ASSERT_TRUE(fs::exists(first / "summary.json")) << "the first variant had finished";
+      ASSERT_FALSE(fs::exists(first / "checkpoint.bin"));
+    } else {
+      ASSERT_FALSE(fs::exists(second)) << "the second variant had not started";
+    }
     const std::string first_summary = slurp(first / "summary.json");
     std::string log;
     ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0)
         << log;
+    EXPECT_NE(slurp(d / "logs" / (std::string(killed) + ".log")).find("from step"), std::string::npos)
+        << "the killed variant was not resumed";
     EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv")))
-        << "killed at " << when;
+        << "killed at the first checkpoint of " << killed;
     for (const char* v : {"run.seed=1", "run.seed=2"})
       EXPECT_EQ(slurp(ref / v / "snapshots" / "final.xyz"), slurp(d / v / "snapshots" / "final.xyz")) << v;
-    if (first_done) {
+    if (keep_first) {
       EXPECT_EQ(first_summary, slurp(first / "summary.json")) << "a finished variant was run again";
     }
   }
-  EXPECT_GT(resumed, 0) << "every sweep finished before its kill: nothing was tested";
 }
 
-// A sweep of a scene with analysis: resumes too, every variant's analysis files bit for bit.
+// A sweep of a scene with analysis: resumes too, every variant's analysis files bit for bit,
+// killed at the first checkpoint of either variant.
 TEST(Sweep, ResumeContinuesVariantsWithAnalysis) {
   const std::string opts =
       " --set run.duration=0.6s --set output.checkpoint_interval=1ms --set 'sweep={run.seed: [1, 2]}'"
@@ -256,26 +295,26 @@ TEST(Sweep, ResumeContinuesVariantsWithAnalysis) {
       " --set analysis.theta=true";
   const fs::path ref = fresh_dir("analysis_ref");
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + ref.string() + opts), 0);
-  int resumed = 0;
-  for (const char* when : {"0", "1.5"}) {  // seconds after the first variant's first checkpoint
-    const fs::path d = fresh_dir(std::string("analysis_") + when);
-    if (sh(magbeads::test::signal_after("KILL", when, d / "run.seed=1" / "checkpoint.bin") + kBin + " sweep " +
-           scene("tiny_sweep.yaml") + " -o " + d.string() + opts) == 0)
-      continue;  // finished before the kill: nothing to resume
-    ++resumed;
+  for (const char* killed : {"run.seed=1", "run.seed=2"}) {
+    const fs::path d = fresh_dir(std::string("analysis_") + killed);
+    ASSERT_EQ(sh(magbeads::test::signal_when("KILL", d / killed / "checkpoint.bin") + kBin + " sweep " +
+                 scene("tiny_sweep.yaml") + " -o " + d.string() + opts),
+              magbeads::test::killed_by_sigkill)
+        << "killed at the first checkpoint of " << killed;
     std::string log;
     ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + opts + " --resume", &log), 0)
         << log;
+    EXPECT_NE(slurp(d / "logs" / (std::string(killed) + ".log")).find("from step"), std::string::npos)
+        << "the killed variant was not resumed";
     EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv")))
-        << "killed at " << when;
+        << "killed at the first checkpoint of " << killed;
     for (const char* v : {"run.seed=1", "run.seed=2"})
       for (const char* f :
            {"structure.csv", "velocity_pdf.csv", "g_rho.csv", "theta.csv", "wedges.csv", "observables.csv"}) {
         ASSERT_TRUE(fs::exists(ref / v / f)) << v << "/" << f;
-        EXPECT_EQ(slurp(ref / v / f), slurp(d / v / f)) << v << "/" << f << ", killed at " << when;
+        EXPECT_EQ(slurp(ref / v / f), slurp(d / v / f)) << v << "/" << f << ", killed in " << killed;
       }
   }
-  EXPECT_GT(resumed, 0) << "every sweep finished before its kill: nothing was tested";
 }
 
 TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
@@ -283,17 +322,7 @@ TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
   const fs::path serial = fresh_dir("serial"), mpi = fresh_dir("mpi");
   std::string log;
   ASSERT_EQ(sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + serial.string(), &log), 0) << log;
-  // Under AddressSanitizer, Open MPI's own allocations at MPI_Finalize (some from plugins it
-  // has unloaded, so no suppression can name them) would fail the ranks' leak check: the
-  // ranks run without it; every other test keeps it.
-  const std::string no_mpi_leak_check =
-      std::getenv("ASAN_OPTIONS") ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "";
-  const std::string forward = no_mpi_leak_check.empty() ? "" : " -x ASAN_OPTIONS";
-  ASSERT_EQ(sh(no_mpi_leak_check + kMpiexec + forward + " --allow-run-as-root --oversubscribe -np 2 " + kBin +
-                   " sweep " + scene("tiny_sweep.yaml") + " -o " + mpi.string(),
-               &log),
-            0)
-      << log;
+  ASSERT_EQ(sh(mpirun(2) + kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + mpi.string(), &log), 0) << log;
   EXPECT_NE(log.find("on 2 MPI ranks"), std::string::npos) << log;
   EXPECT_NE(log.find("[rank 1]"), std::string::npos) << "rank 1 ran no variant: " << log;
   const Table a = read_csv(serial / "sweep.csv"), b = read_csv(mpi / "sweep.csv");
@@ -301,4 +330,112 @@ TEST(Sweep, MpirunTwoRanksGivesTheSerialTable) {
   EXPECT_EQ(without_wall(a), without_wall(b));
   for (std::size_t i = 1; i < a.size(); ++i)
     EXPECT_EQ(slurp(serial / a[i][0] / "snapshots" / "final.xyz"), slurp(mpi / a[i][0] / "snapshots" / "final.xyz"));
+}
+
+// Two processes on one sweep.  A sweep is stopped (SIGSTOP: alive, holding its locks, writing
+// nothing) at its first variant's first checkpoint; a second sweep (with --resume, with
+// --force) of its folder is refused at once with exit 2, naming the folder and the live
+// sweep's pid, and so is a `run --resume` of the variant it is running; nothing is touched,
+// and the live sweep ends with the table of a sweep that ran alone.
+TEST(Sweep, ASecondSweepOrRunOnALiveSweepsFoldersExitsTwo) {
+  const std::string opts =
+      " --set 'sweep={run.seed: [1, 2]}' --set cell.h=1.8mm --set run.duration=0.1s"
+      " --set output.checkpoint_interval=1ms";
+  const std::string sweep = kBin + " sweep " + scene("tiny_sweep.yaml") + " -o ";
+  const fs::path ref = fresh_dir("lock_ref"), d = fresh_dir("lock_live");
+  ASSERT_EQ(sh(sweep + ref.string() + opts), 0);
+  magbeads::test::Background live("sweep", sweep + d.string() + opts);
+  const fs::path variant = d / "run.seed=1";
+  ASSERT_TRUE(magbeads::test::wait_for_file(variant / "checkpoint.bin"));
+  live.signal(SIGSTOP);
+  const std::string pid = lock_pid(d);
+  ASSERT_FALSE(pid.empty());
+  EXPECT_EQ(lock_pid(variant), pid) << "the sweep holds the variant it runs";
+  const std::string before = slurp(variant / "checkpoint.bin") + slurp(d / "logs" / "run.seed=1.log");
+  std::string log;
+  for (const std::string extra : {" --resume", " --force"}) {
+    EXPECT_EQ(sh(sweep + d.string() + opts + extra, &log), 2) << extra << ": " << log;
+    EXPECT_NE(log.find(in_use(d, pid)), std::string::npos) << extra << ": " << log;
+  }
+  // The variant's scene is its resolved scene (a plain scene: the sweep's values filled in).
+  EXPECT_EQ(
+      sh(kBin + " run " + (variant / "scene.resolved.yaml").string() + " -o " + variant.string() + " --resume", &log),
+      2)
+      << log;
+  EXPECT_NE(log.find(in_use(variant, pid)), std::string::npos) << log;
+  EXPECT_EQ(before, slurp(variant / "checkpoint.bin") + slurp(d / "logs" / "run.seed=1.log"))
+      << "a refused process touched the sweep";
+  live.signal(SIGCONT);
+  ASSERT_EQ(live.wait(&log), 0) << log;
+  EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv")));
+  for (const char* v : {"run.seed=1", "run.seed=2"})
+    EXPECT_EQ(slurp(ref / v / "snapshots" / "final.xyz"), slurp(d / v / "snapshots" / "final.xyz")) << v;
+}
+
+// Two mpirun jobs given one folder: while the first job's rank 0 holds the sweep's folder
+// (stopped with SIGSTOP as soon as it has made it), the second job is refused with exit 2 on
+// every rank, naming that rank's pid.  The first job runs each variant on one rank only (each
+// variant folder's lock file names the rank that ran it: rank v mod 2) and ends with the
+// serial table.
+TEST(Sweep, TwoMpirunJobsOnOneFolderRunEachVariantOnce) {
+  if (kMpiexec.empty() || !fs::exists(kMpiexec)) GTEST_SKIP() << "built without MPI, or no mpirun: not tested";
+  const fs::path serial = fresh_dir("serial2"), d = fresh_dir("mpi_two_jobs");
+  const std::string sweep = kBin + " sweep " + scene("tiny_sweep.yaml") + " -o ";
+  std::string log;
+  ASSERT_EQ(sh(sweep + serial.string(), &log), 0) << log;
+  magbeads::test::Background first("sweep", mpirun(2) + sweep + d.string());
+  ASSERT_TRUE(magbeads::test::wait_for_file(d / "logs")) << "the first job made no folder";
+  std::string rank0;
+  for (int k = 0; k < 2000 && rank0.empty(); ++k, ::usleep(5000)) rank0 = lock_pid(d);
+  ASSERT_FALSE(rank0.empty());
+  ::kill(std::stoi(rank0), SIGSTOP);
+  EXPECT_EQ(sh(mpirun(2) + sweep + d.string() + " --resume", &log), 2) << log;
+  EXPECT_NE(log.find(in_use(d, rank0)), std::string::npos) << log;
+  ::kill(std::stoi(rank0), SIGCONT);
+  ASSERT_EQ(first.wait(&log), 0) << log;
+  EXPECT_NE(log.find("on 2 MPI ranks"), std::string::npos) << log;
+  const Table a = read_csv(serial / "sweep.csv"), b = read_csv(d / "sweep.csv");
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_EQ(without_wall(a), without_wall(b));
+  std::vector<std::string> ran_by;
+  for (std::size_t i = 1; i < a.size(); ++i) ran_by.push_back(lock_pid(d / a[i][0]));
+  EXPECT_EQ(ran_by[0], rank0) << "variant 0 belongs to rank 0";
+  EXPECT_EQ(ran_by[2], rank0);
+  EXPECT_NE(ran_by[1], rank0) << "variant 1 belongs to rank 1";
+  EXPECT_FALSE(ran_by[1].empty());
+  EXPECT_EQ(ran_by[3], ran_by[1]);
+}
+
+// A variant's folder removed under a live sweep: that variant is recorded failed, with exit
+// code 5 and the reason, the other runs to its end, the sweep exits 5, and --resume runs the
+// removed variant again: the table is then that of a sweep that ran alone.
+TEST(Sweep, AVariantFolderRemovedMidRunIsRecordedFailedAndResumeRunsItAgain) {
+  const std::string opts =
+      " --set 'sweep={run.seed: [1, 2]}' --set cell.h=1.8mm --set run.duration=0.1s"
+      " --set output.checkpoint_interval=1ms";
+  const std::string sweep = kBin + " sweep " + scene("tiny_sweep.yaml") + " -o ";
+  const fs::path ref = fresh_dir("removed_ref"), d = fresh_dir("removed");
+  ASSERT_EQ(sh(sweep + ref.string() + opts), 0);
+  std::string log;
+  {
+    magbeads::test::Background live("sweep", sweep + d.string() + opts);
+    ASSERT_TRUE(magbeads::test::wait_for_file(d / "run.seed=1" / "checkpoint.bin"));
+    live.signal(SIGSTOP);
+    fs::remove_all(d / "run.seed=1");
+    live.signal(SIGCONT);
+    ASSERT_EQ(live.wait(&log), 5) << log;
+  }
+  const Table t = read_csv(d / "sweep.csv");
+  ASSERT_EQ(t.size(), 3u) << log;
+  EXPECT_EQ(t[1][column(t, "status")], "failed");
+  EXPECT_EQ(t[1][column(t, "exit_code")], "5");
+  EXPECT_NE(t[1][column(t, "error")].find("No such file or directory (ENOENT)"), std::string::npos)
+      << t[1][column(t, "error")];
+  EXPECT_NE(t[1][column(t, "error")].find("is gone"), std::string::npos) << t[1][column(t, "error")];
+  EXPECT_EQ(t[2][column(t, "status")], "ok");
+  EXPECT_NE(log.find("--resume runs them again"), std::string::npos) << log;
+  ASSERT_EQ(sh(sweep + d.string() + opts + " --resume", &log), 0) << log;
+  EXPECT_EQ(without_wall(read_csv(ref / "sweep.csv")), without_wall(read_csv(d / "sweep.csv")));
+  for (const char* v : {"run.seed=1", "run.seed=2"})
+    EXPECT_EQ(slurp(ref / v / "snapshots" / "final.xyz"), slurp(d / v / "snapshots" / "final.xyz")) << v;
 }

@@ -9,12 +9,19 @@
 #include "sim/model/params.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+extern "C" {
+#include <libavutil/pixdesc.h>
+}
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <vector>
 
 namespace magbeads::render {
 namespace {
@@ -191,36 +198,107 @@ TEST(FilmerTest, ResumeDropsWhatCameAfterTheCheckpointAndContinues) {
   fs::remove_all(d);
 }
 
-// The whole command: a filmed run killed with SIGKILL at random moments and resumed has a
-// movie with exactly the frames of an uninterrupted run.
+// One decoded frame of a movie: its timestamp [us] and a hash (FNV-1a) of its pixels.
+struct DecodedFrame {
+  std::int64_t pts_us = 0;
+  std::uint64_t hash = 0;
+  bool operator==(const DecodedFrame&) const = default;
+};
+
+// Every frame of the movie's video stream, decoded, in presentation order.
+std::vector<DecodedFrame> decoded_frames(const std::string& path) {
+  std::vector<DecodedFrame> out;
+  AVFormatContext* fmt = nullptr;
+  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) throw std::runtime_error("cannot open " + path);
+  avformat_find_stream_info(fmt, nullptr);
+  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (si < 0) {
+    avformat_close_input(&fmt);
+    throw std::runtime_error(path + ": no video stream");
+  }
+  const AVStream* st = fmt->streams[si];
+  const AVCodec* codec = avcodec_find_decoder(st->codecpar->codec_id);
+  AVCodecContext* ctx = avcodec_alloc_context3(codec);
+  avcodec_parameters_to_context(ctx, st->codecpar);
+  ctx->thread_count = 1;
+  avcodec_open2(ctx, codec, nullptr);
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* frame = av_frame_alloc();
+  auto drain = [&] {
+    while (avcodec_receive_frame(ctx, frame) == 0) {
+      DecodedFrame f;
+      f.pts_us = av_rescale_q(frame->best_effort_timestamp, st->time_base, AVRational{1, 1000000});
+      std::uint64_t h = 14695981039346656037ull;
+      const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(static_cast<AVPixelFormat>(frame->format));
+      for (int plane = 0; plane < 4 && frame->data[plane]; ++plane) {
+        const bool chroma = plane == 1 || plane == 2;
+        const int w = chroma ? AV_CEIL_RSHIFT(frame->width, desc->log2_chroma_w) : frame->width;
+        const int rows = chroma ? AV_CEIL_RSHIFT(frame->height, desc->log2_chroma_h) : frame->height;
+        for (int y = 0; y < rows; ++y)
+          for (int x = 0; x < w; ++x) {
+            h ^= frame->data[plane][static_cast<std::ptrdiff_t>(y) * frame->linesize[plane] + x];
+            h *= 1099511628211ull;
+          }
+      }
+      f.hash = h;
+      out.push_back(f);
+      av_frame_unref(frame);
+    }
+  };
+  while (av_read_frame(fmt, pkt) >= 0) {
+    if (pkt->stream_index == si && avcodec_send_packet(ctx, pkt) == 0) drain();
+    av_packet_unref(pkt);
+  }
+  avcodec_send_packet(ctx, nullptr);
+  drain();
+  av_frame_free(&frame);
+  av_packet_free(&pkt);
+  avcodec_free_context(&ctx);
+  avformat_close_input(&fmt);
+  return out;
+}
+
+// The whole command: a filmed run killed with SIGKILL as its first checkpoint appears, and
+// again as a movie segment far into the run appears, and resumed, has a movie with the frames
+// of an uninterrupted run: each frame once, at its time, with its pixels.
 TEST(FilmerTest, KilledFilmedRunResumesWithEveryFrameOnce) {
   const std::string bin = MAGBEADS_BINARY, scene = std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/scenes/tiny.yaml";
   const std::string opts =
       " --set run.duration=1.5s --set output.checkpoint_interval=20ms --set output.snapshot_interval=0"
       " --set 'output.views=[{name: top, width: 64, height: 48, interval: 10 ms}]'";
+  // The folders go however the test ends.
+  struct RemoveAtEnd {
+    std::vector<fs::path> dirs;
+    ~RemoveAtEnd() {
+      std::error_code ec;
+      for (const fs::path& d : dirs) fs::remove_all(d, ec);
+    }
+  } cleanup;
   const fs::path ref = test::temp_dir("film_kill_ref", false);
-  fs::remove_all(ref);
+  cleanup.dirs.push_back(ref);
   ASSERT_EQ(std::system((bin + " run " + scene + " -o " + ref.string() + opts + " > /dev/null 2>&1").c_str()), 0);
-  const long want = probe((ref / "top.mp4").string()).frames;
-  EXPECT_EQ(want, 151);
-  int resumed = 0;
-  for (const char* when : {"0", "0.4"}) {  // seconds after the first checkpoint
-    const fs::path d = test::temp_dir(std::string("film_kill_") + when, false);
-    fs::remove_all(d);
-    const int rc = std::system(("bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh KILL " +
-                                when + " " + (d / "checkpoint.bin").string() + " " + bin + " run " + scene + " -o " +
-                                d.string() + opts + " > /dev/null 2>&1")
+  const std::vector<DecodedFrame> want = decoded_frames((ref / "top.mp4").string());
+  ASSERT_EQ(want.size(), 151u);
+  // Segment k closes at the checkpoint at (k + 1) * 20 ms: 000020.mp4 at 0.42 s of 1.5 s.
+  for (const char* when : {"checkpoint.bin", "top.segments/000020.mp4"}) {
+    const fs::path d = test::temp_dir(std::string("film_kill_") + fs::path(when).stem().string(), false);
+    cleanup.dirs.push_back(d);
+    const int rc = std::system(("bash " + std::string(MAGBEADS_SOURCE_DIR) + "/tests/data/signal_after.sh KILL 0 " +
+                                (d / when).string() + " " + bin + " run " + scene + " -o " + d.string() + opts +
+                                " > /dev/null 2>&1")
                                    .c_str());
-    if (rc == 0 || !fs::exists(d / "checkpoint.bin")) continue;  // finished first, or killed before a checkpoint
-    ++resumed;
+    ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 128 + 9) << "not killed when " << when << " appeared";
+    ASSERT_TRUE(fs::exists(d / "checkpoint.bin")) << "killed when " << when << " appeared";
     ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()),
               0);
-    EXPECT_EQ(probe((d / "top.mp4").string()).frames, want) << "killed at " << when << " s";
+    const std::vector<DecodedFrame> got = decoded_frames((d / "top.mp4").string());
+    ASSERT_EQ(got.size(), want.size()) << "killed when " << when << " appeared";
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      EXPECT_EQ(got[k].pts_us, want[k].pts_us) << "frame " << k << ", killed when " << when << " appeared";
+      EXPECT_EQ(got[k].hash, want[k].hash) << "frame " << k << ", killed when " << when << " appeared";
+    }
     EXPECT_FALSE(fs::exists(d / "top.segments"));
-    fs::remove_all(d);
   }
-  EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
-  fs::remove_all(ref);
 }
 
 }  // namespace
