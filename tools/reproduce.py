@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The paper's reproduction from one command (tools/reproduce.sh runs this file): every run of
-the plan below, one thread each and as many at once as --jobs, longest first; then the
+the plan below, one thread each and as many at once as --jobs, seed by seed and longest first; then the
 pictures (magbeads render), the plots (tools/plot_figures.py) and the report
 (tools/make_report.py).
 
@@ -349,7 +349,10 @@ class Scheduler:
 
     def loop(self):
         a = self.a
-        todo = sorted((r for r in self.runs if r.state == "todo"), key=lambda r: -r.cost)
+        # Seed by seed (every point's first seed, then every point's second, ...), longest first
+        # within a seed, so that a reproduction stopped half way has every point at fewer seeds
+        # rather than some points at all seeds and others at none.
+        todo = sorted((r for r in self.runs if r.state == "todo"), key=lambda r: (r.seed, -r.cost))
         prog = Progress(self.runs, every=a.progress_every)
         prog.show(force=True)
         queue = list(todo)
