@@ -344,9 +344,10 @@ const std::vector<Key<PanelItem>>& panel_item_table() {
 #undef MB_REF
 #undef MB_CHOICE
 
-// Keys accepted in a scene that are not fields: the two short forms of field.points.
+// Keys accepted in a scene that are not fields: the two short forms of field.points, and the
+// named calibration that sets contact.e_floor and contact.floor_tilt_max.
 const std::vector<std::string>& alias_keys() {
-  static const std::vector<std::string> a = {"field.b", "field.ramp"};
+  static const std::vector<std::string> a = {"field.b", "field.ramp", "contact.calibration"};
   return a;
 }
 const std::vector<std::string> kRampKeys = {"rate", "to", "start", "from"};
@@ -1270,6 +1271,35 @@ void apply_field(Loader& L, const std::map<std::string, const Assign*>& final_of
   }
 }
 
+// contact.calibration -> contact.e_floor and contact.floor_tilt_max: a named point of Fig. 3's
+// curve of equal width (sim/model/params.hpp, calibrations).  Either the name or the numbers.
+void apply_calibration(Loader& L, const std::map<std::string, const Assign*>& final_of, Params& p) {
+  const auto it = final_of.find("contact.calibration");
+  if (it == final_of.end()) return;
+  const Assign& a = *it->second;
+  for (const char* k : {"contact.e_floor", "contact.floor_tilt_max"}) {
+    if (final_of.count(k)) {
+      L.error(a.key_at, a.key,
+              std::string("give either contact.calibration or contact.e_floor and contact.floor_tilt_max (") + k +
+                  " is also given)");
+      L.failed.insert("contact.e_floor");
+      return;
+    }
+  }
+  const std::vector<Calibration> known = {calibrations::chain_branch, calibrations::printed};
+  std::vector<std::string> names;
+  for (const auto& c : known) names.emplace_back(c.name);
+  try {
+    const Calibration& c = known[static_cast<std::size_t>(read_choice(a.value, names))];
+    p.contact.e_floor = c.e_floor;
+    p.contact.floor_tilt_max = c.floor_tilt_max;
+    L.origins["contact.e_floor"] = L.origins["contact.floor_tilt_max"] = a.value_at;
+  } catch (const ValueError& ve) {
+    L.error(ve.node.IsDefined() ? L.at(ve.node, a.value_at, a.from_set) : a.value_at, a.key, ve.message);
+    L.failed.insert("contact.e_floor");
+  }
+}
+
 // 2. Apply: every final value to its field, the field's form, then the views' overrides.
 Params apply_all(Loader& L, const std::map<std::string, const Assign*>& final_of,
                  const std::vector<ViewOverride>& view_overrides) {
@@ -1282,6 +1312,7 @@ Params apply_all(Loader& L, const std::map<std::string, const Assign*>& final_of
     apply_value(L, k, p, a.value, a.key, a.value_at, a.from_set, base);
   }
   apply_field(L, final_of, p);
+  apply_calibration(L, final_of, p);
   for (const auto& vo : view_overrides) {
     if (L.failed.count("output.views")) break;
     if (vo.index >= p.output.views.size()) {
@@ -1604,6 +1635,7 @@ std::vector<std::string> scene_keys() {
     out.push_back(k.name);
     if (k.name == "output.views")
       for (const auto& v : view_table()) out.push_back("output.views[]." + v.name);
+    if (k.name == "contact.floor_tilt_max") out.push_back("contact.calibration");
   }
   return out;
 }

@@ -254,6 +254,30 @@ TEST(Scene, FieldForms) {
   EXPECT_TRUE(has(errors_of("field:\n  points: []\n"), "field.points", "at least one", 2));
 }
 
+TEST(Scene, NamedCalibrationSetsTheSandpaperPair) {
+  // The default is the chain branch's point; `printed` is the paper's stated (0.7, 0.044).
+  Params p = load_scene_text("", "default.yaml");
+  EXPECT_EQ(p.contact.e_floor, calibrations::chain_branch.e_floor);
+  EXPECT_EQ(p.contact.floor_tilt_max, calibrations::chain_branch.floor_tilt_max);
+  p = load_scene_text("contact: {calibration: printed}\n", "printed.yaml");
+  EXPECT_EQ(p.contact.e_floor, 0.7);
+  EXPECT_EQ(p.contact.floor_tilt_max, 0.044);
+  p = load_scene_text("", "set.yaml", {"contact.calibration=printed"});
+  EXPECT_EQ(p.contact.e_floor, 0.7);
+  p = load_scene_text("contact: {calibration: chain_branch}\n", "chain.yaml", {});
+  EXPECT_EQ(p.contact.floor_tilt_max, calibrations::chain_branch.floor_tilt_max);
+  // The resolved scene holds the numbers, so it reloads to the same pair.
+  const Params q =
+      load_scene_text(resolved_yaml(load_scene_text("contact: {calibration: printed}\n", "r.yaml")), "resolved.yaml");
+  EXPECT_EQ(q.contact.e_floor, 0.7);
+  EXPECT_EQ(q.contact.floor_tilt_max, 0.044);
+  // Name and numbers together, or an unknown name, are errors at the key.
+  auto d = errors_of("contact: {calibration: printed, e_floor: 0.8}\n");
+  EXPECT_TRUE(has(d, "contact.calibration", "give either contact.calibration or")) << all(d);
+  d = errors_of("contact: {calibration: printd}\n");
+  EXPECT_TRUE(has(d, "contact.calibration", "did you mean `printed`?")) << all(d);
+}
+
 TEST(Scene, ViewsParse) {
   const Params p = load_scene_text(R"(
 output:
@@ -329,7 +353,10 @@ TEST(Scene, ResolvedYamlRoundTripsExactly) {
 TEST(Scene, ResolvedYamlListsEveryKey) {
   const std::string text = resolved_yaml(Params{});
   for (const std::string& key : scene_keys()) {
-    if (key == "field.b" || key.rfind("field.ramp", 0) == 0 || key.rfind("output.views[]", 0) == 0) continue;
+    // The short forms are written as what they set: field.points, contact.e_floor and floor_tilt_max.
+    if (key == "field.b" || key.rfind("field.ramp", 0) == 0 || key.rfind("output.views[]", 0) == 0 ||
+        key == "contact.calibration")
+      continue;
     const std::string field = key.substr(key.find('.') + 1);
     EXPECT_NE(text.find("\n  " + field + ": "), std::string::npos) << key;
   }
