@@ -1,5 +1,6 @@
 # Fig. 3 (Sec. II B, calibration): one bead in a 90 mm x 90 mm cell, h = 1.5 mm, B = 0,
-# f = 300 Hz, Gamma = 2.23, e_s = 0.7, alpha = 0.044: PDFs of v_x and v_y with a Gaussian
+# f = 300 Hz, Gamma = 2.23, the model's (e_s, alpha) (default (0.875, 0.064); the printed
+# (0.7, 0.044) with --set contact.calibration=printed: the same width): PDFs of v_x and v_y with a Gaussian
 # fit (velocity_pdf.csv; sigma and kurtosis in summary.json).  Velocities are sampled every
 # 1 ms over the whole run after the first second, from the one bead wherever it is (the
 # paper measures far from the walls; in 90 mm the bead rarely meets one).

@@ -5,10 +5,10 @@
 # g(rho) with its spread and the top-bead variant (Fig. 8) in g_rho.csv; Fig. 5's 30 mm x
 # 30 mm snapshots, coloured by height, are rendered from snapshots/final.xyz.
 # Reduced variant: scenes/ci/fig5_8.yaml.
-# With the paper's stated e_s = 0.7, alpha = 0.044 this ramp buckles h/a = 1.6-1.8 into stars
-# (one lid bead on three floor beads), not the paper's labyrinth; the calibration es088,
-# --set contact.e_floor=0.88 --set contact.floor_tilt_max=0.061 (as scenes/study/fig5_8_es088.yaml),
-# keeps Fig. 3's width and gives the labyrinth of chains (docs/fidelity.md).
+# The sandpaper's (e_s, alpha) is the model's default calibration, (0.875, 0.064) on the chain
+# branch of Fig. 3's equal-width curve, which gives the paper's labyrinth of chains at
+# h/a = 1.6-1.8; the paper's printed (0.7, 0.044) buckles this ramp into four-bead stars
+# instead: --set contact.calibration=printed (docs/fidelity.md, sections 6-7).
 cell: {h: 1.8 mm}
 field: {ramp: {rate: 30 G/s, to: 300 G}}
 run: {duration: 20 s}
