@@ -54,4 +54,4 @@ for s in "${SETTINGS[@]}"; do
 done
 mkdir -p "$OUT/patch" "$OUT/fig3"
 printf '%s\n' "${cmds[@]}" | xargs -d "\n" -P "${JOBS:-2}" -I{} bash -c "{}"
-[ -n "${NO_REPORT:-}" ] || python3 tools/structural_report.py "$OUT" docs/accuracy.md docs/img/accuracy_structure.png ${DEFAULT_SETTING:+--default "$DEFAULT_SETTING"}
+[ -n "${NO_REPORT:-}" ] || /usr/bin/python3 tools/structural_report.py "$OUT" docs/accuracy.md docs/img/accuracy_structure.png ${DEFAULT_SETTING:+--default "$DEFAULT_SETTING"}
