@@ -243,7 +243,7 @@ def main(argv):
                     xytext=(3, 3), textcoords="offset points")
     ax.axhline(2, color="k", lw=0.8, ls="--")
     ax.set_xlabel("wall time per patch run [s] (2 runs side by side, 2 cores)")
-    ax.set_ylabel("largest |shift| from the reference [combined SE] (capped at 10)")
+    ax.set_ylabel("largest |shift| from ref [combined SE]")
     ax.set_title("Structure under the paper's protocol against run time")
     fig.tight_layout()
     fig.savefig(plot + ".tmp.png", dpi=120)
