@@ -1,5 +1,6 @@
 // Kernel benchmarks (Google Benchmark) on the paper's main case: N = 2291 beads in
-// 60 mm x 60 mm (phi = 0.5), h = 1.8 mm, B = 300 G, r_c = 10 mm, skin 0.5 mm, dt = 1e-5 s.
+// 60 mm x 60 mm (phi = 0.5), h = 1.8 mm, B = 300 G, dt = 1e-5 s, and the default numerics: the pair
+// sum to r_c = magnetic.cutoff (6 mm) with the mean-field tail beyond it, skin 0.5 mm.
 //
 //   kernel_bench [--settle=STEPS] [benchmark flags, e.g. --benchmark_repetitions=5]
 //
@@ -359,8 +360,15 @@ int main(int argc, char** argv) {
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
-  benchmark::AddCustomContext("case",
-                              "main case: N = 2291, 60 x 60 mm, h = 1.8 mm, B = 300 G, r_c = 10 mm, skin 0.5 mm");
+  {
+    // The case's numbers as MainCase loads them, so that the context says what is timed.
+    const Params p = load_scene_text("field: {b: 300 G}\n", "kernel_bench");
+    char text[160];
+    std::snprintf(text, sizeof text, "main case: N = %d, %g x %g mm, h = %g mm, B = 300 G, r_c = %g mm, skin %g mm",
+                  static_cast<int>(p.init.n), p.cell.lx * 1e3, p.cell.ly * 1e3, p.cell.h * 1e3, p.magnetic.cutoff * 1e3,
+                  p.neighbour.skin * 1e3);
+    benchmark::AddCustomContext("case", text);
+  }
   benchmark::AddCustomContext("settle_steps", std::to_string(g_settle));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
