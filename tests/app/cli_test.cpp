@@ -533,13 +533,13 @@ TEST(Cli, InterruptThenResumeIsBitIdentical) {
 // other way round), bit-identical to an uninterrupted run.
 TEST(Cli, ResumeAcceptsAnyThreadCount) {
   const std::string kShort =
-      " --set run.duration=0.4s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.1s";
+      " --set run.duration=0.2s --set output.checkpoint_interval=1ms --set output.snapshot_interval=0.05s";
   const fs::path ref = fresh_dir("resume_threads_ref");
   ASSERT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + ref.string() + kShort + " --threads 1"), 0);
   for (const auto& [first, second] : {std::pair{"2", "1"}, std::pair{"1", "2"}}) {
     const fs::path d = fresh_dir(std::string("resume_threads_") + first);
     std::string log;
-    // Killed as the snapshot at t = 0.2 s appears, half way.
+    // Killed as the snapshot at t = 0.1 s appears, half way.
     ASSERT_EQ(sh(signal_when("KILL", d / "snapshots" / "snap_000002.xyz") + kBin + " run " + scene("tiny.yaml") +
                      " -o " + d.string() + kShort + " --threads " + first,
                  &log),
