@@ -279,6 +279,10 @@ TEST(FilmerTest, KilledFilmedRunResumesWithEveryFrameOnce) {
   ASSERT_EQ(std::system((bin + " run " + scene + " -o " + ref.string() + opts + " > /dev/null 2>&1").c_str()), 0);
   const std::vector<DecodedFrame> want = decoded_frames((ref / "top.mp4").string());
   ASSERT_EQ(want.size(), 151u);
+  // The beads move between frames: a repeated or a dropped frame changes the hashes.
+  std::set<std::uint64_t> distinct;
+  for (const DecodedFrame& f : want) distinct.insert(f.hash);
+  EXPECT_GT(distinct.size(), want.size() / 2) << "the frames are too alike to tell a repeated one";
   // Segment k closes at the checkpoint at (k + 1) * 20 ms: 000020.mp4 at 0.42 s of 1.5 s.
   for (const char* when : {"checkpoint.bin", "top.segments/000020.mp4"}) {
     const fs::path d = test::temp_dir(std::string("film_kill_") + fs::path(when).stem().string(), false);
