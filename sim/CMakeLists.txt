@@ -34,7 +34,9 @@ magbeads_layer(physics
           physics/forces.cpp physics/world.cpp physics/stability.cpp
   LINK magbeads_model)
 magbeads_layer(io
-  SOURCES io/units.cpp io/scene.cpp io/snapshot.cpp io/checkpoint.cpp
+  SOURCES io/units.cpp io/scene.cpp io/scene_keys.cpp io/scene_yaml.cpp io/scene_assign.cpp
+          io/scene_values.cpp io/scene_check.cpp io/scene_text.cpp io/scene_write.cpp
+          io/scene_sweep.cpp io/scene_panel.cpp io/snapshot.cpp io/checkpoint.cpp
   LINK magbeads_physics
   PRIVATE_LINK yaml-cpp ZLIB::ZLIB)
 magbeads_layer(init

@@ -10,12 +10,12 @@
 //   field.b: 300 G                                      (constant: points {{0, B}})
 //   field.ramp: {rate: 30 G/s, to: 300 G, start: 0 s}   (points {{start, from}, {start + |to - from|/rate, to}};
 //                                                        from defaults to 0)
-// output.views is a list of maps with ViewSpec's field names.  One table in scene.cpp
+// output.views is a list of maps with ViewSpec's field names.  One table in scene_keys.cpp
 // drives parsing, range checks, did-you-mean suggestions, same_params() and
 // resolved_yaml(); the defaults are Params' own initialisers.  Figure panel specs
 // (load_panel_spec, `magbeads panel`) are read by the same machinery: their views by the
 // same view table, so a view key is one table entry for scenes and panels alike.  yaml-cpp
-// stays private to scene.cpp.  Loading never writes a file.
+// stays private to the loader's files (scene.cpp lists them).  Loading never writes a file.
 #pragma once
 
 #include <stdexcept>
@@ -133,7 +133,7 @@ struct PanelItem {
 ///   gl: osmesa            # or egl
 ///   panels:               # a non-empty list of {snapshot, view, label}
 ///     - {snapshot: final.xyz, view: {view: top, width: 400, height: 400}, label: "h/a = 1.2"}
-/// A view takes the keys of a scene's views (view_table() in scene.cpp), read and range-checked
+/// A view takes the keys of a scene's views (view_table() in scene_keys.cpp), read and range-checked
 /// by the same table entries; the rules that only concern filming (even sizes for H.264, png or
 /// mp4 set, distinct names, names usable as file stems, color_range increasing) do not apply.
 struct PanelSpec {
