@@ -1,29 +1,23 @@
-// The exit codes of the `magbeads` command, and the run outcomes they report.
+// The exit codes of the `magbeads` command: the outcomes' table (sim/model/outcome.hpp), named
+// for the command's own returns.
 #pragma once
 
-#include "sim/run/run.hpp"
+#include "sim/model/outcome.hpp"
 
 namespace magbeads::app {
 
-/// Exit codes of the `magbeads` command.
-enum ExitCode : int {
-  exit_ok = 0,           ///< success
-  exit_internal = 1,     ///< a bug or an unexpected system error
-  exit_bad_input = 2,    ///< bad scene, bad file, bad option: nothing was written
-  exit_numerical = 3,    ///< the run became unstable: outputs up to that moment are kept
-  exit_interrupted = 4,  ///< SIGINT/SIGTERM: the run stopped after a step, outputs finalised
-};
+using sim::exit_code;
 
-/// The exit code of a run's (or a sweep's) outcome.
-constexpr int exit_code(sim::RunOutcome o) {
-  switch (o) {
-    case sim::RunOutcome::ok: return exit_ok;
-    case sim::RunOutcome::internal: return exit_internal;
-    case sim::RunOutcome::bad_input: return exit_bad_input;
-    case sim::RunOutcome::numerical: return exit_numerical;
-    case sim::RunOutcome::interrupted: return exit_interrupted;
-  }
-  return exit_internal;
-}
+// Exit codes of the `magbeads` command, each that of its outcome.
+/// Success.
+inline constexpr int exit_ok = exit_code(sim::RunOutcome::ok);
+/// A bug or an unexpected system error.
+inline constexpr int exit_internal = exit_code(sim::RunOutcome::internal);
+/// Bad scene, bad file, bad option: nothing was written.
+inline constexpr int exit_bad_input = exit_code(sim::RunOutcome::bad_input);
+/// The run became unstable: outputs up to that moment are kept.
+inline constexpr int exit_numerical = exit_code(sim::RunOutcome::numerical);
+/// SIGINT/SIGTERM: the run stopped after a step, outputs finalised.
+inline constexpr int exit_interrupted = exit_code(sim::RunOutcome::interrupted);
 
 }  // namespace magbeads::app

@@ -74,6 +74,12 @@ glm::vec3 lookup(const Entry (&table)[N], float t) {
 constexpr std::array<std::uint32_t, 10> tableau10 = {0x4e79a7, 0xf28e2b, 0xe15759, 0x76b7b2, 0x59a14f,
                                                      0xedc948, 0xb07aa1, 0xff9da7, 0x9c755f, 0xbab0ac};
 
+// 0xRRGGBBAA as a colour.
+glm::vec4 rgba(std::uint32_t v) {
+  return {static_cast<float>((v >> 24) & 255) / 255.0f, static_cast<float>((v >> 16) & 255) / 255.0f,
+          static_cast<float>((v >> 8) & 255) / 255.0f, static_cast<float>(v & 255) / 255.0f};
+}
+
 glm::vec3 hex_rgb(std::uint32_t v) {
   return {static_cast<float>((v >> 16) & 255) / 255.0f, static_cast<float>((v >> 8) & 255) / 255.0f,
           static_cast<float>(v & 255) / 255.0f};
@@ -109,16 +115,8 @@ glm::vec4 parse_color(const std::string& text) {
   for (char c : text)
     if (!std::isspace(static_cast<unsigned char>(c)))
       s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  struct Named {
-    const char* name;
-    std::uint32_t rgb;
-  };
-  static constexpr Named names[] = {{"white", 0xffffff}, {"black", 0x000000},  {"gray", 0x808080},
-                                    {"grey", 0x808080},  {"red", 0xd62728},    {"green", 0x2ca02c},
-                                    {"blue", 0x1f77b4},  {"yellow", 0xffdd00}, {"orange", 0xff7f0e}};
-  for (const Named& n : names)
-    if (s == n.name) return glm::vec4(hex_rgb(n.rgb), 1.0f);
-  if (s == "transparent") return {0.0f, 0.0f, 0.0f, 0.0f};
+  for (const sim::NamedColor& n : sim::kColorNames)
+    if (s == n.name) return rgba(n.rgba);
   auto bad = [&] { return std::invalid_argument("bad colour '" + text + "' (use #rrggbb, #rrggbbaa or a name)"); };
   if (s.empty() || s[0] != '#') throw bad();
   std::string hex = s.substr(1);
@@ -127,9 +125,7 @@ glm::vec4 parse_color(const std::string& text) {
   if (hex.size() == 3) hex = std::string{hex[0], hex[0], hex[1], hex[1], hex[2], hex[2]};
   if (hex.size() == 6) hex += "ff";
   if (hex.size() != 8) throw bad();
-  const std::uint32_t v = static_cast<std::uint32_t>(std::stoul(hex, nullptr, 16));
-  return {static_cast<float>((v >> 24) & 255) / 255.0f, static_cast<float>((v >> 16) & 255) / 255.0f,
-          static_cast<float>((v >> 8) & 255) / 255.0f, static_cast<float>(v & 255) / 255.0f};
+  return rgba(static_cast<std::uint32_t>(std::stoul(hex, nullptr, 16)));
 }
 
 }  // namespace magbeads::render

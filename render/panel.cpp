@@ -7,6 +7,7 @@
 #include "render/renderer.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/outcome.hpp"
 #include "sim/model/params.hpp"
 
 #include <algorithm>
@@ -19,8 +20,8 @@ namespace magbeads::render {
 namespace {
 
 // Exit code of a bad spec (file, key or value; a snapshot that cannot be read), as every
-// command's for bad input (app::exit_bad_input).
-constexpr int kBadSpec = 2;
+// command's for bad input (sim/model/outcome.hpp).
+constexpr int kBadSpec = sim::exit_code(sim::RunOutcome::bad_input);
 
 // A problem with one panel found while drawing it, at the place the spec gives for it.
 sim::Diagnostic at(const sim::Diagnostic& place, const std::string& message) {
@@ -102,11 +103,11 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
       out.blit(im, x + (cell_w - im.width) / 2, y + strip);
     }
     write_png(spec.output, out);
-    return 0;
+    return sim::exit_code(sim::RunOutcome::ok);
   } catch (const std::exception& e) {
     err << spec_path << ": " << e.what() << "\n";
   }
-  return 1;
+  return sim::exit_code(sim::RunOutcome::internal);
 }
 
 }  // namespace magbeads::render

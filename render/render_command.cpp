@@ -5,6 +5,7 @@
 #include "render/panel.hpp"
 #include "render/renderer.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/outcome.hpp"
 #include "sim/model/params.hpp"
 
 namespace magbeads::render {
@@ -20,16 +21,16 @@ int render_snapshot_command(const std::string& xyz, const std::string& out_png, 
     const Frame f = build_frame(s, view);
     Renderer r(backend);
     write_png(out_png, r.render(f, view.width, view.height, view.antialias));
-    return 0;
-  } catch (const sim::XyzError& e) {  // a bad or missing snapshot is bad input: exit 2
+    return sim::exit_code(sim::RunOutcome::ok);
+  } catch (const sim::XyzError& e) {  // a bad or missing snapshot is bad input
     err << "magbeads render: " << e.what() << "\n";
-    return 2;
+    return sim::exit_code(sim::RunOutcome::bad_input);
   } catch (const std::invalid_argument& e) {  // a view that cannot be drawn
     err << "magbeads render: " << e.what() << "\n";
-    return 2;
+    return sim::exit_code(sim::RunOutcome::bad_input);
   } catch (const std::exception& e) {  // GL or I/O failure
     err << "magbeads render: " << e.what() << "\n";
-    return 1;
+    return sim::exit_code(sim::RunOutcome::internal);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "sim/analysis/reference.hpp"
 #include "sim/model/params.hpp"
 #include "sim/model/state.hpp"
 #include "sim/physics/neighbour.hpp"
@@ -192,9 +193,9 @@ Neighbours first_neighbours(const Snapshot& s, double tol) {
   return nb;
 }
 
-namespace detail {
+namespace reference {
 
-Neighbours first_neighbours_brute_force(const Snapshot& s, double tol) {
+Neighbours first_neighbours(const Snapshot& s, double tol) {
   Neighbours nb;
   nb.tol = tol;
   nb.cutoff = s.diameter * (1.0 + tol);
@@ -216,7 +217,7 @@ Neighbours first_neighbours_brute_force(const Snapshot& s, double tol) {
   return nb;
 }
 
-}  // namespace detail
+}  // namespace reference
 
 NeighbourDistances neighbour_distances(const Snapshot& s, const Neighbours& nb, double min_dz) {
   NeighbourDistances d;
@@ -379,8 +380,8 @@ PairCorrelation pair_correlation(const Snapshot& s, const PairCorrelationOptions
   return pair_correlation_impl(s, opt, subset, false);
 }
 
-PairCorrelation detail::pair_correlation_brute_force(const Snapshot& s, const PairCorrelationOptions& opt,
-                                                     const std::vector<int>& subset) {
+PairCorrelation reference::pair_correlation(const Snapshot& s, const PairCorrelationOptions& opt,
+                                            const std::vector<int>& subset) {
   return pair_correlation_impl(s, opt, subset, true);
 }
 
@@ -535,8 +536,7 @@ std::vector<Wedge> wedges(const Snapshot& s, const std::vector<Triangle>& tris, 
   return wedges_impl(s, tris, opt, false);
 }
 
-std::vector<Wedge> detail::wedges_brute_force(const Snapshot& s, const std::vector<Triangle>& tris,
-                                              const WedgeOptions& opt) {
+std::vector<Wedge> reference::wedges(const Snapshot& s, const std::vector<Triangle>& tris, const WedgeOptions& opt) {
   return wedges_impl(s, tris, opt, true);
 }
 

@@ -17,7 +17,7 @@
 // from a uniform grid of the horizontal plane, cells at least the search range wide (wrapped
 // on periodic sides, clamped on closed ones), and apply the brute-force test to each in the
 // same arithmetic, so they are O(N) and give the results of the O(N^2) loops over all pairs
-// bit for bit; those loops stay in detail:: as the reference the tests compare with.
+// bit for bit; those loops stay as the reference the tests compare with (reference.hpp).
 #pragma once
 
 #include <array>
@@ -341,25 +341,5 @@ GPeaks g_peaks(const PairCorrelation& g, double drho, const PeakOptions& opt = {
 // ---------------------------------------------------------------------------------------
 // The idealized system (Sec. V, Eq. 10-11)
 // ---------------------------------------------------------------------------------------
-
-// ---------------------------------------------------------------------------------------
-// Brute-force references (for tests)
-// ---------------------------------------------------------------------------------------
-
-namespace detail {
-
-/// first_neighbours over every pair i < j, O(N^2): the same Neighbours, bit for bit.
-Neighbours first_neighbours_brute_force(const Snapshot& s, double tol = default_contact_tol);
-
-/// pair_correlation over every pair of subset beads, O(M^2), every annulus area computed
-/// (no table for the beads far from the walls): the same PairCorrelation, bit for bit.
-PairCorrelation pair_correlation_brute_force(const Snapshot& s, const PairCorrelationOptions& opt = {},
-                                             const std::vector<int>& subset = {});
-
-/// wedges over every pair of triangles, O(M^2): the same wedges in the same order, bit for bit.
-std::vector<Wedge> wedges_brute_force(const Snapshot& s, const std::vector<Triangle>& tris,
-                                      const WedgeOptions& opt = {});
-
-}  // namespace detail
 
 }  // namespace magbeads::sim

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "sim/analysis/reference.hpp"
 #include "sim/physics/neighbour.hpp"
 
 namespace magbeads::sim {
@@ -21,7 +22,7 @@ inline double rho2_of(const State& s, const Box& box, int i, int j) {
 
 }  // namespace
 
-std::vector<double> nearest_rho2_brute(const State& s, const Box& box, const std::vector<int>& beads) {
+std::vector<double> reference::nearest_rho2(const State& s, const Box& box, const std::vector<int>& beads) {
   const int n = static_cast<int>(s.size());
   std::vector<double> out(beads.size(), std::numeric_limits<double>::infinity());
   for (std::size_t k = 0; k < beads.size(); ++k)

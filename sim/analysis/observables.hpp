@@ -37,10 +37,8 @@ Observables measure(const World& w, double central_fraction);
 /// Squared horizontal distance rho^2 = r_x^2 + r_y^2 [m^2] from bead beads[k] to its nearest other
 /// bead (minimum image on periodic sides), for each k; infinity when the state has no other bead.
 /// A ring search on a 2-D grid of about two beads per bin, O(N) for a layer of uniform density,
-/// and bit-identical to nearest_rho2_brute(): both take the minimum of the same expression.
+/// and bit-identical to reference::nearest_rho2() (reference.hpp): both take the minimum of the same expression.
 std::vector<double> nearest_rho2(const State& s, const Box& box, const std::vector<int>& beads);
-/// The same by brute force over every bead, O(N^2); for tests.
-std::vector<double> nearest_rho2_brute(const State& s, const Box& box, const std::vector<int>& beads);
 
 /// CSV header of observables.csv, matching csv_row().
 std::string csv_header();

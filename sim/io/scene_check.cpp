@@ -22,10 +22,13 @@ namespace scene_detail {
 
 namespace {
 
-// The colour names render::parse_color() knows.
+// The colour names render::parse_color() knows (sim/model/params.hpp).
 const std::vector<std::string>& known_color_names() {
-  static const std::vector<std::string> n = {"white", "black", "gray",   "grey",   "red",
-                                             "green", "blue",  "yellow", "orange", "transparent"};
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> v;
+    for (const NamedColor& c : kColorNames) v.emplace_back(c.name);
+    return v;
+  }();
   return n;
 }
 

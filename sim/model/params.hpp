@@ -259,6 +259,20 @@ inline const std::vector<std::string>& colormap_names() {
   return names;
 }
 
+/// A colour a view or a panel spec may name (ViewSpec::color, ::background, PanelSpec::background).
+struct NamedColor {
+  const char* name;    ///< lower case; a value is read without case or blanks ("White" is white)
+  std::uint32_t rgba;  ///< 0xRRGGBBAA
+};
+
+/// The colour names, the one list the scene loader checks against and the renderer draws
+/// (render/colormap.cpp parse_color()); any other colour is written #rgb, #rrggbb or #rrggbbaa.
+inline constexpr NamedColor kColorNames[] = {
+    {"white", 0xffffffff},  {"black", 0x000000ff},       {"gray", 0x808080ff}, {"grey", 0x808080ff},
+    {"red", 0xd62728ff},    {"green", 0x2ca02cff},       {"blue", 0x1f77b4ff}, {"yellow", 0xffdd00ff},
+    {"orange", 0xff7f0eff}, {"transparent", 0x00000000},
+};
+
 /// One filmed view : what to draw, how, and how often.
 /// The renderer turns (Snapshot, ViewSpec) into pixels; nothing here knows GL.
 struct ViewSpec {

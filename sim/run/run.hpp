@@ -16,17 +16,9 @@
 #include "sim/io/snapshot.hpp"
 #include "sim/model/params.hpp"
 #include "sim/physics/world.hpp"
+#include "sim/model/outcome.hpp"
 
 namespace magbeads::sim {
-
-/// How a run ended (the command turns it into its exit code, app/exit_code.hpp).
-enum class RunOutcome {
-  ok,           ///< the run finished
-  internal,     ///< a bug or an unexpected system error
-  bad_input,    ///< bad scene, bad file, bad output folder: nothing was written
-  numerical,    ///< the run became unstable: outputs up to that moment are kept
-  interrupted,  ///< request_stop(): the run stopped after a step, outputs finalised
-};
 
 /// Where a run stands, for a progress display (RunOptions::progress).
 struct RunProgress {

@@ -64,22 +64,6 @@ const std::vector<Column>& columns() {
   return c;
 }
 
-// The outcomes with the numbers the table records for them (recorded_exit_code()).
-constexpr std::array<std::pair<RunOutcome, int>, 5> kRecordedCodes = {{
-    {RunOutcome::ok, 0},
-    {RunOutcome::internal, 1},
-    {RunOutcome::bad_input, 2},
-    {RunOutcome::numerical, 3},
-    {RunOutcome::interrupted, 4},
-}};
-
-// The outcome of a recorded exit code; none for -1 (not run).
-std::optional<RunOutcome> recorded_outcome(int code) {
-  for (const auto& [o, c] : kRecordedCodes)
-    if (c == code) return o;
-  return std::nullopt;
-}
-
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 double number(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : SweepRow::nan; }
 
@@ -388,7 +372,7 @@ SweepRow row_from_json(const std::string& text) {
   r.values = j.at("values").get<std::vector<std::string>>();
   for (const auto& x : j.at("si")) r.si.push_back(number(x));
   r.status = j.at("status").get<std::string>();
-  r.outcome = recorded_outcome(j.at("exit_code").get<int>());
+  r.outcome = outcome_of_exit_code(j.at("exit_code").get<int>());
   r.error = j.at("error").get<std::string>();
   for (const auto& c : columns()) r.*c.field = number(j.at(c.name));
   return r;
@@ -439,12 +423,7 @@ void write_sweep_table(const Sweep& sw, const std::vector<SweepRow>& rows, const
   write_file_atomic((out / "sweep.json").string(), j.dump(2) + "\n");
 }
 
-int recorded_exit_code(const std::optional<RunOutcome>& outcome) {
-  if (outcome)
-    for (const auto& [o, c] : kRecordedCodes)
-      if (o == *outcome) return c;
-  return -1;
-}
+int recorded_exit_code(const std::optional<RunOutcome>& outcome) { return outcome ? exit_code(*outcome) : -1; }
 
 RunOutcome sweep_outcome(const std::vector<SweepRow>& rows) {
   bool failed = false, unfinished = false;

@@ -108,8 +108,7 @@ void write_sweep_table(const Sweep& sw, const std::vector<SweepRow>& rows, const
 RunOutcome sweep_outcome(const std::vector<SweepRow>& rows);
 
 /// The number sweep.csv and sweep.json record in a row's exit_code column: the exit code of
-/// `magbeads run` for the outcome (app/exit_code.hpp: 0 ok, 1 internal, 2 bad input,
-/// 3 numerical, 4 interrupted), -1 for a variant not run.
+/// `magbeads run` for the outcome (kOutcomes, sim/model/outcome.hpp), -1 for a variant not run.
 int recorded_exit_code(const std::optional<RunOutcome>& outcome);
 
 }  // namespace magbeads::sim

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sim/analysis/analysis.hpp"
+#include "sim/analysis/reference.hpp"
 #include "sim/init/init.hpp"
 #include "sim/model/state.hpp"
 
@@ -462,7 +463,7 @@ void expect_same(const std::vector<Wedge>& got, const std::vector<Wedge>& ref, c
 void expect_same_structure(const Snapshot& s, const std::string& what) {
   Snapshot annotated = s;
   const Structure st = annotate(annotated);
-  const Neighbours nb = detail::first_neighbours_brute_force(s);
+  const Neighbours nb = reference::first_neighbours(s);
   expect_same(st.neighbours, nb, what);
   const Chains c = chains(s, nb);
   EXPECT_EQ(st.chain.id, c.id) << what;
@@ -481,7 +482,7 @@ void expect_same_structure(const Snapshot& s, const std::string& what) {
     EXPECT_EQ(st.triangles[k].bottom, tris[k].bottom) << what;
     EXPECT_EQ(st.triangles[k].b, tris[k].b) << what;
   }
-  const auto ws = detail::wedges_brute_force(s, tris);
+  const auto ws = reference::wedges(s, tris);
   expect_same(st.wedge, ws, what);
   EXPECT_EQ(st.domain, domain_labels(s, tris, ws)) << what;
 }
@@ -567,9 +568,9 @@ TEST(AnalysisGrid, ContactsOfRandomBeadsMatchBruteForce) {
       const double l = std::sqrt(n / 1.4) * 1e-3;  // 1.4 beads per mm^2: many contacts
       const Snapshot s = random_beads(periodic, 10 + n, n, l, 0.8 * l);
       const std::string what = (periodic ? "periodic N=" : "closed N=") + std::to_string(n);
-      const auto ref = detail::first_neighbours_brute_force(s);
+      const auto ref = reference::first_neighbours(s);
       expect_same(first_neighbours(s), ref, what);
-      expect_same(first_neighbours(s, 0.3), detail::first_neighbours_brute_force(s, 0.3), what + " tol 0.3");
+      expect_same(first_neighbours(s, 0.3), reference::first_neighbours(s, 0.3), what + " tol 0.3");
       pairs += static_cast<int>(ref.pairs.size());
     }
   EXPECT_GT(pairs, 5000);  // the comparison is not between two empty lists
@@ -581,7 +582,7 @@ TEST(AnalysisGrid, ContactsAcrossCellLinesAndThePeriodicEdge) {
     for (const double lx : {20e-3, 20.4e-3, 2.5 * cutoff}) {  // 2.5 cutoffs: fewer than 3 cells
       const Snapshot s = edge_beads(periodic, 3, lx, 17.3e-3, cutoff);
       const std::string what = std::string(periodic ? "periodic" : "closed") + " Lx=" + std::to_string(lx);
-      const auto ref = detail::first_neighbours_brute_force(s);
+      const auto ref = reference::first_neighbours(s);
       EXPECT_GT(ref.pairs.size(), s.size() / 2) << what;
       expect_same(first_neighbours(s), ref, what);
     }
@@ -597,11 +598,11 @@ TEST(AnalysisGrid, PairCorrelationMatchesBruteForce) {
       const double l = std::sqrt(n / 1.4) * 1e-3;
       const Snapshot s = random_beads(periodic, 20 + n, n, l, 0.8 * l);
       const std::string what = (periodic ? "periodic N=" : "closed N=") + std::to_string(n);
-      const auto ref = detail::pair_correlation_brute_force(s, opt);
+      const auto ref = reference::pair_correlation(s, opt);
       ASSERT_GE(ref.g.size(), 290u);  // 300, or Ly / 2 in the smallest periodic cell
       EXPECT_GT(*std::max_element(ref.g.begin(), ref.g.end()), 0.5) << what;
       expect_same(pair_correlation(s, opt), ref, what);
-      expect_same(pair_correlation(s, coarse), detail::pair_correlation_brute_force(s, coarse), what + " coarse");
+      expect_same(pair_correlation(s, coarse), reference::pair_correlation(s, coarse), what + " coarse");
       // A subset in random order (pairs p < q of the subset's order).
       Rng rng(n);
       std::vector<int> sub;
@@ -609,15 +610,15 @@ TEST(AnalysisGrid, PairCorrelationMatchesBruteForce) {
         if (rng.uniform() < 0.3) sub.push_back(i);
       for (std::size_t i = sub.size(); i > 1; --i)
         std::swap(sub[i - 1], sub[static_cast<std::size_t>(rng.uniform() * i)]);
-      expect_same(pair_correlation(s, opt, sub), detail::pair_correlation_brute_force(s, opt, sub), what + " subset");
+      expect_same(pair_correlation(s, opt, sub), reference::pair_correlation(s, opt, sub), what + " subset");
     }
   // Periodic range capped at L/2 (rho_max = Ly/2: one or two cells), and the top-bead g.
   const Snapshot tiny = random_beads(true, 5, 400, 14e-3, 12e-3);
-  expect_same(pair_correlation(tiny, opt), detail::pair_correlation_brute_force(tiny, opt), "Ly/2");
+  expect_same(pair_correlation(tiny, opt), reference::pair_correlation(tiny, opt), "Ly/2");
   const Snapshot tri = idealized_triangles(14, 8, 0.5, 2e-3, 9);
-  const auto tops = triangle_top_beads(tri, chains(tri, detail::first_neighbours_brute_force(tri)));
+  const auto tops = triangle_top_beads(tri, chains(tri, reference::first_neighbours(tri)));
   ASSERT_EQ(tops.size(), 224u);
-  expect_same(top_pair_correlation(tri, opt), detail::pair_correlation_brute_force(tri, opt, tops), "top");
+  expect_same(top_pair_correlation(tri, opt), reference::pair_correlation(tri, opt, tops), "top");
 }
 
 TEST(AnalysisGrid, PairCorrelationAcrossCellLinesAndThePeriodicEdge) {
@@ -629,7 +630,7 @@ TEST(AnalysisGrid, PairCorrelationAcrossCellLinesAndThePeriodicEdge) {
     for (const double lx : {30e-3, 31.5e-3, 7.2e-3}) {  // 7.2 mm: two cells
       const Snapshot s = edge_beads(periodic, 4, lx, 25e-3, rmax);
       const std::string what = std::string(periodic ? "periodic" : "closed") + " Lx=" + std::to_string(lx);
-      const auto ref = detail::pair_correlation_brute_force(s, opt);
+      const auto ref = reference::pair_correlation(s, opt);
       ASSERT_EQ(ref.g.size(), 150u);
       EXPECT_GT(ref.g.back(), 0.0) << what;  // pairs just within range were counted
       expect_same(pair_correlation(s, opt), ref, what);
@@ -668,10 +669,10 @@ TEST(AnalysisGrid, WedgesMatchBruteForce) {
       WedgeOptions opt;
       opt.neighbour_cutoff = cutoff;
       const std::string what = std::string(periodic ? "periodic" : "closed") + " cutoff " + std::to_string(cutoff);
-      const auto ref = detail::wedges_brute_force(s, tris, opt);
+      const auto ref = reference::wedges(s, tris, opt);
       EXPECT_GT(ref.size(), 50u) << what;
       expect_same(wedges(s, tris, opt), ref, what);
-      expect_same(wedges(s, tris), detail::wedges_brute_force(s, tris), what + " default cutoff");
+      expect_same(wedges(s, tris), reference::wedges(s, tris), what + " default cutoff");
     }
   }
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/analysis/observables.hpp"
+#include "sim/analysis/reference.hpp"
 #include "sim/init/init.hpp"
 #include "sim/physics/world.hpp"
 
@@ -27,7 +28,7 @@ std::vector<int> all_beads(const State& s) {
 void expect_same_nearest(const State& s, const Box& box) {
   const std::vector<int> who = all_beads(s);
   const std::vector<double> grid = nearest_rho2(s, box, who);
-  const std::vector<double> brute = nearest_rho2_brute(s, box, who);
+  const std::vector<double> brute = reference::nearest_rho2(s, box, who);
   ASSERT_EQ(grid.size(), brute.size());
   int mismatches = 0;
   for (std::size_t k = 0; k < who.size(); ++k)
@@ -160,7 +161,7 @@ TEST(Measure, MagneticEnergyUsesTheExactNearestNeighbours) {
       central.push_back(static_cast<int>(i));
   ASSERT_GT(central.size(), 50u);
   EXPECT_EQ(o.central, static_cast<int>(central.size()));
-  const std::vector<double> r2 = nearest_rho2_brute(s, w.box(), central);
+  const std::vector<double> r2 = reference::nearest_rho2(s, w.box(), central);
   double inv_rho3 = 0.0;
   for (const double b : r2)
     if (std::isfinite(b) && b > 0) inv_rho3 += 1.0 / (b * std::sqrt(b));

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -154,13 +155,23 @@ TEST(Sweep, StarsAndChainsColumnsAreTheWindowMeansWhenTheRunsHaveThem) {
   }
 }
 
-// The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it.
+// The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it:
+// both read kOutcomes, whose codes are distinct and read back to their outcomes; the command's
+// named codes are the documented ones.
 TEST(Sweep, TheTableRecordsTheCommandsExitCodes) {
-  using magbeads::sim::RunOutcome;
-  for (const RunOutcome o :
-       {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical, RunOutcome::interrupted})
-    EXPECT_EQ(magbeads::sim::recorded_exit_code(o), magbeads::app::exit_code(o));
+  std::set<int> codes;
+  for (const magbeads::sim::OutcomeCode& c : magbeads::sim::kOutcomes) {
+    EXPECT_EQ(magbeads::sim::recorded_exit_code(c.outcome), c.exit_code) << c.meaning;
+    EXPECT_EQ(magbeads::sim::outcome_of_exit_code(c.exit_code), c.outcome) << c.meaning;
+    EXPECT_TRUE(codes.insert(c.exit_code).second) << "exit code " << c.exit_code << " given twice";
+  }
   EXPECT_EQ(magbeads::sim::recorded_exit_code(std::nullopt), -1) << "not run";
+  EXPECT_EQ(magbeads::sim::outcome_of_exit_code(-1), std::nullopt);
+  EXPECT_EQ(magbeads::app::exit_ok, 0);
+  EXPECT_EQ(magbeads::app::exit_internal, 1);
+  EXPECT_EQ(magbeads::app::exit_bad_input, 2);
+  EXPECT_EQ(magbeads::app::exit_numerical, 3);
+  EXPECT_EQ(magbeads::app::exit_interrupted, 4);
 }
 
 TEST(Sweep, AFailingVariantIsReportedAndTheOthersComplete) {

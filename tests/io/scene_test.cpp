@@ -3,9 +3,11 @@
 #include "sim/io/scene.hpp"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -279,6 +281,22 @@ output:
   EXPECT_EQ(b.slab, (std::vector<double>{0.01, 0.012}));
   EXPECT_EQ(b.color_range, (std::vector<double>{0, 0.002}));
   EXPECT_EQ(b.width, 1920);
+}
+
+// A view's colours are a name of the one list the renderer draws (kColorNames), in any case,
+// or #rgb/#rrggbb/#rrggbbaa; any other name is refused with the list.
+TEST(Scene, ViewColoursAreTheRenderersNames) {
+  for (const NamedColor& c : kColorNames) {
+    std::string upper = c.name;
+    for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    for (const std::string& name : {std::string(c.name), upper}) {
+      const auto d =
+          errors_of("output: {views: [{name: a, color_by: fixed, color: " + name + ", background: " + name + "}]}\n");
+      EXPECT_TRUE(d.empty()) << name << "\n" << all(d);
+    }
+  }
+  const auto d = errors_of("output: {views: [{name: a, color: purple}]}\n");
+  EXPECT_TRUE(has(d, "output.views[0].color", "or one of white, black")) << all(d);
 }
 
 TEST(Scene, OverridesReplaceTheFile) {

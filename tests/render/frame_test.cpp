@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cstdio>
+#include <string>
+
 namespace magbeads::render {
 namespace {
 
@@ -189,6 +193,18 @@ TEST(FrameTest, ParsesColours) {
   EXPECT_EQ(parse_color("#00000080").a, 128 / 255.0f);
   EXPECT_EQ(parse_color("white"), glm::vec4(1.0f));
   EXPECT_THROW(parse_color("ffffff"), std::invalid_argument);
+  // Every name of the one list (sim/model/params.hpp) is drawn as its RGBA, whatever its case;
+  // a name not in it is refused.
+  for (const sim::NamedColor& n : sim::kColorNames) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "#%08x", n.rgba);
+    EXPECT_EQ(parse_color(n.name), parse_color(hex)) << n.name;
+    std::string upper = n.name;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    EXPECT_EQ(parse_color(upper), parse_color(hex)) << upper;
+  }
+  EXPECT_EQ(parse_color("transparent").a, 0.0f);
+  EXPECT_THROW(parse_color("purple"), std::invalid_argument);
 }
 
 }  // namespace
