@@ -33,19 +33,17 @@ sim::Diagnostic at(const sim::Diagnostic& place, const std::string& message) {
 }  // namespace
 
 int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoader& load) {
-  sim::PanelSpec spec;
-  try {
-    spec = sim::load_panel_spec(spec_path);
-  } catch (const sim::SceneError& e) {
-    err << e.what() << "\n";
-    return kBadSpec;
-  }
+  // The spec's problems, then those of its snapshots (read even when the spec has problems)
+  // and of its views (built only when it has none, as a bad value keeps its default).
+  std::vector<sim::Diagnostic> bad;
+  const sim::PanelSpec spec = sim::read_panel_spec(spec_path, bad);
+  const bool spec_ok = bad.empty();
   try {
     // Read every snapshot and build every frame before drawing anything, so that all the
     // problems of the spec's snapshots and views come out together and nothing is written.
     std::vector<Frame> frames;
-    std::vector<sim::Diagnostic> bad;
     for (const sim::PanelItem& it : spec.panels) {
+      if (it.snapshot.empty()) continue;  // missing or wrong in the spec: reported with it
       sim::Snapshot s;
       try {
         s = load(it.snapshot);
@@ -53,6 +51,7 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
         bad.push_back(at(it.snapshot_at, e.what()));
         continue;
       }
+      if (!spec_ok) continue;
       try {
         frames.push_back(build_frame(s, it.view));
       } catch (const std::invalid_argument& e) {
@@ -60,6 +59,7 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
       }
     }
     if (!bad.empty()) {
+      sim::sort_diagnostics(bad, spec_path);
       for (const sim::Diagnostic& d : bad) err << d.str() << "\n";
       return kBadSpec;
     }

@@ -151,6 +151,11 @@ struct PanelSpec {
 PanelSpec load_panel_spec(const std::string& path);
 /// As load_panel_spec, from text; name is used in diagnostics and its directory resolves paths.
 PanelSpec load_panel_spec_text(const std::string& text, const std::string& name);
+/// As load_panel_spec, without throwing: the spec as far as it reads (a value that is wrong
+/// keeps its default; a panel whose snapshot is missing or wrong has an empty snapshot), and
+/// every problem in problems, in line order.  For `magbeads panel`, which adds the problems
+/// of the snapshots the spec names, so that all of them come out together.
+PanelSpec read_panel_spec(const std::string& path, std::vector<Diagnostic>& problems);
 
 /// Every panel spec key, dotted, in table order ("panels[].snapshot", "panels[].view.width", ...).
 std::vector<std::string> panel_spec_keys();

@@ -51,7 +51,7 @@ void collect_root(Loader& L, const YAML::Node& root, const Origin& file_origin, 
           out.push_back(Assign{key, val, ko, vo, from_set});  // "cell.h: 2 mm" at the top
         } else if (key.find('.') != std::string::npos) {
           L.error(ko, key, unknown_key_message(key));
-        } else if (closest(key, sections)) {
+        } else if (did_you_mean(key, sections)) {
           L.error(ko, key, unknown_word_message("section", key, sections, ""));
         } else {
           // A field written at the top ("h: 2 mm"): name its section if it has one.

@@ -90,7 +90,7 @@ void check_table(const std::vector<Key<S>>& table, const S& cs, const std::strin
               const auto& maps = colormap_names();  // sim/model/params.hpp, the list the renderer draws
               if (std::find(maps.begin(), maps.end(), v) == maps.end()) {
                 std::string msg = "unknown colour map \"" + v + "\", expected one of " + one_of(maps);
-                if (auto best = closest(v, maps)) msg += "; did you mean `" + *best + "`?";
+                if (auto best = did_you_mean(v, maps)) msg += "; did you mean `" + *best + "`?";
                 add(k, msg);
               }
             } else if (k.flag == Flag::filename && file_stems) {
@@ -161,15 +161,26 @@ void check_cell(const Params& p, const Report& add) {
                       " must exceed the bead diameter a = " + show(a, Dim::length));
 
   // Capacity: 90% of hexagonal close packing per layer, close-packed layers in the gap.
-  if (gap_ok && p.cell.lx > 0 && p.cell.ly > 0 && std::isfinite(p.cell.lx * p.cell.ly) && p.init.n >= 1) {
+  const bool area_ok = a_ok && p.cell.lx > 0 && p.cell.ly > 0 && std::isfinite(p.cell.lx * p.cell.ly);
+  if (area_ok && p.init.n >= 1) {
     const double per_layer = std::floor(0.9 * p.cell.lx * p.cell.ly / (a * a * std::sqrt(3.0) / 2.0));
-    const double layers = 1.0 + std::floor((gap - a) / (a * std::sqrt(2.0 / 3.0)));
-    const double cap = per_layer * layers;
-    if (static_cast<double>(p.init.n) > cap)
-      add("init.n", std::to_string(p.init.n) + " beads do not fit: at most " + num(cap, 12) + " (" +
-                        num(per_layer, 12) + " per layer, 90% of hexagonal close packing of " +
-                        show(p.cell.lx, Dim::length) + " x " + show(p.cell.ly, Dim::length) + ", times " +
-                        num(layers, 6) + " layer(s) in the gap h - xi = " + show(gap, Dim::length) + ")");
+    const std::string packing = num(per_layer, 12) + " per layer, 90% of hexagonal close packing of " +
+                                show(p.cell.lx, Dim::length) + " x " + show(p.cell.ly, Dim::length);
+    if (gap_ok) {
+      const double layers = 1.0 + std::floor((gap - a) / (a * std::sqrt(2.0 / 3.0)));
+      const double cap = per_layer * layers;
+      if (static_cast<double>(p.init.n) > cap)
+        add("init.n", std::to_string(p.init.n) + " beads do not fit: at most " + num(cap, 12) + " (" + packing +
+                          ", times " + num(layers, 6) + " layer(s) in the gap h - xi = " + show(gap, Dim::length) +
+                          ")");
+    } else if (std::isfinite(gap) && per_layer >= 1 && static_cast<double>(p.init.n) > per_layer) {
+      // The gap holds no bead (reported above), but a count that needs more than one layer
+      // is a problem of its own: say which gap would hold it, so both are fixed in one go.
+      const double layers = std::ceil(static_cast<double>(p.init.n) / per_layer);
+      const double need = p.cell.sandpaper_thickness + a + (layers - 1.0) * a * std::sqrt(2.0 / 3.0);
+      add("init.n", std::to_string(p.init.n) + " beads do not fit in one layer (" + packing + "); " + num(layers, 6) +
+                        " layers need h >= " + show(need, Dim::length, 4));
+    }
   }
 
   // Periodic sides: the minimum image is unique only while every list range fits in

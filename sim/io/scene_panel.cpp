@@ -101,7 +101,8 @@ void read_panel_root(Loader& L, const YAML::Node& root, const Origin& file_origi
     L.error(top, "panels", "missing (a list of panels such as [{snapshot: final.xyz, view: {view: top}}])");
 }
 
-PanelSpec load_panel(const std::string& text, const std::string& name) {
+// The spec in text as far as it reads; every problem, in line order, in problems.
+PanelSpec read_panel(const std::string& text, const std::string& name, std::vector<Diagnostic>& problems) {
   Loader L;
   L.name = name;
   L.doc = "a panel spec";
@@ -125,10 +126,15 @@ PanelSpec load_panel(const std::string& text, const std::string& name) {
   for (std::size_t i = 0; i < spec.panels.size(); ++i)
     check_view(spec.panels[i].view, "panels[" + std::to_string(i) + "].view.", false, found);
   place_diagnostics(L, std::move(found));
-  if (!L.diags.empty()) {
-    sort_diagnostics(L.diags, name);
-    throw SceneError(std::move(L.diags));
-  }
+  sort_diagnostics(L.diags, name);
+  for (Diagnostic& d : L.diags) problems.push_back(std::move(d));
+  return spec;
+}
+
+PanelSpec load_panel(const std::string& text, const std::string& name) {
+  std::vector<Diagnostic> problems;
+  PanelSpec spec = read_panel(text, name, problems);
+  if (!problems.empty()) throw SceneError(std::move(problems));
   return spec;
 }
 
@@ -137,5 +143,16 @@ PanelSpec load_panel(const std::string& text, const std::string& name) {
 PanelSpec load_panel_spec_text(const std::string& text, const std::string& name) { return load_panel(text, name); }
 
 PanelSpec load_panel_spec(const std::string& path) { return load_panel(read_scene_file(path, "panel spec"), path); }
+
+PanelSpec read_panel_spec(const std::string& path, std::vector<Diagnostic>& problems) {
+  std::string text;
+  try {
+    text = read_scene_file(path, "panel spec");
+  } catch (const SceneError& e) {
+    problems.insert(problems.end(), e.diagnostics.begin(), e.diagnostics.end());
+    return {};
+  }
+  return read_panel(text, path, problems);
+}
 
 }  // namespace magbeads::sim

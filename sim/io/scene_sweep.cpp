@@ -89,6 +89,9 @@ bool is_sweep_scene(const std::string& path) {
 
 namespace {
 
+// The most variants a sweep may have.
+constexpr std::size_t kMaxVariants = 100000;
+
 // One swept key and its values, each an assignment at the value's own line and column.
 struct Axis {
   std::string key;
@@ -191,8 +194,8 @@ std::size_t check_axes(Loader& L, const std::vector<Axis>& axes, const std::vect
   std::size_t total = 1;
   for (const auto& a : axes) {
     total *= a.values.size();
-    if (total > 100000) {
-      L.error(sweep_at, "sweep", "more than 100000 variants; split the sweep");
+    if (total > kMaxVariants) {
+      L.error(sweep_at, "sweep", "more than " + std::to_string(kMaxVariants) + " variants; split the sweep");
       break;
     }
   }
@@ -325,13 +328,17 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
   read_file_axes(L, root, axes, sweep_at);
   const std::vector<std::string> rest = read_override_axes(L, overrides, axes);
   const std::size_t total = check_axes(L, axes, rest, sweep_at);
-  if (!L.diags.empty()) throw SceneError(std::move(L.diags));
 
-  // Every variant, loaded and checked; every problem of every variant is thrown together.
+  // Every variant of the axes that are well formed, loaded and checked, even when another
+  // axis is not (an unknown key, a value that is no list): every problem of the axes and of
+  // every variant is thrown together.  Without a good axis the one variant is the file's
+  // own scene, so that its problems come out too.
   std::vector<Found> found;
-  Sweep sw = load_variants(text, path, rest, axes, total, sweep_at, opt, found);
-  if (!found.empty()) {
-    std::vector<Diagnostic> diags = variant_diagnostics(found, total);
+  Sweep sw;
+  if (total <= kMaxVariants) sw = load_variants(text, path, rest, axes, total, sweep_at, opt, found);
+  if (!L.diags.empty() || !found.empty()) {
+    std::vector<Diagnostic> diags = std::move(L.diags);
+    for (Diagnostic& d : variant_diagnostics(found, total)) diags.push_back(std::move(d));
     sort_diagnostics(diags, path);
     throw SceneError(std::move(diags));
   }

@@ -70,37 +70,6 @@ std::string exact(double v) {
 // ---------------------------------------------------------------------------------------
 // Did you mean
 
-// Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of
-// two neighbours ("nmae" -> "name") each count one.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i)
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[a.size()][b.size()];
-}
-
-// Best candidate within a tolerance that grows with the length of the word.
-std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::optional<std::string> best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const std::size_t tol = std::max<std::size_t>(2, word.size() / 4);
-  if (best && best_d <= tol && best_d < word.size()) return best;
-  return std::nullopt;
-}
-
 // "unknown key" message for a dotted key, with a suggestion: a close spelling of a field of
 // the same section, else the same field name in another section (cell.mu -> contact.mu),
 // else a close spelling of the whole dotted key (contct.mu -> contact.mu).
@@ -125,7 +94,7 @@ std::string unknown_key_message(const std::string& dotted) {
   if (!best)
     for (const auto& c : all_dotted())
       if (c.substr(c.find('.') + 1) == field) best = c;
-  if (!best) best = closest(dotted, all_dotted());
+  if (!best) best = did_you_mean(dotted, all_dotted());
   if (best) msg += "; did you mean `" + *best + "`?";
   return msg;
 }
@@ -133,7 +102,7 @@ std::string unknown_key_message(const std::string& dotted) {
 std::string unknown_word_message(const std::string& what, const std::string& word,
                                  const std::vector<std::string>& candidates, const std::string& prefix) {
   std::string msg = "unknown " + what;
-  if (auto best = closest(word, candidates)) msg += "; did you mean `" + prefix + *best + "`?";
+  if (auto best = did_you_mean(word, candidates)) msg += "; did you mean `" + prefix + *best + "`?";
   return msg;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/io/units.hpp"
+#include "sim/model/diagnostic.hpp"
 
 namespace magbeads::sim::scene_detail {
 
@@ -21,11 +22,6 @@ std::string show(double v, Dim d, int sig = 3);
 /// Exact form for resolved_yaml: the shortest text that reads back as the same double.
 std::string exact(double v);
 
-/// Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of two
-/// neighbours ("nmae" -> "name") each count one.
-std::size_t edit_distance(std::string_view a, std::string_view b);
-/// The candidate closest to word, within a tolerance that grows with the length of the word.
-std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates);
 /// "unknown key" for a dotted scene key, with a suggestion where one is close.
 std::string unknown_key_message(const std::string& dotted);
 /// "unknown WHAT", with "did you mean `PREFIX<candidate>`?" where one is close.

@@ -75,7 +75,7 @@ int read_choice(const YAML::Node& n, const std::vector<std::string>& names) {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == s) return static_cast<int>(i);
   std::string msg = "unknown value \"" + s + "\", expected one of " + one_of(names);
-  if (auto best = closest(s, names)) msg += "; did you mean `" + *best + "`?";
+  if (auto best = did_you_mean(s, names)) msg += "; did you mean `" + *best + "`?";
   throw ValueError{msg, n};
 }
 

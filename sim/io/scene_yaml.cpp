@@ -221,20 +221,6 @@ void place_diagnostics(Loader& L, std::vector<Diagnostic> found) {
   }
 }
 
-// Orders diagnostics for the reader: the file name's first, in line order (those without a
-// line after them); then --set; then the rest, each group in the order found.
-void sort_diagnostics(std::vector<Diagnostic>& diags, const std::string& name) {
-  auto rank = [&](const Diagnostic& d) { return d.file == name ? 0 : d.file == "--set" ? 1 : 2; };
-  std::stable_sort(diags.begin(), diags.end(), [&](const Diagnostic& a, const Diagnostic& b) {
-    const int ra = rank(a), rb = rank(b);
-    if (ra != rb) return ra < rb;
-    if (ra != 0) return false;
-    const int la = a.line > 0 ? a.line : std::numeric_limits<int>::max();
-    const int lb = b.line > 0 ? b.line : std::numeric_limits<int>::max();
-    return std::tie(la, a.col) < std::tie(lb, b.col);
-  });
-}
-
 // True, with a diagnostic at the first bad byte, when text cannot be a YAML text file.
 bool binary_text(Loader& L, const std::string& text) {
   const auto bad = first_binary_byte(text);

@@ -108,8 +108,6 @@ bool parse_document(Loader& L, const std::string& text, const Origin& file_origi
 /// Adds the problems that validation found to L, each at the origin of the key it names (or
 /// of the nearest enclosing key); problems of a key whose value did not convert are left out.
 void place_diagnostics(Loader& L, std::vector<Diagnostic> found);
-/// Orders diagnostics for the reader: the named file's in line order, then --set, then the rest.
-void sort_diagnostics(std::vector<Diagnostic>& diags, const std::string& name);
 
 /// The bytes of an input file; what names it in messages ("scene file", "panel spec").
 /// Throws SceneError when it cannot be read.

@@ -204,9 +204,13 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
   std::string log;
   EXPECT_EQ(sh(kBin + " sweep " + scene("bad_sweep.yaml") + " -o " + d.string(), &log), 2);
   EXPECT_FALSE(fs::exists(d)) << "a refused sweep must not create its folder";
+  // The unknown swept key and every bad value of the other swept keys, each at its own line and
+  // column, in one pass.
   EXPECT_NE(log.find("bad_sweep.yaml:8:3: sweep.contact.k_nn: unknown key; did you mean `contact.k_n`?"),
             std::string::npos)
       << log;
+  EXPECT_NE(log.find("bad_sweep.yaml:6:20: cell.h: the gap"), std::string::npos) << log;
+  EXPECT_NE(log.find("bad_sweep.yaml:6:28: cell.h: \"3 kg\" has dimension mass"), std::string::npos) << log;
   // Values given with --set sweep.KEY=[...] are checked the same way.
   EXPECT_EQ(
       sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + " --set 'sweep.cell.h=[1.8 mm, 0.5 mm]'",
@@ -214,14 +218,6 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
       2);
   EXPECT_NE(log.find("--set: cell.h: the gap"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(d));
-  // With the bad key gone, every bad value is named at its own line and column.
-  const std::string sw = kSrc + "/tests/data/scenes/bad_sweep.yaml";
-  std::ofstream(d.string() + ".yaml") << slurp(sw).substr(0, slurp(sw).find("  contact.k_nn"));
-  EXPECT_EQ(sh(kBin + " sweep " + d.string() + ".yaml -o " + d.string(), &log), 2);
-  EXPECT_NE(log.find(".yaml:6:20: cell.h: the gap"), std::string::npos) << log;
-  EXPECT_NE(log.find(".yaml:6:28: cell.h: \"3 kg\" has dimension mass"), std::string::npos) << log;
-  EXPECT_FALSE(fs::exists(d));
-  fs::remove(d.string() + ".yaml");
   // A plain run of a sweep scene points to `magbeads sweep`.
   EXPECT_EQ(sh(kBin + " run " + scene("tiny_sweep.yaml") + " -o " + d.string(), &log), 2);
   EXPECT_NE(log.find("magbeads sweep"), std::string::npos) << log;

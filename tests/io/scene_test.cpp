@@ -529,6 +529,21 @@ TEST(Scene, BeadCapacity) {
   EXPECT_TRUE(has(validate(p), "init.n", "at most 7482"));
 }
 
+// A gap that holds no bead and a bead count that needs more than one layer are two problems,
+// reported together: the count's message names the height that would hold its layers.
+TEST(Scene, ALowCellAndTooManyBeadsAreBothReported) {
+  const auto d = errors_of("cell.h: 0.9 mm\ninit.n: 5000\n");
+  EXPECT_TRUE(has(d, "cell.h", "must exceed the bead diameter", 1)) << all(d);
+  // 5000 beads need two layers of 3741: h >= xi + a (1 + sqrt(2/3)) = 0.085 + 1.816 mm.
+  EXPECT_TRUE(has(d, "init.n", "5000 beads do not fit in one layer (3741 per layer", 2)) << all(d);
+  EXPECT_TRUE(has(d, "init.n", "2 layers need h >= 1.901 mm", 2)) << all(d);
+  // A count that fits one layer is no second problem.
+  EXPECT_FALSE(has(errors_of("cell.h: 0.9 mm\ninit.n: 3000\n"), "init.n", "do not fit"));
+  // And that height holds them.
+  EXPECT_TRUE(errors_of("cell.h: 1.902 mm\ninit.n: 5000\n").empty())
+      << all(errors_of("cell.h: 1.902 mm\ninit.n: 5000\n"));
+}
+
 TEST(Scene, UnknownKeysSuggest) {
   const auto d = errors_of("cel:\n  h: 1\ncell:\n  mu: 0.3\n  hh: 2 mm\noutput:\n  views:\n    - {nmae: a}\n");
   EXPECT_TRUE(has(d, "cel", "did you mean `cell`?", 1)) << all(d);
@@ -706,6 +721,37 @@ TEST(Scene, InputsThatHangYamlCppLoadAllAreFine) {
 // Every scene the repository ships (scenes/ and its folders: figure scenes, reduced forms,
 // height sweeps, the fidelity study's sweeps) loads and validates as it stands, with the
 // stability margins enforced: a scene a user is told to run must not be refused.
+// A sweep with an unknown swept key and bad values of another reports both in one pass, each
+// at its own line and column, with the problems of the rest of the file.
+TEST(SweepScene, AnUnknownKeyAndBadValuesAreReportedTogether) {
+  const fs::path dir = fs::temp_directory_path() / ("magbeads_sweep_scene_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "sweep.yaml").string();
+  std::ofstream(path) << "cell: {lx: 12 mm, ly: 12 mm}\ninit: {n: 60}\ncontact: {mu: -1}\nsweep:\n"
+                         "  cell.h: [1.8 mm, 0.5 mm, 3 kg]\n  contact.k_nn: [100, 200]\n  run.seed: [1, 2]\n";
+  try {
+    load_sweep(path);
+    FAIL() << "loaded";
+  } catch (const SceneError& e) {
+    const auto& d = e.diagnostics;
+    EXPECT_TRUE(has(d, "sweep.contact.k_nn", "unknown key; did you mean `contact.k_n`?", 6)) << all(d);
+    EXPECT_TRUE(has(d, "cell.h", "the gap", 5)) << all(d);
+    EXPECT_TRUE(has(d, "cell.h", "\"3 kg\" has dimension mass", 5)) << all(d);
+    EXPECT_TRUE(has(d, "contact.mu", "must be >= 0", 3)) << all(d);
+    EXPECT_TRUE(std::is_sorted(d.begin(), d.end(), [](auto& x, auto& y) { return x.line < y.line; })) << all(d);
+  }
+  // With every swept key unknown, the file's own problems still come out.
+  std::ofstream(path) << "contact: {mu: -1}\nsweep:\n  contact.k_nn: [100, 200]\n";
+  try {
+    load_sweep(path);
+    FAIL() << "loaded";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(has(e.diagnostics, "sweep.contact.k_nn", "unknown key", 3)) << all(e.diagnostics);
+    EXPECT_TRUE(has(e.diagnostics, "contact.mu", "must be >= 0", 1)) << all(e.diagnostics);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(ShippedScenes, EveryFileUnderScenesLoads) {
   const fs::path root = fs::path(MAGBEADS_SOURCE_DIR) / "scenes";
   int plain = 0, sweeps = 0;
@@ -807,6 +853,30 @@ panels:
   EXPECT_TRUE(has(panel_errors("output: a.png\n"), "panels", "missing", 1));
   EXPECT_TRUE(has(panel_errors("[1, 2]\n"), "", "the top level of a panel spec must be a map", 1));
   EXPECT_TRUE(has(panel_errors("output: a.png\n---\npanels: []\n"), "", "a panel spec is one document", 2));
+}
+
+// read_panel_spec() gives the spec as far as it reads and every problem, without throwing, so
+// that `magbeads panel` can add the problems of the snapshots it names.
+TEST(PanelSpec, ReadPanelSpecKeepsWhatItReadAndListsEveryProblem) {
+  const fs::path dir = fs::temp_directory_path() / ("magbeads_read_panel_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "spec.yaml").string();
+  std::ofstream(path) << "output: fig.png\nfont_sise: 3\npanels:\n  - {snapshot: a.xyz, view: {width: 0}}\n  - {view: "
+                         "{view: side}}\n";
+  std::vector<Diagnostic> problems;
+  const PanelSpec s = read_panel_spec(path, problems);
+  EXPECT_TRUE(has(problems, "font_sise", "unknown key", 2)) << all(problems);
+  EXPECT_TRUE(has(problems, "panels[0].view.width", "must be in [1, 16384]", 4)) << all(problems);
+  EXPECT_TRUE(has(problems, "panels[1].snapshot", "missing", 5)) << all(problems);
+  EXPECT_TRUE(std::is_sorted(problems.begin(), problems.end(), [](auto& x, auto& y) { return x.line < y.line; }));
+  ASSERT_EQ(s.panels.size(), 2u);
+  EXPECT_EQ(s.panels[0].snapshot, (dir / "a.xyz").string());
+  EXPECT_EQ(s.panels[1].snapshot, "") << "a missing snapshot stays empty";
+  EXPECT_EQ(s.panels[1].view.view, ViewSpec::Projection::side);
+  std::vector<Diagnostic> none;
+  read_panel_spec((dir / "no_such.yaml").string(), none);
+  EXPECT_TRUE(has(none, "", "cannot open the panel spec")) << all(none);
+  fs::remove_all(dir);
 }
 
 // A view key is one entry of the view table, for scenes and panels alike.

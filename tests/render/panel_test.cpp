@@ -120,6 +120,27 @@ panels:
       << err2.str();
   EXPECT_NE(err2.str().find(spec2 + ":5:16: panels[2].snapshot: no such snapshot"), std::string::npos) << err2.str();
   EXPECT_FALSE(fs::exists(d.dir / "fig.png"));
+
+  // A spec with problems of its own still has its snapshots read: a missing one comes out in
+  // the same pass, in line order, and nothing is written.
+  const std::string spec3 = d.write(R"(output: fig.png
+font_sise: 16
+padding: -3
+panels:
+  - {snapshot: missing_a.xyz, view: {widht: 100}}
+  - {snapshot: b.xyz, label: 7, colour: red}
+)");
+  std::ostringstream err3;
+  EXPECT_EQ(run_panel(spec3, err3, stub_loader), 2);
+  const std::string e3 = err3.str();
+  for (const std::string& want :
+       {spec3 + ":2:1: font_sise: unknown key", spec3 + ":3:10: padding: must be in [0, 1000]",
+        spec3 + ":5:16: panels[0].snapshot: no such snapshot", spec3 + ":5:38: panels[0].view.widht: unknown view key",
+        spec3 + ":6:33: panels[1].colour: unknown panel key"})
+    EXPECT_NE(e3.find(want), std::string::npos) << want << "\n" << e3;
+  EXPECT_LT(e3.find("font_sise"), e3.find("no such snapshot")) << "in line order:\n" << e3;
+  EXPECT_LT(e3.find("no such snapshot"), e3.find("colour")) << "in line order:\n" << e3;
+  EXPECT_FALSE(fs::exists(d.dir / "fig.png"));
 }
 
 // A view key out of range gets the message a scene's view gets for it.
