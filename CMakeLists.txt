@@ -24,6 +24,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)  # the command line (app/main.cpp); Debian's libcli11-dev
 find_package(ZLIB REQUIRED)
 if(MAGBEADS_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)

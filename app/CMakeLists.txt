@@ -10,7 +10,7 @@ if(MAGBEADS_MPI)
   target_compile_definitions(magbeads PRIVATE MAGBEADS_HAVE_MPI=1)
 endif()
 target_compile_definitions(magbeads PRIVATE MAGBEADS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(magbeads PRIVATE magbeads_sim magbeads_flags)
+target_link_libraries(magbeads PRIVATE magbeads_sim magbeads_flags CLI11::CLI11)
 target_include_directories(magbeads PRIVATE ${PROJECT_SOURCE_DIR})  # "app/<name>.hpp"
 if(MAGBEADS_RENDER)
   target_link_libraries(magbeads PRIVATE magbeads_render)

@@ -3,7 +3,6 @@
 
 #include <iosfwd>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "sim/model/params.hpp"
@@ -13,9 +12,10 @@ namespace magbeads::app {
 
 /// Hooks that film p's views into outdir (throws when no GL backend works).
 sim::RunHooks make_film_hooks(const sim::Params& p, const std::string& outdir);
-/// `magbeads render SNAPSHOT.xyz ...`
+/// `magbeads render SNAPSHOT.xyz ...`: sets are the view's keys the options give
+/// ("output.views[0].width=320", "output.gl=egl"), applied to --scene's first view or a default one.
 int cmd_render(const std::string& xyz, const std::string& out_png, const std::string& scene,
-               const std::vector<std::pair<std::string, std::string>>& options, std::ostream& err);
+               const std::vector<std::string>& sets, std::ostream& err);
 /// `magbeads panel SPEC.yaml`
 int cmd_panel(const std::string& spec, std::ostream& err);
 

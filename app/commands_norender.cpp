@@ -10,8 +10,8 @@ namespace magbeads::app {
 sim::RunHooks make_film_hooks(const sim::Params&, const std::string&) {
   throw std::runtime_error("this magbeads was built without the renderer (-DMAGBEADS_RENDER=OFF)");
 }
-int cmd_render(const std::string&, const std::string&, const std::string&,
-               const std::vector<std::pair<std::string, std::string>>&, std::ostream& err) {
+int cmd_render(const std::string&, const std::string&, const std::string&, const std::vector<std::string>&,
+               std::ostream& err) {
   err << "magbeads render: built without the renderer (-DMAGBEADS_RENDER=OFF)\n";
   return app::exit_bad_input;
 }

@@ -25,7 +25,7 @@ sim::RunHooks make_film_hooks(const sim::Params& p, const std::string& outdir) {
 }
 
 int cmd_render(const std::string& xyz, const std::string& out_png, const std::string& scene,
-               const std::vector<std::pair<std::string, std::string>>& options, std::ostream& err) {
+               const std::vector<std::string>& sets, std::ostream& err) {
   if (xyz.empty()) {
     err << "magbeads render: no snapshot given (magbeads render SNAPSHOT.xyz -o out.png)\n";
     return app::exit_bad_input;
@@ -33,28 +33,6 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
   // The view: the scene's first view when --scene is given, else a default top view; the
   // command-line options then override single fields through the scene loader, so they are
   // checked (names, sizes, units) exactly as scene keys are.
-  std::vector<std::string> sets;
-  sim::GlBackend gl = sim::GlBackend::osmesa;
-  for (const auto& [k, v] : options) {
-    if (k == "view")
-      sets.push_back("output.views[0].view=" + v);
-    else if (k == "color")
-      sets.push_back("output.views[0].color_by=" + v);
-    else if (k == "width")
-      sets.push_back("output.views[0].width=" + v);
-    else if (k == "height")
-      sets.push_back("output.views[0].height=" + v);
-    else if (k == "crop")
-      sets.push_back("output.views[0].crop=" + v);
-    else if (k == "slab")
-      sets.push_back("output.views[0].slab=" + v);
-    else if (k == "gl")
-      sets.push_back("output.gl=" + v);
-    else {
-      err << "magbeads render: unknown option --" << k << "\n";
-      return app::exit_bad_input;
-    }
-  }
   sim::Params p;
   try {
     if (scene.empty()) {
@@ -72,9 +50,8 @@ int cmd_render(const std::string& xyz, const std::string& out_png, const std::st
     err << e.what() << "\n";
     return app::exit_bad_input;
   }
-  gl = p.output.gl;
   const std::string out = out_png.empty() ? xyz.substr(0, xyz.rfind('.')) + ".png" : out_png;
-  return render::render_snapshot_command(xyz, out, p.output.views.front(), gl, err);
+  return render::render_snapshot_command(xyz, out, p.output.views.front(), p.output.gl, err);
 }
 
 int cmd_panel(const std::string& spec, std::ostream& err) {

@@ -1,14 +1,20 @@
-// The `magbeads` command: run, sweep, check, render, panel and analyze.
+// The `magbeads` command: run, sweep, check, render, panel and analyze, on CLI11.
 //
-// Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
-// 3 numerical failure (outputs up to the failure kept), 4 interrupted.
+// Each command is one entry of kCommands: its name, its synopsis, summary and notes for the
+// help, the function that declares its options (on its CLI11 subcommand) and the function that
+// runs it.  A new command is one entry and those two functions.  The whole command line is read
+// before a command touches anything: an unknown option (with the closest known one), an option
+// without its value or with a malformed one exits 2, naming it, and nothing is written.
+// Exit codes: sim/model/outcome.hpp.
+#include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
-#include <optional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,154 +27,96 @@
 #include "sim/analysis/analysis.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/diagnostic.hpp"
 #include "sim/run/run.hpp"
 
 namespace {
 
 using namespace magbeads;
 
-// One entry per command: its name and its lines of the usage text.
-struct CommandUsage {
-  const char* name;
-  const char* text;
-};
-
-const CommandUsage kCommands[] = {
-    {"run",
-     "  run SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
-     "      [--allow-unstable]\n"
-     "      run a scene; OUTDIR defaults to runs/<scene>-<date>-<time>, a folder that holds\n"
-     "      files is never written into without --force\n"
-     "  run SCENE.yaml -o OUTDIR --resume [--threads N]\n"
-     "      continue a killed or interrupted run from OUTDIR/checkpoint.bin, bit for bit\n"},
-    {"sweep",
-     "  sweep SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]\n"
-     "      run every variant of a scene's sweep: section into DIR/<key=value_...>/ and write\n"
-     "      DIR/sweep.csv and DIR/sweep.json; `mpirun -np K magbeads sweep ...` spreads them\n"},
-    {"check",
-     "  check SCENE.yaml [--set key=value]... [--allow-unstable]\n"
-     "      validate a scene and print derived quantities and stability margins; a dt or k_n\n"
-     "      that the margins refuse is accepted (and reported) only with --allow-unstable\n"},
-    {"render",
-     "  render SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
-     "         [--width W] [--height H] [--crop \"[X0, Y0, X1, Y1]\"] [--gl osmesa|egl] [-o out.png]\n"
-     "         [--slab \"[LO, HI]\"]\n"
-     "      render a saved snapshot without simulating; --crop is a window in cell coordinates\n"
-     "      with units, as a view's crop key, e.g. --crop \"[15 mm, 15 mm, 45 mm, 45 mm]\";\n"
-     "      --slab keeps a side view's beads between LO and HI along its viewing axis\n"},
-    {"panel",
-     "  panel SPEC.yaml\n"
-     "      lay out several snapshots or views into one labelled PNG\n"},
-    {"analyze",
-     "  analyze SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T] [--scene S]\n"
-     "      first-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and\n"
-     "      herringbone domains (Figs. 9-10), lid fraction, stars, chain sizes and the first\n"
-     "      two peaks of g(rho) (Sec. III-IV) of a snapshot, as JSON on stdout; -o writes the\n"
-     "      snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
-     "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol;\n"
-     "      the lid threshold takes the sandpaper thickness of scene S (default 85 um)\n"},
-};
-
-const char* kExitCodes = "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
-
-// The whole usage text: every command, then the exit codes.
-const std::string kUsage = [] {
-  std::string u = "usage: magbeads <command> [options]\n\ncommands:\n";
-  for (const CommandUsage& c : kCommands) u += c.text;
-  return u + "\n" + kExitCodes;
-}();
-
-// The usage of one command (`magbeads COMMAND --help`); empty for an unknown command.
-std::string command_usage(const std::string& command) {
-  for (const CommandUsage& c : kCommands)
-    if (command == c.name)
-      return std::string("usage: magbeads ") + c.name + " [options]\n\n" + c.text + "\n" + kExitCodes;
-  return "";
-}
-
+/// What the command line gives a command.
 struct Args {
-  std::string command, input, outdir, scene;
-  std::vector<std::string> sets;
-  std::vector<std::pair<std::string, std::string>> options;  // other --key value pairs
-  bool force = false;
-  bool resume = false;
-  bool allow_unstable = false;  // --allow-unstable: run/check a scene whose stability margins are short
+  std::string input;              ///< the scene, snapshot or panel spec
+  std::string outdir;             ///< -o: the output folder or file
+  std::string scene;              ///< --scene
+  std::vector<std::string> sets;  ///< --set, and the options that set a scene key (--threads, --gl, render's)
+  bool force = false;             ///< --force
+  bool resume = false;            ///< --resume
+  bool allow_unstable = false;    ///< --allow-unstable: run/check a scene whose stability margins are short
+  double contact_tol = sim::default_contact_tol;  ///< analyze --contact-tol
 };
 
-// The words after the command, one at a time; an option's value is the word after it.
-struct ArgWords {
-  int argc;
-  char** argv;
-  int i = 2;
+// ---------------------------------------------------------------------------------------
+// Options shared by several commands
 
-  bool done() const { return i >= argc; }
-  std::string next() { return argv[i++]; }
-  // The value of option `opt`; false with a message when the line ends before it.
-  bool value(const std::string& opt, std::string& out, std::string& err) {
-    if (i >= argc) {
-      err = "option " + opt + " needs a value";
-      return false;
-    }
-    out = argv[i++];
-    return true;
-  }
-};
-
-// A switch without a value (--force, --resume, --allow-unstable); false when s is none.
-bool read_switch(const std::string& s, Args& a) {
-  if (s == "--force") {
-    a.force = true;
-  } else if (s == "--resume") {
-    a.resume = true;
-  } else if (s == "--allow-unstable") {
-    a.allow_unstable = true;
-  } else {
-    return false;
-  }
-  return true;
+// A check of an option's value: an integer >= lo ("--threads: expected an integer >= 0, got 'x'").
+CLI::Validator integer_at_least(int lo) {
+  return CLI::Validator(
+      [lo](std::string& s) -> std::string {
+        int v = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (ec == std::errc() && end == s.data() + s.size() && v >= lo) return "";
+        return "expected an integer >= " + std::to_string(lo) + ", got '" + s + "'";
+      },
+      "");
 }
 
-// An option, or else the input file; false with a message on a malformed one.
-bool read_word(ArgWords& w, const std::string& s, Args& a, std::string& err) {
-  if (read_switch(s, a)) return true;
-  if (s == "-o" || s == "--output") return w.value(s, a.outdir, err);
-  if (s == "--scene") return w.value(s, a.scene, err);
-  std::string v;
-  if (s.rfind("--set=", 0) == 0) {
-    a.sets.push_back(s.substr(6));
-  } else if (s == "--set") {
-    if (!w.value(s, v, err)) return false;
-    a.sets.push_back(v);
-  } else if (s == "--threads") {
-    if (!w.value(s, v, err)) return false;
-    a.sets.push_back("run.threads=" + v);
-  } else if (s == "--gl") {
-    if (!w.value(s, v, err)) return false;
-    a.sets.push_back("output.gl=" + v);
-    a.options.emplace_back("gl", v);
-  } else if (s.rfind("--", 0) == 0 && s.size() > 2) {
-    if (!w.value(s, v, err)) return false;
-    a.options.emplace_back(s.substr(2), v);
-  } else if (a.input.empty()) {
-    a.input = s;
-  } else {
-    err = "unexpected argument '" + s + "'";
-    return false;
-  }
-  return true;
+// A check of an option's value: one of names, with the closest when it is none.
+CLI::Validator one_of(const std::vector<std::string>& names) {
+  return CLI::Validator(
+      [names](std::string& s) -> std::string {
+        for (const std::string& n : names)
+          if (s == n) return "";
+        std::string msg = "expected one of ";
+        for (const std::string& n : names) msg += (&n == &names.front() ? "" : ", ") + n;
+        msg += ", got '" + s + "'";
+        if (auto best = sim::did_you_mean(s, names)) msg += "; did you mean " + *best + "?";
+        return msg;
+      },
+      "");
 }
 
-// Parses argv; returns false with a message on a malformed command line.
-bool parse_args(int argc, char** argv, Args& a, std::string& err) {
-  if (argc < 2) {
-    err = "no command given";
-    return false;
-  }
-  a.command = argv[1];
-  ArgWords w{argc, argv};
-  while (!w.done())
-    if (!read_word(w, w.next(), a, err)) return false;
-  return true;
+// An option that sets a scene key: its value becomes "--set KEY=VALUE".
+CLI::Option* scene_key_option(CLI::App& c, Args& a, const std::string& name, const std::string& key,
+                              const std::string& what) {
+  return c.add_option_function<std::string>(
+      name, [&a, key](const std::string& v) { a.sets.push_back(key + "=" + v); }, what);
+}
+
+void add_input(CLI::App& c, Args& a, const std::string& name, const std::string& what) {
+  c.add_option(name, a.input, what)->type_name("");
+}
+void add_sets(CLI::App& c, Args& a) {
+  c.add_option("--set", a.sets, "override a scene key, e.g. --set cell.h=1.6mm; repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+}
+void add_threads(CLI::App& c, Args& a) {
+  scene_key_option(c, a, "--threads", "run.threads", "threads (run.threads; 0: all cores, one below 500 beads)")
+      ->type_name("N")
+      ->check(integer_at_least(0));
+}
+void add_gl(CLI::App& c, Args& a) {
+  scene_key_option(c, a, "--gl", "output.gl", "OpenGL back end of the filmed views (output.gl)")
+      ->type_name("osmesa|egl")
+      ->check(one_of({"osmesa", "egl"}));
+}
+void add_allow_unstable(CLI::App& c, Args& a) {
+  c.add_flag("--allow-unstable", a.allow_unstable, "accept a dt or k_n whose stability margins are short");
+}
+
+// ---------------------------------------------------------------------------------------
+// run
+
+void run_options(CLI::App& c, Args& a) {
+  add_input(c, a, "SCENE.yaml", "the scene");
+  c.add_option("-o,--output", a.outdir, "the run's folder (default runs/<scene>-<date>-<time>)")->type_name("OUTDIR");
+  add_sets(c, a);
+  add_threads(c, a);
+  add_gl(c, a);
+  c.add_flag("--force", a.force, "write into a folder that already holds files");
+  c.add_flag("--resume", a.resume, "continue the run in OUTDIR from its checkpoint");
+  add_allow_unstable(c, a);
 }
 
 std::string default_outdir(const std::string& scene) {
@@ -182,7 +130,7 @@ void on_signal(int) { sim::request_stop(); }
 
 int cmd_run(const Args& a) {
   if (a.input.empty()) {
-    std::cerr << "magbeads run: no scene file given\n" << kUsage;
+    std::cerr << "magbeads run: no scene file given (magbeads run SCENE.yaml)\n";
     return app::exit_bad_input;
   }
   sim::Params p;
@@ -209,9 +157,40 @@ int cmd_run(const Args& a) {
   return app::exit_code(sim::run_scene(p, opt, std::cerr));
 }
 
+// ---------------------------------------------------------------------------------------
+// sweep
+
+void sweep_options(CLI::App& c, Args& a) {
+  add_input(c, a, "SCENE.yaml", "the sweep scene");
+  c.add_option("-o,--output", a.outdir, "the sweep's folder (required)")->type_name("DIR");
+  add_sets(c, a);
+  add_threads(c, a);
+  add_gl(c, a);
+  c.add_flag("--force", a.force, "write into a folder that already holds files");
+  c.add_flag("--resume", a.resume, "run the variants DIR does not hold finished, continue the others");
+  add_allow_unstable(c, a);
+}
+
+int cmd_sweep(const Args& a) {
+  return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume,
+                         [&a](const std::string& s, const std::vector<std::string>& sets) {
+                           return sim::load_sweep(s, sets, {.allow_unstable = a.allow_unstable});
+                         }},
+                        std::cerr);
+}
+
+// ---------------------------------------------------------------------------------------
+// check
+
+void check_options(CLI::App& c, Args& a) {
+  add_input(c, a, "SCENE.yaml", "the scene (or sweep scene)");
+  add_sets(c, a);
+  add_allow_unstable(c, a);
+}
+
 int cmd_check(const Args& a) {
   if (a.input.empty()) {
-    std::cerr << "magbeads check: no scene file given\n";
+    std::cerr << "magbeads check: no scene file given (magbeads check SCENE.yaml)\n";
     return app::exit_bad_input;
   }
   try {
@@ -231,24 +210,54 @@ int cmd_check(const Args& a) {
   }
 }
 
-// --contact-tol T: first neighbours are pairs with |r_ij| < a (1 + T) (default 0.02, as a
-// scene's analysis.contact_tol); T = 0 counts only beads that overlap.  False, with the
-// message printed, on another option or a T outside [0, 1).
-bool analyze_contact_tol(const Args& a, double& tol) {
-  tol = sim::default_contact_tol;
-  for (const auto& [k, v] : a.options) {
-    if (k != "contact-tol") {
-      std::cerr << "magbeads analyze: unknown option --" << k << "\n";
-      return false;
-    }
-    char* end = nullptr;
-    tol = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !(tol >= 0.0 && tol < 1.0)) {
-      std::cerr << "magbeads analyze: --contact-tol wants a number in [0, 1), got '" << v << "'\n";
-      return false;
-    }
-  }
-  return true;
+// ---------------------------------------------------------------------------------------
+// render and panel (app/commands_render.cpp)
+
+// Each option sets one key of the view drawn, so it is read and checked as a scene key is.
+void render_options(CLI::App& c, Args& a) {
+  add_input(c, a, "SNAPSHOT.xyz", "the snapshot (extended XYZ)");
+  c.add_option("-o,--output", a.outdir, "the PNG (default: the snapshot's name with .png)")->type_name("out.png");
+  c.add_option("--scene", a.scene, "take the view from this scene's first view")->type_name("S");
+  scene_key_option(c, a, "--view", "output.views[0].view", "top, side or perspective")->type_name("V");
+  scene_key_option(c, a, "--color", "output.views[0].color_by", "height, fixed, domain, chain, speed or field")
+      ->type_name("C");
+  scene_key_option(c, a, "--width", "output.views[0].width", "image width [px]")
+      ->type_name("W")
+      ->check(integer_at_least(1));
+  scene_key_option(c, a, "--height", "output.views[0].height", "image height [px]")
+      ->type_name("H")
+      ->check(integer_at_least(1));
+  scene_key_option(c, a, "--crop", "output.views[0].crop", "window of the cell, e.g. \"[15 mm, 15 mm, 45 mm, 45 mm]\"")
+      ->type_name("\"[X0, Y0, X1, Y1]\"");
+  scene_key_option(c, a, "--slab", "output.views[0].slab", "a side view's band along its viewing axis")
+      ->type_name("\"[LO, HI]\"");
+  add_gl(c, a);
+}
+
+int cmd_render(const Args& a) { return app::cmd_render(a.input, a.outdir, a.scene, a.sets, std::cerr); }
+
+void panel_options(CLI::App& c, Args& a) { add_input(c, a, "SPEC.yaml", "the panel spec"); }
+
+int cmd_panel(const Args& a) { return app::cmd_panel(a.input, std::cerr); }
+
+// ---------------------------------------------------------------------------------------
+// analyze
+
+void analyze_options(CLI::App& c, Args& a) {
+  add_input(c, a, "SNAPSHOT.xyz", "the snapshot (extended XYZ)");
+  c.add_option("-o,--output", a.outdir, "write the snapshot with per-bead chain and domain fields")
+      ->type_name("annotated.xyz");
+  c.add_option("--contact-tol", a.contact_tol, "first neighbours are closer than a (1 + T); default 0.02")
+      ->type_name("T")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            char* end = nullptr;
+            const double t = std::strtod(s.c_str(), &end);
+            if (!s.empty() && *end == '\0' && t >= 0.0 && t < 1.0) return "";
+            return "expected a number in [0, 1), got '" + s + "'";
+          },
+          ""));
+  c.add_option("--scene", a.scene, "take the sandpaper thickness (the lid threshold) from this scene")->type_name("S");
 }
 
 // The snapshot to analyse; false, with the message printed, when it cannot be read.
@@ -405,71 +414,192 @@ bool write_annotated(const std::string& path, const sim::Snapshot& s) {
 
 int cmd_analyze(const Args& a) {
   if (a.input.empty()) {
-    std::cerr << "magbeads analyze: no snapshot given\n";
+    std::cerr << "magbeads analyze: no snapshot given (magbeads analyze SNAPSHOT.xyz)\n";
     return app::exit_bad_input;
   }
-  double tol = 0.0;
   sim::Snapshot s;
   Sandpaper sp;
-  if (!analyze_contact_tol(a, tol) || !analyze_read_snapshot(a.input, s) || !analyze_sandpaper(a.scene, sp))
-    return app::exit_bad_input;
-  const SnapshotMeasures m = measure_snapshot(s, tol, sp.xi);
-  print_analysis(a.input, s, tol, sp, m);
+  if (!analyze_read_snapshot(a.input, s) || !analyze_sandpaper(a.scene, sp)) return app::exit_bad_input;
+  const SnapshotMeasures m = measure_snapshot(s, a.contact_tol, sp.xi);
+  print_analysis(a.input, s, a.contact_tol, sp, m);
   if (!a.outdir.empty() && !write_annotated(a.outdir, s)) return app::exit_bad_input;
   return app::exit_ok;
 }
 
-// `magbeads --help`, `magbeads --version` and `magbeads COMMAND --help`: the text asked for,
-// if the command line asks for one.
-std::optional<std::string> asked_text(int argc, char** argv) {
-  if (argc < 2) return std::nullopt;
-  const std::string first = argv[1];
-  if (first == "--help" || first == "-h" || first == "help") return kUsage;
-  if (first == "--version") return std::string("magbeads ") + MAGBEADS_VERSION + "\n";
-  // `magbeads COMMAND --help` prints that command's usage, whatever else the line holds.
-  const std::string usage = command_usage(first);
-  for (int i = 2; i < argc && !usage.empty(); ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") return usage;
-  return std::nullopt;
+// ---------------------------------------------------------------------------------------
+// The commands
+
+/// One command: its help (synopsis after "magbeads NAME", one-line summary, notes), the
+/// function that declares its options and the function that runs it.
+struct Command {
+  const char* name;
+  const char* synopsis;
+  const char* summary;
+  const char* notes;
+  void (*options)(CLI::App&, Args&);
+  int (*run)(const Args&);
+};
+
+const Command kCommands[] = {
+    {"run",
+     "SCENE.yaml [-o OUTDIR] [--set key=value]... [--threads N] [--gl osmesa|egl] [--force]\n"
+     "                    [--allow-unstable]\n"
+     "       magbeads run SCENE.yaml -o OUTDIR --resume [--threads N]",
+     "run a scene into a folder of outputs",
+     "OUTDIR defaults to runs/<scene>-<date>-<time>; a folder that holds files is never written into\n"
+     "without --force.  --resume continues a killed or interrupted run from OUTDIR/checkpoint.bin,\n"
+     "bit for bit.",
+     run_options, cmd_run},
+    {"sweep", "SCENE.yaml -o DIR [--set key=value]... [--threads N] [--force] [--resume]",
+     "run every variant of a sweep scene",
+     "Each variant of the scene's sweep: section runs into DIR/<key=value_...>/, and the table of\n"
+     "all of them is DIR/sweep.csv and DIR/sweep.json; `mpirun -np K magbeads sweep ...` spreads\n"
+     "the variants over K processes.",
+     sweep_options, cmd_sweep},
+    {"check", "SCENE.yaml [--set key=value]... [--allow-unstable]",
+     "validate a scene and print its derived quantities and stability margins",
+     "A dt or k_n that the margins refuse is accepted (and reported) only with --allow-unstable.", check_options,
+     cmd_check},
+    {"render",
+     "SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
+     "                       [--width W] [--height H] [--crop \"[X0, Y0, X1, Y1]\"] [--slab \"[LO, HI]\"]\n"
+     "                       [--gl osmesa|egl] [-o out.png]",
+     "render a saved snapshot without simulating",
+     "--crop is a window in cell coordinates with units, as a view's crop key, e.g.\n"
+     "--crop \"[15 mm, 15 mm, 45 mm, 45 mm]\"; --slab keeps a side view's beads between LO and HI\n"
+     "along its viewing axis.  Without --scene the view is a default top view.",
+     render_options, cmd_render},
+    {"panel", "SPEC.yaml", "lay out several snapshots or views into one labelled PNG",
+     "The spec names the PNG, its snapshots, each with its view and label, and the layout\n"
+     "(columns, padding, font_size, background).",
+     panel_options, cmd_panel},
+    {"analyze", "SNAPSHOT.xyz [-o annotated.xyz] [--contact-tol T] [--scene S]",
+     "measure the structure of a snapshot, as JSON on stdout",
+     "First-neighbour distances (Fig. 6), chains (Fig. 7), triangles, wedges and herringbone domains\n"
+     "(Figs. 9-10), lid fraction, stars, chain sizes and the first two peaks of g(rho) (Sec. III-IV).\n"
+     "-o writes the snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
+     "the lid threshold takes the sandpaper thickness of scene S (default 85 um).",
+     analyze_options, cmd_analyze},
+};
+
+const Command* find_command(const std::string& name) {
+  for (const Command& c : kCommands)
+    if (name == c.name) return &c;
+  return nullptr;
 }
 
-int cmd_sweep(const Args& a) {
-  return app::cmd_sweep({a.input, a.outdir, a.sets, a.force, a.resume,
-                         [&a](const std::string& s, const std::vector<std::string>& sets) {
-                           return sim::load_sweep(s, sets, {.allow_unstable = a.allow_unstable});
-                         }},
-                        std::cerr);
-}
-
-// Runs the command a names; an exception that escapes it is an internal error.
-int dispatch(const Args& a) {
-  try {
-    if (a.command == "run") return cmd_run(a);
-    if (a.command == "check") return cmd_check(a);
-    if (a.command == "render") return app::cmd_render(a.input, a.outdir, a.scene, a.options, std::cerr);
-    if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
-    if (a.command == "analyze") return cmd_analyze(a);
-    if (a.command == "sweep") return cmd_sweep(a);
-    std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
-    return app::exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "magbeads: internal error: " << e.what() << "\n";
-    return app::exit_internal;
+// The help in magbeads' form: the synopsis first, then the summary, the options and the notes.
+class Help : public CLI::Formatter {
+ public:
+  std::string make_usage(const CLI::App* app, std::string name) const override {
+    const Command* c = find_command(app->get_name());
+    return "usage: " + name + (c ? std::string(" ") + c->synopsis : std::string(" <command> [options]")) + "\n";
   }
+  std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override {
+    if (mode == CLI::AppFormatMode::Sub) return make_expanded(app);
+    return make_usage(app, name) + "\n" + app->get_description() + "\n" + make_positionals(app) +
+           make_groups(app, mode) + make_subcommands(app, mode) + "\n" + make_footer(app);
+  }
+};
+
+// The command line of the program: every command, its options, its help.
+std::unique_ptr<CLI::App> command_line(Args& a) {
+  auto app = std::make_unique<CLI::App>("the magnetised-bead simulator", "magbeads");
+  app->formatter(std::make_shared<Help>());
+  app->set_version_flag("--version", std::string("magbeads ") + MAGBEADS_VERSION);
+  app->require_subcommand(1);
+  app->footer("Run `magbeads COMMAND --help` for a command's options.\n\n" + sim::exit_codes_text());
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app->add_subcommand(c.name, c.summary);
+    sub->allow_extras();  // the words no option takes are reported by unknown_words()
+    sub->footer(std::string(c.notes) + "\n\n" + sim::exit_codes_text());
+    c.options(*sub, a);
+  }
+  return app;
+}
+
+// The option names of a command ("--set", "-o", ...), for did-you-mean.
+std::vector<std::string> option_names(const CLI::App& c) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : c.get_options()) {
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+    for (const std::string& s : o->get_snames()) names.push_back("-" + s);
+  }
+  return names;
+}
+
+// The problem with the words no option of command c took: the first unknown option, with the
+// closest known one, or else a word too many; empty when every word was taken.
+std::string unknown_words(const CLI::App& c) {
+  const std::vector<std::string> rest = c.remaining();
+  for (const std::string& w : rest) {
+    if (w.size() < 2 || w[0] != '-' || std::isdigit(static_cast<unsigned char>(w[1]))) continue;
+    const std::string name = w.substr(0, w.find('='));
+    std::string msg = "unknown option " + name;
+    if (auto best = sim::did_you_mean(name, option_names(c))) msg += "; did you mean " + *best + "?";
+    return msg;
+  }
+  return rest.empty() ? std::string() : "unexpected argument '" + rest.front() + "'";
+}
+
+// The message of a command line CLI11 refused, in the words of magbeads' other errors.
+std::string parse_error_message(const CLI::ParseError& e) {
+  const std::string what = e.what();
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) return "unexpected argument(s): " + what.substr(what.find(": ") + 2);
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+    // "--set: 1 required KEY=VALUE missing"
+    const auto colon = what.find(':');
+    if (colon != std::string::npos && what.find("missing") != std::string::npos)
+      return "option " + what.substr(0, colon) + " needs a value";
+  }
+  return what;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const std::optional<std::string> text = asked_text(argc, argv)) {
-    std::cout << *text;
-    return 0;
-  }
-  Args a;
-  std::string err;
-  if (!parse_args(argc, argv, a, err)) {
-    std::cerr << "magbeads: " << err << "\n" << kUsage;
+  // The command first: an unknown one is named (with the closest), before CLI11 reads the rest.
+  if (argc < 2) {
+    std::cerr << "magbeads: no command given; run `magbeads --help` for the commands\n";
     return app::exit_bad_input;
   }
-  return dispatch(a);
+  const std::string first = argv[1];
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) names.emplace_back(c.name);
+  if (first == "help") {
+    argv[1] = const_cast<char*>("--help");
+  } else if (first[0] == '-' && first != "-h" && first != "--help" && first != "--version") {
+    std::cerr << "magbeads: unknown option " << first;
+    if (auto best = sim::did_you_mean(first, {"--help", "--version"})) std::cerr << "; did you mean " << *best << "?";
+    std::cerr << "\nrun `magbeads --help` for the commands\n";
+    return app::exit_bad_input;
+  } else if (first[0] != '-' && !find_command(first)) {
+    std::cerr << "magbeads: unknown command '" << first << "'";
+    if (auto best = sim::did_you_mean(first, names)) std::cerr << "; did you mean " << *best << "?";
+    std::cerr << "\nrun `magbeads --help` for the commands\n";
+    return app::exit_bad_input;
+  }
+
+  Args a;
+  const std::unique_ptr<CLI::App> cli = command_line(a);
+  try {
+    cli->parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli->exit(e);  // --help, --version
+    std::cerr << "magbeads " << (find_command(first) ? first : std::string()) << ": " << parse_error_message(e)
+              << "\nrun `magbeads " << (find_command(first) ? first + " " : std::string())
+              << "--help` for its options\n";
+    return app::exit_bad_input;
+  }
+  const Command* c = find_command(first);
+  if (const std::string bad = unknown_words(*cli->get_subcommand(c->name)); !bad.empty()) {
+    std::cerr << "magbeads " << c->name << ": " << bad << "\nrun `magbeads " << c->name << " --help` for its options\n";
+    return app::exit_bad_input;
+  }
+  try {
+    return c->run(a);
+  } catch (const std::exception& e) {
+    std::cerr << "magbeads: internal error: " << e.what() << "\n";
+    return app::exit_internal;
+  }
 }

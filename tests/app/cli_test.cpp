@@ -172,15 +172,94 @@ TEST(Cli, EveryCommandsHelpPrintsItsUsageAndExitsZero) {
       const int rc = magbeads::test::run_command("cli_help", "(" + kBin + line + " 2>/dev/null)", &out);
       EXPECT_EQ(rc, 0) << line << "\n" << out;
       EXPECT_NE(out.find(std::string("usage: magbeads ") + cmd), std::string::npos) << line << "\n" << out;
-      EXPECT_NE(out.find(std::string("  ") + cmd + " "), std::string::npos) << line << "\n" << out;
       EXPECT_EQ(out.find("magbeads: "), std::string::npos) << "no error message: " << line << "\n" << out;
     }
   }
+  // Each command's help lists its own options, and only those.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> options = {
+      {"run", {"-o,--output", "--set", "--threads", "--gl", "--force", "--resume", "--allow-unstable"}},
+      {"sweep", {"-o,--output", "--set", "--threads", "--gl", "--force", "--resume", "--allow-unstable"}},
+      {"check", {"--set", "--allow-unstable"}},
+      {"render", {"-o,--output", "--scene", "--view", "--color", "--width", "--height", "--crop", "--slab", "--gl"}},
+      {"panel", {"SPEC.yaml", "-h,--help"}},
+      {"analyze", {"-o,--output", "--contact-tol", "--scene"}},
+  };
+  for (const auto& [cmd, opts] : options) {
+    std::string out;
+    EXPECT_EQ(magbeads::test::run_command("cli_help", "(" + kBin + " " + cmd + " --help 2>/dev/null)", &out), 0);
+    for (const std::string& o : opts)
+      EXPECT_NE(out.find("  " + o + " "), std::string::npos) << cmd << " " << o << "\n" << out;
+    EXPECT_NE(out.find("exit codes: 0 ok, 1 internal error, 2 bad input"), std::string::npos) << out;
+  }
   std::string out;
   EXPECT_EQ(magbeads::test::run_command("cli_help", "(" + kBin + " analyze --help 2>/dev/null)", &out), 0);
-  EXPECT_NE(out.find("--contact-tol"), std::string::npos) << out;
   EXPECT_EQ(out.find("sweep SCENE"), std::string::npos) << "analyze's usage only:\n" << out;
+  EXPECT_EQ(out.find("--threads"), std::string::npos) << "analyze's options only:\n" << out;
   EXPECT_EQ(sh(kBin + " frobnicate --help"), 2);
+}
+
+// Every command refuses an option it does not have, before it touches anything: exit 2, the
+// option named (with the closest one it has, when one is close), no output folder made and no
+// file written; an unknown option without a value is still an unknown option.
+TEST(Cli, EveryCommandRefusesAnUnknownOptionBeforeDoingAnything) {
+  const fs::path d = fresh_dir("unknown_option");
+  const fs::path pd = fresh_dir("unknown_option_panel");
+  fs::create_directories(pd);
+  for (const char* f : {"top_and_side.yaml", "snapshot.xyz"}) fs::copy_file(kSrc + "/examples/panel/" + f, pd / f);
+  const std::string tiny = scene("tiny.yaml"), sweep = scene("tiny_sweep.yaml");
+  const std::string xyz = kSrc + "/tests/data/two_beads.xyz", out = " -o " + d.string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" run " + tiny + " --sett run.duration=0.01s" + out, "magbeads run: unknown option --sett; did you mean --set?"},
+      {" run " + tiny + out + " --frobnicate", "magbeads run: unknown option --frobnicate"},
+      {" sweep " + sweep + " --thread 1" + out, "magbeads sweep: unknown option --thread; did you mean --threads?"},
+      {" check " + tiny + " --frobnicate 3", "magbeads check: unknown option --frobnicate"},
+      {" check " + tiny + " --frobnicate", "magbeads check: unknown option --frobnicate"},
+      {" check " + tiny + " --threads 1", "magbeads check: unknown option --threads"},
+      {" render " + xyz + " --widht 100 -o " + (d / "x.png").string(),
+       "magbeads render: unknown option --widht; did you mean --width?"},
+      {" panel " + (pd / "top_and_side.yaml").string() + " --forse", "magbeads panel: unknown option --forse"},
+      {" analyze " + xyz + " --contact-toll 0.1 -o " + (d / "x.xyz").string(),
+       "magbeads analyze: unknown option --contact-toll; did you mean --contact-tol?"},
+      {" --frobnicate", "magbeads: unknown option --frobnicate"},
+  };
+  for (const auto& [line, says] : cases) {
+    std::string log;
+    EXPECT_EQ(sh(kBin + line, &log), 2) << line << "\n" << log;
+    EXPECT_NE(log.find(says), std::string::npos) << line << "\n" << log;
+    EXPECT_EQ(log.find("needs a value"), std::string::npos) << line << "\n" << log;
+    EXPECT_FALSE(fs::exists(d)) << "wrote its output: " << line;
+    EXPECT_FALSE(fs::exists(pd / "top_and_side.png")) << "wrote its output: " << line;
+  }
+  fs::remove_all(pd);
+}
+
+// An option's value is checked as that option's own, with its name: --threads and --width want
+// integers (not a --set message), --contact-tol a number in [0, 1), --gl a back end; a known
+// option without its value says so.  Nothing is written.
+TEST(Cli, OptionValuesAreCheckedUnderTheOptionsName) {
+  const fs::path d = fresh_dir("option_values");
+  const std::string tiny = scene("tiny.yaml"), xyz = kSrc + "/tests/data/two_beads.xyz";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" run " + tiny + " --threads x -o " + d.string(), "magbeads run: --threads: expected an integer"},
+      {" sweep " + scene("tiny_sweep.yaml") + " --threads 1.5 -o " + d.string(),
+       "magbeads sweep: --threads: expected an integer"},
+      {" render " + xyz + " --width abc -o " + (d / "x.png").string(), "magbeads render: --width: expected an integer"},
+      {" render " + xyz + " --gl eggl -o " + (d / "x.png").string(),
+       "magbeads render: --gl: expected one of osmesa, egl, got 'eggl'; did you mean egl?"},
+      {" analyze " + xyz + " --contact-tol 3", "magbeads analyze: --contact-tol: expected a number in [0, 1)"},
+      {" run " + tiny + " -o " + d.string() + " --set", "magbeads run: option --set needs a value"},
+  };
+  for (const auto& [line, says] : cases) {
+    std::string log;
+    EXPECT_EQ(sh(kBin + line, &log), 2) << line << "\n" << log;
+    EXPECT_NE(log.find(says), std::string::npos) << line << "\n" << log;
+    EXPECT_EQ(log.find("--set: run.threads"), std::string::npos) << line << "\n" << log;
+    EXPECT_FALSE(fs::exists(d)) << "wrote its output: " << line;
+  }
+  // --set is repeated, and takes the --set=KEY=VALUE form too.
+  std::string log;
+  EXPECT_EQ(sh(kBin + " check " + tiny + " --set init.n=20 --set=cell.h=2mm", &log), 0) << log;
+  EXPECT_NE(log.find("N = 20"), std::string::npos) << log;
 }
 
 // Two beads 2 mm apart (a = 1 mm) have no first neighbours: d_z and d_rho are averages over
