@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -181,13 +182,24 @@ TEST(Sweep, StarsAndChainsColumnsAreTheWindowMeansWhenTheRunsHaveThem) {
   }
 }
 
-// The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it.
+// The table's exit_code column records, for each outcome, the exit code `magbeads run` gives it:
+// both read kOutcomes, whose codes are distinct and read back to their outcomes; the command's
+// named codes are the documented ones.
 TEST(Sweep, TheTableRecordsTheCommandsExitCodes) {
-  using magbeads::sim::RunOutcome;
-  for (const RunOutcome o : {RunOutcome::ok, RunOutcome::internal, RunOutcome::bad_input, RunOutcome::numerical,
-                             RunOutcome::interrupted, RunOutcome::io})
-    EXPECT_EQ(magbeads::sim::recorded_exit_code(o), magbeads::app::exit_code(o));
+  std::set<int> codes;
+  for (const magbeads::sim::OutcomeCode& c : magbeads::sim::kOutcomes) {
+    EXPECT_EQ(magbeads::sim::recorded_exit_code(c.outcome), c.exit_code) << c.meaning;
+    EXPECT_EQ(magbeads::sim::outcome_of_exit_code(c.exit_code), c.outcome) << c.meaning;
+    EXPECT_TRUE(codes.insert(c.exit_code).second) << "exit code " << c.exit_code << " given twice";
+  }
   EXPECT_EQ(magbeads::sim::recorded_exit_code(std::nullopt), -1) << "not run";
+  EXPECT_EQ(magbeads::sim::outcome_of_exit_code(-1), std::nullopt);
+  EXPECT_EQ(magbeads::app::exit_ok, 0);
+  EXPECT_EQ(magbeads::app::exit_internal, 1);
+  EXPECT_EQ(magbeads::app::exit_bad_input, 2);
+  EXPECT_EQ(magbeads::app::exit_numerical, 3);
+  EXPECT_EQ(magbeads::app::exit_interrupted, 4);
+  EXPECT_EQ(magbeads::app::exit_io, 5);
 }
 
 TEST(Sweep, AFailingVariantIsReportedAndTheOthersComplete) {
@@ -220,9 +232,13 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
   std::string log;
   EXPECT_EQ(sh(kBin + " sweep " + scene("bad_sweep.yaml") + " -o " + d.string(), &log), 2);
   EXPECT_FALSE(fs::exists(d)) << "a refused sweep must not create its folder";
+  // The unknown swept key and every bad value of the other swept keys, each at its own line and
+  // column, in one pass.
   EXPECT_NE(log.find("bad_sweep.yaml:8:3: sweep.contact.k_nn: unknown key; did you mean `contact.k_n`?"),
             std::string::npos)
       << log;
+  EXPECT_NE(log.find("bad_sweep.yaml:6:20: cell.h: the gap"), std::string::npos) << log;
+  EXPECT_NE(log.find("bad_sweep.yaml:6:28: cell.h: \"3 kg\" has dimension mass"), std::string::npos) << log;
   // Values given with --set sweep.KEY=[...] are checked the same way.
   EXPECT_EQ(
       sh(kBin + " sweep " + scene("tiny_sweep.yaml") + " -o " + d.string() + " --set 'sweep.cell.h=[1.8 mm, 0.5 mm]'",
@@ -230,14 +246,6 @@ TEST(Sweep, BadValuesAreRefusedAtTheirLineAndNothingIsWritten) {
       2);
   EXPECT_NE(log.find("--set: cell.h: the gap"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(d));
-  // With the bad key gone, every bad value is named at its own line and column.
-  const std::string sw = kSrc + "/tests/data/scenes/bad_sweep.yaml";
-  std::ofstream(d.string() + ".yaml") << slurp(sw).substr(0, slurp(sw).find("  contact.k_nn"));
-  EXPECT_EQ(sh(kBin + " sweep " + d.string() + ".yaml -o " + d.string(), &log), 2);
-  EXPECT_NE(log.find(".yaml:6:20: cell.h: the gap"), std::string::npos) << log;
-  EXPECT_NE(log.find(".yaml:6:28: cell.h: \"3 kg\" has dimension mass"), std::string::npos) << log;
-  EXPECT_FALSE(fs::exists(d));
-  fs::remove(d.string() + ".yaml");
   // A plain run of a sweep scene points to `magbeads sweep`.
   EXPECT_EQ(sh(kBin + " run " + scene("tiny_sweep.yaml") + " -o " + d.string(), &log), 2);
   EXPECT_NE(log.find("magbeads sweep"), std::string::npos) << log;
