@@ -3,7 +3,7 @@ if(MAGBEADS_RENDER)
 else()
   set(magbeads_commands commands_norender.cpp)
 endif()
-add_executable(magbeads main.cpp sweep.cpp check.cpp progress.cpp ${magbeads_commands})
+add_executable(magbeads main.cpp sweep.cpp check.cpp progress.cpp commands_vtk.cpp ${magbeads_commands})
 if(MAGBEADS_MPI)
   # Only `magbeads sweep` calls MPI, and only under mpirun (app/sweep.cpp).
   target_link_libraries(magbeads PRIVATE MPI::MPI_C)

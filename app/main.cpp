@@ -1,4 +1,4 @@
-// The `magbeads` command: run, sweep, check, render, panel and analyze.
+// The `magbeads` command: run, sweep, check, render, panel, analyze and vtk.
 //
 // Exit codes: 0 success, 1 internal error, 2 bad input (nothing written),
 // 3 numerical failure (outputs up to the failure kept), 4 interrupted.
@@ -15,6 +15,7 @@
 
 #include "app/check.hpp"
 #include "app/commands.hpp"
+#include "app/commands_vtk.hpp"
 #include "app/exit_code.hpp"
 #include "app/progress.hpp"
 #include "app/sweep.hpp"
@@ -67,6 +68,7 @@ const CommandUsage kCommands[] = {
      "      snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
      "      first neighbours are pairs closer than a (1 + T), T = 0.02 unless --contact-tol;\n"
      "      the lid threshold takes the sandpaper thickness of scene S (default 85 um)\n"},
+    {"vtk", app::kVtkUsage},
 };
 
 const char* kExitCodes = "exit codes: 0 ok, 1 internal error, 2 bad input, 3 numerical failure, 4 interrupted\n";
@@ -450,6 +452,7 @@ int dispatch(const Args& a) {
     if (a.command == "panel") return app::cmd_panel(a.input, std::cerr);
     if (a.command == "analyze") return cmd_analyze(a);
     if (a.command == "sweep") return cmd_sweep(a);
+    if (a.command == "vtk") return app::cmd_vtk({a.input, a.outdir, a.scene, a.force, a.options}, std::cout, std::cerr);
     std::cerr << "magbeads: unknown command '" << a.command << "'\n" << kUsage;
     return app::exit_bad_input;
   } catch (const std::exception& e) {

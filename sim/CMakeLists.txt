@@ -34,17 +34,17 @@ magbeads_layer(physics
           physics/forces.cpp physics/world.cpp physics/stability.cpp
   LINK magbeads_model)
 magbeads_layer(io
-  SOURCES io/units.cpp io/scene.cpp io/snapshot.cpp io/checkpoint.cpp
+  SOURCES io/units.cpp io/scene.cpp io/snapshot.cpp io/checkpoint.cpp io/vtk.cpp
   LINK magbeads_physics
   PRIVATE_LINK yaml-cpp ZLIB::ZLIB)
 magbeads_layer(init
   SOURCES init/init.cpp
   LINK magbeads_io)
 magbeads_layer(analysis
-  SOURCES analysis/analysis.cpp analysis/observables.cpp
+  SOURCES analysis/analysis.cpp analysis/observables.cpp analysis/contact_network.cpp
   LINK magbeads_io)
 magbeads_layer(run
-  SOURCES run/run.cpp run/run_analysis.cpp run/sweep.cpp
+  SOURCES run/run.cpp run/run_analysis.cpp run/sweep.cpp run/vtk_output.cpp
   LINK magbeads_init magbeads_analysis
   PRIVATE_LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
 

@@ -58,6 +58,41 @@ magbeads_test(stability_matrix_test validation physics/stability_matrix_test.cpp
 add_executable(stability_table physics/stability_table.cpp)
 target_link_libraries(stability_table PRIVATE magbeads_sim magbeads_flags)
 magbeads_test(run_analysis_test unit run/run_analysis_test.cpp)
+magbeads_test(vtk_test unit io/vtk_test.cpp)
+target_link_libraries(vtk_test PRIVATE ZLIB::ZLIB)  # inflates the compressed arrays it checks
+magbeads_test(contact_network_test unit analysis/contact_network_test.cpp)
+
+# A run's VTK series read back by VTK's own reader (python3-vtk9), and the ParaView example
+# rendered headless (pvpython, and VTK alone), each skipped with a message where its tool is
+# missing.  The Python is the first python3 that imports VTK (Debian's /usr/bin/python3 with
+# python3-vtk9), else any python3, whose test then says it is skipped.
+function(magbeads_python_has_vtk result candidate)
+  execute_process(COMMAND ${candidate} -c "import vtkmodules.vtkIOXML" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    set(${result} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
+find_program(MAGBEADS_VTK_PYTHON NAMES python3 PATHS /usr/bin VALIDATOR magbeads_python_has_vtk)
+find_program(MAGBEADS_PYTHON3 NAMES python3)
+find_program(MAGBEADS_PVPYTHON NAMES pvpython)
+set(_vtk_python ${MAGBEADS_VTK_PYTHON})
+if(NOT _vtk_python)
+  set(_vtk_python ${MAGBEADS_PYTHON3})
+endif()
+if(_vtk_python)
+  set(_tiny ${PROJECT_SOURCE_DIR}/tests/data/scenes/tiny.yaml)
+  add_test(NAME Vtk.SeriesReadsBackInVtk
+           COMMAND ${_vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/run/vtk_series_test.py $<TARGET_FILE:magbeads> ${_tiny}
+                   ${CMAKE_CURRENT_BINARY_DIR}/vtk_series)
+  add_test(NAME Vtk.ExampleRendersWithPvpython
+           COMMAND ${_vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/run/paraview_example_test.py $<TARGET_FILE:magbeads>
+                   ${_tiny} ${CMAKE_CURRENT_BINARY_DIR}/vtk_example_pvpython "${MAGBEADS_PVPYTHON}" paraview)
+  add_test(NAME Vtk.ExampleRendersWithVtk
+           COMMAND ${_vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/run/paraview_example_test.py $<TARGET_FILE:magbeads>
+                   ${_tiny} ${CMAKE_CURRENT_BINARY_DIR}/vtk_example_vtk ${_vtk_python} vtk)
+  set_tests_properties(Vtk.SeriesReadsBackInVtk Vtk.ExampleRendersWithPvpython Vtk.ExampleRendersWithVtk
+                       PROPERTIES LABELS regression SKIP_RETURN_CODE 77)
+endif()
 magbeads_test(height_sweep_test validation run/height_sweep_test.cpp)
 
 # The layers' include paths (sim/CMakeLists.txt): a source of the physics layer builds with

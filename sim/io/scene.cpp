@@ -261,6 +261,7 @@ const std::vector<Key<Params>>& params_table() {
       {"output.checkpoint_interval", Dim::time, ge(0), MB_REF(output.checkpoint_interval)},
       {"output.checkpoint_wall_interval", Dim::time, ge(0), MB_REF(output.checkpoint_wall_interval)},
       {"output.snapshot_forces", Dim::none, any(), MB_REF(output.snapshot_forces)},
+      {"output.vtk", Dim::none, any(), MB_REF(output.vtk)},
       {"output.central_fraction", Dim::none, within(0, 1, true, false), MB_REF(output.central_fraction)},
       {"output.max_overlap", Dim::none, within(0, 1, true, false), MB_REF(max_overlap)},
       {"output.gl", Dim::none, any(), MB_CHOICE(output.gl, "osmesa", "egl")},

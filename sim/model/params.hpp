@@ -301,6 +301,10 @@ struct OutputParams {
   double checkpoint_wall_interval = 0;  ///< [s] of wall-clock time between checkpoints as well; 0 = none.
   GlBackend gl = GlBackend::osmesa;     ///< off-screen GL backend for views.
   std::vector<ViewSpec> views;          ///< filmed views; none = no GL context is ever created.
+  /// Write a VTK time series for ParaView with every snapshot, into vtk/: the beads and their
+  /// contact network as XML PolyData (positions [m], velocities [m/s], normal forces [N], ...),
+  /// beads.pvd, contacts.pvd, cell.vtp (sim/run/vtk_output.hpp).
+  bool vtk = false;
 };
 
 /// The model a World steps, f(const Model&, State&): the paper's physics (beads, cell, contacts,

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "sim/analysis/observables.hpp"
@@ -22,6 +23,7 @@
 #include "sim/io/scene.hpp"
 #include "sim/physics/stability.hpp"
 #include "sim/run/run_analysis.hpp"
+#include "sim/run/vtk_output.hpp"
 
 namespace magbeads::sim {
 
@@ -321,6 +323,7 @@ class Run {
   void progress(std::int64_t steps, bool final);
   void observe();
   void snapshot(const std::string& name);
+  void open_vtk();
   void film();
   void checkpoint();
   void finish_outputs();
@@ -335,6 +338,7 @@ class Run {
   World w_;
   RunAnalysis analysis_;  // the scene's analysis: observables, sampled on their own cadence
   RunHooks hooks_;
+  std::optional<VtkSeries> vtk_;  // output.vtk: the snapshots as a VTK series in vtk/
   // Cadences [steps]; 0: never.
   const double dt_;
   const std::int64_t nsteps_, obs_every_, snap_every_, ckpt_every_;
@@ -384,6 +388,7 @@ bool Run::open_folder() {
     }
   }
   if (!opt_.resume) write_file_atomic((files_.out / "scene.resolved.yaml").string(), resolved_yaml(p_));
+  if (p_.output.vtk) open_vtk();
   return true;
 }
 
@@ -511,7 +516,17 @@ void Run::observe() {
 }
 
 void Run::snapshot(const std::string& name) {
-  write_xyz((files_.out / "snapshots" / name).string(), take_snapshot(w_, p_.output.snapshot_forces));
+  const Snapshot snap = take_snapshot(w_, p_.output.snapshot_forces);
+  write_xyz((files_.out / "snapshots" / name).string(), snap);
+  if (vtk_) vtk_->add(vtk_tag(name), snap, floor_normals(w_.state()));
+}
+
+// output.vtk: vtk/ with the cell; a resumed run keeps the files its checkpoint had seen.
+void Run::open_vtk() {
+  fs::create_directories(files_.out / "vtk");
+  vtk_.emplace((files_.out / "vtk").string(), p_, p_.analysis.contact_tol);
+  vtk_->write_cell();
+  if (opt_.resume) vtk_->resume(cursor_.snapshots);
 }
 
 void Run::film() {
@@ -598,6 +613,7 @@ void Run::report() {
       if (v.mp4) films += ", " + v.name + ".mp4";
       if (v.png) films += ", " + v.name + "/";
     }
+    if (vtk_) films += ", vtk/";
     log_ << "magbeads: done in " << std::fixed << std::setprecision(1) << wall_ << " s; outputs in " << opt_.outdir
          << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << films << ")\n";
   }
