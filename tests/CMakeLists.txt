@@ -61,6 +61,7 @@ magbeads_test(run_analysis_test unit run/run_analysis_test.cpp)
 magbeads_test(vtk_test unit io/vtk_test.cpp)
 target_link_libraries(vtk_test PRIVATE ZLIB::ZLIB)  # inflates the compressed arrays it checks
 magbeads_test(contact_network_test unit analysis/contact_network_test.cpp)
+magbeads_test(vtk_command_test regression app/vtk_command_test.cpp)
 
 # A run's VTK series read back by VTK's own reader (python3-vtk9), and the ParaView example
 # rendered headless (pvpython, and VTK alone), each skipped with a message where its tool is
@@ -79,18 +80,22 @@ set(_vtk_python ${MAGBEADS_VTK_PYTHON})
 if(NOT _vtk_python)
   set(_vtk_python ${MAGBEADS_PYTHON3})
 endif()
+set(_pvpython "")
+if(MAGBEADS_PVPYTHON)
+  set(_pvpython ${MAGBEADS_PVPYTHON})
+endif()
 if(_vtk_python)
   set(_tiny ${PROJECT_SOURCE_DIR}/tests/data/scenes/tiny.yaml)
-  add_test(NAME Vtk.SeriesReadsBackInVtk
+  add_test(NAME VtkSeries.ReadBackByVtk
            COMMAND ${_vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/run/vtk_series_test.py $<TARGET_FILE:magbeads> ${_tiny}
                    ${CMAKE_CURRENT_BINARY_DIR}/vtk_series)
-  add_test(NAME Vtk.ExampleRendersWithPvpython
+  add_test(NAME ParaViewExample.RendersWithPvpython
            COMMAND ${_vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/run/paraview_example_test.py $<TARGET_FILE:magbeads>
-                   ${_tiny} ${CMAKE_CURRENT_BINARY_DIR}/vtk_example_pvpython "${MAGBEADS_PVPYTHON}" paraview)
-  add_test(NAME Vtk.ExampleRendersWithVtk
+                   ${_tiny} ${CMAKE_CURRENT_BINARY_DIR}/vtk_example_pvpython "${_pvpython}" paraview)
+  add_test(NAME ParaViewExample.RendersWithVtk
            COMMAND ${_vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/run/paraview_example_test.py $<TARGET_FILE:magbeads>
                    ${_tiny} ${CMAKE_CURRENT_BINARY_DIR}/vtk_example_vtk ${_vtk_python} vtk)
-  set_tests_properties(Vtk.SeriesReadsBackInVtk Vtk.ExampleRendersWithPvpython Vtk.ExampleRendersWithVtk
+  set_tests_properties(VtkSeries.ReadBackByVtk ParaViewExample.RendersWithPvpython ParaViewExample.RendersWithVtk
                        PROPERTIES LABELS regression SKIP_RETURN_CODE 77)
 endif()
 magbeads_test(height_sweep_test validation run/height_sweep_test.cpp)

@@ -1,6 +1,8 @@
 """Renders one time step of a magbeads VTK series headless into a PNG: the beads as spheres
 coloured by their height above the sandpaper, the contacts as tubes coloured by their normal
-force, and the cell's walls as a wireframe.
+force, and the cell's walls as a wireframe.  Touching beads hide the line between their
+centres, so the spheres are drawn at a fraction of their radius (--bead-scale, 0.6), ball and
+stick.
 
     pvpython examples/paraview/render_run.py RUN/vtk out.png [--time T] [--size W H]
     python3  examples/paraview/render_run.py RUN/vtk out.png ... [--with vtk]   (python3-vtk9)
@@ -23,6 +25,7 @@ def parse_args():
     ap.add_argument('png', help='the image to write')
     ap.add_argument('--time', type=float, default=None, help='simulated time [s] (default: the last)')
     ap.add_argument('--size', type=int, nargs=2, default=[1200, 900], metavar=('W', 'H'))
+    ap.add_argument('--bead-scale', type=float, default=0.6, help='sphere radius / bead radius (default 0.6)')
     ap.add_argument('--with', dest='backend', choices=['auto', 'paraview', 'vtk'], default='auto',
                     help='draw with ParaView (paraview.simple), VTK alone, or ParaView where it imports (auto)')
     return ap.parse_args()
@@ -52,10 +55,10 @@ def render_paraview(args):
     view.Background = [1, 1, 1]
     view.OrientationAxesVisibility = 0
 
-    # Spheres: the unit-diameter glyph scaled by 2 r (radius_m).
+    # Spheres: the unit-diameter glyph scaled by 2 r (radius_m), times the bead scale.
     spheres = pv.Glyph(Input=beads, GlyphType='Sphere')
     spheres.ScaleArray = ['POINTS', 'radius_m']
-    spheres.ScaleFactor = 2.0
+    spheres.ScaleFactor = 2.0 * args.bead_scale
     spheres.GlyphMode = 'All Points'
     spheres.GlyphType.ThetaResolution = 24
     spheres.GlyphType.PhiResolution = 16
@@ -68,7 +71,7 @@ def render_paraview(args):
     # Contacts: tubes a tenth of a bead thick, coloured by normal force.
     radius = beads.PointData['radius_m'].GetRange()[1]
     tubes = pv.Tube(Input=contacts)
-    tubes.Radius = 0.2 * radius
+    tubes.Radius = 0.1 * radius
     tubes.NumberofSides = 12
     tshown = pv.Show(tubes, view)
     pv.ColorBy(tshown, ('CELLS', 'normal_force_N'))
@@ -117,7 +120,7 @@ def render_vtk(args):
             lut.AddRGBPoint(x, *rgb)
         return lut
 
-    # Spheres: unit spheres scaled by radius_m, coloured by height_m.
+    # Spheres: unit spheres scaled by radius_m times the bead scale, coloured by height_m.
     sphere = vtkSphereSource()
     sphere.SetRadius(1.0)
     sphere.SetThetaResolution(24)
@@ -130,7 +133,7 @@ def render_vtk(args):
     glyphs.SetInputArrayToProcess(3, 0, 0, points, 'height_m')
     glyphs.SetScaleModeToScaleByScalar()
     glyphs.SetColorModeToColorByScalar()
-    glyphs.SetScaleFactor(1.0)
+    glyphs.SetScaleFactor(args.bead_scale)
     glyphs.Update()
     lo, hi = beads.GetOutput().GetPointData().GetArray('height_m').GetRange()
     viridis = [(0.0, (0.267, 0.005, 0.329)), (0.25, (0.229, 0.322, 0.546)), (0.5, (0.128, 0.567, 0.551)),
@@ -142,10 +145,10 @@ def render_vtk(args):
     bead_mapper.SelectColorArray('height_m')
     bead_mapper.SetScalarRange(lo, hi)
 
-    # Contacts: tubes coloured by normal_force_N (cell data).
+    # Contacts: tubes a tenth of a bead thick, coloured by normal_force_N (cell data).
     tubes = vtkTubeFilter()
     tubes.SetInputConnection(contacts.GetOutputPort())
-    tubes.SetRadius(0.2 * radius)
+    tubes.SetRadius(0.1 * radius)
     tubes.SetNumberOfSides(12)
     flo, fhi = contacts.GetOutput().GetCellData().GetArray('normal_force_N').GetRange()
     inferno = [(0.0, (0.001, 0.0, 0.014)), (0.5, (0.735, 0.216, 0.330)), (1.0, (0.988, 0.998, 0.645))]

@@ -32,8 +32,11 @@ except ImportError as e:
 
 def main():
     magbeads, scene, work, renderer, backend = sys.argv[1:6]
-    if not renderer or not shutil.which(renderer):
-        skip(f'no renderer "{renderer}" here (pvpython comes with Debian\'s paraview package)')
+    if not renderer:
+        skip('no pvpython was found when the build was configured (it comes with Debian\'s paraview package; '
+             'configure again after installing it)')
+    if not shutil.which(renderer):
+        skip(f'no renderer {renderer} here')
     prefix = []
     if not os.environ.get('DISPLAY'):
         if not shutil.which('xvfb-run'):
