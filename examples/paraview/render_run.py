@@ -52,6 +52,8 @@ def render_paraview(args):
     view = pv.CreateView('RenderView')
     view.ViewSize = args.size
     view.ViewTime = t
+    if hasattr(view, 'UseColorPaletteForBackground'):
+        view.UseColorPaletteForBackground = 0  # ParaView 5.10 on: else the palette's background
     view.Background = [1, 1, 1]
     view.OrientationAxesVisibility = 0
 
@@ -67,6 +69,9 @@ def render_paraview(args):
     height = pv.GetColorTransferFunction('height_m')
     height.ApplyPreset('Viridis (matplotlib)', True)
     shown.SetScalarBarVisibility(view, True)
+    bar = pv.GetScalarBar(height, view)
+    bar.Title, bar.ComponentTitle = 'height above the sandpaper [m]', ''
+    bar.TitleColor = bar.LabelColor = [0.1, 0.1, 0.1]
 
     # Contacts: tubes a tenth of a bead thick, coloured by normal force.
     radius = beads.PointData['radius_m'].GetRange()[1]
@@ -88,6 +93,12 @@ def render_paraview(args):
     view.ResetCamera()
     pv.Render(view)
     pv.SaveScreenshot(args.png, view, ImageResolution=args.size)
+    # Views and sources go before the interpreter ends: left to its teardown, Debian's
+    # ParaView 5.11 under Xvfb aborts (GLXBadContext) after the PNG is written.
+    for v in pv.GetViews():
+        pv.Delete(v)
+    for proxy in list(pv.GetSources().values()):
+        pv.Delete(proxy)
     return t
 
 
