@@ -366,8 +366,8 @@ bool Run::resume_analysis() {
   return true;
 }
 
-// The output folder with snapshots/, the filming hooks and, for a fresh run,
-// scene.resolved.yaml.  False (reported on log) when the folder or the views cannot be made.
+// The output folder with snapshots/, the filming hooks, for a fresh run scene.resolved.yaml,
+// and vtk/ with output.vtk.  False (reported on log) when the folder or the views cannot be made.
 bool Run::open_folder() {
   std::error_code ec;
   const bool created = !fs::exists(opt_.outdir, ec);

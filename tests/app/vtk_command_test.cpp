@@ -20,10 +20,10 @@ using magbeads::test::slurp;
 int sh(const std::string& cmd, std::string* log = nullptr) { return magbeads::test::run_command("vtkcmd", cmd, log); }
 fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("vtkcmd", name); }
 
-// A run long enough to be killed mid-way, checkpointing every 100 steps, snapshots every 0.5 s.
+// A run long enough to be killed mid-way, checkpointing every 100 steps, snapshots every 0.25 s.
 const std::string kLong =
-    " --set output.vtk=true --set run.duration=2s --set output.checkpoint_interval=1ms "
-    "--set output.snapshot_interval=0.5s";
+    " --set output.vtk=true --set run.duration=1s --set output.checkpoint_interval=1ms "
+    "--set output.snapshot_interval=0.25s";
 
 TEST(VtkCommand, KilledRunResumesTheSeriesBitForBit) {
   const fs::path ref = fresh_dir("ref");
@@ -46,7 +46,7 @@ TEST(VtkCommand, KilledRunResumesTheSeriesBitForBit) {
   EXPECT_GT(resumed, 0) << "every run finished before its kill: nothing was tested";
   const std::string pvd = slurp(ref / "vtk" / "beads.pvd");
   for (const char* f : {"beads_000000.vtp", "beads_000004.vtp"}) EXPECT_NE(pvd.find(f), std::string::npos) << pvd;
-  EXPECT_EQ(pvd.find("beads_final.vtp"), std::string::npos) << "the final state at 2 s is snap_000004's";
+  EXPECT_EQ(pvd.find("beads_final.vtp"), std::string::npos) << "the final state at 1 s is snap_000004's";
 }
 
 TEST(VtkCommand, BadInputExitsTwoAndWritesNothing) {
