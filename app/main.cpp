@@ -1,4 +1,4 @@
-// The `magbeads` command: run, sweep, check, render, panel and analyze, on CLI11.
+// The `magbeads` command: run, sweep, check, render, panel, analyze and vtk, on CLI11.
 //
 // Each command is one entry of kCommands: its name, its synopsis, summary and notes for the
 // help, the function that declares its options (on its CLI11 subcommand) and the function that
@@ -21,6 +21,7 @@
 
 #include "app/check.hpp"
 #include "app/commands.hpp"
+#include "app/commands_vtk.hpp"
 #include "app/exit_code.hpp"
 #include "app/progress.hpp"
 #include "app/sweep.hpp"
@@ -427,6 +428,19 @@ int cmd_analyze(const Args& a) {
 }
 
 // ---------------------------------------------------------------------------------------
+// vtk (the command's body: app/commands_vtk.cpp)
+
+void vtk_options(CLI::App& c, Args& a) {
+  add_input(c, a, "RUN_DIR", "the run's folder (its snapshots/ and scene.resolved.yaml)");
+  c.add_option("-o,--output", a.outdir, "where the series goes (default RUN_DIR/vtk)")->type_name("OUT");
+  c.add_option("--scene", a.scene, "the scene whose contact law applies (default RUN_DIR/scene.resolved.yaml)")
+      ->type_name("S");
+  c.add_flag("--force", a.force, "write into a folder that already holds files");
+}
+
+int cmd_vtk(const Args& a) { return app::cmd_vtk({a.input, a.outdir, a.scene, a.force, {}}, std::cout, std::cerr); }
+
+// ---------------------------------------------------------------------------------------
 // The commands
 
 /// One command: its help (synopsis after "magbeads NAME", one-line summary, notes), the
@@ -480,6 +494,12 @@ const Command kCommands[] = {
      "-o writes the snapshot with per-bead chain and domain fields for `render --color domain|chain`;\n"
      "the lid threshold takes the sandpaper thickness of scene S (default 85 um).",
      analyze_options, cmd_analyze},
+    {"vtk", "RUN_DIR [-o OUT] [--scene S] [--force]",
+     "write an existing run's snapshots as a VTK time series for ParaView",
+     "What output.vtk writes during a run: OUT (default RUN_DIR/vtk) gets beads.pvd, contacts.pvd and\n"
+     "cell.vtp; contacts are recomputed from positions with the analysis' contact rule and their\n"
+     "normal forces with the contact law of RUN_DIR/scene.resolved.yaml (or S).",
+     vtk_options, cmd_vtk},
 };
 
 const Command* find_command(const std::string& name) {

@@ -36,17 +36,17 @@ magbeads_layer(physics
 magbeads_layer(io
   SOURCES io/units.cpp io/scene.cpp io/scene_keys.cpp io/scene_yaml.cpp io/scene_assign.cpp
           io/scene_values.cpp io/scene_check.cpp io/scene_text.cpp io/scene_write.cpp
-          io/scene_sweep.cpp io/scene_panel.cpp io/snapshot.cpp io/checkpoint.cpp io/file_io.cpp
+          io/scene_sweep.cpp io/scene_panel.cpp io/snapshot.cpp io/checkpoint.cpp io/file_io.cpp io/vtk.cpp
   LINK magbeads_physics
   PRIVATE_LINK yaml-cpp ZLIB::ZLIB)
 magbeads_layer(init
   SOURCES init/init.cpp
   LINK magbeads_io)
 magbeads_layer(analysis
-  SOURCES analysis/analysis.cpp analysis/observables.cpp
+  SOURCES analysis/analysis.cpp analysis/observables.cpp analysis/contact_network.cpp
   LINK magbeads_io)
 magbeads_layer(run
-  SOURCES run/run.cpp run/run_analysis.cpp run/sweep.cpp run/folder_lock.cpp
+  SOURCES run/run.cpp run/run_analysis.cpp run/sweep.cpp run/folder_lock.cpp run/vtk_output.cpp
   LINK magbeads_init magbeads_analysis
   PRIVATE_LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
 

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "sim/analysis/observables.hpp"
@@ -26,6 +27,7 @@
 #include "sim/physics/stability.hpp"
 #include "sim/run/folder_lock.hpp"
 #include "sim/run/run_analysis.hpp"
+#include "sim/run/vtk_output.hpp"
 
 namespace magbeads::sim {
 
@@ -403,6 +405,7 @@ class Run {
   void progress(std::int64_t steps, bool final);
   void observe();
   void snapshot(const std::string& name);
+  void open_vtk();
   void film();
   void checkpoint();
   void finish_outputs();
@@ -419,6 +422,7 @@ class Run {
   World w_;
   RunAnalysis analysis_;  // the scene's analysis: observables, sampled on their own cadence
   RunHooks hooks_;
+  std::optional<VtkSeries> vtk_;  // output.vtk: the snapshots as a VTK series in vtk/
   // Cadences [steps]; 0: never.
   const double dt_;
   const std::int64_t nsteps_, obs_every_, snap_every_, ckpt_every_;
@@ -482,8 +486,8 @@ std::string Run::what_is_safe(const std::string& remedy) const {
   return m.str();
 }
 
-// The output folder with snapshots/, the filming hooks and, for a fresh run,
-// scene.resolved.yaml.  False (reported on log) when the views cannot be filmed.
+// The output folder with snapshots/, the filming hooks, for a fresh run scene.resolved.yaml,
+// and vtk/ with output.vtk.  False (reported on log) when the folder or the views cannot be made.
 bool Run::open_folder() {
   std::error_code ec;
   fs::create_directories(files_.out / "snapshots", ec);
@@ -500,6 +504,7 @@ bool Run::open_folder() {
     }
   }
   if (!opt_.resume) write_file_atomic((files_.out / "scene.resolved.yaml").string(), resolved_yaml(p_));
+  if (p_.output.vtk) open_vtk();
   return true;
 }
 
@@ -626,7 +631,17 @@ void Run::observe() {
 }
 
 void Run::snapshot(const std::string& name) {
-  write_xyz((files_.out / "snapshots" / name).string(), take_snapshot(w_, p_.output.snapshot_forces));
+  const Snapshot snap = take_snapshot(w_, p_.output.snapshot_forces);
+  write_xyz((files_.out / "snapshots" / name).string(), snap);
+  if (vtk_) vtk_->add(vtk_tag(name), snap, floor_normals(w_.state()));
+}
+
+// output.vtk: vtk/ with the cell; a resumed run keeps the files its checkpoint had seen.
+void Run::open_vtk() {
+  fs::create_directories(files_.out / "vtk");
+  vtk_.emplace((files_.out / "vtk").string(), p_, p_.analysis.contact_tol);
+  vtk_->write_cell();
+  if (opt_.resume) vtk_->resume(cursor_.snapshots);
 }
 
 void Run::film() {
@@ -714,6 +729,7 @@ void Run::report() {
       if (v.mp4) files += ", " + v.name + ".mp4";
       if (v.png) files += ", " + v.name + "/";
     }
+    if (vtk_) files += ", vtk/";
     log_ << "magbeads: done in " << std::fixed << std::setprecision(1) << wall_ << " s; outputs in " << opt_.outdir
          << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << files << ")\n";
   }
