@@ -21,9 +21,9 @@
 
 #include "sim/io/file_io.hpp"
 #include "sim/io/snapshot.hpp"
+#include "sim/model/outcome.hpp"
 #include "sim/model/params.hpp"
 #include "sim/physics/world.hpp"
-#include "sim/model/outcome.hpp"
 
 namespace magbeads::sim {
 

@@ -403,11 +403,11 @@ TEST(RunAnalysis, RunWritesTheFilesAskedForAndSummarises) {
   EXPECT_TRUE(fs::exists(dir / "wedges.csv"));
   EXPECT_FALSE(fs::exists(dir / "structure.csv"));
   EXPECT_FALSE(fs::exists(dir / "velocity_pdf.csv"));
-  // The closing line names every file of the folder.
+  // The closing line names every file of the folder but the folder's lock, which is no output.
   const std::string done = log.str().substr(log.str().find("magbeads: done"));
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const std::string name = e.path().lexically_relative(dir).string();
-    if (name.find('/') == std::string::npos) {
+    if (name.find('/') == std::string::npos && name != ".magbeads.lock") {
       EXPECT_NE(done.find(name), std::string::npos) << name << " in " << done;
     }
   }
