@@ -38,6 +38,8 @@ add_library(magbeads_render STATIC
   frame.cpp
   image.cpp
   layout.cpp
+  page.cpp
+  chart.cpp
   overlay.cpp
   gl_context.cpp
   gl_context_osmesa.cpp

@@ -15,6 +15,8 @@ Rect Rect::united(const Rect& o) const {
   return {x0, y0, std::max(right(), o.right()) - x0, std::max(bottom(), o.bottom()) - y0};
 }
 
+int default_font_px(int width, int height) { return std::clamp(std::min(width, height) / 28, 10, 40); }
+
 std::string colorbar_tick(float value) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", value);
@@ -90,7 +92,7 @@ Layout layout_frame(const Frame& f, int width, int height) {
   L.bleed = ortho ? static_cast<int>(std::ceil(0.5f * line_w)) : 0;
 
   // Font size: from the smaller image side, shrunk until the margins fit their share.
-  int px = o.font_px > 0 ? static_cast<int>(o.font_px) : std::clamp(std::min(width, height) / 28, 10, 40);
+  int px = o.font_px > 0 ? static_cast<int>(o.font_px) : default_font_px(width, height);
   Metrics m = metrics(f, px, L.bleed, text, colorbar, scalebar);
   while (px > kMinFontPx && (m.left + m.right > kMaxMarginShare * width || m.top + m.bottom > kMaxMarginShare * height))
     m = metrics(f, --px, L.bleed, text, colorbar, scalebar);

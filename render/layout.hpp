@@ -103,6 +103,11 @@ struct Layout {
 /// when the frame has overlays and the font cannot be loaded.
 Layout layout_frame(const Frame& frame, int width, int height);
 
+/// The overlay font size of a width x height image when Overlays::font_px is 0: 1/28 of the
+/// smaller side, 10 to 40 px.  Panels and films give every view of a page the largest of their
+/// views' sizes, so that the same overlay reads the same in each.
+int default_font_px(int width, int height);
+
 /// The tick label of a colour-bar value ("%g").
 std::string colorbar_tick(float value);
 

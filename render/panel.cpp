@@ -3,7 +3,9 @@
 #include "render/colormap.hpp"
 #include "render/frame.hpp"
 #include "render/image.hpp"
+#include "render/layout.hpp"
 #include "render/overlay.hpp"
+#include "render/page.hpp"
 #include "render/renderer.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/io/snapshot.hpp"
@@ -63,9 +65,15 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
       return kBadSpec;
     }
 
-    const glm::vec4 page = parse_color(spec.background);
+    const glm::vec4 page_color = parse_color(spec.background);
     const int columns = spec.columns, padding = spec.padding, font = spec.font_size;
     const std::vector<sim::PanelItem>& items = spec.panels;
+
+    // One overlay font for every view of the page: the largest view's (layout.hpp).
+    int overlay_px = 0;
+    for (const sim::PanelItem& it : items)
+      overlay_px = std::max(overlay_px, default_font_px(it.view.width, it.view.height));
+    for (Frame& f : frames) f.overlays.font_px = static_cast<float>(overlay_px);
 
     // Render the panels.
     Renderer renderer(spec.gl);
@@ -73,33 +81,17 @@ int run_panel(const std::string& spec_path, std::ostream& err, const SnapshotLoa
     for (std::size_t i = 0; i < items.size(); ++i)
       images.push_back(renderer.render(frames[i], items[i].view.width, items[i].view.height, items[i].view.antialias));
 
-    // Lay out: a grid of equal cells, each a label strip above its image.
-    int cell_w = 0, cell_h = 0;
-    for (const Image& im : images) {
-      cell_w = std::max(cell_w, im.width);
-      cell_h = std::max(cell_h, im.height);
-    }
-    const bool any_label =
-        std::any_of(items.begin(), items.end(), [](const sim::PanelItem& it) { return !it.label.empty(); });
-    const int strip = any_label ? font * 3 / 2 : 0;
-    const int n = static_cast<int>(images.size());
-    const int cols = std::min(columns, n);
-    const int rows = (n + cols - 1) / cols;
+    // Lay out: the grid of render/page.hpp, each panel its label over its image.
+    std::vector<PageCell> cells;
+    for (std::size_t i = 0; i < items.size(); ++i) cells.push_back({images[i].width, images[i].height, items[i].label});
+    const PageLayout page = layout_page(cells, columns, padding, font);
     const auto c8 = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
-    Image out(padding + cols * (cell_w + padding), padding + rows * (cell_h + strip + padding),
-              {c8(page.r), c8(page.g), c8(page.b), 255});
-    const float lum = 0.2126f * page.r + 0.7152f * page.g + 0.0722f * page.b;
+    Image out(page.width, page.height, {c8(page_color.r), c8(page_color.g), c8(page_color.b), 255});
+    const float lum = 0.2126f * page_color.r + 0.7152f * page_color.g + 0.0722f * page_color.b;
     const glm::vec4 ink = lum < 0.5f ? glm::vec4(1.0f) : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-    for (int i = 0; i < n; ++i) {
-      const int x = padding + (i % cols) * (cell_w + padding);
-      const int y = padding + (i / cols) * (cell_h + strip + padding);
-      const Image& im = images[static_cast<std::size_t>(i)];
-      if (!items[static_cast<std::size_t>(i)].label.empty()) {
-        const std::string& label = items[static_cast<std::size_t>(i)].label;
-        const int tx = x + std::max(0, (cell_w - text_width(label, font)) / 2);
-        draw_text(out, label, tx, y + font, font, ink);
-      }
-      out.blit(im, x + (cell_w - im.width) / 2, y + strip);
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      out.blit(images[i], page.images[i].x, page.images[i].y);
+      if (const auto& t = page.labels[i]) draw_text(out, t->text, t->x, t->y, t->px, ink);
     }
     write_png(spec.output, out);
     return 0;

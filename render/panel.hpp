@@ -23,6 +23,7 @@
 #include <string>
 
 namespace magbeads::sim {
+struct Params;
 struct Snapshot;
 struct ViewSpec;
 enum class GlBackend;
@@ -46,5 +47,16 @@ int run_panel(const std::string& spec_yaml_path, std::ostream& err, const Snapsh
 /// Returns 0, or 1 with a message on err (unreadable snapshot, bad view, GL failure).
 int render_snapshot_command(const std::string& xyz, const std::string& out_png, const sim::ViewSpec& view,
                             sim::GlBackend backend, std::ostream& err);
+
+/// `magbeads render RUN_DIR`: films a run's snapshots after the fact.  The snapshots of
+/// run_dir/snapshots (snap_NNNNNN.xyz in order, then final.xyz) are captured in time order by a
+/// Filmer for the films of p (only the one named `film` when it is not empty; interval > 0
+/// replaces their interval [s]), whose charts plot run_dir's observables.csv and structure.csv:
+/// the same layout and pixels a film of the run itself has at the snapshots' times.  Writes
+/// outdir/<name>.mp4 (or <name>/ PNGs) and nothing else.  Returns 0; 2 with a message on err for
+/// bad input (no film, an unknown film name, no snapshots, an output that already exists, an
+/// unreadable snapshot or CSV); 1 for GL or encoder failures.
+int film_snapshots_command(const sim::Params& p, const std::string& run_dir, const std::string& outdir,
+                           const std::string& film, double interval, std::ostream& err);
 
 }  // namespace magbeads::render

@@ -2,7 +2,10 @@
 // encoding, for 2291 random beads in a 60 mm x 60 mm cell (the paper's N, phi = 0.5).
 //
 //   render_bench [--frames N] [--beads 2291] [--width W] [--height H] [--samples S] [--backend osmesa|egl]
-//                [--preset veryfast] [--png-level 3]
+//                [--preset veryfast] [--png-level 3] [--encoder-threads 0] [--tune zerolatency]
+//
+// Besides wall time it prints the CPU time of the process per frame (every thread: llvmpipe's,
+// the encoder's), which is what a frame takes from a simulation running beside it.
 //
 // Not a test: timings depend on the machine.  Set LP_NUM_THREADS to change llvmpipe's threads.
 #include "render/frame.hpp"
@@ -12,6 +15,7 @@
 #include "sim/io/snapshot.hpp"
 #include "sim/model/params.hpp"
 
+#include <time.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,6 +28,13 @@
 using namespace magbeads;
 
 namespace {
+
+// CPU time of the whole process (all its threads) [ms].
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -45,8 +56,8 @@ struct Stats {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 30, width = 1920, height = 1080, samples = 4, png_level = 3, beads = 2291;
-  std::string backend = "osmesa", preset = "veryfast";
+  int frames = 30, width = 1920, height = 1080, samples = 4, png_level = 3, beads = 2291, encoder_threads = 0;
+  std::string backend = "osmesa", preset = "veryfast", tune;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--frames")
@@ -65,6 +76,10 @@ int main(int argc, char** argv) {
       png_level = std::stoi(v);
     else if (a == "--beads")
       beads = std::stoi(v);
+    else if (a == "--tune")
+      tune = v;
+    else if (a == "--encoder-threads")
+      encoder_threads = std::stoi(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -96,20 +111,25 @@ int main(int argc, char** argv) {
     v.height = height;
     v.antialias = samples;
     Stats draw, png, h264, build, order, upload, raster, readback, overlay;
+    double cpu_draw = 0, cpu_h264 = 0;  // CPU time of every thread of the process [ms]
     std::size_t png_bytes = 0;
     render::VideoWriter movie;
     movie.set_preset(preset);
+    movie.set_threads(encoder_threads);
+    movie.set_tune(tune);
     movie.open(tmp.string(), width, height, 30.0, 23);
     render::Image img;
     r.render_into(render::build_frame(s, v), width, height, samples, img);  // warm-up: FBO, shader JIT
     for (int k = 0; k < frames; ++k) {
       s.time += 1.0 / 30.0;
       for (auto& p : s.pos) p[2] = 0.585e-3 + std::fmod(p[2] + 0.01e-3, 0.63e-3);
+      double c0 = cpu_ms();
       auto t0 = std::chrono::steady_clock::now();
       const render::Frame f = render::build_frame(s, v);
       build.v.push_back(ms_since(t0));
       r.render_into(f, width, height, samples, img);  // as the Filmer does: one buffer per view
       draw.v.push_back(ms_since(t0));
+      cpu_draw += cpu_ms() - c0;
       const auto& tm = r.last_timings();
       order.v.push_back(tm.order);
       upload.v.push_back(tm.upload);
@@ -119,12 +139,19 @@ int main(int argc, char** argv) {
       t0 = std::chrono::steady_clock::now();
       png_bytes = render::encode_png(img, false, png_level).size();
       png.v.push_back(ms_since(t0));
+      // The encoder's own threads work on after add_frame() returns: their CPU time is counted
+      // from here to the next frame's encode (the PNG encode above is outside the window).
+      c0 = cpu_ms();
       t0 = std::chrono::steady_clock::now();
       movie.add_frame(img);
       h264.v.push_back(ms_since(t0));
+      cpu_h264 += cpu_ms() - c0;
     }
+    const double convert = movie.convert_ms() / frames;
+    double c0 = cpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
     movie.close();
+    cpu_h264 += cpu_ms() - c0;
     const double flush = ms_since(t0) / frames;  // encoder lookahead drained at close
     std::printf("%-6s %12.1f %12.1f %12.1f %12zu   (median; mean draw %.1f, h264 incl. flush %.1f)\n", name,
                 draw.median(), png.median(), h264.median(), png_bytes / 1024, draw.mean(), h264.mean() + flush);
@@ -132,6 +159,11 @@ int main(int argc, char** argv) {
         "%-6s draw = frame %.2f + order/cull %.2f + upload %.2f + raster %.2f + read-back %.2f + overlay %.2f ms "
         "(medians)\n",
         name, build.median(), order.median(), upload.median(), raster.median(), readback.median(), overlay.median());
+    std::printf(
+        "%-6s CPU time per frame, every thread: draw %.1f ms, h264 %.1f ms (of which RGBA -> yuv420p %.1f ms wall; "
+        "preset %s, tune %s, %d encoder threads)\n",
+        name, cpu_draw / frames, cpu_h264 / frames, convert, preset.c_str(), tune.empty() ? "none" : tune.c_str(),
+        encoder_threads);
   }
   std::filesystem::remove(tmp);
   return 0;

@@ -15,6 +15,7 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -36,8 +37,9 @@ std::string av_error(int err) {
 bool have_libx264() { return avcodec_find_encoder_by_name("libx264") != nullptr; }
 
 struct VideoWriter::Impl {
-  std::string path, tmp, codec_name, preset = "veryfast", requested;
+  std::string path, tmp, codec_name, preset = "veryfast", tune, requested;
   bool b_frames = true;
+  int threads = 0;
   AVFormatContext* fmt = nullptr;
   AVCodecContext* enc = nullptr;
   AVStream* stream = nullptr;
@@ -46,6 +48,7 @@ struct VideoWriter::Impl {
   SwsContext* sws = nullptr;
   int w = 0, h = 0;
   long count = 0;
+  double convert_ms = 0.0;
   bool open = false;
 
   [[noreturn]] void fail(const std::string& what, int err) {
@@ -95,8 +98,11 @@ VideoWriter::~VideoWriter() {
 void VideoWriter::set_codec(const std::string& name) { impl_->requested = name; }
 void VideoWriter::set_preset(const std::string& preset) { impl_->preset = preset; }
 void VideoWriter::set_b_frames(bool allow) { impl_->b_frames = allow; }
+void VideoWriter::set_tune(const std::string& tune) { impl_->tune = tune; }
+void VideoWriter::set_threads(int threads) { impl_->threads = std::max(0, threads); }
 bool VideoWriter::is_open() const { return impl_->open; }
 long VideoWriter::frames() const { return impl_->count; }
+double VideoWriter::convert_ms() const { return impl_->convert_ms; }
 std::string VideoWriter::codec() const { return impl_->codec_name; }
 
 void VideoWriter::open(const std::string& path, int w, int h, double fps, int quality) {
@@ -105,6 +111,7 @@ void VideoWriter::open(const std::string& path, int w, int h, double fps, int qu
   m.path = path;
   m.tmp = path + ".part";
   m.count = 0;
+  m.convert_ms = 0.0;
   if (w <= 0 || h <= 0 || w % 2 || h % 2)
     throw VideoError(path + ": movie frames must have even, positive width and height (yuv420p), got " +
                      std::to_string(w) + "x" + std::to_string(h));
@@ -139,10 +146,11 @@ void VideoWriter::open(const std::string& path, int w, int h, double fps, int qu
     m.enc->framerate = rate;
     m.enc->pix_fmt = AV_PIX_FMT_YUV420P;
     m.enc->gop_size = std::max(1, static_cast<int>(fps * 2));
-    m.enc->thread_count = 0;
+    m.enc->thread_count = m.threads;
     m.stream->time_base = m.enc->time_base;
     if (m.codec_name == "libx264") {
       av_opt_set(m.enc->priv_data, "preset", m.preset.c_str(), 0);
+      if (!m.tune.empty()) av_opt_set(m.enc->priv_data, "tune", m.tune.c_str(), 0);
       av_opt_set_double(m.enc->priv_data, "crf", std::clamp(quality, 0, 51), 0);
       if (!m.b_frames) m.enc->max_b_frames = 0;
     } else {
@@ -192,7 +200,9 @@ void VideoWriter::add_frame(const Image& img) {
   if (err < 0) m.fail("av_frame_make_writable", err);
   const std::uint8_t* src[1] = {img.rgba.data()};
   const int stride[1] = {img.width * 4};  // Image rows are top-down already
+  const auto t0 = std::chrono::steady_clock::now();
   sws_scale(m.sws, src, stride, 0, m.h, m.frame->data, m.frame->linesize);
+  m.convert_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   m.frame->pts = m.count++;
   m.encode(m.frame);
 }

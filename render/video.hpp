@@ -29,6 +29,12 @@ class VideoWriter {
   void set_codec(const std::string& name);
   /// x264 speed preset before open() (default "veryfast"; ignored by mpeg4).
   void set_preset(const std::string& preset);
+  /// x264 tuning before open() (default none; "zerolatency" encodes each frame within
+  /// add_frame() on sliced threads, with no lookahead; ignored by mpeg4).
+  void set_tune(const std::string& tune);
+  /// Encoder threads before open(): 0 (default) lets libx264 choose (frame threads that encode
+  /// after add_frame() returns), 1 encodes within add_frame().
+  void set_threads(int threads);
   /// Allows B-frames (the encoder's default) or not, before open().  Movies that are
   /// concatenated (concat_mp4) need none: then decoding and presentation order agree.
   void set_b_frames(bool allow);
@@ -45,6 +51,8 @@ class VideoWriter {
   bool is_open() const;
   /// Frames added so far.
   long frames() const;
+  /// Wall time spent converting RGBA to yuv420p (sws_scale) since open() [ms], for benchmarks.
+  double convert_ms() const;
   /// Encoder in use ("libx264" or "mpeg4"), empty before open().
   std::string codec() const;
 

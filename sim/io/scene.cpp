@@ -40,6 +40,7 @@
 
 #include "sim/io/snapshot.hpp"
 #include "sim/io/units.hpp"
+#include "sim/model/columns.hpp"
 #include "sim/model/idealized.hpp"
 #include "sim/physics/stability.hpp"
 
@@ -178,7 +179,8 @@ using Ref = std::variant<Acc<S, double>,                   // real quantity
                          Acc<S, std::vector<double>>,      // list of quantities
                          Choice<S>,                        // enumeration
                          Acc<S, std::vector<FieldPoint>>,  // field schedule
-                         Acc<S, std::vector<ViewSpec>>>;   // views
+                         Acc<S, std::vector<ViewSpec>>,    // views
+                         Acc<S, std::vector<FilmSpec>>>;   // films
 
 enum class Flag { none, path, any_dim, color, colormap, filename };
 
@@ -265,6 +267,7 @@ const std::vector<Key<Params>>& params_table() {
       {"output.max_overlap", Dim::none, within(0, 1, true, false), MB_REF(max_overlap)},
       {"output.gl", Dim::none, any(), MB_CHOICE(output.gl, "osmesa", "egl")},
       {"output.views", Dim::none, any(), MB_REF(output.views)},
+      {"output.films", Dim::none, any(), MB_REF(output.films)},
       {"analysis.window", Dim::time, ge(0), MB_REF(analysis.window)},
       {"analysis.interval", Dim::time, gt(0), MB_REF(analysis.interval)},
       {"analysis.velocity_pdf", Dim::none, any(), MB_REF(analysis.velocity_pdf)},
@@ -313,6 +316,49 @@ const std::vector<Key<ViewSpec>>& view_table() {
       {"mp4", Dim::none, any(), MB_REF(mp4)},
       {"fps", Dim::frequency, gt(0), MB_REF(fps)},
       {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
+  };
+  return t;
+}
+
+// A film's own keys (output.films[i]); its panels: list holds maps of film_panel_table()
+// keys plus view: (a map of view_table() keys) or chart: (a map of chart_table() keys).
+const std::vector<Key<FilmSpec>>& film_table() {
+  using S = FilmSpec;
+  static const std::vector<Key<FilmSpec>> t = {
+      {"name", Dim::none, any(), MB_REF(name), {}, Flag::filename},
+      {"width", Dim::none, within(0, 16384, false, false), MB_REF(width)},
+      {"height", Dim::none, within(0, 16384, false, false), MB_REF(height)},
+      {"columns", Dim::none, within(1, 64, false, false), MB_REF(columns)},
+      {"padding", Dim::none, within(0, 1000, false, false), MB_REF(padding)},
+      {"font_size", Dim::none, within(6, 400, false, false), MB_REF(font_size)},
+      {"background", Dim::none, any(), MB_REF(background), {}, Flag::color},
+      {"interval", Dim::time, gt(0), MB_REF(interval)},
+      {"png", Dim::none, any(), MB_REF(png)},
+      {"mp4", Dim::none, any(), MB_REF(mp4)},
+      {"fps", Dim::frequency, gt(0), MB_REF(fps)},
+      {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
+  };
+  return t;
+}
+
+const std::vector<Key<FilmPanel>>& film_panel_table() {
+  using S = FilmPanel;
+  static const std::vector<Key<FilmPanel>> t = {
+      {"label", Dim::none, any(), MB_REF(label)},
+      {"row_span", Dim::none, within(1, 64, false, false), MB_REF(row_span)},
+      {"column_span", Dim::none, within(1, 64, false, false), MB_REF(column_span)},
+  };
+  return t;
+}
+
+const std::vector<Key<ChartSpec>>& chart_table() {
+  using S = ChartSpec;
+  static const std::vector<Key<ChartSpec>> t = {
+      {"column", Dim::none, any(), MB_REF(column)},
+      {"width", Dim::none, within(16, 16384, false, false), MB_REF(width)},
+      {"height", Dim::none, within(16, 16384, false, false), MB_REF(height)},
+      {"range", Dim::none, any(), MB_REF(range), {0, 2}, Flag::any_dim},
+      {"color", Dim::none, any(), MB_REF(color), {}, Flag::color},
   };
   return t;
 }
@@ -719,6 +765,8 @@ std::vector<double> read_reals(Loader& L, const YAML::Node& n, Dim d, bool any_d
 
 std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
                                  bool from_set, bool& ok);
+std::vector<FilmSpec> read_films(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
+                                 bool from_set, bool& ok);
 
 // Converts one value into the field of key k of s.  Errors become diagnostics; ok is
 // cleared when any part fails.  dotted is the full key for diagnostics.
@@ -774,6 +822,9 @@ void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const st
           } else if constexpr (std::is_same_v<R, Acc<S, std::vector<ViewSpec>>>) {
             auto views = read_views(L, v, dotted, where, from_set, ok);
             if (ok) ref(s) = views;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FilmSpec>>>) {
+            auto films = read_films(L, v, dotted, where, from_set, ok);
+            if (ok) ref(s) = films;
           }
         },
         k.ref);
@@ -826,6 +877,105 @@ std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::stri
       continue;
     }
     out.push_back(vs);
+  }
+  return out;
+}
+
+// Reads a map of table's keys into obj (a film, a film's panel, a chart); what names the keys
+// in messages; skip lists keys the caller reads itself (given to it through `other`).  False,
+// with a diagnostic at key, when the node is not a map.
+template <class S, class Other>
+bool read_map(Loader& L, const YAML::Node& e, const std::string& key, const Origin& where, bool from_set,
+              const std::vector<Key<S>>& table, const std::string& what, std::initializer_list<const char*> skip,
+              S& obj, Other&& other) {
+  const Origin eo = L.at(e, where, from_set);
+  std::vector<std::string> names;
+  for (const auto& k : table) names.push_back(k.name);
+  for (const char* m : skip) names.emplace_back(m);
+  if (!e.IsMap()) {
+    L.error(eo, key, "expected a map of " + what + " keys (" + one_of(names) + "), got " + kind_of(e));
+    return false;
+  }
+  L.origins[key] = eo;
+  for_each_pair(
+      L, e, key + ".", where, from_set,
+      [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        if (std::find(skip.begin(), skip.end(), field) != skip.end()) {
+          other(field, val, ko, vo);
+          return;
+        }
+        const auto* k = find_key(table, field);
+        if (!k) {
+          L.error(ko, key + "." + field, unknown_word_message(what + " key", field, names, key + "."));
+          return;
+        }
+        apply_value(L, *k, obj, val, key + "." + field, vo, from_set, {});
+      });
+  return true;
+}
+
+// One panel of a film: film_panel_table() keys and exactly one of view: and chart:.
+bool read_film_panel(Loader& L, const YAML::Node& e, const std::string& key, const Origin& where, bool from_set,
+                     FilmPanel& fp) {
+  int kinds = 0;
+  const bool map = read_map(
+      L, e, key, where, from_set, film_panel_table(), "film panel", {"view", "chart"}, fp,
+      [&](const std::string& field, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        if (++kinds > 1) L.error(ko, key + "." + field, "a panel is a view or a chart, not both");
+        if (field == "view") {
+          fp.kind = FilmPanel::Kind::view;
+          if (!read_view(L, val, key + ".view", vo, from_set, fp.view)) L.failed.insert(key + ".view");
+        } else {
+          fp.kind = FilmPanel::Kind::chart;
+          if (!read_map(L, val, key + ".chart", vo, from_set, chart_table(), "chart", {}, fp.chart, [](auto&&...) {}))
+            L.failed.insert(key + ".chart");
+        }
+      });
+  if (map && kinds == 0) L.error(L.at(e, where, from_set), key, "missing view: or chart: (what the panel draws)");
+  return map;
+}
+
+std::vector<FilmSpec> read_films(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
+                                 bool from_set, bool& ok) {
+  std::vector<FilmSpec> out;
+  if (n.IsNull()) return out;
+  if (!n.IsSequence())
+    throw ValueError{
+        "expected a list of films (maps such as {name: film, panels: [{view: {view: top}}]}), got " + kind_of(n), n};
+  std::size_t i = 0;
+  for (const auto& e : n) {
+    FilmSpec film;
+    const std::string fk = key + "[" + std::to_string(i++) + "]";
+    bool has_panels = false;
+    const bool map = read_map(
+        L, e, fk, where, from_set, film_table(), "film", {"panels"}, film,
+        [&](const std::string&, const YAML::Node& val, const Origin&, const Origin& vo) {
+          has_panels = true;
+          L.origins[fk + ".panels"] = vo;
+          if (!val.IsSequence() || val.size() == 0) {
+            L.error(vo, fk + ".panels",
+                    "expected a non-empty list of panels such as [{view: {view: top}, label: top}, {chart: {column: "
+                    "B_T}}], got " +
+                        (val.IsSequence() ? std::string("an empty list") : kind_of(val)));
+            ok = false;
+            return;
+          }
+          std::size_t j = 0;
+          for (const auto& pe : val) {
+            FilmPanel fp;
+            if (!read_film_panel(L, pe, fk + ".panels[" + std::to_string(j++) + "]", vo, from_set, fp)) ok = false;
+            film.panels.push_back(fp);
+          }
+        });
+    if (!map) {
+      ok = false;
+      continue;
+    }
+    if (!has_panels) {
+      L.error(L.at(e, where, from_set), fk + ".panels", "missing (the views and charts the film shows)");
+      ok = false;
+    }
+    out.push_back(film);
   }
   return out;
 }
@@ -1400,6 +1550,7 @@ std::string reals_yaml(const std::vector<double>& v) {
 
 template <class S>
 std::string value_yaml(const Key<S>& k, const S& cs, const std::string& indent);
+std::string films_yaml(const std::vector<FilmSpec>& films, const std::string& indent);
 
 std::string views_yaml(const std::vector<ViewSpec>& views, const std::string& indent) {
   if (views.empty()) return "[]";
@@ -1409,6 +1560,39 @@ std::string views_yaml(const std::vector<ViewSpec>& views, const std::string& in
     for (const auto& k : view_table()) {
       s += "\n" + indent + (first ? "- " : "  ") + k.name + ": " + value_yaml(k, v, indent + "    ");
       first = false;
+    }
+  }
+  return s;
+}
+
+// Every key of table as "key: value" lines at indent, the first after `first` ("- " for a
+// list entry).
+template <class S>
+std::string map_yaml(const std::vector<Key<S>>& table, const S& obj, const std::string& indent,
+                     const std::string& first) {
+  std::string s;
+  bool at_first = true;
+  for (const auto& k : table) {
+    s += "\n" + indent + (at_first ? first : std::string(first.size(), ' ')) + k.name + ": " +
+         value_yaml(k, obj, indent + std::string(first.size(), ' ') + "  ");
+    at_first = false;
+  }
+  return s;
+}
+
+std::string films_yaml(const std::vector<FilmSpec>& films, const std::string& indent) {
+  if (films.empty()) return "[]";
+  std::string s;
+  for (const auto& f : films) {
+    s += map_yaml(film_table(), f, indent, "- ");
+    s += "\n" + indent + "  panels:";
+    const std::string pi = indent + "    ";
+    for (const auto& fp : f.panels) {
+      s += map_yaml(film_panel_table(), fp, pi, "- ");
+      if (fp.kind == FilmPanel::Kind::view)
+        s += "\n" + pi + "  view:" + map_yaml(view_table(), fp.view, pi + "    ", "");
+      else
+        s += "\n" + pi + "  chart:" + map_yaml(chart_table(), fp.chart, pi + "    ", "");
     }
   }
   return s;
@@ -1441,8 +1625,10 @@ std::string value_yaml(const Key<S>& k, const S& cs, const std::string& indent) 
           for (std::size_t i = 0; i < pts.size(); ++i)
             out += (i ? ", [" : "[") + exact(pts[i].t) + ", " + exact(pts[i].b) + "]";
           return out + "]";
-        } else {
+        } else if constexpr (std::is_same_v<R, Acc<S, std::vector<ViewSpec>>>) {
           return views_yaml(ref(s), indent);
+        } else {
+          return films_yaml(ref(s), indent);
         }
       },
       k.ref);
@@ -1472,6 +1658,21 @@ bool same_by_table(const std::vector<Key<S>>& table, const S& ca, const S& cb) {
             if (x.size() != y.size()) return false;
             for (std::size_t i = 0; i < x.size(); ++i)
               if (!same_by_table(view_table(), x[i], y[i]) || x[i].side_axis != y[i].side_axis) return false;
+            return true;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FilmSpec>>>) {
+            const auto &x = ref(a), &y = ref(b);
+            if (x.size() != y.size()) return false;
+            for (std::size_t i = 0; i < x.size(); ++i) {
+              if (!same_by_table(film_table(), x[i], y[i]) || x[i].panels.size() != y[i].panels.size()) return false;
+              for (std::size_t j = 0; j < x[i].panels.size(); ++j) {
+                const FilmPanel &u = x[i].panels[j], &w = y[i].panels[j];
+                if (u.kind != w.kind || !same_by_table(film_panel_table(), u, w)) return false;
+                if (u.kind == FilmPanel::Kind::view &&
+                    (!same_by_table(view_table(), u.view, w.view) || u.view.side_axis != w.view.side_axis))
+                  return false;
+                if (u.kind == FilmPanel::Kind::chart && !same_by_table(chart_table(), u.chart, w.chart)) return false;
+              }
+            }
             return true;
           } else {
             return ref(a) == ref(b);
@@ -1604,6 +1805,12 @@ std::vector<std::string> scene_keys() {
     out.push_back(k.name);
     if (k.name == "output.views")
       for (const auto& v : view_table()) out.push_back("output.views[]." + v.name);
+    if (k.name == "output.films") {
+      for (const auto& f : film_table()) out.push_back("output.films[]." + f.name);
+      for (const auto& f : film_panel_table()) out.push_back("output.films[].panels[]." + f.name);
+      for (const auto& v : view_table()) out.push_back("output.films[].panels[].view." + v.name);
+      for (const auto& c : chart_table()) out.push_back("output.films[].panels[].chart." + c.name);
+    }
   }
   return out;
 }
@@ -1864,6 +2071,63 @@ void check_views(const Params& p, const Report& add) {
   }
 }
 
+// One chart of a film: its keys, a column the run writes, and a fixed value range.
+void check_chart(const Params& p, const ChartSpec& c, const std::string& pre, const Report& add) {
+  check_table(chart_table(), c, pre, add.out);
+  const Column* col = find_column(c.column);
+  if (!col) {
+    std::vector<std::string> names;
+    for (const Column& k : chart_columns()) names.push_back(k.name);
+    std::string msg = "unknown column \"" + c.column + "\" (a column of observables.csv or structure.csv)";
+    if (auto best = closest(c.column, names)) msg += "; did you mean `" + *best + "`?";
+    add(pre + "column", msg);
+    return;
+  }
+  if (c.column == "t_s") add(pre + "column", "t_s is the time axis of every chart; choose a quantity to plot");
+  if (col->file == ColumnFile::structure && !p.analysis.structure)
+    add(pre + "column", c.column + " is a column of structure.csv: set analysis.structure: true");
+  if (c.range.size() == 2 && !(c.range[0] < c.range[1])) add(pre + "range", "expected [lo, hi] with lo < hi");
+  if (c.range.empty() && !chart_known_range(p, c.column))
+    add(pre + "range",
+        "the range of " + c.column + " is not known before the run, and a chart's axes stay fixed: give [lo, hi]");
+}
+
+// The films: their keys, even frame sizes for H.264, their panels (views by check_view(),
+// charts by check_chart(), spans that fit the grid), and names apart from each other and from
+// the views' (each writes <name>.mp4).
+void check_films(const Params& p, const Report& add) {
+  std::map<std::string, std::string> names;
+  for (std::size_t i = 0; i < p.output.views.size(); ++i)
+    names.emplace(p.output.views[i].name, "output.views[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < p.output.films.size(); ++i) {
+    const FilmSpec& f = p.output.films[i];
+    const std::string pre = "output.films[" + std::to_string(i) + "].";
+    check_table(film_table(), f, pre, add.out);
+    if (f.mp4)
+      for (const auto& [key, v] : {std::pair{"width", f.width}, std::pair{"height", f.height}})
+        if (v % 2) add(pre + key, std::to_string(v) + " is odd; H.264 (mp4) needs an even " + key);
+    if (!f.png && !f.mp4) add(pre + "mp4", "the film writes nothing: set png or mp4 to true");
+    if (!f.name.empty()) {
+      auto [it, fresh] = names.emplace(f.name, pre.substr(0, pre.size() - 1));
+      if (!fresh)
+        add(pre + "name", "\"" + f.name + "\" is also the name of " + it->second +
+                              "; films and views write <name>.mp4, so names must differ");
+    }
+    for (std::size_t j = 0; j < f.panels.size(); ++j) {
+      const FilmPanel& fp = f.panels[j];
+      const std::string pp = pre + "panels[" + std::to_string(j) + "].";
+      check_table(film_panel_table(), fp, pp, add.out);
+      if (fp.column_span > f.columns)
+        add(pp + "column_span",
+            std::to_string(fp.column_span) + " is more than the film's " + std::to_string(f.columns) + " columns");
+      if (fp.kind == FilmPanel::Kind::view)
+        check_view(fp.view, pp + "view.", false, add.out);
+      else
+        check_chart(p, fp.chart, pp + "chart.", add);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
@@ -1877,6 +2141,7 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   check_initial_state(p, add);
   check_analysis(p, add);
   check_views(p, add);
+  check_films(p, add);
   return out;
 }
 

@@ -288,6 +288,49 @@ struct ViewSpec {
   int quality = 23;              ///< H.264 CRF (lower is better)
 };
 
+/// A strip chart of a film (FilmSpec): one column of observables.csv or structure.csv
+/// (sim/model/columns.hpp) against simulated time, drawn up to the frame's time with a cursor
+/// there.  Its axes are fixed for the whole film: time from 0 to run.duration, the value from
+/// `range`, else from what the scene knows beforehand (chart_known_range()).
+struct ChartSpec {
+  std::string column = "B_T";     ///< the CSV column: B_T, epsilon, contacts, lid_fraction, N_c, ...
+  int width = 640;                ///< chart width [px]
+  int height = 200;               ///< chart height [px]
+  std::vector<double> range;      ///< [lo, hi] of the value axis, SI of the column (B_T in T); empty = known range
+  std::string color = "#1f5fbf";  ///< colour of the curve
+};
+
+/// One panel of a film: a view of the beads or a strip chart, under its label, in the film's
+/// grid (render/page.hpp, the layout of `magbeads panel`).
+struct FilmPanel {
+  enum class Kind { view, chart };
+  Kind kind = Kind::view;  ///< which of view and chart the panel draws
+  std::string label;       ///< text above the panel; empty = none
+  int row_span = 1;        ///< grid rows the panel takes [1]
+  int column_span = 1;     ///< grid columns the panel takes [1]
+  ViewSpec view;           ///< kind view: what to draw (its own name, interval, fps, mp4, png are the film's)
+  ChartSpec chart;         ///< kind chart: what to plot
+};
+
+/// A film: views and strip charts together in one frame, laid out in a grid as `magbeads panel`
+/// lays out its PNG, filmed at a fixed rate of simulated time like a view (<name>.mp4, segments
+/// between checkpoints, resumable).
+struct FilmSpec {
+  std::string name = "film";           ///< output stem: <name>.mp4, <name>/frame_000000.png
+  int width = 0;                       ///< frame width [px]; 0 = the grid's own width (made even)
+  int height = 0;                      ///< frame height [px]; 0 = the grid's own height (made even)
+  int columns = 2;                     ///< grid columns; panels fill rows left to right
+  int padding = 8;                     ///< [px] around and between panels
+  int font_size = 18;                  ///< [px] of the labels; charts' text is 3/4 of it
+  std::string background = "#ffffff";  ///< page colour
+  double interval = 1.0 / 30.0;        ///< [s] of simulated time between frames
+  bool png = false;                    ///< write a PNG sequence
+  bool mp4 = true;                     ///< write an H.264 MP4
+  double fps = 30.0;                   ///< movie frame rate [1/s of movie time]
+  int quality = 23;                    ///< H.264 CRF (lower is better)
+  std::vector<FilmPanel> panels;       ///< in grid order
+};
+
 /// Which off-screen GL backend to use.
 enum class GlBackend { osmesa, egl };
 
@@ -301,6 +344,7 @@ struct OutputParams {
   double checkpoint_wall_interval = 0;  ///< [s] of wall-clock time between checkpoints as well; 0 = none.
   GlBackend gl = GlBackend::osmesa;     ///< off-screen GL backend for views.
   std::vector<ViewSpec> views;          ///< filmed views; none = no GL context is ever created.
+  std::vector<FilmSpec> films;          ///< filmed layouts of views and charts (none: no GL context either).
 };
 
 /// The model a World steps, f(const Model&, State&): the paper's physics (beads, cell, contacts,

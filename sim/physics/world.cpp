@@ -14,6 +14,18 @@
 
 namespace magbeads::sim {
 
+int resolved_threads(int requested, std::size_t beads) {
+#ifdef MAGBEADS_HAVE_OPENMP
+  // run.threads = 0 picks every core, except for small systems where a thread
+  // barrier costs more than the work it shares.  Results do not depend on it.
+  return requested > 0 ? requested : beads < 500 ? 1 : omp_get_max_threads();
+#else
+  (void)requested;
+  (void)beads;
+  return 1;
+#endif
+}
+
 World::World(const Model& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)), ke_bound_(kinetic_energy_bound(p)) {
   // A state handed in with faster beads than the drive explains (a test, a file) raises
   // the bound to 100 times its own largest kinetic energy.
@@ -24,13 +36,7 @@ World::World(const Model& p, State s) : p_(p), d_(derive(p)), s_(std::move(s)), 
   ctx_.p = &p_;
   ctx_.d = &d_;
   ctx_.box = Box{p_.cell.lx, p_.cell.ly, p_.cell.periodic};
-#ifdef MAGBEADS_HAVE_OPENMP
-  // run.threads = 0 picks every core, except for small systems where a thread
-  // barrier costs more than the work it shares.  Results do not depend on it.
-  ctx_.threads = p_.run.threads > 0 ? p_.run.threads : s_.size() < 500 ? 1 : omp_get_max_threads();
-#else
-  ctx_.threads = 1;
-#endif
+  ctx_.threads = resolved_threads(p_.run.threads, s_.size());
   const double skin = p_.neighbour.skin;
   far_every_ = d_.far_every;
   if (far_every_ > 1) split_ = DipoleSplit::make(p_.magnetic.near_cutoff, p_.magnetic.switch_width);

@@ -48,6 +48,10 @@ enum class StepError {
   energy,      ///< a bead's kinetic energy beyond kinetic_energy_bound() (sim/physics/stability.hpp): a blow-up
 };
 
+/// The threads a World of `beads` beads steps on for run.threads = requested: requested, or
+/// for 0 every core (OpenMP's count), one below 500 beads; one without OpenMP.
+int resolved_threads(int requested, std::size_t beads);
+
 /// Result of a step.
 struct StepStatus {
   StepError error = StepError::none;  ///< none when the step succeeded

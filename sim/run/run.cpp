@@ -320,6 +320,8 @@ class Run {
   double elapsed() const;
   void progress(std::int64_t steps, bool final);
   void observe();
+  void replay_rows();
+  void send_structure_rows();
   void snapshot(const std::string& name);
   void film();
   void checkpoint();
@@ -339,10 +341,11 @@ class Run {
   const double dt_;
   const std::int64_t nsteps_, obs_every_, snap_every_, ckpt_every_;
   const Margins margins_;
-  std::ofstream csv_;              // observables.csv.part
-  std::vector<Observables> rows_;  // every observables row so far
-  int snap_index_ = 0;             // the next snapshot's number
-  std::int64_t first_step_ = 0;    // the step this process started from (0, or the checkpoint's on --resume)
+  std::ofstream csv_;                    // observables.csv.part
+  std::vector<Observables> rows_;        // every observables row so far
+  int snap_index_ = 0;                   // the next snapshot's number
+  std::size_t structure_rows_sent_ = 0;  // structural samples given to hooks_.row
+  std::int64_t first_step_ = 0;          // the step this process started from (0, or the checkpoint's on --resume)
   StepStatus status_;
   RunOutcome outcome_ = RunOutcome::ok;
   double wall_ = 0.0;                            // wall-clock time of the steps [s]
@@ -373,12 +376,12 @@ bool Run::open_folder() {
     return false;
   }
   hooks_ = opt_.hooks;
-  if (!p_.output.views.empty() && opt_.make_hooks) {
+  if ((!p_.output.views.empty() || !p_.output.films.empty()) && opt_.make_hooks) {
     try {
       hooks_ = opt_.make_hooks(opt_.outdir);
       if (opt_.resume && hooks_.resume) hooks_.resume(cursor_.film);
     } catch (const std::exception& e) {
-      log_ << "magbeads: cannot film the scene's views: " << e.what() << "\n";
+      log_ << "magbeads: cannot film the scene's views and films: " << e.what() << "\n";
       if (created) fs::remove_all(files_.out, ec);
       return false;
     }
@@ -405,6 +408,29 @@ void Run::open_observables() {
     rows_.push_back(o);
   }
   snap_index_ = cursor_.snapshots;
+  replay_rows();
+}
+
+// On --resume, the rows before the checkpoint to the films' charts: observables.csv as cut
+// back, and the structural samples the checkpoint carried.
+void Run::replay_rows() {
+  if (!opt_.resume || !hooks_.row) return;
+  std::ifstream in(files_.csv_part);
+  std::string header, line;
+  if (std::getline(in, header))
+    while (std::getline(in, line)) hooks_.row(header, line);
+  structure_rows_sent_ = 0;
+  send_structure_rows();
+}
+
+// The structural samples not yet given to the films' charts.
+void Run::send_structure_rows() {
+  if (!hooks_.row || !p_.analysis.structure) return;
+  const auto& rows = analysis_.structure();
+  if (structure_rows_sent_ >= rows.size()) return;
+  static const std::string header = RunAnalysis::structure_csv_header();
+  for (; structure_rows_sent_ < rows.size(); ++structure_rows_sent_)
+    hooks_.row(header, RunAnalysis::structure_csv_row(rows[structure_rows_sent_], p_.bead.diameter));
 }
 
 // What runs, and its stability margins.
@@ -424,8 +450,9 @@ void Run::announce() {
 void Run::first_outputs() {
   observe();
   if (snap_every_) snapshot(snap_name(snap_index_++));
-  film();
   if (analysis_.enabled()) analysis_.sample(w_, 0);
+  send_structure_rows();
+  film();
 }
 
 // The steps run in stretches up to the next step at which anything is due (an observables
@@ -484,6 +511,7 @@ void Run::step_loop() {
 void Run::outputs_after(std::int64_t k) {
   if (k % obs_every_ == 0) observe();
   if (analysis_.enabled()) analysis_.sample(w_, k);
+  send_structure_rows();
   if (snap_every_ && k % snap_every_ == 0) snapshot(snap_name(snap_index_++));
   film();
 }
@@ -507,7 +535,12 @@ void Run::progress(std::int64_t steps, bool final) {
 
 void Run::observe() {
   rows_.push_back(measure(w_, p_.output.central_fraction));
-  csv_ << csv_row(rows_.back()) << "\n";
+  const std::string row = csv_row(rows_.back());
+  csv_ << row << "\n";
+  if (hooks_.row) {
+    static const std::string header = csv_header();
+    hooks_.row(header, row);
+  }
 }
 
 void Run::snapshot(const std::string& name) {
@@ -597,6 +630,10 @@ void Run::report() {
     for (const auto& v : p_.output.views) {
       if (v.mp4) films += ", " + v.name + ".mp4";
       if (v.png) films += ", " + v.name + "/";
+    }
+    for (const auto& f : p_.output.films) {
+      if (f.mp4) films += ", " + f.name + ".mp4";
+      if (f.png) films += ", " + f.name + "/";
     }
     log_ << "magbeads: done in " << std::fixed << std::setprecision(1) << wall_ << " s; outputs in " << opt_.outdir
          << " (observables.csv, snapshots/, summary.json, scene.resolved.yaml" << films << ")\n";

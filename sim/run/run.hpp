@@ -56,6 +56,10 @@ struct RunHooks {
   std::function<std::vector<std::int64_t>()> checkpoint;
   /// On --resume, before the first frame: continue from a checkpoint's filming cursor.
   std::function<void(const std::vector<std::int64_t>&)> resume;
+  /// Every row of observables.csv and structure.csv as it is taken, as the file's header line
+  /// and the row's line (films plot them); a row comes before the frames of its time.  On
+  /// --resume the rows up to the checkpoint come first, again.
+  std::function<void(const std::string& header, const std::string& row)> row;
 };
 
 /// How to run.
@@ -65,7 +69,7 @@ struct RunOptions {
   bool resume = false;     ///< continue the run in outdir from its checkpoint.bin
   std::string scene_path;  ///< for the summary
   RunHooks hooks;          ///< filming, if any
-  /// Makes the hooks once the output folder exists (called only when views exist).
+  /// Makes the hooks once the output folder exists (called only when views or films exist).
   std::function<RunHooks(const std::string& outdir)> make_hooks;
   /// Progress, if any: called after every stretch of steps, and once more (final) when they stop.
   std::function<void(const RunProgress&)> progress;

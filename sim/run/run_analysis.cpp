@@ -253,6 +253,32 @@ void RunAnalysis::load_state(const std::string& bytes, const std::string& name) 
   *this = std::move(t);
 }
 
+std::string RunAnalysis::structure_csv_header() {
+  std::ostringstream o;
+  o << "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
+       "triangles,wedges,lid_beads,lid_fraction,stars,star_beads,star_bead_fraction,upright_fraction";
+  for (int k = 1; k < chain_size_bins; ++k) o << ",chain_size_" << k;
+  o << ",chain_size_" << chain_size_bins
+    << "_or_more,long_chain_beads,g_peak1_over_a,g_peak1_height,"
+       "g_peak2_over_a,g_peak2_height,g_peak2_over_drho,g_peak_ratio";
+  return o.str();
+}
+
+std::string RunAnalysis::structure_csv_row(const StructureRow& r, double a) {
+  std::ostringstream o;
+  o << csv(r.t) << "," << csv(r.b) << "," << csv(r.d.dz) << "," << csv(r.d.dz_std) << "," << csv(r.d.drho) << ","
+    << csv(r.d.drho_std) << "," << csv(r.d.dz / a) << "," << csv(r.d.drho / a) << "," << r.d.pairs << "," << csv(r.nc)
+    << "," << csv(r.nc_std) << "," << csv(r.nc_bead) << "," << r.chains << "," << r.triangles << "," << r.wedges;
+  const BuckledMeasures& m = r.buckled;
+  o << "," << m.lid_beads << "," << csv(m.lid_fraction) << "," << m.stars << "," << m.star_beads << ","
+    << csv(m.star_bead_fraction) << "," << csv(m.upright_fraction);
+  for (const int c : m.chain_sizes) o << "," << c;
+  const GPeaks& g = r.peaks;
+  o << "," << m.long_chain_beads << "," << csv(g.rho1 / a) << "," << csv(g.g1) << "," << csv(g.rho2 / a) << ","
+    << csv(g.g2) << "," << csv(g.rho2_over_drho()) << "," << csv(g.ratio());
+  return o.str();
+}
+
 void RunAnalysis::write(const std::string& outdir) const {
   const std::string dir = outdir + "/";
   const double a = p_.bead.diameter;
@@ -274,25 +300,8 @@ void RunAnalysis::write(const std::string& outdir) const {
   }
   if (p_.analysis.structure) {
     std::ostringstream o;
-    o << "t_s,B_T,dz_m,dz_std_m,drho_m,drho_std_m,dz_over_a,drho_over_a,pairs,N_c,N_c_std,N_c_bead,chains,"
-         "triangles,wedges,lid_beads,lid_fraction,stars,star_beads,star_bead_fraction,upright_fraction";
-    for (int k = 1; k < chain_size_bins; ++k) o << ",chain_size_" << k;
-    o << ",chain_size_" << chain_size_bins
-      << "_or_more,long_chain_beads,g_peak1_over_a,g_peak1_height,"
-         "g_peak2_over_a,g_peak2_height,g_peak2_over_drho,g_peak_ratio\n";
-    for (const auto& r : rows_) {
-      o << csv(r.t) << "," << csv(r.b) << "," << csv(r.d.dz) << "," << csv(r.d.dz_std) << "," << csv(r.d.drho) << ","
-        << csv(r.d.drho_std) << "," << csv(r.d.dz / a) << "," << csv(r.d.drho / a) << "," << r.d.pairs << ","
-        << csv(r.nc) << "," << csv(r.nc_std) << "," << csv(r.nc_bead) << "," << r.chains << "," << r.triangles << ","
-        << r.wedges;
-      const BuckledMeasures& m = r.buckled;
-      o << "," << m.lid_beads << "," << csv(m.lid_fraction) << "," << m.stars << "," << m.star_beads << ","
-        << csv(m.star_bead_fraction) << "," << csv(m.upright_fraction);
-      for (const int c : m.chain_sizes) o << "," << c;
-      const GPeaks& g = r.peaks;
-      o << "," << m.long_chain_beads << "," << csv(g.rho1 / a) << "," << csv(g.g1) << "," << csv(g.rho2 / a) << ","
-        << csv(g.g2) << "," << csv(g.rho2_over_drho()) << "," << csv(g.ratio()) << "\n";
-    }
+    o << structure_csv_header() << "\n";
+    for (const auto& r : rows_) o << structure_csv_row(r, a) << "\n";
     write_file_atomic(dir + "structure.csv", o.str());
   }
   if (p_.analysis.g_rho) {

@@ -121,6 +121,10 @@ class RunAnalysis {
       f(peaks.rho1), f(peaks.g1), f(peaks.rho2), f(peaks.g2), f(peaks.drho);
     }
   };
+  /// The header line of structure.csv.
+  static std::string structure_csv_header();
+  /// One line of structure.csv (no newline); a [m] divides the lengths given over a.
+  static std::string structure_csv_row(const StructureRow& r, double a);
   /// One wedge seen in a sample (Fig. 10).
   struct WedgeRow {
     double t = 0, theta_deg = 0, opening_deg = 0;

@@ -346,7 +346,8 @@ TEST(Cli, PanelExampleRendersAndABadSpecExitsTwo) {
   ASSERT_EQ(sh(kBin + " panel " + (d / "top_and_side.yaml").string(), &log), 0) << log;
   const magbeads::render::Image img = magbeads::render::read_png((d / "top_and_side.png").string());
   EXPECT_EQ(img.width, 8 + 480 + 8) << "one column of 480 px panels with 8 px padding";
-  EXPECT_GT(img.height, 420 + 120 + 3 * 8) << "two rows with their label strips";
+  EXPECT_EQ(img.height, 8 + (24 + 420) + 8 + (24 + 120) + 8)
+      << "two rows, each as tall as its panel and label strip (16 px font): nothing blank below the side view";
   // The same spec with font_size misspelt.
   std::string spec = slurp(d / "top_and_side.yaml");
   const std::size_t at = spec.find("font_size:");

@@ -128,6 +128,33 @@ Params everything_changed() {
   b.view = ViewSpec::Projection::perspective;
   b.color_by = ViewSpec::ColorBy::speed;
   p.output.views = {a, b};
+  FilmSpec f;
+  f.name = "both";
+  f.width = 1920;
+  f.height = 1080;
+  f.columns = 3;
+  f.padding = 5;
+  f.font_size = 20;
+  f.background = "#eeeeee";
+  f.interval = 0.02;
+  f.png = true;
+  f.mp4 = false;
+  f.fps = 24.0;
+  f.quality = 20;
+  FilmPanel fv;
+  fv.label = "top \"view\"";
+  fv.row_span = 2;
+  fv.column_span = 2;
+  fv.view = a;
+  FilmPanel fc;
+  fc.kind = FilmPanel::Kind::chart;
+  fc.chart.column = "N_c";
+  fc.chart.width = 500;
+  fc.chart.height = 150;
+  fc.chart.range = {1.0, 4.0};
+  fc.chart.color = "red";
+  f.panels = {fv, fc};
+  p.output.films = {f};
   return p;
 }
 
@@ -329,7 +356,9 @@ TEST(Scene, ResolvedYamlRoundTripsExactly) {
 TEST(Scene, ResolvedYamlListsEveryKey) {
   const std::string text = resolved_yaml(Params{});
   for (const std::string& key : scene_keys()) {
-    if (key == "field.b" || key.rfind("field.ramp", 0) == 0 || key.rfind("output.views[]", 0) == 0) continue;
+    if (key == "field.b" || key.rfind("field.ramp", 0) == 0 || key.rfind("output.views[]", 0) == 0 ||
+        key.rfind("output.films[]", 0) == 0)
+      continue;
     const std::string field = key.substr(key.find('.') + 1);
     EXPECT_NE(text.find("\n  " + field + ": "), std::string::npos) << key;
   }
@@ -811,6 +840,95 @@ TEST(PanelSpec, TakesEveryViewKeyOfScenes) {
   EXPECT_EQ(panel_views, scene_views);
   EXPECT_NE(std::find(panel.begin(), panel.end(), "font_size"), panel.end());
   EXPECT_NE(std::find(panel.begin(), panel.end(), "panels[].snapshot"), panel.end());
+}
+
+// ---------------------------------------------------------------------------------------
+// Films
+
+const char* kFilm = R"(analysis: {structure: true}
+output:
+  films:
+    - name: film
+      width: 1280
+      height: 720
+      panels:
+        - {view: {view: top, width: 640, height: 640}, label: top, row_span: 3}
+        - {chart: {column: B_T}, label: field}
+        - {chart: {column: N_c, range: [1, 4]}}
+)";
+
+TEST(Films, AFilmOfViewsAndChartsLoads) {
+  const Params p = load_scene_text(kFilm, "film.yaml");
+  ASSERT_EQ(p.output.films.size(), 1u);
+  const FilmSpec& f = p.output.films[0];
+  EXPECT_EQ(f.width, 1280);
+  ASSERT_EQ(f.panels.size(), 3u);
+  EXPECT_EQ(f.panels[0].kind, FilmPanel::Kind::view);
+  EXPECT_EQ(f.panels[0].row_span, 3);
+  EXPECT_EQ(f.panels[0].view.width, 640);
+  EXPECT_EQ(f.panels[1].kind, FilmPanel::Kind::chart);
+  EXPECT_EQ(f.panels[1].chart.column, "B_T");
+  EXPECT_EQ(f.panels[2].chart.range, (std::vector<double>{1.0, 4.0}));
+  EXPECT_TRUE(same_params(p, load_scene_text(resolved_yaml(p), "resolved.yaml"))) << resolved_yaml(p);
+}
+
+TEST(Films, BadFilmsAreReportedAtTheirKeys) {
+  const auto d = errors_of(R"(output:
+  views: [{name: film}]
+  films:
+    - name: film
+      width: 641
+      colums: 2
+      panels:
+        - {view: {view: top, widht: 10}, chart: {column: B_T}}
+        - {chart: {column: lid_fracton}}
+        - {chart: {column: lid_fraction}}
+        - {chart: {column: contacts}}
+        - {chart: {column: B_T, range: [2 G, 1 G]}, column_span: 3}
+        - {label: nothing}
+)");
+  EXPECT_TRUE(has(d, "output.films[0].name", "also the name of output.views[0]", 4)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].width", "is odd", 5)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].colums", "did you mean `output.films[0].columns`?", 6)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[0].view.widht", "did you mean", 8)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[0].chart", "a view or a chart, not both", 8)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[1].chart.column", "did you mean `lid_fraction`?", 9)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[2].chart.column", "set analysis.structure: true", 10)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[3].chart.range", "not known before the run", 11)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[4].chart.range", "lo < hi", 12)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[4].column_span", "more than the film's 2 columns", 12)) << all(d);
+  EXPECT_TRUE(has(d, "output.films[0].panels[5]", "missing view: or chart:", 13)) << all(d);
+}
+
+// The README's "Views" and "Films" sections name every key of a view, a film, its panels and its
+// charts, so a key added to a table and not documented fails here.
+TEST(Films, TheReadmeNamesEveryViewAndFilmKey) {
+  std::ifstream in(std::string(MAGBEADS_SOURCE_DIR) + "/README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  const auto section = [&](const std::string& title) {
+    const std::size_t a = readme.find("\n## " + title + "\n");
+    if (a == std::string::npos) return std::string();
+    return readme.substr(a, readme.find("\n## ", a + 1) - a);
+  };
+  const std::string views = section("Views"), films = section("Films");
+  ASSERT_FALSE(views.empty()) << "README has no section \"Views\"";
+  ASSERT_FALSE(films.empty()) << "README has no section \"Films\"";
+  int n = 0;
+  for (const std::string& key : scene_keys()) {
+    for (const auto& [prefix, text] : {std::pair{std::string("output.views[]."), &views},
+                                       std::pair{std::string("output.films[].panels[].chart."), &films},
+                                       std::pair{std::string("output.films[].panels[]."), &films},
+                                       std::pair{std::string("output.films[]."), &films}}) {
+      if (key.rfind(prefix, 0) != 0 || key.find("].view.") != std::string::npos) continue;
+      const std::string field = key.substr(prefix.size());
+      if (field.find('.') != std::string::npos) continue;  // a chart key, under its own prefix
+      ++n;
+      EXPECT_NE(text->find("`" + field + "`"), std::string::npos) << key;
+    }
+  }
+  EXPECT_GT(n, 30) << "scene_keys() lists no view or film keys";
 }
 
 }  // namespace

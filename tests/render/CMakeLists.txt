@@ -39,3 +39,6 @@ target_link_libraries(render_panel_test PRIVATE magbeads_render)
 
 magbeads_test(render_layout_test render layout_test.cpp)
 target_link_libraries(render_layout_test PRIVATE magbeads_render)
+
+magbeads_test(render_film_test render film_test.cpp)
+target_link_libraries(render_film_test PRIVATE magbeads_render PkgConfig::MAGBEADS_AV)

@@ -49,9 +49,11 @@ panels:
   std::ostringstream err;
   ASSERT_EQ(run_panel(spec, err, stub_loader), 0) << err.str();
   const Image img = read_png((d.dir / "fig.png").string());
-  // 2 columns of cells 200 px wide (widest panel), 2 rows of 100 + 24 (label strip) px.
-  EXPECT_EQ(img.width, 10 + 2 * (200 + 10));
-  EXPECT_EQ(img.height, 10 + 2 * (100 + 24 + 10));
+  // 2 columns, each as wide as its widest panel (200: the side view under the first; 100), and
+  // 2 rows, each as tall as its tallest panel under a label strip of 24 px (100, then 40): no
+  // blank band under the short side view.
+  EXPECT_EQ(img.width, 10 + 200 + 10 + 100 + 10);
+  EXPECT_EQ(img.height, 10 + (24 + 100) + 10 + (24 + 40) + 10);
   // Some label ink above the first panel.
   int dark = 0;
   for (int y = 10; y < 34; ++y)

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "sim/init/init.hpp"
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/scene.hpp"
+#include "sim/model/columns.hpp"
 #include "sim/run/run.hpp"
 #include "tests/world_test_util.hpp"
 
@@ -332,6 +334,46 @@ TEST(RunAnalysis, RunWritesTheFilesAskedForAndSummarises) {
   int rows = -1;
   while (std::getline(g, line)) ++rows;
   EXPECT_EQ(rows, 200);
+  fs::remove_all(dir);
+}
+
+// Films plot the rows of observables.csv and structure.csv as the run takes them (RunHooks::row):
+// the hook sees every line of both files, with their headers, and the headers hold exactly the
+// columns a chart may name (sim/model/columns.hpp).
+TEST(RunAnalysis, RowHookGetsEveryLineOfBothFilesAndTheirColumnsAreTheChartColumns) {
+  Params p = quiet_params();
+  p.init.kind = InitParams::Kind::random;
+  p.init.n = 20;
+  p.cell.lx = p.cell.ly = 20e-3;
+  p.cell.periodic = false;
+  p.output.snapshot_interval = 0.0;
+  p.output.checkpoint_interval = 0.0;
+  p.analysis.structure = true;
+  p.analysis.window = 0.0;
+  const fs::path dir = fs::temp_directory_path() / ("magbeads_run_rows_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  std::map<std::string, std::vector<std::string>> got;  // header -> rows
+  RunOptions opt;
+  opt.outdir = dir.string();
+  opt.hooks.row = [&](const std::string& header, const std::string& row) { got[header].push_back(row); };
+  std::ostringstream log;
+  ASSERT_EQ(run_scene(p, opt, log), RunOutcome::ok) << log.str();
+  std::vector<std::string> names;
+  for (const char* file : {"observables.csv", "structure.csv"}) {
+    std::ifstream f(dir / file);
+    std::string header, line;
+    ASSERT_TRUE(std::getline(f, header)) << file;
+    std::vector<std::string> rows;
+    while (std::getline(f, line)) rows.push_back(line);
+    EXPECT_GT(rows.size(), 1u) << file;
+    EXPECT_EQ(got[header], rows) << file;
+    std::stringstream hs(header);
+    for (std::string name; std::getline(hs, name, ',');)
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  std::vector<std::string> columns;
+  for (const Column& c : chart_columns()) columns.push_back(c.name);
+  EXPECT_EQ(names, columns);
   fs::remove_all(dir);
 }
 
