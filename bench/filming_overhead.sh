@@ -27,12 +27,11 @@ film='output.films=[{name: film, width: 1920, height: 1080, columns: 2, panels: 
   {view: {view: side, width: 860, height: 160, slab: [29 mm, 31 mm], scalebar: true}, label: side band},
   {chart: {column: epsilon, width: 860, height: 360, range: [0, 2]}, label: epsilon},
   {chart: {column: contacts, width: 860, height: 360, range: [0, 3000]}, label: contacts}]}]'
-run() {  # run ARM OUT [--set ...]
+run() {  # run OUT [--set ...]: the wall time, or nan when the binary cannot run the arm (no films)
   local out=$1
   shift
-  "$BUILD/magbeads" run "$repo/scenes/bench_main.yaml" -o "$out" --threads "$THREADS" \
-    --set run.duration=$DURATION "$@" > /dev/null 2>&1
-  wall "$out"
+  if "$BUILD/magbeads" run "$repo/scenes/bench_main.yaml" -o "$out" --threads "$THREADS" \
+    --set run.duration=$DURATION "$@" > /dev/null 2>&1; then wall "$out"; else echo nan; fi
 }
 echo "main case, $DURATION, --threads $THREADS (0: the default), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 ratios_v=() ratios_f=()

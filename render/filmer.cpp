@@ -155,7 +155,7 @@ struct Filmer::Impl {
   std::unique_ptr<Renderer> renderer;  // created and used on the thread that draws
 
   // The encoder's settings (see start()).
-  std::string preset = "veryfast", tune;
+  std::string preset = "ultrafast", tune;
   int encoder_threads = 0;
 
   // The queue and its thread (background only).
@@ -313,9 +313,19 @@ struct Filmer::Impl {
     renderer.reset();  // the GL context goes on the thread that made it current
   }
 
+  // Where the work goes.  In the caller's thread the simulation waits for each frame, so the
+  // frame may use every core: llvmpipe's threads draw it and x264 encodes it on sliced threads
+  // within add_frame() ("zerolatency"), none of them left running while the simulation steps
+  // (its threads meet at spinning barriers, and a core taken from one of them stalls both).
+  // In the background the frame should take one core, the one the simulation leaves idle:
+  // llvmpipe on one thread, x264 on one.  The preset is libx264's fastest, "ultrafast": at the
+  // same CRF it encodes a 1080p frame of the main case in a quarter of "veryfast"'s CPU time
+  // (6-11 ms against 26-39), in 2.5-4 times the bytes (render_bench; docs/benchmarks.md).
   void start(bool in_background) {
     background = in_background;
     encoder_threads = background ? 1 : 0;
+    tune = background ? "" : "zerolatency";
+    if (background && !std::getenv("LP_NUM_THREADS")) ::setenv("LP_NUM_THREADS", "1", 0);
     if (!background) {
       renderer = std::make_unique<Renderer>(backend);
       return;

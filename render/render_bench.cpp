@@ -160,10 +160,12 @@ int main(int argc, char** argv) {
         "(medians)\n",
         name, build.median(), order.median(), upload.median(), raster.median(), readback.median(), overlay.median());
     std::printf(
-        "%-6s CPU time per frame, every thread: draw %.1f ms, h264 %.1f ms (of which RGBA -> yuv420p %.1f ms wall; "
+        "%-6s CPU time per frame, every thread: draw %.1f ms, h264 %.1f ms (of which RGBA -> yuv420p %.1f ms; "
         "preset %s, tune %s, %d encoder threads)\n",
         name, cpu_draw / frames, cpu_h264 / frames, convert, preset.c_str(), tune.empty() ? "none" : tune.c_str(),
         encoder_threads);
+    std::printf("%-6s H.264 movie: %.0f KiB a frame\n", name,
+                static_cast<double>(std::filesystem::file_size(tmp)) / 1024.0 / frames);
   }
   std::filesystem::remove(tmp);
   return 0;

@@ -4,6 +4,7 @@
 
 #include "render/image.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -51,7 +52,7 @@ class VideoWriter {
   bool is_open() const;
   /// Frames added so far.
   long frames() const;
-  /// Wall time spent converting RGBA to yuv420p (sws_scale) since open() [ms], for benchmarks.
+  /// CPU time spent converting RGBA to yuv420p (sws_scale) since open() [ms], for benchmarks.
   double convert_ms() const;
   /// Encoder in use ("libx264" or "mpeg4"), empty before open().
   std::string codec() const;
@@ -60,6 +61,13 @@ class VideoWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Converts an RGBA image (even width and height, rows top-down) to planar yuv420p, BT.601
+/// limited range (what libswscale does by default for yuv420p, and what players assume for
+/// H.264 without colour metadata): Y per pixel, U and V from the mean colour of each 2 x 2
+/// block.  Exposed for tests.
+void rgba_to_yuv420p(const Image& img, std::uint8_t* y, int y_stride, std::uint8_t* u, int u_stride, std::uint8_t* v,
+                     int v_stride);
 
 /// True when this libavcodec has the libx264 encoder.
 bool have_libx264();

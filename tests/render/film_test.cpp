@@ -6,6 +6,7 @@
 #include "render/frame.hpp"
 #include "render/image.hpp"
 #include "render/page.hpp"
+#include "render/video.hpp"
 #include "render_test_util.hpp"
 #include "sim/io/scene.hpp"
 #include "sim/model/params.hpp"
@@ -14,6 +15,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -204,6 +206,29 @@ TEST(ChartTest, SeriesTableReadsTheColumnsAskedForByHeader) {
   ASSERT_EQ(t.series("lid_fraction").v.size(), 1u);
   EXPECT_TRUE(std::isnan(t.series("lid_fraction").v[0]));
   EXPECT_TRUE(t.series("epsilon").t.empty());
+}
+
+// --- The movies' colour conversion.
+
+// RGBA -> yuv420p, BT.601 limited range: the primaries, white and black of the standard, and the
+// chroma of a 2 x 2 block as the mean of its four pixels.
+TEST(ColourTest, RgbaToYuv420pIsBt601LimitedRange) {
+  Image img(4, 2, {0, 0, 0, 255});
+  const std::array<std::array<std::uint8_t, 3>, 4> top = {{{255, 255, 255}, {255, 255, 255}, {255, 0, 0}, {0, 0, 255}}};
+  for (int x = 0; x < 4; ++x)
+    for (int y = 0; y < 2; ++y)
+      for (int k = 0; k < 3; ++k) img.at(x, y)[k] = y == 0 || x < 2 ? top[static_cast<std::size_t>(x)][k] : 0;
+  std::uint8_t Y[8], U[2], V[2];
+  rgba_to_yuv420p(img, Y, 4, U, 2, V, 2);
+  EXPECT_EQ(Y[0], 235);  // white
+  EXPECT_EQ(Y[6], 16);   // black
+  EXPECT_EQ(Y[2], 82);   // red: 16 + 65.5
+  EXPECT_EQ(Y[3], 41);   // blue: 16 + 25
+  EXPECT_EQ(U[0], 128);  // a white block has no chroma
+  EXPECT_EQ(V[0], 128);
+  // The second block: red, blue and two black pixels: the mean of (255, 0, 0) and (0, 0, 255) over 4.
+  EXPECT_NEAR(U[1], 128 + (-38.0 * 255 + 112.0 * 255) / 4 / 256, 1.0);
+  EXPECT_NEAR(V[1], 128 + (112.0 * 255 - 18.0 * 255) / 4 / 256, 1.0);
 }
 
 // --- Films.
