@@ -10,7 +10,9 @@
 #   bash bench/filming_overhead.sh       # BUILD=build/release DURATION=2s REPEAT=2 THREADS=0 (0: the default)
 #
 # The figure is wall_time_s of summary.json: the steps and everything done between them
-# (frames drawn, encoded and written), not the final joining of the movie's segments.
+# (frames drawn, encoded and written), not the final joining of the movie's segments.  Each
+# round also prints the CPU time of each run (user + system, every thread), which a machine
+# shared with other jobs changes less than wall time.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=$(cd "${BUILD:-$repo/build/release}" && pwd)
@@ -27,21 +29,26 @@ film='output.films=[{name: film, width: 1920, height: 1080, columns: 2, panels: 
   {view: {view: side, width: 860, height: 160, slab: [29 mm, 31 mm], scalebar: true}, label: side band},
   {chart: {column: epsilon, width: 860, height: 360, range: [0, 2]}, label: epsilon},
   {chart: {column: contacts, width: 860, height: 360, range: [0, 3000]}, label: contacts}]}]'
-run() {  # run OUT [--set ...]: the wall time, or nan when the binary cannot run the arm (no films)
+run() {  # run OUT [--set ...]: "wall cpu" [s] (cpu: user + system of the whole process), or "nan nan"
   local out=$1
   shift
-  if "$BUILD/magbeads" run "$repo/scenes/bench_main.yaml" -o "$out" --threads "$THREADS" \
-    --set run.duration=$DURATION "$@" > /dev/null 2>&1; then wall "$out"; else echo nan; fi
+  if /usr/bin/time -o "$out.time" -f "%U %S" "$BUILD/magbeads" run "$repo/scenes/bench_main.yaml" -o "$out" \
+    --threads "$THREADS" --set run.duration=$DURATION "$@" > /dev/null 2>&1; then
+    echo "$(wall "$out") $(awk '{print $1 + $2}' "$out.time")"
+  else
+    echo "nan nan"
+  fi
 }
 echo "main case, $DURATION, --threads $THREADS (0: the default), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 ratios_v=() ratios_f=()
 for r in $(seq "$REPEAT"); do
-  a=$(run "$work/plain$r")
-  b=$(run "$work/views$r" --set "$views")
-  c=$(run "$work/film$r" --set "$film")
+  read -r a ca < <(run "$work/plain$r")
+  read -r b cb < <(run "$work/views$r" --set "$views")
+  read -r c cc < <(run "$work/film$r" --set "$film")
   read -r rv rf < <(python3 -c "import sys; a,b,c=map(float,sys.argv[1:]); print(f'{100*(b-a)/a:.1f} {100*(c-a)/a:.1f}')" "$a" "$b" "$c")
   ratios_v+=("$rv") ratios_f+=("$rf")
-  echo "round $r: ${a} s without views, ${b} s with two 1920x1080 views (+${rv}%), ${c} s with a 1920x1080 film (+${rf}%)"
+  echo "round $r: wall ${a} s without views, ${b} s with two 1920x1080 views (+${rv}%), ${c} s with a 1920x1080 film (+${rf}%);" \
+    "CPU time ${ca} s, ${cb} s, ${cc} s"
   rm -rf "$work/plain$r" "$work/views$r" "$work/film$r"
 done
 python3 - "${ratios_v[*]}" "${ratios_f[*]}" <<'PY'
