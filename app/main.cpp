@@ -44,6 +44,8 @@ struct Args {
   bool resume = false;            ///< --resume
   bool allow_unstable = false;    ///< --allow-unstable: run/check a scene whose stability margins are short
   double contact_tol = sim::default_contact_tol;  ///< analyze --contact-tol
+  std::string film;                               ///< render RUN_DIR --film: only this film
+  std::string interval;                           ///< render RUN_DIR --interval: the frames' spacing, with its unit
 };
 
 // ---------------------------------------------------------------------------------------
@@ -215,9 +217,15 @@ int cmd_check(const Args& a) {
 
 // Each option sets one key of the view drawn, so it is read and checked as a scene key is.
 void render_options(CLI::App& c, Args& a) {
-  add_input(c, a, "SNAPSHOT.xyz", "the snapshot (extended XYZ)");
-  c.add_option("-o,--output", a.outdir, "the PNG (default: the snapshot's name with .png)")->type_name("out.png");
-  c.add_option("--scene", a.scene, "take the view from this scene's first view")->type_name("S");
+  add_input(c, a, "SNAPSHOT.xyz", "the snapshot (extended XYZ), or a run's output folder to film its snapshots");
+  c.add_option("-o,--output", a.outdir,
+               "the PNG (default: the snapshot's name with .png); for a run folder, the films' folder "
+               "(default: RUN_DIR/snapshot_films)")
+      ->type_name("out.png");
+  c.add_option("--scene", a.scene, "take the view from this scene's first view (for a run folder: its films)")
+      ->type_name("S");
+  c.add_option("--film", a.film, "a run folder: film only this one of the films")->type_name("NAME");
+  c.add_option("--interval", a.interval, "a run folder: time between frames, e.g. 0.1 s")->type_name("T");
   scene_key_option(c, a, "--view", "output.views[0].view", "top, side or perspective")->type_name("V");
   scene_key_option(c, a, "--color", "output.views[0].color_by", "height, fixed, domain, chain, speed or field")
       ->type_name("C");
@@ -234,7 +242,9 @@ void render_options(CLI::App& c, Args& a) {
   add_gl(c, a);
 }
 
-int cmd_render(const Args& a) { return app::cmd_render(a.input, a.outdir, a.scene, a.sets, std::cerr); }
+int cmd_render(const Args& a) {
+  return app::cmd_render(a.input, a.outdir, a.scene, a.sets, a.film, a.interval, std::cerr);
+}
 
 void panel_options(CLI::App& c, Args& a) { add_input(c, a, "SPEC.yaml", "the panel spec"); }
 
@@ -463,11 +473,14 @@ const Command kCommands[] = {
     {"render",
      "SNAPSHOT.xyz [--scene S] [--view top|side] [--color height|fixed|domain|chain|speed]\n"
      "                       [--width W] [--height H] [--crop \"[X0, Y0, X1, Y1]\"] [--slab \"[LO, HI]\"]\n"
-     "                       [--gl osmesa|egl] [-o out.png]",
-     "render a saved snapshot without simulating",
+     "                       [--gl osmesa|egl] [-o out.png]\n"
+     "       magbeads render RUN_DIR [--scene S] [--film NAME] [--interval T] [-o OUTDIR]",
+     "render a saved snapshot without simulating, or film a run's snapshots",
      "--crop is a window in cell coordinates with units, as a view's crop key, e.g.\n"
      "--crop \"[15 mm, 15 mm, 45 mm, 45 mm]\"; --slab keeps a side view's beads between LO and HI\n"
-     "along its viewing axis.  Without --scene the view is a default top view.",
+     "along its viewing axis.  Without --scene the view is a default top view.\n"
+     "Given a run's output folder, render films its snapshots/snap_*.xyz and final.xyz through the\n"
+     "run's films (or --scene S's) with the run's CSVs, into RUN_DIR/snapshot_films by default.",
      render_options, cmd_render},
     {"panel", "SPEC.yaml", "lay out several snapshots or views into one labelled PNG",
      "The spec names the PNG, its snapshots, each with its view and label, and the layout\n"

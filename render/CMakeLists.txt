@@ -13,7 +13,7 @@ pkg_check_modules(MAGBEADS_OSMESA IMPORTED_TARGET osmesa)
 pkg_check_modules(MAGBEADS_EGL IMPORTED_TARGET egl)
 pkg_check_modules(MAGBEADS_FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(MAGBEADS_PNG REQUIRED IMPORTED_TARGET libpng)
-pkg_check_modules(MAGBEADS_AV REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libavutil libswscale)
+pkg_check_modules(MAGBEADS_AV REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libavutil)
 if(NOT MAGBEADS_OSMESA_FOUND AND NOT MAGBEADS_EGL_FOUND)
   message(FATAL_ERROR "magbeads_render needs OSMesa (libosmesa6-dev) or EGL (libegl-dev)")
 endif()
@@ -38,6 +38,8 @@ add_library(magbeads_render STATIC
   frame.cpp
   image.cpp
   layout.cpp
+  page.cpp
+  chart.cpp
   overlay.cpp
   gl_context.cpp
   gl_context_osmesa.cpp

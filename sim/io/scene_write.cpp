@@ -54,6 +54,7 @@ std::string reals_yaml(const std::vector<double>& v) {
 
 template <class S>
 std::string value_yaml(const Key<S>& k, const S& cs, const std::string& indent);
+std::string films_yaml(const std::vector<FilmSpec>& films, const std::string& indent);
 
 std::string views_yaml(const std::vector<ViewSpec>& views, const std::string& indent) {
   if (views.empty()) return "[]";
@@ -63,6 +64,39 @@ std::string views_yaml(const std::vector<ViewSpec>& views, const std::string& in
     for (const auto& k : view_table()) {
       s += "\n" + indent + (first ? "- " : "  ") + k.name + ": " + value_yaml(k, v, indent + "    ");
       first = false;
+    }
+  }
+  return s;
+}
+
+// Every key of table as "key: value" lines at indent, the first after `first` ("- " for a
+// list entry).
+template <class S>
+std::string map_yaml(const std::vector<Key<S>>& table, const S& obj, const std::string& indent,
+                     const std::string& first) {
+  std::string s;
+  bool at_first = true;
+  for (const auto& k : table) {
+    s += "\n" + indent + (at_first ? first : std::string(first.size(), ' ')) + k.name + ": " +
+         value_yaml(k, obj, indent + std::string(first.size(), ' ') + "  ");
+    at_first = false;
+  }
+  return s;
+}
+
+std::string films_yaml(const std::vector<FilmSpec>& films, const std::string& indent) {
+  if (films.empty()) return "[]";
+  std::string s;
+  for (const auto& f : films) {
+    s += map_yaml(film_table(), f, indent, "- ");
+    s += "\n" + indent + "  panels:";
+    const std::string pi = indent + "    ";
+    for (const auto& fp : f.panels) {
+      s += map_yaml(film_panel_table(), fp, pi, "- ");
+      if (fp.kind == FilmPanel::Kind::view)
+        s += "\n" + pi + "  view:" + map_yaml(view_table(), fp.view, pi + "    ", "");
+      else
+        s += "\n" + pi + "  chart:" + map_yaml(chart_table(), fp.chart, pi + "    ", "");
     }
   }
   return s;
@@ -95,14 +129,16 @@ std::string value_yaml(const Key<S>& k, const S& cs, const std::string& indent) 
           for (std::size_t i = 0; i < pts.size(); ++i)
             out += (i ? ", [" : "[") + exact(pts[i].t) + ", " + exact(pts[i].b) + "]";
           return out + "]";
-        } else {
+        } else if constexpr (std::is_same_v<R, Acc<S, std::vector<ViewSpec>>>) {
           return views_yaml(ref(s), indent);
+        } else {
+          return films_yaml(ref(s), indent);
         }
       },
       k.ref);
 }
 
-// Comparing: every key of the table; views by the view table.
+// Comparing: every key of the table; views by the view table, films by theirs.
 
 template <class S>
 bool same_by_table(const std::vector<Key<S>>& table, const S& ca, const S& cb) {
@@ -125,6 +161,21 @@ bool same_by_table(const std::vector<Key<S>>& table, const S& ca, const S& cb) {
             if (x.size() != y.size()) return false;
             for (std::size_t i = 0; i < x.size(); ++i)
               if (!same_by_table(view_table(), x[i], y[i]) || x[i].side_axis != y[i].side_axis) return false;
+            return true;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FilmSpec>>>) {
+            const auto &x = ref(a), &y = ref(b);
+            if (x.size() != y.size()) return false;
+            for (std::size_t i = 0; i < x.size(); ++i) {
+              if (!same_by_table(film_table(), x[i], y[i]) || x[i].panels.size() != y[i].panels.size()) return false;
+              for (std::size_t j = 0; j < x[i].panels.size(); ++j) {
+                const FilmPanel &u = x[i].panels[j], &w = y[i].panels[j];
+                if (u.kind != w.kind || !same_by_table(film_panel_table(), u, w)) return false;
+                if (u.kind == FilmPanel::Kind::view &&
+                    (!same_by_table(view_table(), u.view, w.view) || u.view.side_axis != w.view.side_axis))
+                  return false;
+                if (u.kind == FilmPanel::Kind::chart && !same_by_table(chart_table(), u.chart, w.chart)) return false;
+              }
+            }
             return true;
           } else {
             return ref(a) == ref(b);

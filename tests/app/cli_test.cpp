@@ -230,7 +230,9 @@ TEST(Cli, EveryCommandsHelpPrintsItsUsageAndExitsZero) {
       {"run", {"-o,--output", "--set", "--threads", "--gl", "--force", "--resume", "--allow-unstable"}},
       {"sweep", {"-o,--output", "--set", "--threads", "--gl", "--force", "--resume", "--allow-unstable"}},
       {"check", {"--set", "--allow-unstable"}},
-      {"render", {"-o,--output", "--scene", "--view", "--color", "--width", "--height", "--crop", "--slab", "--gl"}},
+      {"render",
+       {"-o,--output", "--scene", "--film", "--interval", "--view", "--color", "--width", "--height", "--crop",
+        "--slab", "--gl"}},
       {"panel", {"SPEC.yaml", "-h,--help"}},
       {"analyze", {"-o,--output", "--contact-tol", "--scene"}},
   };
@@ -475,7 +477,8 @@ TEST(Cli, PanelExampleRendersAndABadSpecExitsTwo) {
   ASSERT_EQ(sh(kBin + " panel " + (d / "top_and_side.yaml").string(), &log), 0) << log;
   const magbeads::render::Image img = magbeads::render::read_png((d / "top_and_side.png").string());
   EXPECT_EQ(img.width, 8 + 480 + 8) << "one column of 480 px panels with 8 px padding";
-  EXPECT_GT(img.height, 420 + 120 + 3 * 8) << "two rows with their label strips";
+  EXPECT_EQ(img.height, 8 + (24 + 420) + 8 + (24 + 120) + 8)
+      << "two rows, each as tall as its panel and label strip (16 px font): nothing blank below the side view";
   // The same spec with font_size misspelt.
   std::string spec = slurp(d / "top_and_side.yaml");
   const std::size_t at = spec.find("font_size:");
