@@ -4,6 +4,7 @@
 
 #include "render/image.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,12 @@ class VideoWriter {
   void set_codec(const std::string& name);
   /// x264 speed preset before open() (default "veryfast"; ignored by mpeg4).
   void set_preset(const std::string& preset);
+  /// x264 tuning before open() (default none; "zerolatency" encodes each frame within
+  /// add_frame() on sliced threads, with no lookahead; ignored by mpeg4).
+  void set_tune(const std::string& tune);
+  /// Encoder threads before open(): 0 (default) lets libx264 choose (frame threads that encode
+  /// after add_frame() returns), 1 encodes within add_frame().
+  void set_threads(int threads);
   /// Allows B-frames (the encoder's default) or not, before open().  Movies that are
   /// concatenated (concat_mp4) need none: then decoding and presentation order agree.
   void set_b_frames(bool allow);
@@ -45,6 +52,8 @@ class VideoWriter {
   bool is_open() const;
   /// Frames added so far.
   long frames() const;
+  /// CPU time spent converting RGBA to yuv420p (sws_scale) since open() [ms], for benchmarks.
+  double convert_ms() const;
   /// Encoder in use ("libx264" or "mpeg4"), empty before open().
   std::string codec() const;
 
@@ -52,6 +61,13 @@ class VideoWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Converts an RGBA image (even width and height, rows top-down) to planar yuv420p, BT.601
+/// limited range (what libswscale does by default for yuv420p, and what players assume for
+/// H.264 without colour metadata): Y per pixel, U and V from the mean colour of each 2 x 2
+/// block.  Exposed for tests.
+void rgba_to_yuv420p(const Image& img, std::uint8_t* y, int y_stride, std::uint8_t* u, int u_stride, std::uint8_t* v,
+                     int v_stride);
 
 /// True when this libavcodec has the libx264 encoder.
 bool have_libx264();

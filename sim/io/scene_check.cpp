@@ -13,6 +13,7 @@
 
 #include "sim/io/scene.hpp"
 #include "sim/io/scene_text.hpp"
+#include "sim/model/columns.hpp"
 #include "sim/model/idealized.hpp"
 #include "sim/physics/stability.hpp"
 
@@ -336,6 +337,63 @@ void check_views(const Params& p, const Report& add) {
   }
 }
 
+// One chart of a film: its keys, a column the run writes, and a fixed value range.
+void check_chart(const Params& p, const ChartSpec& c, const std::string& pre, const Report& add) {
+  check_table(chart_table(), c, pre, add.out);
+  const Column* col = find_column(c.column);
+  if (!col) {
+    std::vector<std::string> names;
+    for (const Column& k : chart_columns()) names.push_back(k.name);
+    std::string msg = "unknown column \"" + c.column + "\" (a column of observables.csv or structure.csv)";
+    if (auto best = did_you_mean(c.column, names)) msg += "; did you mean `" + *best + "`?";
+    add(pre + "column", msg);
+    return;
+  }
+  if (c.column == "t_s") add(pre + "column", "t_s is the time axis of every chart; choose a quantity to plot");
+  if (col->file == ColumnFile::structure && !p.analysis.structure)
+    add(pre + "column", c.column + " is a column of structure.csv: set analysis.structure: true");
+  if (c.range.size() == 2 && !(c.range[0] < c.range[1])) add(pre + "range", "expected [lo, hi] with lo < hi");
+  if (c.range.empty() && !chart_known_range(p, c.column))
+    add(pre + "range",
+        "the range of " + c.column + " is not known before the run, and a chart's axes stay fixed: give [lo, hi]");
+}
+
+// The films: their keys, even frame sizes for H.264, their panels (views by check_view(),
+// charts by check_chart(), spans that fit the grid), and names apart from each other and from
+// the views' (each writes <name>.mp4).
+void check_films(const Params& p, const Report& add) {
+  std::map<std::string, std::string> names;
+  for (std::size_t i = 0; i < p.output.views.size(); ++i)
+    names.emplace(p.output.views[i].name, "output.views[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < p.output.films.size(); ++i) {
+    const FilmSpec& f = p.output.films[i];
+    const std::string pre = "output.films[" + std::to_string(i) + "].";
+    check_table(film_table(), f, pre, add.out);
+    if (f.mp4)
+      for (const auto& [key, v] : {std::pair{"width", f.width}, std::pair{"height", f.height}})
+        if (v % 2) add(pre + key, std::to_string(v) + " is odd; H.264 (mp4) needs an even " + key);
+    if (!f.png && !f.mp4) add(pre + "mp4", "the film writes nothing: set png or mp4 to true");
+    if (!f.name.empty()) {
+      auto [it, fresh] = names.emplace(f.name, pre.substr(0, pre.size() - 1));
+      if (!fresh)
+        add(pre + "name", "\"" + f.name + "\" is also the name of " + it->second +
+                              "; films and views write <name>.mp4, so names must differ");
+    }
+    for (std::size_t j = 0; j < f.panels.size(); ++j) {
+      const FilmPanel& fp = f.panels[j];
+      const std::string pp = pre + "panels[" + std::to_string(j) + "].";
+      check_table(film_panel_table(), fp, pp, add.out);
+      if (fp.column_span > f.columns)
+        add(pp + "column_span",
+            std::to_string(fp.column_span) + " is more than the film's " + std::to_string(f.columns) + " columns");
+      if (fp.kind == FilmPanel::Kind::view)
+        check_view(fp.view, pp + "view.", false, add.out);
+      else
+        check_chart(p, fp.chart, pp + "chart.", add);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
@@ -349,6 +407,7 @@ std::vector<Diagnostic> validate(const Params& p, const LoadOptions& opt) {
   check_initial_state(p, add);
   check_analysis(p, add);
   check_views(p, add);
+  check_films(p, add);
   return out;
 }
 

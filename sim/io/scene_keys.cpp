@@ -1,4 +1,5 @@
-// The key tables (scene_keys.hpp): every key of a scene, of a view and of a panel spec, once.
+// The key tables (scene_keys.hpp): every key of a scene, of a view, of a film (its panels and
+// strip charts) and of a panel spec, once.
 //
 // Adding a scene key: give Params its field (sim/model/params.hpp, with its unit and default)
 // and add one line to params_table() below, in the section's block; reading, range checks,
@@ -84,6 +85,7 @@ const std::vector<Key<Params>>& params_table() {
       {"output.max_overlap", Dim::none, within(0, 1, true, false), MB_REF(max_overlap)},
       {"output.gl", Dim::none, any(), MB_CHOICE(output.gl, "osmesa", "egl")},
       {"output.views", Dim::none, any(), MB_REF(output.views)},
+      {"output.films", Dim::none, any(), MB_REF(output.films)},
       {"analysis.window", Dim::time, ge(0), MB_REF(analysis.window)},
       {"analysis.interval", Dim::time, gt(0), MB_REF(analysis.interval)},
       {"analysis.velocity_pdf", Dim::none, any(), MB_REF(analysis.velocity_pdf)},
@@ -132,6 +134,49 @@ const std::vector<Key<ViewSpec>>& view_table() {
       {"mp4", Dim::none, any(), MB_REF(mp4)},
       {"fps", Dim::frequency, gt(0), MB_REF(fps)},
       {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
+  };
+  return t;
+}
+
+// A film's own keys (output.films[i]); its panels: list holds maps of film_panel_table()
+// keys plus view: (a map of view_table() keys) or chart: (a map of chart_table() keys).
+const std::vector<Key<FilmSpec>>& film_table() {
+  using S = FilmSpec;
+  static const std::vector<Key<FilmSpec>> t = {
+      {"name", Dim::none, any(), MB_REF(name), {}, Flag::filename},
+      {"width", Dim::none, within(0, 16384, false, false), MB_REF(width)},
+      {"height", Dim::none, within(0, 16384, false, false), MB_REF(height)},
+      {"columns", Dim::none, within(1, 64, false, false), MB_REF(columns)},
+      {"padding", Dim::none, within(0, 1000, false, false), MB_REF(padding)},
+      {"font_size", Dim::none, within(6, 400, false, false), MB_REF(font_size)},
+      {"background", Dim::none, any(), MB_REF(background), {}, Flag::color},
+      {"interval", Dim::time, gt(0), MB_REF(interval)},
+      {"png", Dim::none, any(), MB_REF(png)},
+      {"mp4", Dim::none, any(), MB_REF(mp4)},
+      {"fps", Dim::frequency, gt(0), MB_REF(fps)},
+      {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
+  };
+  return t;
+}
+
+const std::vector<Key<FilmPanel>>& film_panel_table() {
+  using S = FilmPanel;
+  static const std::vector<Key<FilmPanel>> t = {
+      {"label", Dim::none, any(), MB_REF(label)},
+      {"row_span", Dim::none, within(1, 64, false, false), MB_REF(row_span)},
+      {"column_span", Dim::none, within(1, 64, false, false), MB_REF(column_span)},
+  };
+  return t;
+}
+
+const std::vector<Key<ChartSpec>>& chart_table() {
+  using S = ChartSpec;
+  static const std::vector<Key<ChartSpec>> t = {
+      {"column", Dim::none, any(), MB_REF(column)},
+      {"width", Dim::none, within(16, 16384, false, false), MB_REF(width)},
+      {"height", Dim::none, within(16, 16384, false, false), MB_REF(height)},
+      {"range", Dim::none, any(), MB_REF(range), {0, 2}, Flag::any_dim},
+      {"color", Dim::none, any(), MB_REF(color), {}, Flag::color},
   };
   return t;
 }
@@ -211,6 +256,12 @@ std::vector<std::string> scene_keys() {
     out.push_back(k.name);
     if (k.name == "output.views")
       for (const auto& v : view_table()) out.push_back("output.views[]." + v.name);
+    if (k.name == "output.films") {
+      for (const auto& f : film_table()) out.push_back("output.films[]." + f.name);
+      for (const auto& f : film_panel_table()) out.push_back("output.films[].panels[]." + f.name);
+      for (const auto& v : view_table()) out.push_back("output.films[].panels[].view." + v.name);
+      for (const auto& c : chart_table()) out.push_back("output.films[].panels[].chart." + c.name);
+    }
     if (k.name == "contact.floor_tilt_max") out.push_back("contact.calibration");
   }
   return out;

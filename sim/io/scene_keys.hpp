@@ -1,12 +1,13 @@
 // The key tables of scene files and panel specs: the one place a key is added.
 //
-// One table per struct (params_table() for Params, view_table() for ViewSpec, panel_table()
-// and panel_item_table() for panel specs) lists every key once: its dotted name, its
-// dimension, its allowed range and an accessor to the field.  Parsing (scene_values.cpp),
-// defaults (the fields' own initialisers), range checks (scene_check.cpp), did-you-mean
-// suggestions (scene_text.cpp), same_params() and resolved_yaml() (scene_write.cpp) all walk
-// these tables, so a new key is its field in sim/model/params.hpp and one line in
-// scene_keys.cpp; only a rule between keys needs a line of its own in scene_check.cpp.
+// One table per struct (params_table() for Params, view_table() for ViewSpec, film_table(),
+// film_panel_table() and chart_table() for films, panel_table() and panel_item_table() for
+// panel specs) lists every key once: its dotted name, its dimension, its allowed range and
+// an accessor to the field.  Parsing (scene_values.cpp), defaults (the fields' own
+// initialisers), range checks (scene_check.cpp), did-you-mean suggestions (scene_text.cpp),
+// same_params() and resolved_yaml() (scene_write.cpp) all walk these tables, so a new key is
+// its field in sim/model/params.hpp and one line in scene_keys.cpp; only a rule between keys
+// needs a line of its own in scene_check.cpp.
 //
 // Private to sim/io: the scene_*.cpp files include it, nothing outside does.
 #pragma once
@@ -82,7 +83,8 @@ using Ref = std::variant<Acc<S, double>,                   // real quantity
                          Acc<S, std::vector<double>>,      // list of quantities
                          Choice<S>,                        // enumeration
                          Acc<S, std::vector<FieldPoint>>,  // field schedule
-                         Acc<S, std::vector<ViewSpec>>>;   // views
+                         Acc<S, std::vector<ViewSpec>>,    // views
+                         Acc<S, std::vector<FilmSpec>>>;   // films
 
 /// An extra rule of a key beyond its type and range.
 enum class Flag { none, path, any_dim, color, colormap, filename };
@@ -101,11 +103,16 @@ struct Key {
   Flag flag;                      ///< extra rule (path, colour, colour map, file stem, any dimension)
 };
 
-/// The scene's keys (Params), a view's (ViewSpec: output.views[i] and panels[i].view), a
-/// panel spec's own (PanelSpec) and those of one of its panels (PanelItem).
+/// The scene's keys (Params), a view's (ViewSpec: output.views[i], panels[i].view and a
+/// film panel's view), a panel spec's own (PanelSpec) and those of one of its panels (PanelItem).
 const std::vector<Key<Params>>& params_table();
 const std::vector<Key<ViewSpec>>& view_table();
 const std::vector<Key<PanelSpec>>& panel_table();
+/// A film's own keys (FilmSpec: output.films[i]), those of one of its panels (FilmPanel) and
+/// those of a strip chart (ChartSpec: panels[j].chart).
+const std::vector<Key<FilmSpec>>& film_table();
+const std::vector<Key<FilmPanel>>& film_panel_table();
+const std::vector<Key<ChartSpec>>& chart_table();
 const std::vector<Key<PanelItem>>& panel_item_table();
 
 /// Keys accepted in a scene that are not fields: the two short forms of field.points

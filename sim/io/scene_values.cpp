@@ -1,10 +1,11 @@
 // The conversions of values (scene_values.hpp): scalars with units, lists, choices, the
-// field's three forms, views.
+// field's three forms, views, films.
 #include "sim/io/scene_values.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -150,6 +151,8 @@ std::vector<double> read_reals(Loader& L, const YAML::Node& n, Dim d, bool any_d
 
 std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
                                  bool from_set, bool& ok);
+std::vector<FilmSpec> read_films(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
+                                 bool from_set, bool& ok);
 
 }  // namespace
 
@@ -207,6 +210,9 @@ void apply_value(Loader& L, const Key<S>& k, S& s, const YAML::Node& v, const st
           } else if constexpr (std::is_same_v<R, Acc<S, std::vector<ViewSpec>>>) {
             auto views = read_views(L, v, dotted, where, from_set, ok);
             if (ok) ref(s) = views;
+          } else if constexpr (std::is_same_v<R, Acc<S, std::vector<FilmSpec>>>) {
+            auto films = read_films(L, v, dotted, where, from_set, ok);
+            if (ok) ref(s) = films;
           }
         },
         k.ref);
@@ -261,6 +267,105 @@ std::vector<ViewSpec> read_views(Loader& L, const YAML::Node& n, const std::stri
       continue;
     }
     out.push_back(vs);
+  }
+  return out;
+}
+
+// Reads a map of table's keys into obj (a film, a film's panel, a chart); what names the keys
+// in messages; skip lists keys the caller reads itself (given to it through `other`).  False,
+// with a diagnostic at key, when the node is not a map.
+template <class S, class Other>
+bool read_map(Loader& L, const YAML::Node& e, const std::string& key, const Origin& where, bool from_set,
+              const std::vector<Key<S>>& table, const std::string& what, std::initializer_list<const char*> skip,
+              S& obj, Other&& other) {
+  const Origin eo = L.at(e, where, from_set);
+  std::vector<std::string> names;
+  for (const auto& k : table) names.push_back(k.name);
+  for (const char* m : skip) names.emplace_back(m);
+  if (!e.IsMap()) {
+    L.error(eo, key, "expected a map of " + what + " keys (" + one_of(names) + "), got " + kind_of(e));
+    return false;
+  }
+  L.origins[key] = eo;
+  for_each_pair(
+      L, e, key + ".", where, from_set,
+      [&](const std::string& field, const YAML::Node&, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        if (std::find(skip.begin(), skip.end(), field) != skip.end()) {
+          other(field, val, ko, vo);
+          return;
+        }
+        const auto* k = find_key(table, field);
+        if (!k) {
+          L.error(ko, key + "." + field, unknown_word_message(what + " key", field, names, key + "."));
+          return;
+        }
+        apply_value(L, *k, obj, val, key + "." + field, vo, from_set, {});
+      });
+  return true;
+}
+
+// One panel of a film: film_panel_table() keys and exactly one of view: and chart:.
+bool read_film_panel(Loader& L, const YAML::Node& e, const std::string& key, const Origin& where, bool from_set,
+                     FilmPanel& fp) {
+  int kinds = 0;
+  const bool map = read_map(
+      L, e, key, where, from_set, film_panel_table(), "film panel", {"view", "chart"}, fp,
+      [&](const std::string& field, const YAML::Node& val, const Origin& ko, const Origin& vo) {
+        if (++kinds > 1) L.error(ko, key + "." + field, "a panel is a view or a chart, not both");
+        if (field == "view") {
+          fp.kind = FilmPanel::Kind::view;
+          if (!read_view(L, val, key + ".view", vo, from_set, fp.view)) L.failed.insert(key + ".view");
+        } else {
+          fp.kind = FilmPanel::Kind::chart;
+          if (!read_map(L, val, key + ".chart", vo, from_set, chart_table(), "chart", {}, fp.chart, [](auto&&...) {}))
+            L.failed.insert(key + ".chart");
+        }
+      });
+  if (map && kinds == 0) L.error(L.at(e, where, from_set), key, "missing view: or chart: (what the panel draws)");
+  return map;
+}
+
+std::vector<FilmSpec> read_films(Loader& L, const YAML::Node& n, const std::string& key, const Origin& where,
+                                 bool from_set, bool& ok) {
+  std::vector<FilmSpec> out;
+  if (n.IsNull()) return out;
+  if (!n.IsSequence())
+    throw ValueError{
+        "expected a list of films (maps such as {name: film, panels: [{view: {view: top}}]}), got " + kind_of(n), n};
+  std::size_t i = 0;
+  for (const auto& e : n) {
+    FilmSpec film;
+    const std::string fk = key + "[" + std::to_string(i++) + "]";
+    bool has_panels = false;
+    const bool map = read_map(
+        L, e, fk, where, from_set, film_table(), "film", {"panels"}, film,
+        [&](const std::string&, const YAML::Node& val, const Origin&, const Origin& vo) {
+          has_panels = true;
+          L.origins[fk + ".panels"] = vo;
+          if (!val.IsSequence() || val.size() == 0) {
+            L.error(vo, fk + ".panels",
+                    "expected a non-empty list of panels such as [{view: {view: top}, label: top}, {chart: {column: "
+                    "B_T}}], got " +
+                        (val.IsSequence() ? std::string("an empty list") : kind_of(val)));
+            ok = false;
+            return;
+          }
+          std::size_t j = 0;
+          for (const auto& pe : val) {
+            FilmPanel fp;
+            if (!read_film_panel(L, pe, fk + ".panels[" + std::to_string(j++) + "]", vo, from_set, fp)) ok = false;
+            film.panels.push_back(fp);
+          }
+        });
+    if (!map) {
+      ok = false;
+      continue;
+    }
+    if (!has_panels) {
+      L.error(L.at(e, where, from_set), fk + ".panels", "missing (the views and charts the film shows)");
+      ok = false;
+    }
+    out.push_back(film);
   }
   return out;
 }
