@@ -27,7 +27,7 @@ try:
     from vtkmodules.vtkIOImage import vtkPNGReader
     from vtkmodules.util.numpy_support import vtk_to_numpy
 except ImportError as e:
-    skip(f'python3-vtk9 is not installed here ({e}); it reads the PNG back')
+    skip(f'this Python cannot import VTK and numpy ({e}), which read the PNG back (python3-vtk9, python3-numpy)')
 
 
 def main():

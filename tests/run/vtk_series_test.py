@@ -25,8 +25,8 @@ try:
     from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
     from vtkmodules.util.numpy_support import vtk_to_numpy
 except ImportError as e:
-    print(f"SKIP: python3-vtk9 (VTK's Python reader) is not installed here ({e}); "
-          "apt-get install python3-vtk9 (debian-packages.txt) runs this test")
+    print(f"SKIP: this Python cannot import VTK's reader and numpy ({e}); with Debian's python3 and "
+          "python3-vtk9, python3-numpy installed (debian-packages.txt) the test runs")
     sys.exit(77)
 
 SKIP = 77
