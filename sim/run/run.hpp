@@ -14,9 +14,9 @@
 #include <string>
 
 #include "sim/io/snapshot.hpp"
+#include "sim/model/outcome.hpp"
 #include "sim/model/params.hpp"
 #include "sim/physics/world.hpp"
-#include "sim/model/outcome.hpp"
 
 namespace magbeads::sim {
 
