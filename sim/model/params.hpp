@@ -66,8 +66,9 @@ struct Calibration {
 namespace calibrations {
 /// The default: (0.875, 0.064), on the chain branch of the equal-width curve, chosen among four
 /// points of that branch by the rule of docs/fidelity.md (section 6, with the reading of its
-/// ramp-rate check that section 7 explains): it keeps Fig. 3's width (2.02 +- 0.09 cm/s against
-/// 1.87 +- 0.07 at the printed point, 4 seeds) and gives the paper's labyrinth at h/a = 1.6-1.8,
+/// ramp-rate check that section 7 explains): it keeps Fig. 3's width (with the current fit
+/// 1.93 +- 0.08 cm/s against 1.75 +- 0.06 at the printed point, 4 seeds, 10.5 % wider; 8 % with
+/// the fit of the choice) and gives the paper's labyrinth at h/a = 1.6-1.8,
 /// the same phase with e_s 0.01 lower or higher, alpha 15 % lower or higher, and ramps of 3 and
 /// 300 G/s, and N_c = 3.1 with 74 % of the beads in upright triangles at h/a = 2.0 (30 mm patch,
 /// 3 seeds).  Its chains are longer than the paper's (N_c up to 9 on the patch against about 5)
