@@ -667,13 +667,13 @@ def main():
         elif "total_wall_s" in c:
             w(f"  - with the pictures, plots and report: {c['total_wall_s']:.0f} s")
     w("")
-    w("| point | seeds | wall time per run [s] (mean) | sessions |")
+    w("| point | seeds | wall time per run [s] (mean) | starts (1, more after a resume) |")
     w("|---|---|---|---|")
     tot = 0.0
     for k, g in sorted(G.items()):
         ws = [r["info"].get("wall_s", 0.0) for r in g]
         tot += sum(ws)
-        w(f"| `{k}` | {len(g)} | {sum(ws) / len(ws):.1f} | {max(r['info'].get('sessions', 1) for r in g)} |")
+        w(f"| `{k}` | {len(g)} | {sum(ws) / len(ws):.1f} | {max(r['info'].get('starts', 1) for r in g)} |")
     w("")
     w(f"Sum of the runs' wall times: {tot:.0f} s (with one thread a run, the core time they took when each had a core).")
     if a.note:

@@ -68,6 +68,20 @@ COST_BEAD_STEP_S = 45e-9
 COST_DIRECT_SUM = 3.9
 
 
+def add_start(part, wall, more=None):
+    """Adds one start of a run (its wall time [s], and `more` fields) to its reproduce.json, which
+    keeps the starts before a resume: wall_s sums them and starts counts them."""
+    info_path = os.path.join(part, "reproduce.json")
+    info = {}
+    if os.path.exists(info_path):
+        with open(info_path) as f:
+            info = json.load(f)
+    info.update(more or {})
+    info.update({"wall_s": info.get("wall_s", 0.0) + wall, "starts": info.get("starts", 0) + 1})
+    with open(info_path, "w") as f:
+        json.dump(info, f, indent=1)
+
+
 class Run:
     """One planned run: OUT/<name>, made by `magbeads run scene --set ...`."""
 
@@ -225,11 +239,11 @@ class Progress:
         cost_done = sum(r.cost * (1.0 if r.state in ("done", "reused") else r.frac) for r in self.runs)
         # The rate of this call: the cost done since it started (not the runs reused, nor the
         # part of a resumed run done before).
-        session = sum(r.cost * ((1.0 if r.state == "done" else r.frac) - r.frac0)
-                      for r in self.runs if r.state in ("done", "running"))
+        made = sum(r.cost * ((1.0 if r.state == "done" else r.frac) - r.frac0)
+                   for r in self.runs if r.state in ("done", "running"))
         el = time.time() - self.start
         left = cost_total - cost_done
-        eta = hms(left / (session / el)) if session > 0 and el > 0 else "?"
+        eta = hms(left / (made / el)) if made > 0 and el > 0 else "?"
         failed = sum(r.state == "failed" for r in self.runs)
         return (f"reproduce: {done}/{n} runs ({running} running{f', {failed} failed' if failed else ''}), "
                 f"{sim_done:.0f}/{sim_total:.0f} simulated s, {100 * cost_done / max(cost_total, 1e-30):.1f}% of the cost, "
@@ -307,18 +321,10 @@ class Scheduler:
         wall = time.time() - r.t0
         part = self.partial(r)
         if rc == 0 and status_ok(part):
-            info_path = os.path.join(part, "reproduce.json")
-            info = {}
-            if os.path.exists(info_path):  # the sessions before a resume
-                with open(info_path) as f:
-                    info = json.load(f)
-            info.update({"name": r.name, "group": r.group, "seed": r.seed, "stage": r.stage, "what": r.what,
-                         "scene": r.scene, "sets": r.sets, "threads": self.a.threads,
-                         "command": " ".join(shq(x) for x in ["magbeads"] + r.command("magbeads", self.a.threads, "OUT/" + r.name)[1:]),
-                         "wall_s": info.get("wall_s", 0.0) + wall, "sessions": info.get("sessions", 0) + 1,
-                         "magbeads_sha256": self.a.bin_sha})
-            with open(info_path, "w") as f:
-                json.dump(info, f, indent=1)
+            add_start(part, wall, {"name": r.name, "group": r.group, "seed": r.seed, "stage": r.stage,
+                                   "what": r.what, "scene": r.scene, "sets": r.sets, "threads": self.a.threads,
+                                   "command": " ".join(shq(x) for x in ["magbeads"] + r.command("magbeads", self.a.threads, "OUT/" + r.name)[1:]),
+                                   "magbeads_sha256": self.a.bin_sha})
             os.rename(part, self.final(r))
             r.state = "done"
             prog.say(f"reproduce: {r.name} done ({wall:.0f} s{', resumed' if r.resumed else ''})")
@@ -331,15 +337,8 @@ class Scheduler:
             r.state = "todo"
             return
         if os.path.isdir(part):
-            # The wall time of this session, so that a resumed run reports the whole of it.
-            info_path = os.path.join(part, "reproduce.json")
-            info = {}
-            if os.path.exists(info_path):
-                with open(info_path) as f:
-                    info = json.load(f)
-            info.update({"wall_s": info.get("wall_s", 0.0) + wall, "sessions": info.get("sessions", 0) + 1})
-            with open(info_path, "w") as f:
-                json.dump(info, f, indent=1)
+            # The wall time of this start, so that a resumed run reports the whole of it.
+            add_start(part, wall)
         if self.stop:
             # Stopped by a signal: keep the partial run (and its checkpoint) to resume.
             r.state = "todo"
