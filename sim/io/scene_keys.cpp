@@ -104,9 +104,23 @@ const std::vector<Key<Params>>& params_table() {
   return t;
 }
 
+// How a view or a film is filmed: the same fields of ViewSpec and FilmSpec, the last keys of
+// both tables.
+template <class S>
+std::vector<Key<S>> with_filming_keys(std::vector<Key<S>> keys) {
+  keys.insert(keys.end(), {
+                              {"interval", Dim::time, gt(0), MB_REF(interval)},
+                              {"png", Dim::none, any(), MB_REF(png)},
+                              {"mp4", Dim::none, any(), MB_REF(mp4)},
+                              {"fps", Dim::frequency, gt(0), MB_REF(fps)},
+                              {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
+                          });
+  return keys;
+}
+
 const std::vector<Key<ViewSpec>>& view_table() {
   using S = ViewSpec;
-  static const std::vector<Key<ViewSpec>> t = {
+  static const std::vector<Key<ViewSpec>> t = with_filming_keys<S>({
       {"name", Dim::none, any(), MB_REF(name), {}, Flag::filename},
       {"view", Dim::none, any(), MB_CHOICE(view, "top", "side", "perspective")},
       {"side_axis", Dim::none, any(),
@@ -129,12 +143,7 @@ const std::vector<Key<ViewSpec>>& view_table() {
       {"colorbar", Dim::none, any(), MB_REF(colorbar)},
       {"scalebar", Dim::none, any(), MB_REF(scalebar)},
       {"overlay", Dim::none, any(), MB_REF(overlay)},
-      {"interval", Dim::time, gt(0), MB_REF(interval)},
-      {"png", Dim::none, any(), MB_REF(png)},
-      {"mp4", Dim::none, any(), MB_REF(mp4)},
-      {"fps", Dim::frequency, gt(0), MB_REF(fps)},
-      {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
-  };
+  });
   return t;
 }
 
@@ -142,7 +151,7 @@ const std::vector<Key<ViewSpec>>& view_table() {
 // keys plus view: (a map of view_table() keys) or chart: (a map of chart_table() keys).
 const std::vector<Key<FilmSpec>>& film_table() {
   using S = FilmSpec;
-  static const std::vector<Key<FilmSpec>> t = {
+  static const std::vector<Key<FilmSpec>> t = with_filming_keys<S>({
       {"name", Dim::none, any(), MB_REF(name), {}, Flag::filename},
       {"width", Dim::none, within(0, 16384, false, false), MB_REF(width)},
       {"height", Dim::none, within(0, 16384, false, false), MB_REF(height)},
@@ -150,12 +159,7 @@ const std::vector<Key<FilmSpec>>& film_table() {
       {"padding", Dim::none, within(0, 1000, false, false), MB_REF(padding)},
       {"font_size", Dim::none, within(6, 400, false, false), MB_REF(font_size)},
       {"background", Dim::none, any(), MB_REF(background), {}, Flag::color},
-      {"interval", Dim::time, gt(0), MB_REF(interval)},
-      {"png", Dim::none, any(), MB_REF(png)},
-      {"mp4", Dim::none, any(), MB_REF(mp4)},
-      {"fps", Dim::frequency, gt(0), MB_REF(fps)},
-      {"quality", Dim::none, within(0, 51, false, false), MB_REF(quality)},
-  };
+  });
   return t;
 }
 
