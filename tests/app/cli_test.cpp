@@ -821,10 +821,12 @@ TEST(Cli, AFolderMadeReadOnlyUnderARunStopsItWithExitFiveAndResumeIsBitIdentical
     live.signal(SIGCONT);
     ASSERT_EQ(live.wait(&log), 5) << log;
   }
-  EXPECT_NE(log.find("cannot create " + (d / "checkpoint.bin.tmp").string() +
-                     ": Permission denied (EACCES); the last "
-                     "checkpoint, t = "),
-            std::string::npos)
+  // The stop may fall between a checkpoint's temporary file and its rename: the fault is then
+  // met at the rename instead of the creation, with the same cause and the same intact checkpoint.
+  const std::string tmp = (d / "checkpoint.bin.tmp").string();
+  const std::string tail = ": Permission denied (EACCES); the last checkpoint, t = ";
+  EXPECT_TRUE(log.find("cannot create " + tmp + tail) != std::string::npos ||
+              log.find("cannot rename " + tmp + " to " + (d / "checkpoint.bin").string() + tail) != std::string::npos)
       << log;
   EXPECT_NE(log.find("resume with --resume once the folder is writable again"), std::string::npos) << log;
   fs::permissions(d, fs::perms::owner_write, fs::perm_options::add);
