@@ -74,6 +74,22 @@ struct Stream {
   Image image;                         // pixel buffer reused for every frame
 };
 
+// A stream filmed as a view or a film says (the filming fields ViewSpec and FilmSpec share), of
+// a frame of width x height pixels.
+template <class Spec>
+Stream stream_of(const Spec& s, int width, int height) {
+  Stream st;
+  st.name = s.name;
+  st.interval = s.interval;
+  st.fps = s.fps;
+  st.quality = s.quality;
+  st.mp4 = s.mp4;
+  st.png = s.png;
+  st.width = width;
+  st.height = height;
+  return st;
+}
+
 // A job of the queue.
 struct Job {
   enum class Kind { row, frame, close } kind = Kind::row;
@@ -376,15 +392,7 @@ Filmer::Filmer(const sim::Params& p, const std::string& outdir, FilmerOptions op
     const std::string where = "output.views '" + v.name + "': ";
     check_name(v.name, where);
     check_movie(where, v.interval, v.mp4, v.png, v.width, v.height);
-    Stream st;
-    st.name = v.name;
-    st.interval = v.interval;
-    st.fps = v.fps;
-    st.quality = v.quality;
-    st.mp4 = v.mp4;
-    st.png = v.png;
-    st.width = v.width;
-    st.height = v.height;
+    Stream st = stream_of(v, v.width, v.height);
     st.view = static_cast<int>(m.view_specs.size());
     m.view_specs.push_back(v);
     m.streams.push_back(std::move(st));
@@ -398,15 +406,7 @@ Filmer::Filmer(const sim::Params& p, const std::string& outdir, FilmerOptions op
     check_movie(where, f.interval, f.mp4, f.png, page.page.width, page.page.height);
     for (const sim::FilmPanel& panel : f.panels)
       if (panel.kind == sim::FilmPanel::Kind::chart) columns.push_back(panel.chart.column);
-    Stream st;
-    st.name = f.name;
-    st.interval = f.interval;
-    st.fps = f.fps;
-    st.quality = f.quality;
-    st.mp4 = f.mp4;
-    st.png = f.png;
-    st.width = page.page.width;
-    st.height = page.page.height;
+    Stream st = stream_of(f, page.page.width, page.page.height);
     st.film = static_cast<int>(m.pages.size());
     m.pages.push_back(std::move(page));
     m.streams.push_back(std::move(st));
