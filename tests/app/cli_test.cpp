@@ -653,11 +653,15 @@ TEST(Cli, ResumeRefusesWhatItCannotContinue) {
             2);
   EXPECT_NE(log.find("scene differs"), std::string::npos) << log;
   EXPECT_NE(log.find("run.seed is 8 here, 7 in the run"), std::string::npos) << "the message names the key\n" << log;
-  // A damaged checkpoint.
+  // A damaged checkpoint: one byte inverted (writing a fixed value would leave the file intact
+  // whenever that byte already held it, which depends on the step the kill met).
   {
     std::fstream f(d / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(100);
+    const int byte = f.get();
+    ASSERT_NE(byte, std::char_traits<char>::eof()) << "the checkpoint is shorter than 100 bytes";
     f.seekp(100);
-    f.put('\x7f');
+    f.put(static_cast<char>(~byte));
   }
   EXPECT_EQ(sh(kBin + " run " + scene("tiny.yaml") + " -o " + d.string() + kLong + " --resume", &log), 2);
   EXPECT_NE(log.find("checksum"), std::string::npos) << log;
