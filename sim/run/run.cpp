@@ -109,11 +109,26 @@ void view_differences(const std::string& saved, const std::string& here, std::ve
     }
   }
 }
+
+// Output keys added to the scene format after runs were made without them, each with the value
+// that means what such a run did: write nothing more (no VTK series, no film). A run folder whose
+// scene.resolved.yaml lacks one of them is read as having that value, so that a run made before
+// the key existed is resumed or reused when everything it did is what this scene asks for; any
+// other value here is a difference like any other.
+constexpr std::pair<const char*, const char*> kAddedOutputKeys[] = {{"output.vtk", "false"}, {"output.films", "[]"}};
+
+bool absent_means_this(const ResolvedDifference& d) {
+  if (d.a != "absent") return false;
+  for (const auto& [key, value] : kAddedOutputKeys)
+    if (d.key == key) return d.b == value;
+  return false;
+}
 }  // namespace
 
 std::vector<std::string> resume_differences(const std::string& saved, const std::string& here) {
   std::vector<std::string> out;
   for (const auto& d : resolved_differences(saved, here, {"run.threads"})) {
+    if (absent_means_this(d)) continue;
     if (d.key == "output.views")
       view_differences(saved, here, out);
     else

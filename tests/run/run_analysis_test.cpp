@@ -598,5 +598,28 @@ TEST(ResumeDifferences, NamesEachViewKeyWithItsTwoValues) {
   for (const std::string& line : e) EXPECT_EQ(line.find('\n'), std::string::npos) << line;
 }
 
+// A run made before output.vtk and output.films existed has neither line in its resolved scene;
+// it wrote no VTK series and no film, which is what their defaults mean, so it is the same run.
+// Any other value here is still a difference, and so is any other key the run lacks.
+TEST(ResumeDifferences, AnOutputKeyAddedSinceTheRunIsItsDefaultThere) {
+  const std::string here = resolved_yaml(load_scene_text("", "scene.yaml"));
+  auto without = [](std::string text, const std::string& line) {
+    const std::size_t at = text.find(line);
+    EXPECT_NE(at, std::string::npos) << line;
+    return text.erase(at, line.size());
+  };
+  const std::string old_run = without(without(here, "  vtk: false\n"), "  films: []\n");
+  ASSERT_NE(old_run, here);
+  EXPECT_TRUE(resume_differences(old_run, here).empty()) << ::testing::PrintToString(resume_differences(old_run, here));
+  const auto d =
+      resume_differences(old_run, resolved_yaml(load_scene_text("", "scene.yaml", {"output.vtk=true"})));
+  ASSERT_EQ(d.size(), 1u) << ::testing::PrintToString(d);
+  EXPECT_EQ(d[0], "output.vtk is true here, absent in the run");
+  const std::string no_seed = without(here, "  seed: 1\n");
+  const auto e = resume_differences(no_seed, here);
+  ASSERT_EQ(e.size(), 1u) << ::testing::PrintToString(e);
+  EXPECT_EQ(e[0], "run.seed is 1 here, absent in the run");
+}
+
 }  // namespace
 }  // namespace magbeads::sim
