@@ -6,7 +6,7 @@ pictures (magbeads render), the plots (tools/plot_figures.py) and the report
 
     tools/reproduce.sh [--reduced] [--seeds N] [--stage figures|extras|all] [--jobs J]
                        [--threads T] [--bin PATH] [--out DIR] [--report PATH] [--img DIR]
-                       [--keep] [--dry-run] [--no-report]
+                       [--only GLOB ...] [--keep] [--dry-run] [--no-report]
 
 The plan.  Figures (`--stage figures`): Figs. 5-8 at h/a = 1.2-2.0 in steps of 0.1 and at
 1.92, 1.95, 1.98 (scenes/fig5_8.yaml, N seeds each); Fig. 3's single bead (scenes/fig3.yaml,
@@ -29,7 +29,9 @@ compares the resolved scenes) is reused, and a run that was stopped resumes from
 checkpoint (`magbeads run -o OUT/<run>.partial --resume`).  A finished run made with another
 scene or another model (a changed default) is never overwritten: the call stops (exit 2) and
 names it, so that stale runs cannot enter a report.  --keep is accepted for older command
-lines; reuse is the default.
+lines; reuse is the default.  --only GLOB runs a part of the plan (the runs whose names, as
+--dry-run prints them, match one of the globs: `--stage extras --only 'extras/printed/*'`), so
+that a long plan can be made in pieces; the report is still made from every finished run.
 
 Progress: one line for the whole plan (runs done / total, simulated seconds done / total, the
 cost-weighted fraction, elapsed time and the ETA from the rate measured in this call), redrawn
@@ -40,6 +42,7 @@ last heading, "## Wall time", so that the numbers above it do not depend on the 
 import argparse
 import concurrent.futures
 import ctypes
+import fnmatch
 import hashlib
 import json
 import os
@@ -468,6 +471,9 @@ def main():
     ap.add_argument("--report", help="the report (default docs/reproduction.md, or docs/reproduction-reduced.md)")
     ap.add_argument("--img", help="its image folder (default docs/img/reproduction, or docs/img/reproduction-reduced)")
     ap.add_argument("--keep", action="store_true", help="reuse the finished runs (the default; kept for older command lines)")
+    ap.add_argument("--only", action="append", metavar="GLOB",
+                    help="run only the plan's runs whose name matches GLOB (fnmatch, e.g. 'extras/printed/*'; "
+                         "repeatable); the report still reads every finished run of the plan")
     ap.add_argument("--dry-run", action="store_true", help="print the plan (each run's command) and stop")
     ap.add_argument("--no-report", action="store_true", help="make the runs only: no pictures, plots or report")
     ap.add_argument("--progress-every", type=float, default=60.0, help=argparse.SUPPRESS)
@@ -486,6 +492,10 @@ def main():
     os.chdir(ROOT)  # the scenes' paths are the repository's
     t_call = time.time()
     runs = plan(a.reduced, a.seeds, a.stage)
+    if a.only and not any(fnmatch.fnmatchcase(r.name, g) for r in runs for g in a.only):
+        print(f"reproduce: no run of the plan matches --only {' '.join(a.only)} (names as --dry-run prints them)",
+              file=sys.stderr)
+        return 2
 
     # Validate every run's scene and read its size before anything runs: once per point, the
     # seed changing neither.
@@ -502,7 +512,9 @@ def main():
         for r, e in bad:
             print(f"reproduce: {r.name}: {r.scene} {' '.join(r.sets)}:\n{e}", file=sys.stderr)
         return 2
+    chosen = [r for r in runs if not a.only or any(fnmatch.fnmatchcase(r.name, g) for g in a.only)]
     if a.dry_run:
+        runs = chosen
         for r in sorted(runs, key=lambda r: -r.cost):
             print(f"{r.name}\t{r.cost / 60:.1f} core-min\t" +
                   " ".join(shq(x) for x in r.command("magbeads", a.threads, os.path.join(a.out, r.name))))
@@ -523,7 +535,7 @@ def main():
         return 2
     for r in finished:
         r.state = "reused"
-    occupied = [r for r in runs if r.state == "todo" and os.path.exists(os.path.join(a.out, r.name))]
+    occupied = [r for r in chosen if r.state == "todo" and os.path.exists(os.path.join(a.out, r.name))]
     if occupied:
         for r in occupied:
             print(f"reproduce: {os.path.join(a.out, r.name)} exists but holds no finished run; remove it", file=sys.stderr)
@@ -533,11 +545,11 @@ def main():
     if finished:
         print(f"reproduce: reusing {len(finished)} finished run(s) of {a.out}", file=sys.stderr)
 
-    sch = Scheduler(a, runs)
+    sch = Scheduler(a, chosen)  # --only: the other runs are neither run nor counted, but reused in the report
 
     def on_signal(sig, _frame):
         sch.stop = True
-        for r in runs:
+        for r in chosen:
             if r.state == "running" and r.proc.poll() is None:
                 r.proc.send_signal(signal.SIGTERM)  # magbeads stops after a step, keeps its checkpoint
 

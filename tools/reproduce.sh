@@ -7,7 +7,7 @@
 #
 #   tools/reproduce.sh [--reduced] [--seeds N] [--stage figures|extras|all] [--jobs J]
 #                      [--threads T] [--bin PATH] [--out DIR] [--report PATH] [--img DIR]
-#                      [--keep] [--dry-run] [--no-report]
+#                      [--only GLOB ...] [--keep] [--dry-run] [--no-report]
 #
 # Defaults: 3 seeds, all stages, as many runs at once as cores, build/release/magbeads,
 # runs/reproduction, docs/reproduction.md, docs/img/reproduction (with --reduced: scenes/ci,
