@@ -621,8 +621,8 @@ TEST(Cli, ResumeAcceptsAnyThreadCount) {
   for (const auto& [first, second] : {std::pair{"2", "1"}, std::pair{"1", "2"}}) {
     const fs::path d = fresh_dir(std::string("resume_threads_") + first);
     std::string log;
-    // Killed as the snapshot at t = 0.1 s appears, half way.
-    ASSERT_EQ(sh(signal_when("KILL", d / "snapshots" / "snap_000002.xyz") + kBin + " run " + scene("tiny.yaml") +
+    // Killed as the snapshot at t = 0.05 s appears, with three quarters of the run still to go.
+    ASSERT_EQ(sh(signal_when("KILL", d / "snapshots" / "snap_000001.xyz") + kBin + " run " + scene("tiny.yaml") +
                      " -o " + d.string() + kShort + " --threads " + first,
                  &log),
               killed_by_sigkill)
@@ -773,9 +773,11 @@ TEST(Cli, AFileSizeLimitStopsTheRunWithExitFiveAndResumeIsBitIdentical) {
 
   // The checkpoint crosses the limit: it grows by the times and energies of every row (24 bytes
   // a row), the observables file by about 200, so with a row every 10 ms and a checkpoint
-  // every 1 ms, a limit a little above the first checkpoint is met by a later checkpoint first.
+  // every 5 ms, a limit 100 bytes above the checkpoint the kill left is met by a later checkpoint
+  // first, five rows on.  The run is long enough for that however late the kill lands after the
+  // first checkpoint.
   const std::string sparse =
-      " --set run.duration=0.2s --set output.observables_interval=10ms --set output.checkpoint_interval=1ms"
+      " --set run.duration=0.5s --set output.observables_interval=10ms --set output.checkpoint_interval=5ms"
       " --set output.snapshot_interval=0.1s";
   const fs::path sref = fresh_dir("efbig_ckpt_ref"), c = fresh_dir("efbig_ckpt");
   ASSERT_EQ(sh(run + sref.string() + sparse), 0);

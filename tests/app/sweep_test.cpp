@@ -389,15 +389,18 @@ TEST(Sweep, TwoMpirunJobsOnOneFolderRunEachVariantOnce) {
   if (kMpiexec.empty() || !fs::exists(kMpiexec)) GTEST_SKIP() << "built without MPI, or no mpirun: not tested";
   const fs::path serial = fresh_dir("serial2"), d = fresh_dir("mpi_two_jobs");
   const std::string sweep = kBin + " sweep " + scene("tiny_sweep.yaml") + " -o ";
+  // Variants of 0.3 s (30,000 steps): rank 0 is still at its first when it is stopped below,
+  // however slowly the poll finds its lock.
+  const std::string opts = " --set run.duration=0.3s";
   std::string log;
-  ASSERT_EQ(sh(sweep + serial.string(), &log), 0) << log;
-  magbeads::test::Background first("sweep", mpirun(2) + sweep + d.string());
+  ASSERT_EQ(sh(sweep + serial.string() + opts, &log), 0) << log;
+  magbeads::test::Background first("sweep", mpirun(2) + sweep + d.string() + opts);
   ASSERT_TRUE(magbeads::test::wait_for_file(d / "logs")) << "the first job made no folder";
   std::string rank0;
   for (int k = 0; k < 2000 && rank0.empty(); ++k, ::usleep(5000)) rank0 = lock_pid(d);
   ASSERT_FALSE(rank0.empty());
-  ::kill(std::stoi(rank0), SIGSTOP);
-  EXPECT_EQ(sh(mpirun(2) + sweep + d.string() + " --resume", &log), 2) << log;
+  ASSERT_EQ(::kill(std::stoi(rank0), SIGSTOP), 0) << "rank 0 (pid " << rank0 << ") is gone";
+  EXPECT_EQ(sh(mpirun(2) + sweep + d.string() + opts + " --resume", &log), 2) << log;
   EXPECT_NE(log.find(in_use(d, rank0)), std::string::npos) << log;
   ::kill(std::stoi(rank0), SIGCONT);
   ASSERT_EQ(first.wait(&log), 0) << log;

@@ -361,12 +361,11 @@ TEST(FilmTest, KilledRunResumesItsFilmAndItsSnapshotsFilmAfterwards) {
                               (d / "checkpoint.bin").string() + " " + bin + " run " + scene + " -o " + d.string() +
                               opts + " > /dev/null 2>&1")
                                  .c_str());
-  if (rc != 0 && fs::exists(d / "checkpoint.bin")) {
-    ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()),
-              0);
-  } else {
-    std::cerr << "the run finished before its kill: only the film is checked\n";
-  }
+  // Killed at its first checkpoint, 20 ms into 0.6 s: a run that finished first tested nothing.
+  ASSERT_NE(rc, 0) << "the run finished before its kill";
+  ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
+  ASSERT_EQ(std::system((bin + " run " + scene + " -o " + d.string() + opts + " --resume > /dev/null 2>&1").c_str()),
+            0);
   const MovieInfo film = probe((d / "film.mp4").string());
   EXPECT_EQ(film.frames, 31);
   EXPECT_FALSE(fs::exists(d / "film.segments"));
