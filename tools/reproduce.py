@@ -416,10 +416,10 @@ def render_all(a, runs):
         d = done.get(name)
         return os.path.join(d, "snapshots", "final.xyz") if d else None
 
-    def render(png, xyz, *opts):
+    def render(png, xyz, *opts):  # 800 x 800 unless opts give the size (render takes each option once)
         if xyz and os.path.exists(xyz):
-            jobs.append([a.bin, "render", xyz, "--width", "800", "--height", "800"] + list(opts) +
-                        ["-o", os.path.join(a.img, png)])
+            size = [] if "--width" in opts else ["--width", "800", "--height", "800"]
+            jobs.append([a.bin, "render", xyz] + size + list(opts) + ["-o", os.path.join(a.img, png)])
 
     # Fig. 5's colour scale: bead-centre heights from resting on the floor (a/2) to touching the
     # lid of the tallest cell (h_max - a/2), the same for every panel.  The view is a scene file
