@@ -85,6 +85,26 @@ def add_start(part, wall, more=None):
         json.dump(info, f, indent=1)
 
 
+def record_if_missing(r, folder, threads):
+    """A finished run of the plan made by hand (`magbeads run` with the plan's command) has no
+    reproduce.json, and the report reads only folders with one: write it from the plan, its wall
+    time from summary.json, and say how it was made.  Only called once its scene has been checked
+    to be the plan's."""
+    info_path = os.path.join(folder, "reproduce.json")
+    if os.path.exists(info_path):
+        return
+    with open(os.path.join(folder, "summary.json")) as f:
+        perf = json.load(f).get("performance", {})
+    info = {"name": r.name, "group": r.group, "seed": r.seed, "stage": r.stage, "what": r.what, "scene": r.scene,
+            "sets": r.sets, "threads": perf.get("threads", threads),
+            "command": " ".join(shq(x) for x in ["magbeads"] + r.command("magbeads", threads, "OUT/" + r.name)[1:]),
+            "magbeads_sha256": None, "wall_s": perf.get("wall_time_s", 0.0), "starts": 1,
+            "made": "outside tools/reproduce.sh, with the plan's scene (checked when it was reused); "
+                    "wall_s is its summary.json's wall_time_s, of its last start"}
+    with open(info_path, "w") as f:
+        json.dump(info, f, indent=1)
+
+
 class Run:
     """One planned run: OUT/<name>, made by `magbeads run scene --set ...`."""
 
@@ -535,6 +555,7 @@ def main():
         return 2
     for r in finished:
         r.state = "reused"
+        record_if_missing(r, os.path.join(a.out, r.name), a.threads)
     occupied = [r for r in chosen if r.state == "todo" and os.path.exists(os.path.join(a.out, r.name))]
     if occupied:
         for r in occupied:
