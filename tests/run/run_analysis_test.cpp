@@ -611,8 +611,7 @@ TEST(ResumeDifferences, AnOutputKeyAddedSinceTheRunIsItsDefaultThere) {
   const std::string old_run = without(without(here, "  vtk: false\n"), "  films: []\n");
   ASSERT_NE(old_run, here);
   EXPECT_TRUE(resume_differences(old_run, here).empty()) << ::testing::PrintToString(resume_differences(old_run, here));
-  const auto d =
-      resume_differences(old_run, resolved_yaml(load_scene_text("", "scene.yaml", {"output.vtk=true"})));
+  const auto d = resume_differences(old_run, resolved_yaml(load_scene_text("", "scene.yaml", {"output.vtk=true"})));
   ASSERT_EQ(d.size(), 1u) << ::testing::PrintToString(d);
   EXPECT_EQ(d[0], "output.vtk is true here, absent in the run");
   const std::string no_seed = without(here, "  seed: 1\n");
