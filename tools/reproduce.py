@@ -95,12 +95,10 @@ def record_if_missing(r, folder, threads):
         return
     with open(os.path.join(folder, "summary.json")) as f:
         perf = json.load(f).get("performance", {})
-    info = {"name": r.name, "group": r.group, "seed": r.seed, "stage": r.stage, "what": r.what, "scene": r.scene,
-            "sets": r.sets, "threads": perf.get("threads", threads),
-            "command": " ".join(shq(x) for x in ["magbeads"] + r.command("magbeads", threads, "OUT/" + r.name)[1:]),
-            "magbeads_sha256": None, "wall_s": perf.get("wall_time_s", 0.0), "starts": 1,
-            "made": "outside tools/reproduce.sh, with the plan's scene (checked when it was reused); "
-                    "wall_s is its summary.json's wall_time_s, of its last start"}
+    info = r.record(perf.get("threads", threads), None)
+    info.update({"wall_s": perf.get("wall_time_s", 0.0), "starts": 1,
+                 "made": "outside tools/reproduce.sh, with the plan's scene (checked when it was reused); "
+                         "wall_s is its summary.json's wall_time_s, of its last start"})
     with open(info_path, "w") as f:
         json.dump(info, f, indent=1)
 
@@ -130,6 +128,13 @@ class Run:
     def command(self, binary, threads, outdir, resume=False):
         cmd = [binary, "run", self.scene, "-o", outdir, "--threads", str(threads)] + self.set_args()
         return cmd + (["--resume"] if resume else [])
+
+    def record(self, threads, binary_sha):
+        """What reproduce.json says of this run besides its starts: the plan's point and command."""
+        return {"name": self.name, "group": self.group, "seed": self.seed, "stage": self.stage, "what": self.what,
+                "scene": self.scene, "sets": self.sets, "threads": threads,
+                "command": " ".join(shq(x) for x in ["magbeads"] + self.command("magbeads", threads, "OUT/" + self.name)[1:]),
+                "magbeads_sha256": binary_sha}
 
 
 def hname(h):
@@ -344,10 +349,7 @@ class Scheduler:
         wall = time.time() - r.t0
         part = self.partial(r)
         if rc == 0 and status_ok(part):
-            add_start(part, wall, {"name": r.name, "group": r.group, "seed": r.seed, "stage": r.stage,
-                                   "what": r.what, "scene": r.scene, "sets": r.sets, "threads": self.a.threads,
-                                   "command": " ".join(shq(x) for x in ["magbeads"] + r.command("magbeads", self.a.threads, "OUT/" + r.name)[1:]),
-                                   "magbeads_sha256": self.a.bin_sha})
+            add_start(part, wall, r.record(self.a.threads, self.a.bin_sha))
             os.rename(part, self.final(r))
             r.state = "done"
             prog.say(f"reproduce: {r.name} done ({wall:.0f} s{', resumed' if r.resumed else ''})")
