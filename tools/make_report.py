@@ -14,6 +14,7 @@ Where a claim is not met the report gives the numbers and the paragraph of WHY.m
 docs/reproduction-why.md) under the heading `## <claim id>`, or says that none is written.
 """
 import argparse
+import csv
 import json
 import math
 import os
@@ -208,6 +209,16 @@ def theta_contrast(r):
         hi, _ = window(60 * k + 30)
         out.append(peak / max(lo, hi, 1.0 / n))
     return out
+
+
+def domain_shares(r):
+    """The share of each herringbone domain (0, 1, 2) among the wedges of wedges.csv [%], or None."""
+    path = os.path.join(r["dir"], "wedges.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as fh:
+        domains = [row["domain"] for row in csv.DictReader(fh)]
+    return [100.0 * domains.count(str(k)) / len(domains) for k in range(3)] if domains else None
 
 
 def numerics(r):
@@ -447,13 +458,18 @@ def main():
                   "peaks at 0, 60, ..., 300 deg",
                   "peak / higher trough: " + ", ".join(f"{60 * k}: {pm(p, 1)}" for k, p in enumerate(per)),
                   f"every peak (+-{THETA_HALF:g} deg) >= {THETA_CONTRAST:g} x its higher neighbouring trough (30 deg away)",
-                  all(p[0] is not None and p[0] >= THETA_CONTRAST for p in per))
+                  all(p[0] is not None and p[0] >= THETA_CONTRAST for p in per),
+                  "wedges per domain (0/1/2) in each seed: " +
+                  ", ".join("/".join(f"{x:.0f}" for x in d) + " %" for d in map(domain_shares, g) if d) + ".")
         om = ms([r["s"]["analysis"].get("theta", {}).get("opening_mean_deg") for r in g])
         if om[0] is not None:
             v = (180 - om[0], om[1], om[2])
             claim("sec5_opening", "Sec. V: the wedges open at roughly 75 deg", "about 75 deg",
                   f"V interior angle (180 - opening_deg) {pm(v, 1)} deg", f"within {TOL_OPENING:g} deg",
-                  abs(v[0] - 75) <= TOL_OPENING)
+                  abs(v[0] - 75) <= TOL_OPENING,
+                  "interior angle per seed: " + ", ".join(
+                      f(180 - o, 1) for o in (r["s"]["analysis"].get("theta", {}).get("opening_mean_deg") for r in g)
+                      if o is not None) + " deg.")
 
     # ------------------------------------------------------------------ ramp rate
     ramp = [("slow", G.get("extras/ramp_slow")), ("figure", hgroup.get(1.8)), ("fast", G.get("extras/ramp_fast")),
