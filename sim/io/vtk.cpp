@@ -1,13 +1,12 @@
 // VTK XML PolyData and ParaView collections; see vtk.hpp.
 #include "sim/io/vtk.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "sim/io/file_io.hpp"
+
 #include <zlib.h>
 
 #include <algorithm>
 #include <bit>
-#include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <stdexcept>
@@ -165,36 +164,6 @@ std::vector<std::int32_t> running_ends(std::size_t cells, std::int32_t per_cell)
   return ends;
 }
 
-// Writes text to path: a temporary name beside it, fsync, rename.
-void write_atomic(const std::string& path, const std::string& text, const char* who) {
-  const std::string tmp = path + ".tmp";
-  auto fail = [&](const std::string& what) {
-    const std::string msg = std::string(who) + ": " + what + " " + tmp + ": " + std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(msg);
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(std::string(who) + ": cannot create " + tmp + ": " + std::strerror(errno));
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail("cannot write");
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    fail("cannot fsync");
-  }
-  if (::close(fd) != 0) fail("cannot close");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename");
-}
-
 }  // namespace
 
 std::string format_vtp(const PolyData& d) {
@@ -233,9 +202,7 @@ std::string format_vtp(const PolyData& d) {
   return x;
 }
 
-void write_vtp(const std::string& path, const PolyData& d) { write_atomic(path, format_vtp(d), "write_vtp"); }
-
-void write_text_atomic(const std::string& path, const std::string& text) { write_atomic(path, text, "write"); }
+void write_vtp(const std::string& path, const PolyData& d) { write_file_atomic(path, format_vtp(d)); }
 
 std::string format_pvd(const std::vector<PvdEntry>& entries, const std::string& comment) {
   check_comment(comment);

@@ -49,7 +49,7 @@ struct PolyData {
 /// tuples (points, cells), a cell names a point that is not there, or the comment holds "--".
 std::string format_vtp(const PolyData& d);
 /// Writes format_vtp(d) to path through a temporary name beside it and a rename, so that no
-/// reader ever sees half a file; throws std::runtime_error when the file cannot be written.
+/// reader ever sees half a file (write_file_atomic(); IoError when the file cannot be written).
 void write_vtp(const std::string& path, const PolyData& d);
 
 /// One file of a collection and its time.
@@ -62,7 +62,5 @@ struct PvdEntry {
 std::string format_pvd(const std::vector<PvdEntry>& entries, const std::string& comment = "");
 /// The entries of a collection that format_pvd wrote (its <DataSet timestep= file=> lines).
 std::vector<PvdEntry> parse_pvd(const std::string& text);
-/// Writes text to path through a temporary name and a rename, as write_vtp.
-void write_text_atomic(const std::string& path, const std::string& text);
 
 }  // namespace magbeads::sim::vtk

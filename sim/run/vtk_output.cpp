@@ -1,6 +1,8 @@
 // A run as a VTK time series; see vtk_output.hpp.
 #include "sim/run/vtk_output.hpp"
 
+#include "sim/io/file_io.hpp"
+
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -214,8 +216,8 @@ void VtkSeries::write_collections() const {
   for (const std::string kind : {"beads", "contacts"}) {
     std::vector<vtk::PvdEntry> entries;
     for (std::size_t k = 0; k < tags_.size(); ++k) entries.push_back({times_[k], kind + "_" + tags_[k] + ".vtp"});
-    vtk::write_text_atomic((fs::path(dir_) / (kind + ".pvd")).string(),
-                           vtk::format_pvd(entries, std::string(kCollectionComment)));
+    write_file_atomic((fs::path(dir_) / (kind + ".pvd")).string(),
+                      vtk::format_pvd(entries, std::string(kCollectionComment)));
   }
 }
 
