@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <ostream>
+#include <vector>
 
 #include "app/exit_code.hpp"
 #include "sim/io/scene.hpp"
@@ -14,13 +15,6 @@
 namespace magbeads::app {
 
 namespace fs = std::filesystem;
-
-const char* const kVtkUsage =
-    "  vtk RUN_DIR [-o OUT] [--scene S] [--force]\n"
-    "      an existing run's snapshots/ as a VTK time series for ParaView (what output.vtk\n"
-    "      writes during a run): OUT (default RUN_DIR/vtk) gets beads.pvd, contacts.pvd and\n"
-    "      cell.vtp; contacts are recomputed from positions with the analysis' contact rule\n"
-    "      and their normal forces with the contact law of RUN_DIR/scene.resolved.yaml (or S)\n";
 
 namespace {
 
@@ -76,10 +70,6 @@ bool read_snapshots(const std::vector<fs::path>& paths, std::vector<sim::Snapsho
 int cmd_vtk(const VtkCommand& c, std::ostream& out, std::ostream& err) {
   if (c.run_dir.empty()) {
     err << "magbeads vtk: no run folder given\n";
-    return exit_bad_input;
-  }
-  if (!c.options.empty()) {
-    err << "magbeads vtk: unknown option --" << c.options.front().first << "\n";
     return exit_bad_input;
   }
   const fs::path snapdir = fs::path(c.run_dir) / "snapshots";

@@ -3,8 +3,6 @@
 
 #include <iosfwd>
 #include <string>
-#include <utility>
-#include <vector>
 
 namespace magbeads::app {
 
@@ -14,11 +12,7 @@ struct VtkCommand {
   std::string outdir;   ///< where the series goes; empty: RUN_DIR/vtk
   std::string scene;    ///< the scene whose contact law and analysis apply; empty: RUN_DIR/scene.resolved.yaml
   bool force = false;   ///< write into an outdir that already holds files
-  std::vector<std::pair<std::string, std::string>> options;  ///< other --key value options (refused)
 };
-
-/// The usage lines of the command.
-extern const char* const kVtkUsage;
 
 /// Writes the series (sim/run/vtk_output.hpp) of every snapshot of the run, contacts recomputed
 /// from positions and velocities with the scene's contact rule and law; reports on out and

@@ -448,7 +448,7 @@ void vtk_options(CLI::App& c, Args& a) {
   c.add_flag("--force", a.force, "write into a folder that already holds files");
 }
 
-int cmd_vtk(const Args& a) { return app::cmd_vtk({a.input, a.outdir, a.scene, a.force, {}}, std::cout, std::cerr); }
+int cmd_vtk(const Args& a) { return app::cmd_vtk({a.input, a.outdir, a.scene, a.force}, std::cout, std::cerr); }
 
 // ---------------------------------------------------------------------------------------
 // The commands

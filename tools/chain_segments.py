@@ -25,11 +25,6 @@ A = 1e-3          # bead diameter [m]
 CONTACT = 1.02    # contact distance / a
 
 
-def positions(path):
-    """The bead centres [m] of an extended-XYZ snapshot."""
-    return snapshot(path)[0]
-
-
 def snapshot(path):
     """The bead centres [m], z_cell [m] and h [m] of an extended-XYZ snapshot."""
     lines = open(path).read().split("\n")

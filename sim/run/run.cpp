@@ -1,6 +1,5 @@
 #include "sim/run/run.hpp"
 #include <algorithm>
-#include <array>
 
 #include <sys/stat.h>
 #include <unistd.h>
