@@ -99,6 +99,21 @@ class TempDir {
 /// A scene of tests/data/scenes.
 inline std::string scene(const std::string& name) { return kSrc + "/tests/data/scenes/" + name; }
 
+/// The pid a folder's lock file names ("" when none).
+inline std::string lock_pid(const fs::path& dir) {
+  const std::string t = slurp(dir / ".magbeads.lock");
+  const std::size_t k = t.find("pid ");
+  return k == std::string::npos ? "" : t.substr(k + 4, t.find('\n', k) - k - 4);
+}
+
+/// What a process refused on a folder held by `pid` (on this machine) says.
+inline std::string in_use(const fs::path& dir, const std::string& pid) {
+  char host[256] = "";
+  ::gethostname(host, sizeof host);
+  return dir.string() + " is in use by another magbeads process: pid " + pid + " on host " + host +
+         ", holding it since ";
+}
+
 /// A file-size limit (RLIMIT_FSIZE) of `bytes` for this process and the commands it starts while
 /// it lives, with SIGXFSZ ignored, so that a write beyond it fails with EFBIG instead of killing
 /// the writer: the fault of a full disk, without privileges.

@@ -23,9 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using magbeads::test::in_use;
 using magbeads::test::kBin;
 using magbeads::test::killed_by_sigkill;
 using magbeads::test::kSrc;
+using magbeads::test::lock_pid;
 using magbeads::test::scene;
 using magbeads::test::signal_when;
 using magbeads::test::slurp;
@@ -43,13 +45,6 @@ std::string without_performance(const std::string& json) {
   return json.substr(0, a) + json.substr(e == std::string::npos ? json.size() : e + 1);
 }
 fs::path fresh_dir(const std::string& name) { return magbeads::test::fresh_dir("cli", name); }
-
-// The pid a folder's lock file names ("" when none).
-std::string lock_pid(const fs::path& dir) {
-  const std::string t = slurp(dir / ".magbeads.lock");
-  const std::size_t k = t.find("pid ");
-  return k == std::string::npos ? "" : t.substr(k + 4, t.find('\n', k) - k - 4);
-}
 
 // Every file under dir with its size and modification time: equal listings, untouched files.
 std::string listing(const fs::path& dir) {
@@ -73,18 +68,6 @@ std::string temporary_files(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir, ec))
     if (e.path().extension() == ".tmp") out += e.path().string() + "\n";
   return out;
-}
-
-std::string host_name() {
-  char host[256] = "";
-  ::gethostname(host, sizeof host);
-  return host;
-}
-
-// What a process refused on a folder held by `pid` says.
-std::string in_use(const fs::path& dir, const std::string& pid) {
-  return dir.string() + " is in use by another magbeads process: pid " + pid + " on host " + host_name() +
-         ", holding it since ";
 }
 
 }  // namespace

@@ -22,8 +22,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using magbeads::test::in_use;
 using magbeads::test::kBin;
 using magbeads::test::kSrc;
+using magbeads::test::lock_pid;
 using magbeads::test::scene;
 using magbeads::test::slurp;
 const std::string kMpiexec = MAGBEADS_MPIEXEC;
@@ -59,20 +61,6 @@ std::size_t column(const Table& t, const std::string& name) {
   const auto it = std::find(t.at(0).begin(), t.at(0).end(), name);
   EXPECT_NE(it, t.at(0).end()) << "no column " << name;
   return static_cast<std::size_t>(it - t.at(0).begin());
-}
-// The pid a folder's lock file names ("" when none).
-std::string lock_pid(const fs::path& dir) {
-  const std::string t = slurp(dir / ".magbeads.lock");
-  const std::size_t k = t.find("pid ");
-  return k == std::string::npos ? "" : t.substr(k + 4, t.find('\n', k) - k - 4);
-}
-
-// What a process refused on a folder held by `pid` (on this machine) says.
-std::string in_use(const fs::path& dir, const std::string& pid) {
-  char host[256] = "";
-  ::gethostname(host, sizeof host);
-  return dir.string() + " is in use by another magbeads process: pid " + pid + " on host " + host +
-         ", holding it since ";
 }
 
 // The options of mpirun for K ranks on this machine (as root too, and beyond its cores).
